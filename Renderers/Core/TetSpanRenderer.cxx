@@ -1,0 +1,284 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "TetSpanRenderer.h"
+
+#include "TetSpanAlgorithms.h"
+#include "TetSpanScreen.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#if defined(__x86_64__) || defined(_M_X64)
+#include <x86intrin.h>
+#endif
+
+namespace tetspan
+{
+
+const char* AlgorithmName(Algorithm a)
+{
+  switch (a)
+  {
+    case Algorithm::Koyamada:
+      return "Koyamada";
+    case Algorithm::SBRC:
+      return "SBRC";
+    case Algorithm::HSBRC_EA:
+      return "HSBRC_EA";
+    case Algorithm::HSBRC_BBA:
+      return "HSBRC_BBA";
+    case Algorithm::MeltingCells:
+      return "MeltingCells";
+    case Algorithm::Auto:
+      return "Auto";
+  }
+  return "Unknown";
+}
+
+const char* SamplingModeName(SamplingMode m)
+{
+  switch (m)
+  {
+    case SamplingMode::MidPoint:
+      return "MidPoint";
+    case SamplingMode::Equidistant:
+      return "Equidistant";
+    case SamplingMode::Exact:
+      return "Exact";
+  }
+  return "Unknown";
+}
+
+namespace
+{
+using Clock = std::chrono::steady_clock;
+double Seconds(Clock::time_point a, Clock::time_point b)
+{
+  return std::chrono::duration<double>(b - a).count();
+}
+
+/// Cycles per second of the time-stamp counter, measured once against the steady clock.
+double TicksPerSecond()
+{
+#if defined(__x86_64__) || defined(_M_X64)
+  static const double rate = [] {
+    const auto c0 = Clock::now();
+    const uint64_t t0 = __rdtsc();
+    while (Seconds(c0, Clock::now()) < 0.02)
+    {
+    }
+    const uint64_t t1 = __rdtsc();
+    return static_cast<double>(t1 - t0) / Seconds(c0, Clock::now());
+  }();
+  return rate;
+#else
+  return 1.0;
+#endif
+}
+}
+
+struct Renderer::Scratch
+{
+  FaceBins Bins;
+  std::vector<BandScreen> Screens; // one per thread
+  std::vector<WalkCounters> Counters;
+  std::vector<uint8_t> Touched;
+};
+
+Renderer::Renderer()
+  : Pool(new ThreadPool(1))
+  , Work(new Scratch)
+{
+}
+
+Renderer::~Renderer() = default;
+
+void Renderer::SetMesh(std::shared_ptr<const Mesh> mesh)
+{
+  this->MeshPtr = std::move(mesh);
+  this->Scalars.clear();
+}
+
+bool Renderer::SetScalars(const double* values, int64_t count, bool cellScalars, std::string* error)
+{
+  const Mesh* mesh = this->MeshPtr.get();
+  if (!mesh)
+  {
+    if (error)
+    {
+      *error = "no mesh set";
+    }
+    return false;
+  }
+  const int64_t expected = cellScalars ? mesh->NumTets : mesh->NumPoints;
+  if (count != expected || !values)
+  {
+    if (error)
+    {
+      *error = "expected " + std::to_string(expected) + (cellScalars ? " cell" : " point") +
+        " scalars, got " + std::to_string(count);
+    }
+    return false;
+  }
+  this->Scalars.assign(values, values + count);
+  this->CellScalars = cellScalars;
+  return true;
+}
+
+bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
+  const RenderOptions& options, Image& image, RenderStatistics& stats, std::string* error)
+{
+  const auto tStart = Clock::now();
+  stats = RenderStatistics();
+  auto fail = [&](const std::string& why) {
+    if (error)
+    {
+      *error = why;
+    }
+    std::fill(image.RGBA.begin(), image.RGBA.end(), 0.0f);
+    return false;
+  };
+  if (camera.Width <= 0 || camera.Height <= 0 || camera.Width > 65536 || camera.Height > 65536)
+  {
+    return fail("invalid image size " + std::to_string(camera.Width) + "x" +
+      std::to_string(camera.Height));
+  }
+  image.Width = camera.Width;
+  image.Height = camera.Height;
+  image.RGBA.assign(static_cast<size_t>(camera.Width) * camera.Height * 4, 0.0f);
+  const Mesh* mesh = this->MeshPtr.get();
+  if (!mesh || mesh->NumTets == 0)
+  {
+    return fail("no mesh to render");
+  }
+  const int64_t expected = this->CellScalars ? mesh->NumTets : mesh->NumPoints;
+  if (static_cast<int64_t>(this->Scalars.size()) != expected)
+  {
+    return fail("scalars are missing or do not match the mesh");
+  }
+  if (options.Sampling == SamplingMode::Equidistant && !(options.SampleDistance > 0.0))
+  {
+    return fail("equidistant sampling needs a positive sample distance");
+  }
+  if (!(camera.Fx > 0.0) || !(camera.Fy > 0.0) || !std::isfinite(camera.Cx) ||
+    !std::isfinite(camera.Cy))
+  {
+    return fail("invalid camera projection");
+  }
+  Algorithm method = options.Method;
+  if (method != Algorithm::Koyamada)
+  {
+    // The other algorithms share this core and land in their own changes.
+    method = Algorithm::Koyamada;
+  }
+  stats.AlgorithmUsed = AlgorithmName(method);
+  stats.CoreBytes = mesh->CoreBytes();
+
+  this->Pool->SetNumberOfThreads(options.NumberOfThreads);
+  const int numThreads = this->Pool->GetNumberOfThreads();
+  stats.Threads = numThreads;
+
+  if (tf.Empty() || tf.IsFullyTransparent())
+  {
+    // Nothing can be seen: no projection, no rays, no samples.
+    stats.TimeTotal = Seconds(tStart, Clock::now());
+    return true;
+  }
+
+  // View-dependent work: vertex projection.
+  auto t0 = Clock::now();
+  Frame& frame = this->CurrentFrame;
+  if (!frame.Project(*mesh, camera, *this->Pool))
+  {
+    return fail(std::to_string(frame.VerticesOutsideGuardBand) +
+      " mesh vertices lie behind the camera's near plane or far outside the view; a camera "
+      "inside or very close to the mesh is not supported yet");
+  }
+  auto t1 = Clock::now();
+  stats.TimeProjection = Seconds(t0, t1);
+  stats.FrameBytes = static_cast<int64_t>(frame.FixedXY.size() * sizeof(int64_t) +
+    (frame.XY.size() + frame.Depth.size() + frame.InvDepth.size()) * sizeof(double));
+
+  Scratch& work = *this->Work;
+  work.Bins.Build(*mesh, frame, camera, options.BandHeight);
+  stats.FrontBoundaryFaces = work.Bins.FrontFaces;
+  work.Screens.resize(numThreads);
+  work.Counters.assign(numThreads, WalkCounters());
+  if (options.CountTouchedCells)
+  {
+    work.Touched.assign(mesh->NumTets, 0);
+  }
+  std::vector<double> rayGenSeconds(numThreads, 0.0), walkSeconds(numThreads, 0.0);
+
+  const SegmentIntegrator integrator(tf, options.Sampling, options.SampleDistance);
+  const double ert = options.EarlyRayTermination;
+  const BandContext ctx{ *mesh, frame, camera,
+    this->CellScalars ? nullptr : this->Scalars.data(),
+    this->CellScalars ? this->Scalars.data() : nullptr, integrator,
+    (ert >= 1.0 || !(ert > 0.0)) ? 2.0 : ert, options.MaxDepth,
+    options.CountTouchedCells ? work.Touched.data() : nullptr, options.Dissect, image };
+
+  std::atomic<bool> abort(false);
+  std::atomic<int64_t> bandsDone(0);
+  const int numBands = work.Bins.NumBands;
+  this->Pool->ParallelFor(numBands, [&](int64_t band, int thread) {
+    if (abort.load(std::memory_order_relaxed))
+    {
+      return;
+    }
+    BandScreen& screen = work.Screens[thread];
+    const auto a = Clock::now();
+    screen.Build(*mesh, frame, camera, work.Bins, static_cast<int>(band), ctx.PointScalars);
+    const auto b = Clock::now();
+    RenderBandKoyamada(ctx, screen, work.Counters[thread]);
+    const auto c = Clock::now();
+    rayGenSeconds[thread] += Seconds(a, b);
+    walkSeconds[thread] += Seconds(b, c);
+    const int64_t done = bandsDone.fetch_add(1, std::memory_order_relaxed) + 1;
+    if (thread == 0 && options.Progress && options.Progress(double(done) / numBands))
+    {
+      abort.store(true);
+    }
+  });
+  stats.Aborted = abort.load();
+
+  WalkCounters total;
+  for (int t = 0; t < numThreads; ++t)
+  {
+    total.Add(work.Counters[t]);
+    // Times are per-thread CPU sums divided by the threads: the wall-clock share of each phase.
+    stats.TimeRayGeneration += rayGenSeconds[t] / numThreads;
+    stats.TimeWalk += walkSeconds[t] / numThreads;
+    stats.ScreenBytes += work.Screens[t].Bytes();
+  }
+  stats.ScreenBytes += work.Bins.Bytes();
+  stats.Pixels = total.Pixels;
+  stats.RaySegments = total.RaySegments;
+  stats.Intersections = total.Intersections;
+  stats.EdgeTests = total.EdgeTests;
+  stats.Samples = total.Samples;
+  stats.TerminatedRays = total.Terminated;
+  stats.DepthClippedRays = total.DepthClipped;
+  stats.SkippedOverlaps = total.Overlaps;
+  stats.WalkFailures = total.Failures;
+  if (options.Dissect)
+  {
+    const double rate = TicksPerSecond() * numThreads;
+    stats.TimeIntersection = total.TicksIntersection / rate;
+    stats.TimeSampling = total.TicksSampling / rate;
+  }
+  if (options.CountTouchedCells)
+  {
+    int64_t touched = 0;
+    for (uint8_t v : work.Touched)
+    {
+      touched += v;
+    }
+    stats.CellsTouched = touched;
+  }
+  stats.TimeTotal = Seconds(tStart, Clock::now());
+  return true;
+}
+
+} // namespace tetspan

@@ -1,0 +1,124 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file TetSpanRenderer.h
+ * @brief Entry point of the VTK-free core: mesh + scalars + camera + transfer function -> RGBA.
+ *
+ * The renderer owns its thread pool and the caches that survive between frames: the mesh and its
+ * adjacency (until the caller replaces it), the scalars (until they change), and per-frame
+ * scratch buffers, so a transfer-function change re-renders without any preprocessing and a
+ * camera change redoes only the vertex projection and the Screen.
+ */
+#ifndef TetSpanRenderer_h
+#define TetSpanRenderer_h
+
+#include "TetSpanIntegrator.h"
+#include "TetSpanScene.h"
+#include "TetSpanThreadPool.h"
+#include "TetSpanTransferFunction.h"
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace tetspan
+{
+
+enum class Algorithm : int
+{
+  Koyamada = 0,
+  SBRC = 1,
+  HSBRC_EA = 2,
+  HSBRC_BBA = 3,
+  MeltingCells = 4,
+  Auto = 5
+};
+
+const char* AlgorithmName(Algorithm a);
+const char* SamplingModeName(SamplingMode m);
+
+struct RenderOptions
+{
+  Algorithm Method = Algorithm::Koyamada;
+  SamplingMode Sampling = SamplingMode::MidPoint;
+  double SampleDistance = 0.0;           ///< Equidistant step in world units (> 0)
+  double EarlyRayTermination = 0.99;     ///< stop a ray at this alpha; >= 1 disables
+  int NumberOfThreads = 0;               ///< 0: all hardware threads
+  const float* MaxDepth = nullptr;       ///< per-pixel depth limit (opaque geometry) or null
+  bool CountTouchedCells = false;        ///< distinct cells touched (costs a byte per cell)
+  bool Dissect = false;                  ///< split the walk time into T_I and T_S (slower)
+  int BandHeight = 8;                    ///< rows per work item
+  /// Called on the calling thread with the fraction done; return true to abort the frame.
+  std::function<bool(double)> Progress;
+};
+
+/// The thesis's figures for one frame (times in seconds).
+struct RenderStatistics
+{
+  std::string AlgorithmUsed;
+  double TimeTotal = 0;        ///< whole Render call
+  double TimeProjection = 0;   ///< vertex transformation
+  double TimeRayGeneration = 0; ///< T_R: scan conversion of front boundary faces (Screen)
+  double TimeWalk = 0;         ///< T_I + T_S measured together
+  double TimeIntersection = 0; ///< T_I (only with Dissect; CPU time summed over threads)
+  double TimeSampling = 0;     ///< T_S (only with Dissect; CPU time summed over threads)
+  int64_t Pixels = 0;          ///< P: pixels with at least one ray segment
+  int64_t RaySegments = 0;     ///< R
+  int64_t Intersections = 0;   ///< I: ray-cell intersections
+  int64_t EdgeTests = 0;       ///< exact edge-sign evaluations in exit tests
+  int64_t Samples = 0;         ///< transfer-function evaluations / exact pieces
+  int64_t CellsTouched = 0;    ///< distinct cells (only with CountTouchedCells)
+  int64_t TerminatedRays = 0;  ///< rays stopped by early ray termination
+  int64_t DepthClippedRays = 0; ///< rays stopped by opaque geometry
+  int64_t SkippedOverlaps = 0; ///< entries behind the previous exit (broken meshes only)
+  int64_t WalkFailures = 0;    ///< cells without an exit face (degenerate projections)
+  int64_t FrontBoundaryFaces = 0;
+  int64_t CoreBytes = 0;       ///< mesh arrays
+  int64_t FrameBytes = 0;      ///< projected vertices
+  int64_t ScreenBytes = 0;     ///< peak Screen (ray lists) over all threads
+  int Threads = 1;
+  bool Aborted = false;
+};
+
+/// Premultiplied RGBA, row-major from the bottom row, 4 floats per pixel.
+struct Image
+{
+  int Width = 0, Height = 0;
+  std::vector<float> RGBA;
+};
+
+class Renderer
+{
+public:
+  Renderer();
+  ~Renderer();
+
+  /// Replaces the mesh (topology cache). Scalars must be set again.
+  void SetMesh(std::shared_ptr<const Mesh> mesh);
+  const Mesh* GetMesh() const { return this->MeshPtr.get(); }
+
+  /// Point scalars (NumPoints values) or cell scalars (NumTets values). NaN = transparent.
+  bool SetScalars(const double* values, int64_t count, bool cellScalars, std::string* error);
+
+  /// Renders one frame. Returns false (and sets error) on invalid input; the image is then
+  /// cleared to transparent black.
+  bool Render(const Camera& camera, const TransferFunction& tf, const RenderOptions& options,
+    Image& image, RenderStatistics& stats, std::string* error);
+
+  struct Context;
+
+private:
+  std::shared_ptr<const Mesh> MeshPtr;
+  std::vector<double> Scalars;
+  bool CellScalars = false;
+  std::unique_ptr<ThreadPool> Pool;
+  Frame CurrentFrame;
+  struct Scratch;
+  std::unique_ptr<Scratch> Work;
+};
+
+} // namespace tetspan
+
+#endif

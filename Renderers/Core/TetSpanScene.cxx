@@ -1,0 +1,389 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "TetSpanScene.h"
+
+#include "TetSpanThreadPool.h"
+#include "TetSpanTopology.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace tetspan
+{
+
+int64_t Mesh::CoreBytes() const
+{
+  return static_cast<int64_t>(this->Points.size() * sizeof(double) +
+    this->Tets.size() * sizeof(int32_t) + this->Neighbors.size() * sizeof(int32_t) +
+    this->NeighborFaces.size() * sizeof(uint8_t) + this->BoundaryFaces.size() * sizeof(int32_t));
+}
+
+namespace
+{
+bool NeighborsConsistent(const std::vector<int32_t>& tets, const std::vector<int32_t>& nb,
+  const std::vector<uint8_t>& nbf, int64_t numTets)
+{
+  for (int64_t t = 0; t < numTets; ++t)
+  {
+    for (int f = 0; f < 4; ++f)
+    {
+      const int32_t n = nb[4 * t + f];
+      if (n < 0)
+      {
+        continue;
+      }
+      const int g = nbf[4 * t + f];
+      if (n >= numTets || g > 3 || nb[4 * n + g] != t || nbf[4 * n + g] != f)
+      {
+        return false;
+      }
+      (void)tets;
+    }
+  }
+  return true;
+}
+}
+
+bool Mesh::Build(const double* worldPoints, int64_t numPoints, const int64_t* tets,
+  int64_t numTets, const int64_t* neighbors, const uint8_t* neighborFaces, int numThreads,
+  std::string* error)
+{
+  auto fail = [&](const std::string& why) {
+    if (error)
+    {
+      *error = why;
+    }
+    *this = Mesh();
+    return false;
+  };
+  if (numPoints <= 0 || numTets <= 0)
+  {
+    return fail("the mesh has no points or no tetrahedra");
+  }
+  if (numPoints >= std::numeric_limits<int32_t>::max() ||
+    numTets >= std::numeric_limits<int32_t>::max() / 4)
+  {
+    return fail("the mesh is too large for 32-bit cell ids");
+  }
+  this->NumPoints = numPoints;
+  this->NumTets = numTets;
+  // Re-centre on the bounding box of the finite points.
+  double lo[3] = { std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
+    std::numeric_limits<double>::max() };
+  double hi[3] = { -lo[0], -lo[1], -lo[2] };
+  for (int64_t i = 0; i < numPoints; ++i)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      const double v = worldPoints[3 * i + k];
+      if (std::isfinite(v))
+      {
+        lo[k] = std::min(lo[k], v);
+        hi[k] = std::max(hi[k], v);
+      }
+    }
+  }
+  if (!(lo[0] <= hi[0]))
+  {
+    return fail("no point has finite coordinates");
+  }
+  for (int k = 0; k < 3; ++k)
+  {
+    this->Origin[k] = 0.5 * (lo[k] + hi[k]);
+    this->Bounds[2 * k] = lo[k] - this->Origin[k];
+    this->Bounds[2 * k + 1] = hi[k] - this->Origin[k];
+  }
+  this->Points.resize(3 * numPoints);
+  for (int64_t i = 0; i < numPoints; ++i)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      this->Points[3 * i + k] = worldPoints[3 * i + k] - this->Origin[k];
+    }
+  }
+  // Tets: reject invalid ids; a tet touching a non-finite point is dropped from rendering by
+  // collapsing it onto its first vertex (zero volume, never entered).
+  this->Tets.resize(4 * numTets);
+  int64_t nonFinite = 0;
+  for (int64_t t = 0; t < numTets; ++t)
+  {
+    bool finite = true;
+    for (int k = 0; k < 4; ++k)
+    {
+      const int64_t id = tets[4 * t + k];
+      if (id < 0 || id >= numPoints)
+      {
+        return fail("tetrahedron " + std::to_string(t) + " refers to point id " +
+          std::to_string(id) + " outside [0, " + std::to_string(numPoints) + ")");
+      }
+      this->Tets[4 * t + k] = static_cast<int32_t>(id);
+      const double* p = &worldPoints[3 * id];
+      finite = finite && std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
+    }
+    if (!finite)
+    {
+      ++nonFinite;
+    }
+  }
+  const OrientationReport orient =
+    OrientTetsPositive(this->Points.data(), numPoints, this->Tets.data(), numTets);
+  this->FlippedTets = orient.Flipped;
+  this->DegenerateTets = orient.Degenerate + nonFinite;
+
+  this->Neighbors.resize(4 * numTets);
+  this->NeighborFaces.resize(4 * numTets);
+  bool haveAdjacency = false;
+  if (neighbors && neighborFaces && orient.Flipped == 0)
+  {
+    for (int64_t i = 0; i < 4 * numTets; ++i)
+    {
+      this->Neighbors[i] = static_cast<int32_t>(neighbors[i] < 0 ? -1 : neighbors[i]);
+      this->NeighborFaces[i] = neighborFaces[i];
+    }
+    haveAdjacency = NeighborsConsistent(this->Tets, this->Neighbors, this->NeighborFaces, numTets);
+  }
+  if (!haveAdjacency)
+  {
+    const AdjacencyReport adj = BuildTetAdjacency(this->Tets.data(), numTets, numPoints,
+      this->Neighbors.data(), this->NeighborFaces.data(), numThreads);
+    this->NonManifoldFaces = adj.NonManifoldFaces;
+  }
+  // Tets with a non-finite point must never be walked into: make their faces boundary on both
+  // sides and skip them as boundary faces.
+  std::vector<uint8_t> bad;
+  if (nonFinite)
+  {
+    bad.assign(numTets, 0);
+    for (int64_t t = 0; t < numTets; ++t)
+    {
+      for (int k = 0; k < 4; ++k)
+      {
+        const double* p = &this->Points[3 * this->Tets[4 * t + k]];
+        if (!(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2])))
+        {
+          bad[t] = 1;
+        }
+      }
+      if (bad[t])
+      {
+        for (int f = 0; f < 4; ++f)
+        {
+          const int32_t n = this->Neighbors[4 * t + f];
+          if (n >= 0)
+          {
+            this->Neighbors[4 * n + this->NeighborFaces[4 * t + f]] = -1;
+            this->Neighbors[4 * t + f] = -1;
+          }
+        }
+      }
+    }
+  }
+  this->BoundaryFaces.clear();
+  for (int64_t t = 0; t < numTets; ++t)
+  {
+    if (!bad.empty() && bad[t])
+    {
+      continue;
+    }
+    for (int f = 0; f < 4; ++f)
+    {
+      if (this->Neighbors[4 * t + f] < 0)
+      {
+        this->BoundaryFaces.push_back(static_cast<int32_t>(4 * t + f));
+      }
+    }
+  }
+  return true;
+}
+
+double Camera::LengthPerDepth(double px, double py) const
+{
+  if (!this->Perspective)
+  {
+    return 1.0;
+  }
+  const double dx = (px - this->Cx) / this->Fx;
+  const double dy = (py - this->Cy) / this->Fy;
+  return std::sqrt(1.0 + dx * dx + dy * dy);
+}
+
+void Camera::PixelRay(double px, double py, double origin[3], double direction[3]) const
+{
+  const double* m = this->EyeFromWorld;
+  const double xe = (px - this->Cx) / this->Fx;
+  const double ye = (py - this->Cy) / this->Fy;
+  double oe[3], de[3];
+  if (this->Perspective)
+  {
+    oe[0] = oe[1] = oe[2] = 0.0;
+    const double len = std::sqrt(xe * xe + ye * ye + 1.0);
+    de[0] = xe / len;
+    de[1] = ye / len;
+    de[2] = -1.0 / len;
+  }
+  else
+  {
+    oe[0] = xe;
+    oe[1] = ye;
+    oe[2] = 0.0;
+    de[0] = de[1] = 0.0;
+    de[2] = -1.0;
+  }
+  // world = R^T (eye - t), R orthonormal.
+  for (int k = 0; k < 3; ++k)
+  {
+    origin[k] = m[k] * (oe[0] - m[3]) + m[4 + k] * (oe[1] - m[7]) + m[8 + k] * (oe[2] - m[11]);
+    direction[k] = m[k] * de[0] + m[4 + k] * de[1] + m[8 + k] * de[2];
+  }
+}
+
+Camera Camera::Orbit(const double b[6], double theta, double phi, double omega, int width,
+  int height, double perspectiveAngle, double margin)
+{
+  const double deg = 3.14159265358979323846 / 180.0;
+  const double cx = std::cos(theta * deg), sx = std::sin(theta * deg);
+  const double cy = std::cos(phi * deg), sy = std::sin(phi * deg);
+  const double cz = std::cos(omega * deg), sz = std::sin(omega * deg);
+  const double rx[9] = { 1, 0, 0, 0, cx, -sx, 0, sx, cx };
+  const double ry[9] = { cy, 0, sy, 0, 1, 0, -sy, 0, cy };
+  const double rz[9] = { cz, -sz, 0, sz, cz, 0, 0, 0, 1 };
+  auto mul = [](const double* a, const double* bm, double* out) {
+    for (int r = 0; r < 3; ++r)
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        out[3 * r + c] = a[3 * r] * bm[c] + a[3 * r + 1] * bm[3 + c] + a[3 * r + 2] * bm[6 + c];
+      }
+    }
+  };
+  double ryx[9], r[9];
+  mul(ry, rx, ryx);
+  mul(rz, ryx, r); // x first, then y, then z
+  for (double& v : r)
+  {
+    // Axis views (0, 90, 0) are meant exactly: cos(90 deg) is 6e-17 in double.
+    v = std::fabs(v) < 1e-15 ? 0.0 : v;
+  }
+  const double center[3] = { 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]) };
+  const double ext[3] = { b[1] - b[0], b[3] - b[2], b[5] - b[4] };
+  const double radius =
+    std::max(1e-300, 0.5 * std::sqrt(ext[0] * ext[0] + ext[1] * ext[1] + ext[2] * ext[2]));
+  Camera cam;
+  cam.Width = width;
+  cam.Height = height;
+  cam.Cx = 0.5 * width;
+  cam.Cy = 0.5 * height;
+  const double half = 0.5 * std::min(width, height) * (1.0 - margin);
+  double eyeDistance;
+  if (perspectiveAngle > 0.0)
+  {
+    const double halfAngle = 0.5 * perspectiveAngle * deg;
+    cam.Perspective = true;
+    eyeDistance = radius / std::sin(halfAngle) / (1.0 - margin);
+    cam.Fy = cam.Fx = 0.5 * height / std::tan(halfAngle);
+    cam.NearDepth = 1e-6 * eyeDistance;
+  }
+  else
+  {
+    eyeDistance = 2.0 * radius;
+    cam.Fx = cam.Fy = half / radius;
+  }
+  // eye = R (p - center) - (0, 0, eyeDistance)
+  for (int row = 0; row < 3; ++row)
+  {
+    cam.EyeFromWorld[4 * row] = r[3 * row];
+    cam.EyeFromWorld[4 * row + 1] = r[3 * row + 1];
+    cam.EyeFromWorld[4 * row + 2] = r[3 * row + 2];
+    cam.EyeFromWorld[4 * row + 3] = -(r[3 * row] * center[0] + r[3 * row + 1] * center[1] +
+                                      r[3 * row + 2] * center[2]) -
+      (row == 2 ? eyeDistance : 0.0);
+  }
+  return cam;
+}
+
+bool Frame::Project(const Mesh& mesh, const Camera& camera, ThreadPool& pool)
+{
+  const int64_t n = mesh.NumPoints;
+  this->FixedXY.resize(2 * n);
+  this->XY.resize(2 * n);
+  this->Depth.resize(n);
+  this->Perspective = camera.Perspective;
+  if (camera.Perspective)
+  {
+    this->InvDepth.resize(n);
+  }
+  else
+  {
+    this->InvDepth.clear();
+  }
+  const double* m = camera.EyeFromWorld;
+  // Fold the mesh origin into the translation: eye = R (p + o) + t = R p + (R o + t).
+  double t[3];
+  for (int r = 0; r < 3; ++r)
+  {
+    t[r] = m[4 * r + 3] + m[4 * r] * mesh.Origin[0] + m[4 * r + 1] * mesh.Origin[1] +
+      m[4 * r + 2] * mesh.Origin[2];
+  }
+  const int64_t chunk = 8192;
+  const int64_t numChunks = (n + chunk - 1) / chunk;
+  std::vector<int64_t> outside(numChunks, 0);
+  std::vector<double> dmin(numChunks, std::numeric_limits<double>::max());
+  std::vector<double> dmax(numChunks, -std::numeric_limits<double>::max());
+  const double guard = GuardBandPixels;
+  pool.ParallelFor(numChunks, [&](int64_t c, int) {
+    const int64_t end = std::min(n, (c + 1) * chunk);
+    for (int64_t i = c * chunk; i < end; ++i)
+    {
+      const double* p = &mesh.Points[3 * i];
+      const double xe = m[0] * p[0] + m[1] * p[1] + m[2] * p[2] + t[0];
+      const double ye = m[4] * p[0] + m[5] * p[1] + m[6] * p[2] + t[1];
+      const double ze = m[8] * p[0] + m[9] * p[1] + m[10] * p[2] + t[2];
+      const double depth = -ze;
+      double x, y;
+      // Non-finite points only belong to tets the mesh already excluded from rendering.
+      const bool finitePoint = std::isfinite(xe) && std::isfinite(ye) && std::isfinite(ze);
+      bool ok = finitePoint;
+      if (camera.Perspective)
+      {
+        ok = ok && depth > camera.NearDepth;
+        const double inv = ok ? 1.0 / depth : 0.0;
+        this->InvDepth[i] = inv;
+        x = camera.Cx + camera.Fx * xe * inv;
+        y = camera.Cy + camera.Fy * ye * inv;
+      }
+      else
+      {
+        x = camera.Cx + camera.Fx * xe;
+        y = camera.Cy + camera.Fy * ye;
+      }
+      ok = ok && std::fabs(x) < guard && std::fabs(y) < guard;
+      if (!ok)
+      {
+        outside[c] += finitePoint ? 1 : 0;
+        x = y = 0.0;
+      }
+      this->XY[2 * i] = x;
+      this->XY[2 * i + 1] = y;
+      this->FixedXY[2 * i] = static_cast<int64_t>(std::llround(x * SubPixel));
+      this->FixedXY[2 * i + 1] = static_cast<int64_t>(std::llround(y * SubPixel));
+      this->Depth[i] = depth;
+      if (ok)
+      {
+        dmin[c] = std::min(dmin[c], depth);
+        dmax[c] = std::max(dmax[c], depth);
+      }
+    }
+  });
+  this->VerticesOutsideGuardBand = 0;
+  this->DepthRange[0] = std::numeric_limits<double>::max();
+  this->DepthRange[1] = -std::numeric_limits<double>::max();
+  for (int64_t c = 0; c < numChunks; ++c)
+  {
+    this->VerticesOutsideGuardBand += outside[c];
+    this->DepthRange[0] = std::min(this->DepthRange[0], dmin[c]);
+    this->DepthRange[1] = std::max(this->DepthRange[1], dmax[c]);
+  }
+  return this->VerticesOutsideGuardBand == 0;
+}
+
+} // namespace tetspan

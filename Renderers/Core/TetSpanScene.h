@@ -1,0 +1,115 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file TetSpanScene.h
+ * @brief The renderer's inputs on flat arrays: the tetrahedral mesh (topology cache), the camera,
+ * and the per-frame projection of the mesh vertices.
+ *
+ * Coordinates are kept in double and re-centred on the mesh's bounding-box centre, so that a mesh
+ * far from the origin (1e7) projects as precisely as one at the origin.
+ *
+ * Screen conventions: pixel (i, j) has its centre at x = i + 1/2, y = j + 1/2, y pointing up
+ * (row 0 at the bottom, like vtkImageData and the OpenGL framebuffer). Depth is the distance along
+ * the viewing direction in world units. For coverage decisions the projected vertices are snapped
+ * to a fixed-point grid of 1/SubPixel pixel and all edge functions are evaluated exactly in
+ * 128-bit integers, with one tie-break rule (a symbolic perturbation of the pixel centre), so that a pixel
+ * centre on a shared edge or vertex belongs to exactly one face. Interpolated depth and scalar
+ * values use the unsnapped double coordinates.
+ */
+#ifndef TetSpanScene_h
+#define TetSpanScene_h
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace tetspan
+{
+
+class ThreadPool;
+
+/// Tetrahedral mesh with face adjacency (see TetSpanTopology.h for the conventions).
+struct Mesh
+{
+  int64_t NumPoints = 0;
+  int64_t NumTets = 0;
+  std::vector<double> Points; ///< 3 * NumPoints, relative to Origin
+  double Origin[3] = { 0, 0, 0 };
+  double Bounds[6] = { 0, 0, 0, 0, 0, 0 }; ///< of Points (relative to Origin)
+  std::vector<int32_t> Tets;               ///< 4 * NumTets, positively oriented
+  std::vector<int32_t> Neighbors;          ///< 4 * NumTets, -1 on the boundary
+  std::vector<uint8_t> NeighborFaces;      ///< 4 * NumTets
+  std::vector<int32_t> BoundaryFaces;      ///< tet * 4 + face for every boundary face
+  int64_t FlippedTets = 0;
+  int64_t DegenerateTets = 0;
+  int64_t NonManifoldFaces = 0;
+
+  /// Bytes of the core structures (the thesis's 28N + 33C, here with double coordinates).
+  int64_t CoreBytes() const;
+
+  /**
+   * Builds the mesh from world points (3*numPoints doubles) and tets (4*numTets ids). Re-centres,
+   * orients tets positively, builds adjacency unless neighbours are given (then they must be
+   * consistent with the given tet order and are re-mapped for flipped tets). Tets referring to
+   * invalid point ids are rejected: returns false and sets error.
+   */
+  bool Build(const double* worldPoints, int64_t numPoints, const int64_t* tets, int64_t numTets,
+    const int64_t* neighbors, const uint8_t* neighborFaces, int numThreads, std::string* error);
+};
+
+/// Camera: rigid world->eye transform and an intrinsic projection to pixels.
+struct Camera
+{
+  int Width = 0, Height = 0;
+  bool Perspective = false;
+  /// Eye coordinates from world coordinates (row-major 3x4: rotation | translation). The eye looks
+  /// down -z_eye, x_eye to the right, y_eye up.
+  double EyeFromWorld[12] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0 };
+  /// Parallel: px = Cx + Fx * x_eye, py = Cy + Fy * y_eye. Perspective: px = Cx + Fx * x_eye / d,
+  /// py = Cy + Fy * y_eye / d with d = -z_eye the depth.
+  double Fx = 1, Fy = 1, Cx = 0, Cy = 0;
+  /// Rays start at this depth (perspective: the near plane; parallel: any plane in front).
+  double NearDepth = 0.0;
+
+  /// World distance along the ray of pixel (px, py) per unit of depth.
+  double LengthPerDepth(double px, double py) const;
+
+  /// World-space ray of the pixel-plane point (px, py): origin on the eye plane (parallel) or at
+  /// the eye (perspective), unit direction.
+  void PixelRay(double px, double py, double origin[3], double direction[3]) const;
+
+  /**
+   * The thesis's view model (section 4.1): the volume with world bounds is centred at the
+   * origin, rotated about x by theta, then about y by phi, then about z by omega (degrees), and
+   * viewed along (0, 0, -1) with up (0, 1, 0). With perspectiveAngle = 0 the projection is
+   * parallel and the window fits the bounding sphere with the given margin; otherwise the eye
+   * is placed on +z so that the bounding sphere fits the vertical view angle (degrees).
+   */
+  static Camera Orbit(const double worldBounds[6], double theta, double phi, double omega,
+    int width, int height, double perspectiveAngle = 0.0, double margin = 0.02);
+};
+
+/// Per-frame projection of the mesh vertices (structure of arrays).
+struct Frame
+{
+  /// 1/2^18 pixel: snapping moves a vertex by at most 2e-6 pixel, far below image precision.
+  static constexpr int SubPixelBits = 18;
+  static constexpr int64_t SubPixel = int64_t(1) << SubPixelBits;
+  /// Fixed-point coordinates stay below 2^60 so that differences fit in int64 and edge
+  /// functions (products of two differences) in 128-bit integers.
+  static constexpr double GuardBandPixels = double(int64_t(1) << (60 - SubPixelBits));
+
+  std::vector<int64_t> FixedXY; ///< 2 per vertex, snapped pixel coordinates * SubPixel
+  std::vector<double> XY;       ///< 2 per vertex, pixel coordinates
+  std::vector<double> Depth;    ///< per vertex, depth along the view direction (world units)
+  std::vector<double> InvDepth; ///< per vertex, 1/depth (perspective only)
+  bool Perspective = false;
+  int64_t VerticesOutsideGuardBand = 0; ///< vertices behind the eye or too far off screen
+  double DepthRange[2] = { 0, 0 };
+
+  /// Projects all vertices (threaded). Returns false if some vertex cannot be projected.
+  bool Project(const Mesh& mesh, const Camera& camera, ThreadPool& pool);
+};
+
+} // namespace tetspan
+
+#endif

@@ -1,0 +1,82 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file TetSpanScreen.h
+ * @brief The Screen of ray segments (thesis 3.1.4), built one horizontal band at a time.
+ *
+ * Every front-facing boundary face is scan-converted with the fill rule of TetSpanRaster.h; each
+ * covered pixel gets a Fragment (entry depth, entry scalar, entry face), and each pixel's list is
+ * sorted by entry depth so that a ray re-entering a non-convex mesh follows every segment in
+ * order. Working band by band keeps the Screen small (a few rows) and lets the threads build
+ * and consume their bands independently; the result does not depend on the thread count.
+ */
+#ifndef TetSpanScreen_h
+#define TetSpanScreen_h
+
+#include "TetSpanScene.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace tetspan
+{
+
+/// One ray segment's entry into the mesh.
+struct Fragment
+{
+  double Depth;
+  double Scalar;
+  int32_t Face; ///< tet * 4 + local face of the boundary face
+  int32_t Pixel; ///< index inside the band (row-major)
+};
+
+/// Front-facing boundary faces binned by band: BandFaces[BandStart[b] .. BandStart[b+1]).
+struct FaceBins
+{
+  int BandHeight = 8;
+  int NumBands = 0;
+  std::vector<int32_t> BandStart;
+  std::vector<int32_t> BandFaces;
+  int64_t FrontFaces = 0;
+
+  void Build(const Mesh& mesh, const Frame& frame, const Camera& camera, int bandHeight);
+  int64_t Bytes() const
+  {
+    return static_cast<int64_t>((BandStart.size() + BandFaces.size()) * sizeof(int32_t));
+  }
+};
+
+/// The per-pixel sorted ray-segment lists of one band.
+class BandScreen
+{
+public:
+  /// Scan-converts the band's faces. scalars may be null (cell scalars).
+  void Build(const Mesh& mesh, const Frame& frame, const Camera& camera, const FaceBins& bins,
+    int band, const double* scalars);
+
+  int Y0 = 0, Y1 = 0, Width = 0;
+  /// Fragments of pixel p (inside the band): Sorted[Start[p] .. Start[p+1]).
+  std::vector<int32_t> Start;
+  std::vector<Fragment> Sorted;
+  int64_t Bytes() const
+  {
+    return static_cast<int64_t>(this->Start.capacity() * sizeof(int32_t) +
+      (this->Sorted.capacity() + this->Unsorted.capacity()) * sizeof(Fragment));
+  }
+
+private:
+  std::vector<Fragment> Unsorted;
+  std::vector<int32_t> Cursor;
+};
+
+/// Calls emit(i, j) for every pixel centre inside the front-facing (counter-clockwise) triangle
+/// (u, v, w), rows restricted to [y0, y1) and columns to [0, width). Back-facing or degenerate
+/// triangles cover nothing.
+template <typename Emit>
+void ScanConvertFrontTriangle(
+  const int64_t* fixedXY, int32_t u, int32_t v, int32_t w, int width, int y0, int y1, Emit emit);
+
+} // namespace tetspan
+
+#include "TetSpanScreen.txx"
+
+#endif

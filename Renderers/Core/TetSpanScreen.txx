@@ -1,0 +1,97 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Template implementation of the scan conversion (included by TetSpanScreen.h).
+#include "TetSpanRaster.h"
+
+#include <algorithm>
+
+namespace tetspan
+{
+
+namespace detail
+{
+/// Incremental form of EdgeSign for a directed edge: inside when E > 0, or E == 0 and the
+/// tie-break favours this side.
+struct DirectedEdge
+{
+  WideInt E;     // edge function at the current pixel, in the face's direction
+  WideInt StepX; // change per pixel to the right
+  WideInt StepY; // change per pixel up
+  bool TieInside;
+
+  void Setup(const int64_t* fixedXY, int32_t u, int32_t v, int64_t px, int64_t py)
+  {
+    const bool flip = u > v;
+    const int32_t a = flip ? v : u;
+    const int32_t b = flip ? u : v;
+    const int64_t xa = fixedXY[2 * a], ya = fixedXY[2 * a + 1];
+    const int64_t dx = fixedXY[2 * b] - xa, dy = fixedXY[2 * b + 1] - ya;
+    const int64_t sgn = flip ? -1 : 1;
+    this->E = sgn * (WideInt(dx) * (py - ya) - WideInt(dy) * (px - xa));
+    this->StepX = -sgn * WideInt(dy) * Frame::SubPixel;
+    this->StepY = sgn * WideInt(dx) * Frame::SubPixel;
+    int tie = dy != 0 ? (dy < 0 ? 1 : -1) : (dx > 0 ? 1 : (dx < 0 ? -1 : 0));
+    this->TieInside = sgn * tie > 0;
+  }
+  bool Inside(WideInt e) const { return e > 0 || (e == 0 && this->TieInside); }
+};
+}
+
+template <typename Emit>
+void ScanConvertFrontTriangle(
+  const int64_t* fixedXY, int32_t u, int32_t v, int32_t w, int width, int y0, int y1, Emit emit)
+{
+  const int64_t ux = fixedXY[2 * u], uy = fixedXY[2 * u + 1];
+  const int64_t vx = fixedXY[2 * v], vy = fixedXY[2 * v + 1];
+  const int64_t wx = fixedXY[2 * w], wy = fixedXY[2 * w + 1];
+  const WideInt area2 = WideInt(vx - ux) * (wy - uy) - WideInt(vy - uy) * (wx - ux);
+  if (area2 <= 0)
+  {
+    return;
+  }
+  const int64_t S = Frame::SubPixel;
+  const int64_t minX = std::min({ ux, vx, wx }), maxX = std::max({ ux, vx, wx });
+  const int64_t minY = std::min({ uy, vy, wy }), maxY = std::max({ uy, vy, wy });
+  // Pixel i's centre is i*S + S/2: the covered columns lie in [ceil((minX - S/2)/S), ...].
+  auto firstPixel = [S](int64_t lo) {
+    const int64_t n = lo - S / 2;
+    return n >= 0 ? (n + S - 1) / S : -((-n) / S);
+  };
+  auto lastPixel = [S](int64_t hi) {
+    const int64_t n = hi - S / 2;
+    return n >= 0 ? n / S : -((-n + S - 1) / S);
+  };
+  const int64_t i0 = std::max<int64_t>(0, firstPixel(minX));
+  const int64_t i1 = std::min<int64_t>(width - 1, lastPixel(maxX));
+  const int64_t j0 = std::max<int64_t>(y0, firstPixel(minY));
+  const int64_t j1 = std::min<int64_t>(y1 - 1, lastPixel(maxY));
+  if (i0 > i1 || j0 > j1)
+  {
+    return;
+  }
+  detail::DirectedEdge e0, e1, e2;
+  const int64_t px0 = PixelCenterFixed(static_cast<int>(i0));
+  const int64_t py0 = PixelCenterFixed(static_cast<int>(j0));
+  e0.Setup(fixedXY, u, v, px0, py0);
+  e1.Setup(fixedXY, v, w, px0, py0);
+  e2.Setup(fixedXY, w, u, px0, py0);
+  WideInt r0 = e0.E, r1 = e1.E, r2 = e2.E;
+  for (int64_t j = j0; j <= j1; ++j)
+  {
+    WideInt a0 = r0, a1 = r1, a2 = r2;
+    for (int64_t i = i0; i <= i1; ++i)
+    {
+      if (e0.Inside(a0) && e1.Inside(a1) && e2.Inside(a2))
+      {
+        emit(static_cast<int>(i), static_cast<int>(j));
+      }
+      a0 += e0.StepX;
+      a1 += e1.StepX;
+      a2 += e2.StepX;
+    }
+    r0 += e0.StepY;
+    r1 += e1.StepY;
+    r2 += e2.StepY;
+  }
+}
+
+} // namespace tetspan

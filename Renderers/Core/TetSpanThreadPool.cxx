@@ -1,0 +1,130 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "TetSpanThreadPool.h"
+
+#include <algorithm>
+
+namespace tetspan
+{
+
+int ThreadPool::HardwareThreads()
+{
+  return std::max(1u, std::thread::hardware_concurrency());
+}
+
+ThreadPool::ThreadPool(int numThreads)
+{
+  this->NumThreads = numThreads > 0 ? numThreads : HardwareThreads();
+  this->Start();
+}
+
+ThreadPool::~ThreadPool()
+{
+  this->Stop();
+}
+
+void ThreadPool::SetNumberOfThreads(int numThreads)
+{
+  const int n = numThreads > 0 ? numThreads : HardwareThreads();
+  if (n == this->NumThreads)
+  {
+    return;
+  }
+  this->Stop();
+  this->NumThreads = n;
+  this->Start();
+}
+
+void ThreadPool::Start()
+{
+  this->Quit = false;
+  // The calling thread is worker 0; the pool owns the others.
+  for (int i = 1; i < this->NumThreads; ++i)
+  {
+    this->Workers.emplace_back(&ThreadPool::WorkerLoop, this, i);
+  }
+}
+
+void ThreadPool::Stop()
+{
+  {
+    std::lock_guard<std::mutex> lock(this->Mutex);
+    this->Quit = true;
+  }
+  this->WakeWorkers.notify_all();
+  for (auto& w : this->Workers)
+  {
+    w.join();
+  }
+  this->Workers.clear();
+}
+
+void ThreadPool::RunItems(int threadIndex)
+{
+  for (;;)
+  {
+    const int64_t item = this->NextItem->fetch_add(1, std::memory_order_relaxed);
+    if (item >= this->NumItems)
+    {
+      return;
+    }
+    (*this->Body)(item, threadIndex);
+  }
+}
+
+void ThreadPool::WorkerLoop(int threadIndex)
+{
+  uint64_t seen = 0;
+  for (;;)
+  {
+    {
+      std::unique_lock<std::mutex> lock(this->Mutex);
+      this->WakeWorkers.wait(lock, [&] { return this->Quit || this->JobGeneration != seen; });
+      if (this->Quit)
+      {
+        return;
+      }
+      seen = this->JobGeneration;
+    }
+    this->RunItems(threadIndex);
+    {
+      std::lock_guard<std::mutex> lock(this->Mutex);
+      if (--this->ActiveWorkers == 0)
+      {
+        this->JobDone.notify_all();
+      }
+    }
+  }
+}
+
+void ThreadPool::ParallelFor(int64_t numItems, const std::function<void(int64_t, int)>& body)
+{
+  if (numItems <= 0)
+  {
+    return;
+  }
+  if (this->Workers.empty() || numItems == 1)
+  {
+    for (int64_t i = 0; i < numItems; ++i)
+    {
+      body(i, 0);
+    }
+    return;
+  }
+  std::atomic<int64_t> next(0);
+  {
+    std::lock_guard<std::mutex> lock(this->Mutex);
+    this->Body = &body;
+    this->NumItems = numItems;
+    this->NextItem = &next;
+    this->ActiveWorkers = static_cast<int>(this->Workers.size());
+    ++this->JobGeneration;
+  }
+  this->WakeWorkers.notify_all();
+  this->RunItems(0);
+  std::unique_lock<std::mutex> lock(this->Mutex);
+  this->JobDone.wait(lock, [&] { return this->ActiveWorkers == 0; });
+  this->Body = nullptr;
+  this->NextItem = nullptr;
+}
+
+} // namespace tetspan

@@ -1,0 +1,153 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "TetSpanTransferFunction.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tetspan
+{
+
+void TransferFunction::Clear()
+{
+  this->Nodes.clear();
+  this->Buckets.clear();
+  this->MaxTau = 0.0;
+  ++this->Version;
+}
+
+void TransferFunction::AddNode(double s, double r, double g, double b, double tau)
+{
+  if (!std::isfinite(s))
+  {
+    return;
+  }
+  auto clean = [](double v) { return std::isfinite(v) && v > 0.0 ? v : 0.0; };
+  this->Nodes.push_back({ s, clean(r), clean(g), clean(b), clean(tau) });
+  ++this->Version;
+}
+
+void TransferFunction::Finalize()
+{
+  std::stable_sort(this->Nodes.begin(), this->Nodes.end(),
+    [](const Node& a, const Node& b) { return a.S < b.S; });
+  // Nodes with equal scalar describe a jump; keep the first and the last of each run only.
+  std::vector<Node> merged;
+  for (size_t i = 0; i < this->Nodes.size(); ++i)
+  {
+    const bool sameAsPrev = i > 0 && this->Nodes[i].S == this->Nodes[i - 1].S;
+    const bool sameAsNext = i + 1 < this->Nodes.size() && this->Nodes[i].S == this->Nodes[i + 1].S;
+    if (sameAsPrev && sameAsNext)
+    {
+      continue;
+    }
+    merged.push_back(this->Nodes[i]);
+  }
+  this->Nodes.swap(merged);
+  this->MaxTau = 0.0;
+  for (const Node& n : this->Nodes)
+  {
+    this->MaxTau = std::max(this->MaxTau, n.Tau);
+  }
+  this->Buckets.clear();
+  this->BucketScale = 0.0;
+  const size_t n = this->Nodes.size();
+  if (n >= 16)
+  {
+    const double s0 = this->Nodes.front().S;
+    const double range = this->Nodes.back().S - s0;
+    if (range > 0.0)
+    {
+      const size_t numBuckets = 2 * n;
+      this->BucketScale = static_cast<double>(numBuckets) / range;
+      this->Buckets.resize(numBuckets + 1);
+      size_t interval = 0;
+      for (size_t b = 0; b <= numBuckets; ++b)
+      {
+        const double sb = s0 + static_cast<double>(b) / this->BucketScale;
+        while (interval + 2 < n && this->Nodes[interval + 1].S <= sb)
+        {
+          ++interval;
+        }
+        this->Buckets[b] = static_cast<int>(interval);
+      }
+    }
+  }
+  ++this->Version;
+}
+
+int TransferFunction::FindInterval(double s) const
+{
+  const int n = static_cast<int>(this->Nodes.size());
+  if (n == 0 || !(s >= this->Nodes.front().S))
+  {
+    return -1;
+  }
+  if (s >= this->Nodes.back().S)
+  {
+    return n - 1;
+  }
+  int i;
+  if (!this->Buckets.empty())
+  {
+    const size_t b = static_cast<size_t>((s - this->Nodes.front().S) * this->BucketScale);
+    i = this->Buckets[std::min(b, this->Buckets.size() - 1)];
+    while (i + 1 < n - 1 && this->Nodes[i + 1].S <= s)
+    {
+      ++i;
+    }
+  }
+  else
+  {
+    i = 0;
+    while (i + 1 < n - 1 && this->Nodes[i + 1].S <= s)
+    {
+      ++i;
+    }
+  }
+  return i;
+}
+
+void TransferFunction::EvaluateInInterval(int i, double s, double out[4]) const
+{
+  const int n = static_cast<int>(this->Nodes.size());
+  if (i < 0 || i >= n - 1)
+  {
+    if (n == 0 || !this->Clamping)
+    {
+      out[0] = out[1] = out[2] = out[3] = 0.0;
+      return;
+    }
+    const Node& e = i < 0 ? this->Nodes.front() : this->Nodes.back();
+    out[0] = e.R;
+    out[1] = e.G;
+    out[2] = e.B;
+    out[3] = e.Tau;
+    return;
+  }
+  const Node& a = this->Nodes[i];
+  const Node& b = this->Nodes[i + 1];
+  const double w = (b.S > a.S) ? std::min(1.0, std::max(0.0, (s - a.S) / (b.S - a.S))) : 0.0;
+  out[0] = a.R + w * (b.R - a.R);
+  out[1] = a.G + w * (b.G - a.G);
+  out[2] = a.B + w * (b.B - a.B);
+  out[3] = a.Tau + w * (b.Tau - a.Tau);
+}
+
+void TransferFunction::Evaluate(double s, double out[4]) const
+{
+  if (std::isnan(s))
+  {
+    out[0] = out[1] = out[2] = out[3] = 0.0; // NaN scalar = transparent (documented)
+    return;
+  }
+  this->EvaluateInInterval(this->FindInterval(s), s, out);
+}
+
+double TransferFunction::EvaluateTau(double s) const
+{
+  double v[4];
+  this->Evaluate(s, v);
+  return v[3];
+}
+
+} // namespace tetspan

@@ -1,0 +1,72 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file TetSpanTransferFunction.h
+ * @brief Piecewise-linear transfer function: scalar -> (r, g, b, tau).
+ *
+ * One merged, sorted node list carries all four channels, so every channel is linear between
+ * two consecutive nodes and the Exact integrator only has to split a segment at node scalars.
+ * tau is the attenuation coefficient per world unit (see TetSpanIntegrator.h for the optical
+ * model). Outside the node range the end values are held (VTK's Clamping on) or are zero.
+ */
+#ifndef TetSpanTransferFunction_h
+#define TetSpanTransferFunction_h
+
+#include <cstdint>
+#include <vector>
+
+namespace tetspan
+{
+
+class TransferFunction
+{
+public:
+  struct Node
+  {
+    double S;
+    double R, G, B, Tau;
+  };
+
+  void Clear();
+  /// Adds a node; nodes may come in any order and are sorted by Finalize().
+  void AddNode(double s, double r, double g, double b, double tau);
+  /// Sorts and merges nodes, builds the look-up accelerator. Must be called before use.
+  void Finalize();
+
+  bool Empty() const { return this->Nodes.empty(); }
+  const std::vector<Node>& GetNodes() const { return this->Nodes; }
+  void SetClamping(bool clamp) { this->Clamping = clamp; }
+  bool GetClamping() const { return this->Clamping; }
+  /// True when tau is zero everywhere: nothing can be seen, rendering can skip all work.
+  bool IsFullyTransparent() const { return this->MaxTau <= 0.0; }
+  double GetMaxTau() const { return this->MaxTau; }
+
+  /// Index i of the interval [S_i, S_i+1) holding s: -1 below the first node, n-1 above the last.
+  int FindInterval(double s) const;
+
+  /// Evaluates all channels at s (rgbTau[0..3]).
+  void Evaluate(double s, double rgbTau[4]) const;
+
+  /// Evaluates the linear piece of interval i (as returned by FindInterval) at s; used by the
+  /// Exact integrator so that a piece never picks up the value across a jump.
+  void EvaluateInInterval(int i, double s, double rgbTau[4]) const;
+
+  /// Attenuation only (cheaper; used to skip fully transparent cells).
+  double EvaluateTau(double s) const;
+
+  /// Monotonic counter bumped on every change; caches compare it.
+  uint64_t GetVersion() const { return this->Version; }
+
+private:
+  std::vector<Node> Nodes;
+  bool Clamping = true;
+  double MaxTau = 0.0;
+  uint64_t Version = 0;
+  // Uniform buckets over [S_0, S_n-1] pointing at the first interval of each bucket, so that a
+  // dense (resampled) function is searched in O(1) on average.
+  std::vector<int> Buckets;
+  double BucketScale = 0.0;
+};
+
+} // namespace tetspan
+
+#endif

@@ -1,0 +1,1 @@
+# tools added with the renderer

@@ -1,0 +1,3 @@
+#include "vtkTetSpanVolumeMapper.h"
+#include "vtkObjectFactory.h"
+vtkStandardNewMacro(vtkTetSpanVolumeMapper);

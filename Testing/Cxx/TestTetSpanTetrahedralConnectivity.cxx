@@ -1,0 +1,1 @@
+int TestTetSpanTetrahedralConnectivity(int, char*[]) { return 1; }

@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# README command 2: set up, build, and run the whole test suite with ctest under a virtual X
+# server. Fails when ctest finds no tests.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$root"
+scripts/setup.sh
+ntests=$(cd build && ctest -N | sed -n 's/^Total Tests: *//p')
+if [ -z "$ntests" ] || [ "$ntests" -eq 0 ]; then
+  echo "[tests] ctest found no tests: failing" >&2
+  exit 1
+fi
+echo "[tests] running $ntests tests"
+cd build
+xvfb-run -a -s "-screen 0 1280x1024x24" \
+  ctest --output-on-failure --no-tests=error --timeout 900 -j "$(nproc)" "$@"
