@@ -1,19 +1,186 @@
-// placeholder while the mapper is written
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @class vtkTetSpanVolumeMapper
+ * @brief Fast exact CPU direct volume rendering of tetrahedral unstructured grids.
+ *
+ * A drop-in replacement for vtkUnstructuredGridVolumeRayCastMapper: same input, same
+ * vtkVolumeProperty, same image display path (vtkRayCastImageDisplayHelper), so it composites
+ * with other props in VTK and ParaView views and honours opaque geometry through the z-buffer.
+ * The rendering itself runs in the VTK-free TetSpan core (Renderers/Core) on all cores.
+ *
+ * Optical model (identical to vtkUnstructuredGridLinearRayIntegrator): the scalar opacity
+ * function value a(s) divided by ScalarOpacityUnitDistance is the attenuation tau(s) per unit
+ * length, the colour function c(s) the emitted colour per unit of optical depth, and along each ray
+ *   C = int c(s(t)) tau(s(t)) exp(-int_0^t tau) dt,   alpha = 1 - exp(-int tau dt),
+ * composited front to back on premultiplied colour. SamplingMode chooses how the integral of a
+ * ray segment inside one tetrahedron is evaluated:
+ * - MidPoint: one sample at the segment midpoint (the thesis's scheme);
+ * - Equidistant: samples every SampleDistance world units along the ray;
+ * - Exact: analytic integration of the linear scalar through the piecewise-linear transfer
+ *   functions, splitting at every transfer-function node.
+ *
+ * Algorithm chooses the traversal. Koyamada is available now; SBRC, HSBRC_EA, HSBRC_BBA,
+ * MeltingCells and Auto currently fall back to Koyamada with a warning (same image).
+ *
+ * Point scalars are interpolated linearly in each tetrahedron; cell scalars are constant per
+ * cell. Scalar selection follows vtkAbstractMapper (SetScalarMode, SelectScalarArray). NaN
+ * scalars are transparent. Input cells must be linear tetrahedra (see
+ * vtkTetSpanTetrahedralConnectivity, whose neighbour arrays are reused when present).
+ *
+ * Caches: the mesh and its adjacency are kept while the input's geometry is unchanged, the
+ * scalars while the array is unchanged, and nothing view-dependent survives a camera move; a
+ * transfer-function change re-renders without any preprocessing.
+ *
+ * Limitation: the camera must be outside the mesh (every vertex in front of the eye); otherwise
+ * an error is reported and nothing is drawn.
+ */
 #ifndef vtkTetSpanVolumeMapper_h
 #define vtkTetSpanVolumeMapper_h
-#include "TetSpanRenderersModule.h"
+
+#include "TetSpanRenderersModule.h" // for export macro
 #include "vtkUnstructuredGridVolumeMapper.h"
+
+#include <memory> // for std::unique_ptr
+
+class vtkRayCastImageDisplayHelper;
+
 class TETSPANRENDERERS_EXPORT vtkTetSpanVolumeMapper : public vtkUnstructuredGridVolumeMapper
 {
 public:
   static vtkTetSpanVolumeMapper* New();
   vtkTypeMacro(vtkTetSpanVolumeMapper, vtkUnstructuredGridVolumeMapper);
-  void Render(vtkRenderer*, vtkVolume*) override {}
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  enum AlgorithmType
+  {
+    KOYAMADA = 0,
+    SBRC = 1,
+    HSBRC_EA = 2,
+    HSBRC_BBA = 3,
+    MELTING_CELLS = 4,
+    AUTO = 5
+  };
+
+  enum SamplingModeType
+  {
+    MIDPOINT = 0,
+    EQUIDISTANT = 1,
+    EXACT = 2
+  };
+
+  ///@{
+  /// Traversal algorithm (default KOYAMADA).
+  vtkSetClampMacro(Algorithm, int, KOYAMADA, AUTO);
+  vtkGetMacro(Algorithm, int);
+  void SetAlgorithmToKoyamada() { this->SetAlgorithm(KOYAMADA); }
+  void SetAlgorithmToSBRC() { this->SetAlgorithm(SBRC); }
+  void SetAlgorithmToHSBRCExactArea() { this->SetAlgorithm(HSBRC_EA); }
+  void SetAlgorithmToHSBRCBoundingBoxArea() { this->SetAlgorithm(HSBRC_BBA); }
+  void SetAlgorithmToMeltingCells() { this->SetAlgorithm(MELTING_CELLS); }
+  void SetAlgorithmToAuto() { this->SetAlgorithm(AUTO); }
+  const char* GetAlgorithmAsString();
+  ///@}
+
+  ///@{
+  /// How a ray segment is integrated (default EXACT).
+  vtkSetClampMacro(SamplingMode, int, MIDPOINT, EXACT);
+  vtkGetMacro(SamplingMode, int);
+  void SetSamplingModeToMidPoint() { this->SetSamplingMode(MIDPOINT); }
+  void SetSamplingModeToEquidistant() { this->SetSamplingMode(EQUIDISTANT); }
+  void SetSamplingModeToExact() { this->SetSamplingMode(EXACT); }
+  const char* GetSamplingModeAsString();
+  ///@}
+
+  ///@{
+  /// Step of Equidistant sampling in world units. 0 (default) means 1/200 of the input's
+  /// bounding-box diagonal.
+  vtkSetClampMacro(SampleDistance, double, 0.0, VTK_DOUBLE_MAX);
+  vtkGetMacro(SampleDistance, double);
+  ///@}
+
+  ///@{
+  /// A ray stops once its opacity reaches this value (default 0.99); 1 disables early ray
+  /// termination.
+  vtkSetClampMacro(EarlyRayTerminationOpacity, double, 0.0, 1.0);
+  vtkGetMacro(EarlyRayTerminationOpacity, double);
+  ///@}
+
+  ///@{
+  /// Threads used by the renderer; 0 (default) means all hardware threads.
+  vtkSetClampMacro(NumberOfThreads, int, 0, 1024);
+  vtkGetMacro(NumberOfThreads, int);
+  ///@}
+
+  ///@{
+  /// Pixels per ray in each direction (default 1: one ray per pixel). The image is magnified
+  /// to the viewport by the display helper, as in vtkUnstructuredGridVolumeRayCastMapper.
+  vtkSetClampMacro(ImageSampleDistance, float, 0.1f, 100.0f);
+  vtkGetMacro(ImageSampleDistance, float);
+  ///@}
+
+  ///@{
+  /// Stop rays at opaque geometry already rendered (z-buffer), default on.
+  vtkSetClampMacro(IntermixIntersectingGeometry, vtkTypeBool, 0, 1);
+  vtkGetMacro(IntermixIntersectingGeometry, vtkTypeBool);
+  vtkBooleanMacro(IntermixIntersectingGeometry, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /// Cast rays through pixel corners like vtkUnstructuredGridVolumeRayCastMapper (default on,
+  /// so that both mappers give the same framebuffer), or through pixel centres.
+  vtkSetMacro(VTKPixelConvention, vtkTypeBool);
+  vtkGetMacro(VTKPixelConvention, vtkTypeBool);
+  vtkBooleanMacro(VTKPixelConvention, vtkTypeBool);
+  ///@}
+
+  void Render(vtkRenderer* ren, vtkVolume* vol) override;
+  void ReleaseGraphicsResources(vtkWindow*) override;
+
+  ///@{
+  /// Statistics of the last frame (the thesis's figures): times in seconds.
+  double GetLastRenderTime();
+  double GetLastRayGenerationTime();
+  double GetLastWalkTime();
+  vtkIdType GetLastNumberOfPixels();
+  vtkIdType GetLastNumberOfRaySegments();
+  vtkIdType GetLastNumberOfIntersections();
+  vtkIdType GetLastNumberOfTerminatedRays();
+  vtkIdType GetLastMemoryOverhead();
+  const char* GetLastAlgorithmUsed();
+  /// All statistics of the last frame as a JSON object.
+  const char* GetLastStatisticsAsJSON();
+  ///@}
+
+  ///@{
+  /// Size of the ray image of the last frame.
+  vtkGetVector2Macro(ImageInUseSize, int);
+  ///@}
+
 protected:
-  vtkTetSpanVolumeMapper() = default;
-  ~vtkTetSpanVolumeMapper() override = default;
+  vtkTetSpanVolumeMapper();
+  ~vtkTetSpanVolumeMapper() override;
+
+  int Algorithm = KOYAMADA;
+  int SamplingMode = EXACT;
+  double SampleDistance = 0.0;
+  double EarlyRayTerminationOpacity = 0.99;
+  int NumberOfThreads = 0;
+  float ImageSampleDistance = 1.0f;
+  vtkTypeBool IntermixIntersectingGeometry = 1;
+  vtkTypeBool VTKPixelConvention = 1;
+  int ImageInUseSize[2] = { 0, 0 };
+
+  vtkRayCastImageDisplayHelper* ImageDisplayHelper = nullptr;
+
+  /// Window depth (0..1) of the nearest corner of the volume's bounds.
+  double MinimumBoundsDepth(vtkRenderer* ren, vtkVolume* vol);
+
 private:
   vtkTetSpanVolumeMapper(const vtkTetSpanVolumeMapper&) = delete;
   void operator=(const vtkTetSpanVolumeMapper&) = delete;
+
+  struct Internals;
+  std::unique_ptr<Internals> Internal;
 };
+
 #endif

@@ -37,10 +37,11 @@ void ThreadPool::SetNumberOfThreads(int numThreads)
 void ThreadPool::Start()
 {
   this->Quit = false;
-  // The calling thread is worker 0; the pool owns the others.
+  // The calling thread is worker 0; the pool owns the others. A new worker must not mistake the
+  // last finished job for a new one, so it starts from the current generation.
   for (int i = 1; i < this->NumThreads; ++i)
   {
-    this->Workers.emplace_back(&ThreadPool::WorkerLoop, this, i);
+    this->Workers.emplace_back(&ThreadPool::WorkerLoop, this, i, this->JobGeneration);
   }
 }
 
@@ -71,9 +72,8 @@ void ThreadPool::RunItems(int threadIndex)
   }
 }
 
-void ThreadPool::WorkerLoop(int threadIndex)
+void ThreadPool::WorkerLoop(int threadIndex, uint64_t seen)
 {
-  uint64_t seen = 0;
   for (;;)
   {
     {

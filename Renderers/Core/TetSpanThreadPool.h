@@ -45,7 +45,7 @@ public:
 private:
   void Start();
   void Stop();
-  void WorkerLoop(int threadIndex);
+  void WorkerLoop(int threadIndex, uint64_t seenGeneration);
   void RunItems(int threadIndex);
 
   int NumThreads = 1;

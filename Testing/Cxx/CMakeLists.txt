@@ -3,7 +3,10 @@
 set(filter_tests
   TestTetSpanStructuredToTetrahedra
   TestTetSpanTetrahedralConnectivity)
-set(renderer_tests)
+set(renderer_tests
+  TestTetSpanVolumeMapperVTKAgreement
+  TestTetSpanVolumeMapperIntermix
+  TestTetSpanVolumeMapperDatasets)
 
 set(all_tests ${filter_tests} ${renderer_tests})
 set(test_sources)
@@ -11,12 +14,13 @@ foreach (t IN LISTS all_tests)
   list(APPEND test_sources ${t}.cxx)
 endforeach ()
 create_test_sourcelist(driver_sources TetSpanCxxTests.cxx ${test_sources})
-add_executable(TetSpanCxxTests ${driver_sources} TetSpanTestUtilities.cxx)
+add_executable(TetSpanCxxTests ${driver_sources} TetSpanTestUtilities.cxx
+  TetSpanRenderTestScenes.cxx)
 target_include_directories(TetSpanCxxTests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(TetSpanCxxTests PRIVATE
   TetSpan::Filters TetSpan::Renderers TetSpanCore
   VTK::CommonCore VTK::CommonDataModel VTK::IOLegacy VTK::IOXML VTK::IOParallel
-  VTK::FiltersGeneral VTK::RenderingCore VTK::RenderingVolume VTK::RenderingVolumeOpenGL2
+  VTK::FiltersGeneral VTK::FiltersSources VTK::RenderingCore VTK::RenderingVolume VTK::RenderingVolumeOpenGL2
   VTK::RenderingOpenGL2 VTK::TestingRendering VTK::InteractionStyle VTK::ImagingCore)
 vtk_module_autoinit(TARGETS TetSpanCxxTests MODULES
   VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle)

@@ -92,8 +92,8 @@ double HexVolumeSum(vtkDataSet* ds, const int dims[3], int mode)
   return total;
 }
 
-vtkSmartPointer<vtkUnstructuredGrid> Split(vtkDataObject* input, int mode, ErrorCounter* errors = nullptr,
-  bool keepBlanked = false)
+vtkSmartPointer<vtkUnstructuredGrid> Split(
+  vtkDataObject* input, int mode, ErrorCounter* errors = nullptr, bool keepBlanked = false)
 {
   vtkNew<vtkTetSpanStructuredToTetrahedra> f;
   f->SetInputData(input);
@@ -134,7 +134,8 @@ void CheckGrid(const char* name, vtkStructuredGrid* sg, int mode, vtkIdType expe
   // Points and point arrays are shared with the input, not copied.
   TETSPAN_CHECK(tets->GetPoints() == sg->GetPoints());
   TETSPAN_CHECK(tets->GetPointData()->GetArray("Density") != nullptr);
-  TETSPAN_CHECK(tets->GetPointData()->GetArray("Density") == sg->GetPointData()->GetArray("Density"));
+  TETSPAN_CHECK(
+    tets->GetPointData()->GetArray("Density") == sg->GetPointData()->GetArray("Density"));
 
   const TetStats s = ComputeTetStats(tets);
   TETSPAN_CHECK_EQUAL(s.NonTets, 0);
@@ -180,6 +181,11 @@ std::vector<int32_t> ReadRawIBlank(const std::string& path, int dims[3])
   return in ? ib : std::vector<int32_t>();
 }
 
+size_t CornerId(const int d[3], int i, int j, int k, int c)
+{
+  return (i + (c & 1)) + size_t(d[0]) * ((j + (c >> 1 & 1)) + size_t(d[1]) * (k + (c >> 2 & 1)));
+}
+
 // Hexes (and the points they use) whose 8 corners all satisfy keep(iblank).
 template <typename Keep>
 void CountKeptHexes(const std::vector<int32_t>& ib, const int d[3], Keep keep, vtkIdType& hexes,
@@ -194,15 +200,14 @@ void CountKeptHexes(const std::vector<int32_t>& ib, const int d[3], Keep keep, v
         bool all = true;
         for (int c = 0; c < 8; ++c)
         {
-          const size_t p = (i + (c & 1)) + size_t(d[0]) * ((j + (c >> 1 & 1)) + size_t(d[1]) * (k + (c >> 2 & 1)));
-          all = all && keep(ib[p]);
+          all = all && keep(ib[CornerId(d, i, j, k, c)]);
         }
         if (all)
         {
           ++hexes;
           for (int c = 0; c < 8; ++c)
           {
-            used[(i + (c & 1)) + size_t(d[0]) * ((j + (c >> 1 & 1)) + size_t(d[1]) * (k + (c >> 2 & 1)))] = 1;
+            used[CornerId(d, i, j, k, c)] = 1;
           }
         }
       }
@@ -322,7 +327,8 @@ void TestSyntheticBlanking()
   TETSPAN_CHECK_EQUAL(kept->GetNumberOfCells(), 6 * 27);
   TETSPAN_CHECK_EQUAL(kept->GetNumberOfPoints(), 64);
   // With KeepBlankedCells the visibility bits are cleared, so nothing stays hidden downstream.
-  TETSPAN_CHECK(kept->GetPointGhostArray() == nullptr || kept->GetPointGhostArray()->GetValueRange(0)[1] == 0);
+  TETSPAN_CHECK(kept->GetPointGhostArray() == nullptr ||
+    kept->GetPointGhostArray()->GetValueRange(0)[1] == 0);
   TETSPAN_CHECK(image->GetPointGhostArray()->GetValue(0) == vtkDataSetAttributes::HIDDENPOINT);
 }
 
@@ -349,7 +355,8 @@ void TestImageAndRectilinear()
     tets->GetBounds(b);
     TETSPAN_CHECK(b[2] == -4.0 && b[3] == 2.0);
     vtkSmartPointer<vtkUnstructuredGrid> c = Connect(tets);
-    TETSPAN_CHECK_EQUAL(GetFieldCount(c, "TetSpanBoundaryFaces"), BoundaryTriangles(image->GetDimensions()));
+    TETSPAN_CHECK_EQUAL(
+      GetFieldCount(c, "TetSpanBoundaryFaces"), BoundaryTriangles(image->GetDimensions()));
     TETSPAN_CHECK_EQUAL(CountNeighborViolations(c), 0);
   }
 
@@ -403,7 +410,8 @@ void TestMultiBlock(vtkStructuredGrid* fin, vtkStructuredGrid* comb)
   if (density)
   {
     // Second block's first point keeps its value.
-    TETSPAN_CHECK(density->GetTuple1(40960) == comb->GetPointData()->GetArray("Density")->GetTuple1(0));
+    TETSPAN_CHECK(
+      density->GetTuple1(40960) == comb->GetPointData()->GetArray("Density")->GetTuple1(0));
     TETSPAN_CHECK(density->GetTuple1(7) == fin->GetPointData()->GetArray("Density")->GetTuple1(7));
   }
   const TetStats s = ComputeTetStats(tets);
@@ -416,7 +424,8 @@ void TestMultiBlock(vtkStructuredGrid* fin, vtkStructuredGrid* comb)
     1e-9);
   vtkSmartPointer<vtkUnstructuredGrid> c = Connect(tets);
   // Two separate grids: each one's boundary, no shared faces.
-  TETSPAN_CHECK_EQUAL(GetFieldCount(c, "TetSpanBoundaryFaces"), BoundaryTriangles(df) + BoundaryTriangles(dc));
+  TETSPAN_CHECK_EQUAL(
+    GetFieldCount(c, "TetSpanBoundaryFaces"), BoundaryTriangles(df) + BoundaryTriangles(dc));
   TETSPAN_CHECK_EQUAL(CountNeighborViolations(c), 0);
 }
 
@@ -498,7 +507,8 @@ void TestBadInput()
   nanGrid->SetDimensions(2, 2, 2);
   vtkNew<vtkPoints> nanPts;
   for (int p = 0; p < 8; ++p)
-    nanPts->InsertNextPoint(p & 1, (p >> 1) & 1, p == 5 ? std::numeric_limits<double>::quiet_NaN() : (p >> 2) & 1);
+    nanPts->InsertNextPoint(
+      p & 1, (p >> 1) & 1, p == 5 ? std::numeric_limits<double>::quiet_NaN() : (p >> 2) & 1);
   nanGrid->SetPoints(nanPts);
   out = Split(nanGrid, Mode::SIX_TETRAHEDRA, errors);
   TETSPAN_CHECK(errors->Errors == 1);

@@ -1,0 +1,288 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "TetSpanVTKBridge.h"
+
+#include "TetSpanScene.h"
+#include "TetSpanTransferFunction.h"
+
+#include "vtkCamera.h"
+#include "vtkCellArray.h"
+#include "vtkCellData.h"
+#include "vtkCellType.h"
+#include "vtkColorTransferFunction.h"
+#include "vtkDataArray.h"
+#include "vtkIdTypeArray.h"
+#include "vtkMatrix4x4.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkPoints.h"
+#include "vtkRenderer.h"
+#include "vtkUnsignedCharArray.h"
+#include "vtkUnstructuredGrid.h"
+#include "vtkVolume.h"
+#include "vtkVolumeProperty.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <vector>
+
+namespace tetspan
+{
+namespace bridge
+{
+
+std::shared_ptr<Mesh> BuildMesh(vtkUnstructuredGrid* grid, int numThreads, std::string* error)
+{
+  auto fail = [&](const std::string& why) -> std::shared_ptr<Mesh> {
+    if (error)
+    {
+      *error = why;
+    }
+    return nullptr;
+  };
+  if (!grid)
+  {
+    return fail("no input grid");
+  }
+  const vtkIdType numPoints = grid->GetNumberOfPoints();
+  const vtkIdType numCells = grid->GetNumberOfCells();
+  if (numPoints == 0 || numCells == 0 || !grid->GetPoints())
+  {
+    return fail("the input grid is empty");
+  }
+  vtkCellArray* cells = grid->GetCells();
+  std::vector<int64_t> tets(4 * static_cast<size_t>(numCells));
+  vtkIdType nonTets = 0;
+  for (vtkIdType c = 0; c < numCells; ++c)
+  {
+    vtkIdType npts;
+    const vtkIdType* pts;
+    cells->GetCellAtId(c, npts, pts);
+    if (grid->GetCellType(c) != VTK_TETRA || npts != 4)
+    {
+      ++nonTets;
+      continue;
+    }
+    for (int k = 0; k < 4; ++k)
+    {
+      tets[4 * c + k] = pts[k];
+    }
+  }
+  if (nonTets)
+  {
+    return fail(std::to_string(nonTets) + " of " + std::to_string(numCells) +
+      " cells are not linear tetrahedra; split them first (vtkTetSpanTetrahedralConnectivity or "
+      "vtkDataSetTriangleFilter)");
+  }
+  std::vector<double> points(3 * static_cast<size_t>(numPoints));
+  for (vtkIdType i = 0; i < numPoints; ++i)
+  {
+    grid->GetPoints()->GetPoint(i, &points[3 * i]);
+  }
+  // Reuse the adjacency of vtkTetSpanTetrahedralConnectivity when it is there.
+  std::vector<int64_t> nb;
+  std::vector<uint8_t> nbf;
+  auto* nbArray = vtkIdTypeArray::SafeDownCast(grid->GetCellData()->GetArray("TetSpanNeighbors"));
+  auto* nbfArray =
+    vtkUnsignedCharArray::SafeDownCast(grid->GetCellData()->GetArray("TetSpanNeighborFaces"));
+  if (nbArray && nbfArray && nbArray->GetNumberOfComponents() == 4 &&
+    nbfArray->GetNumberOfComponents() == 4 && nbArray->GetNumberOfTuples() == numCells &&
+    nbfArray->GetNumberOfTuples() == numCells)
+  {
+    nb.assign(nbArray->GetPointer(0), nbArray->GetPointer(0) + 4 * numCells);
+    nbf.assign(nbfArray->GetPointer(0), nbfArray->GetPointer(0) + 4 * numCells);
+  }
+  auto mesh = std::make_shared<Mesh>();
+  std::string why;
+  if (!mesh->Build(points.data(), numPoints, tets.data(), numCells, nb.empty() ? nullptr : nb.data(),
+        nbf.empty() ? nullptr : nbf.data(), numThreads, &why))
+  {
+    return fail(why);
+  }
+  return mesh;
+}
+
+namespace
+{
+bool ColorIsLinearRGB(vtkColorTransferFunction* ctf)
+{
+  if (ctf->GetColorSpace() != VTK_CTF_RGB)
+  {
+    return false;
+  }
+  double node[6];
+  for (int i = 0; i < ctf->GetSize(); ++i)
+  {
+    ctf->GetNodeValue(i, node);
+    if (std::fabs(node[4] - 0.5) > 1e-12 || node[5] != 0.0)
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
+bool PiecewiseIsLinear(vtkPiecewiseFunction* pwf)
+{
+  double node[4];
+  for (int i = 0; i < pwf->GetSize(); ++i)
+  {
+    pwf->GetNodeValue(i, node);
+    if (std::fabs(node[2] - 0.5) > 1e-12 || node[3] != 0.0)
+    {
+      return false;
+    }
+  }
+  return true;
+}
+}
+
+void BuildTransferFunction(vtkColorTransferFunction* color, vtkPiecewiseFunction* gray,
+  vtkPiecewiseFunction* opacity, double unitDistance, TransferFunction& out, int resampleNodes)
+{
+  out.Clear();
+  if (!opacity || opacity->GetSize() == 0)
+  {
+    out.Finalize();
+    return;
+  }
+  const double unit = unitDistance > 0.0 ? unitDistance : 1.0;
+  std::set<double> xs;
+  double node[6];
+  for (int i = 0; i < opacity->GetSize(); ++i)
+  {
+    opacity->GetNodeValue(i, node);
+    xs.insert(node[0]);
+  }
+  bool linear = PiecewiseIsLinear(opacity);
+  if (color)
+  {
+    for (int i = 0; i < color->GetSize(); ++i)
+    {
+      color->GetNodeValue(i, node);
+      xs.insert(node[0]);
+    }
+    linear = linear && ColorIsLinearRGB(color);
+  }
+  else if (gray)
+  {
+    for (int i = 0; i < gray->GetSize(); ++i)
+    {
+      gray->GetNodeValue(i, node);
+      xs.insert(node[0]);
+    }
+    linear = linear && PiecewiseIsLinear(gray);
+  }
+  if (!linear && xs.size() >= 2 && resampleNodes > 1)
+  {
+    const double lo = *xs.begin(), hi = *xs.rbegin();
+    for (int i = 0; i <= resampleNodes; ++i)
+    {
+      xs.insert(lo + (hi - lo) * i / resampleNodes);
+    }
+  }
+  for (const double x : xs)
+  {
+    double rgb[3] = { 1, 1, 1 };
+    if (color)
+    {
+      color->GetColor(x, rgb);
+    }
+    else if (gray)
+    {
+      rgb[0] = rgb[1] = rgb[2] = gray->GetValue(x);
+    }
+    out.AddNode(x, rgb[0], rgb[1], rgb[2], opacity->GetValue(x) / unit);
+  }
+  out.SetClamping(opacity->GetClamping() != 0);
+  out.Finalize();
+}
+
+void BuildTransferFunction(vtkVolumeProperty* property, TransferFunction& out, int resampleNodes)
+{
+  if (!property)
+  {
+    out.Clear();
+    out.Finalize();
+    return;
+  }
+  const bool rgb = property->GetColorChannels(0) == 3;
+  BuildTransferFunction(rgb ? property->GetRGBTransferFunction(0) : nullptr,
+    rgb ? nullptr : property->GetGrayTransferFunction(0), property->GetScalarOpacity(0),
+    property->GetScalarOpacityUnitDistance(0), out, resampleNodes);
+}
+
+bool CameraFromVTK(vtkRenderer* renderer, vtkVolume* volume, int width, int height,
+  bool vtkPixelCorners, Camera& out, std::string* error)
+{
+  vtkCamera* cam = renderer ? renderer->GetActiveCamera() : nullptr;
+  if (!cam || width <= 0 || height <= 0)
+  {
+    if (error)
+    {
+      *error = "no camera or empty image";
+    }
+    return false;
+  }
+  int vw, vh;
+  renderer->GetTiledSize(&vw, &vh);
+  const double aspect = vh > 0 ? double(vw) / double(vh) : 1.0;
+  vtkMatrix4x4* view = cam->GetViewTransformMatrix();
+  vtkNew<vtkMatrix4x4> model;
+  if (volume)
+  {
+    volume->GetMatrix(model);
+  }
+  vtkNew<vtkMatrix4x4> eyeFromModel;
+  vtkMatrix4x4::Multiply4x4(view, model, eyeFromModel);
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int c = 0; c < 4; ++c)
+    {
+      out.EyeFromWorld[4 * r + c] = eyeFromModel->GetElement(r, c);
+    }
+  }
+  out.Width = width;
+  out.Height = height;
+  const double* wc = cam->GetWindowCenter();
+  // Ray i at viewport fraction i / width (VTK's corner convention) or (i + 1/2) / width.
+  const double offset = vtkPixelCorners ? 0.5 : 0.0;
+  out.Cx = 0.5 * width * (1.0 - wc[0]) + offset;
+  out.Cy = 0.5 * height * (1.0 - wc[1]) + offset;
+  if (cam->GetParallelProjection())
+  {
+    const double scale = cam->GetParallelScale();
+    out.Perspective = false;
+    out.Fx = 0.5 * width / (scale * aspect);
+    out.Fy = 0.5 * height / scale;
+    out.NearDepth = -1e300;
+  }
+  else
+  {
+    const double halfAngle = 0.5 * cam->GetViewAngle() * 3.14159265358979323846 / 180.0;
+    const double t = std::tan(halfAngle);
+    out.Perspective = true;
+    if (cam->GetUseHorizontalViewAngle())
+    {
+      out.Fx = 0.5 * width / t;
+      out.Fy = 0.5 * height * aspect / t;
+    }
+    else
+    {
+      out.Fx = 0.5 * width / (t * aspect);
+      out.Fy = 0.5 * height / t;
+    }
+    out.NearDepth = 1e-9 * std::max(1e-300, cam->GetDistance());
+  }
+  if (!(out.Fx > 0) || !(out.Fy > 0) || !std::isfinite(out.Fx) || !std::isfinite(out.Fy))
+  {
+    if (error)
+    {
+      *error = "degenerate camera projection";
+    }
+    return false;
+  }
+  return true;
+}
+
+} // namespace bridge
+} // namespace tetspan

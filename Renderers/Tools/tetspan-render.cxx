@@ -1,0 +1,1278 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// tetspan-render: renders a tetrahedral grid (or a tetrahedralized Plot3D grid) with the TetSpan
+// core directly (no window, no X), or with VTK's own unstructured-grid volume mappers offscreen
+// for comparison, with the same mesh, scalars, transfer function and camera. See Usage() for the
+// options and the default transfer function.
+#include "TetSpanRenderer.h"
+#include "TetSpanScene.h"
+#include "TetSpanToolsImage.h"
+#include "TetSpanTransferFunction.h"
+#include "TetSpanVTKBridge.h"
+
+#ifdef TETSPAN_TOOLS_HAVE_FILTERS
+#include "vtkTetSpanStructuredToTetrahedra.h"
+#include "vtkTetSpanTetrahedralConnectivity.h"
+#endif
+
+#include "vtkCamera.h"
+#include "vtkCellData.h"
+#include "vtkCellType.h"
+#include "vtkColorTransferFunction.h"
+#include "vtkDataArray.h"
+#include "vtkDataSetTriangleFilter.h"
+#include "vtkDoubleArray.h"
+#include "vtkImageData.h"
+#include "vtkMultiBlockDataSet.h"
+#include "vtkMultiBlockPLOT3DReader.h"
+#include "vtkNew.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkPointData.h"
+#include "vtkProjectedTetrahedraMapper.h"
+#include "vtkRenderWindow.h"
+#include "vtkRenderer.h"
+#include "vtkSmartPointer.h"
+#include "vtkUnsignedCharArray.h"
+#include "vtkUnstructuredGrid.h"
+#include "vtkUnstructuredGridLinearRayIntegrator.h"
+#include "vtkUnstructuredGridReader.h"
+#include "vtkUnstructuredGridVolumeRayCastMapper.h"
+#include "vtkUnstructuredGridVolumeZSweepMapper.h"
+#include "vtkVersion.h"
+#include "vtkVolume.h"
+#include "vtkVolumeProperty.h"
+#include "vtkWindowToImageFilter.h"
+#include "vtkXMLUnstructuredGridReader.h"
+#include "vtk_jsoncpp.h"
+
+#include <OpenImageIO/oiioversion.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace
+{
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point a, Clock::time_point b)
+{
+  return std::chrono::duration<double>(b - a).count();
+}
+
+/// Attenuation of the default (and preset) transfer function: tau = S * Gain * opacity / D.
+constexpr double DefaultOpacityGain = 4.0;
+
+void Usage(FILE* f)
+{
+  std::fprintf(f,
+    "usage: tetspan-render (--input FILE | --xyz FILE --q FILE [--iblanking]) [options]\n"
+    "\n"
+    "Input:\n"
+    "  --input FILE          .vtu (XML) or .vtk (legacy) unstructured grid; non-tetrahedral cells\n"
+    "                        are split (vtkTetSpanTetrahedralConnectivity, else\n"
+    "                        vtkDataSetTriangleFilter)\n"
+    "  --xyz F --q F         Plot3D grid and solution (binary, big-endian, single grid, no byte\n"
+    "                        counts), tetrahedralized with vtkTetSpanStructuredToTetrahedra\n"
+    "  --iblanking           the Plot3D grid file carries IBlank values (LOX Post)\n"
+    "  --tetrahedra five|six hexahedron split for Plot3D input (default five)\n"
+    "  --scalar NAME         point (else cell) array; default: Density for Plot3D (other Plot3D\n"
+    "                        function names such as Pressure, Temperature, VelocityMagnitude,\n"
+    "                        StagnationEnergy, Entropy are computed on request), the active\n"
+    "                        point scalars or first point array otherwise. Vector arrays are\n"
+    "                        rendered by magnitude.\n"
+    "\n"
+    "Rendering:\n"
+    "  --algorithm A         koyamada|sbrc|hsbrc-ea|hsbrc-bba|mc|auto (TetSpan core; the core\n"
+    "                        reports the algorithm it used) or vtk-bunyk (ray caster, default\n"
+    "                        integrator = pre-integration for point scalars), vtk-bunyk-linear\n"
+    "                        (vtkUnstructuredGridLinearRayIntegrator), vtk-zsweep, vtk-pt\n"
+    "                        (projected tetrahedra). Default koyamada.\n"
+    "  --sampling M          midpoint | equidistant:DT (DT in world units) | exact\n"
+    "                        (default midpoint; TetSpan only)\n"
+    "  --ert A               early ray termination opacity (default 0.99; >= 1 disables;\n"
+    "                        TetSpan only: VTK's ray caster stops at 0.99 itself)\n"
+    "  --threads N           worker threads, 0 = all (default 0)\n"
+    "  --size WxH            image size (default 600x600)\n"
+    "  --view T,P,O          thesis view model, degrees: rotate the volume about x by T, then y\n"
+    "                        by P, then z by O, view along -z (tetspan::Camera::Orbit, bounding\n"
+    "                        sphere fitted with a 2%% margin). Default 0,0,0\n"
+    "  --perspective ANGLE   vertical view angle in degrees, 0 = parallel (default 0)\n"
+    "  --vtk-pixel-convention  TetSpan core only: cast ray i at pixel corner x = i as VTK's\n"
+    "                        mappers do (Cx, Cy + 0.5) instead of at the pixel centre i + 0.5\n"
+    "  --repeat N            render N times (the per-frame work is redone each time); the\n"
+    "                        median, min and max are reported (default 1)\n"
+    "\n"
+    "Transfer function:\n"
+    "  --tf FILE             ParaView colormap preset JSON (an array of presets, the first one\n"
+    "                        with RGBPoints is used, or one preset object): RGBPoints [x r g b\n"
+    "                        ...], optional Points [x a mid sharpness ...], ColorSpace. Both\n"
+    "                        lists are rescaled onto the scalar range (as ParaView does when\n"
+    "                        applying a preset) unless --tf-absolute is given.\n"
+    "  --tf-absolute         use the preset's x values as they are\n"
+    "  --opacity-scale S     multiplies tau (default 1)\n"
+    "  Default (no --tf): colour blue (0,0,1) -> white (1,1,1) -> red (1,0,0), linear in RGB\n"
+    "  over [smin, smax]; opacity a(s) = (s - smin) / (smax - smin). With both, the attenuation\n"
+    "  per world unit is\n"
+    "      tau(s) = S * %g * a(s) / D,\n"
+    "  D = diagonal of the mesh's bounding box, S = --opacity-scale, so a ray crossing the whole\n"
+    "  diagonal at opacity a has optical depth %g * S * a. VTK mappers get the same functions\n"
+    "  (opacity node values = tau, ScalarOpacityUnitDistance = 1).\n"
+    "\n"
+    "Output:\n"
+    "  --out IMAGE           .png (8-bit) or other 8-bit format: premultiplied RGB (= composited\n"
+    "                        over black) plus alpha; .exr: raw premultiplied float RGBA\n"
+    "  --stats FILE.json     statistics, mesh sizes, options and times per repeat\n"
+    "  --version             print the VTK, ParaView, OpenImageIO and compiler versions\n"
+    "\n"
+    "The vtk-* algorithms open an offscreen OpenGL window; Debian's VTK uses GLX, so they need an\n"
+    "X display (DISPLAY), e.g. run under  xvfb-run -a -s \"-screen 0 1280x1024x24\" . VTK casts\n"
+    "its rays at pixel corners and draws its image as a bilinearly filtered texture, so even with\n"
+    "--vtk-pixel-convention TetSpan and VTK images are not expected to agree pixel for pixel.\n"
+    "Exit status: 0 rendered, 1 failure, 2 bad usage.\n",
+    DefaultOpacityGain, DefaultOpacityGain);
+}
+
+struct Options
+{
+  std::string Input, Xyz, Q, Scalar, TfFile, Out, Stats;
+  bool IBlanking = false;
+  bool TfAbsolute = false;
+  int Tetrahedra = 5;
+  std::string Algorithm = "koyamada";
+  int Width = 600, Height = 600;
+  double View[3] = { 0, 0, 0 };
+  double Perspective = 0.0;
+  std::string SamplingText = "midpoint";
+  tetspan::SamplingMode Sampling = tetspan::SamplingMode::MidPoint;
+  double SampleDistance = 0.0;
+  double OpacityScale = 1.0;
+  double Ert = 0.99;
+  int Threads = 0;
+  int Repeat = 1;
+  bool VTKPixelConvention = false;
+
+  bool IsVTK() const { return this->Algorithm.rfind("vtk-", 0) == 0; }
+};
+
+bool ParseDouble(const std::string& s, double& v)
+{
+  char* end = nullptr;
+  v = std::strtod(s.c_str(), &end);
+  return !s.empty() && end && *end == '\0' && std::isfinite(v);
+}
+
+bool ParseInt(const std::string& s, int& v)
+{
+  char* end = nullptr;
+  const long l = std::strtol(s.c_str(), &end, 10);
+  v = static_cast<int>(l);
+  return !s.empty() && end && *end == '\0' && l >= -(1L << 30) && l <= (1L << 30);
+}
+
+std::vector<std::string> Split(const std::string& s, char sep)
+{
+  std::vector<std::string> parts;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, sep))
+  {
+    parts.push_back(item);
+  }
+  return parts;
+}
+
+/// Returns 0 on success, 2 (with a message) on bad usage, -1 when help/version was printed.
+int ParseArguments(int argc, char* argv[], Options& o)
+{
+  static const char* const algorithms[] = { "koyamada", "sbrc", "hsbrc-ea", "hsbrc-bba", "mc",
+    "auto", "vtk-bunyk", "vtk-bunyk-linear", "vtk-zsweep", "vtk-pt" };
+  auto bad = [](const std::string& why) {
+    std::fprintf(stderr, "tetspan-render: %s (see --help)\n", why.c_str());
+    return 2;
+  };
+  for (int i = 1; i < argc; ++i)
+  {
+    std::string arg = argv[i];
+    std::string value;
+    bool hasValue = false;
+    const size_t eq = arg.find('=');
+    if (arg.rfind("--", 0) == 0 && eq != std::string::npos)
+    {
+      value = arg.substr(eq + 1);
+      arg = arg.substr(0, eq);
+      hasValue = true;
+    }
+    auto next = [&](std::string& out) {
+      if (hasValue)
+      {
+        out = value;
+        return true;
+      }
+      if (i + 1 >= argc)
+      {
+        return false;
+      }
+      out = argv[++i];
+      return true;
+    };
+    std::string v;
+    if (arg == "-h" || arg == "--help")
+    {
+      Usage(stdout);
+      return -1;
+    }
+    else if (arg == "--version")
+    {
+      std::printf("tetspan-render: VTK %s, ParaView %s, OpenImageIO %s, compiler %s\n",
+        vtkVersion::GetVTKVersion(), TETSPAN_TOOLS_PARAVIEW_VERSION, OIIO_VERSION_STRING,
+        TETSPAN_TOOLS_COMPILER);
+      return -1;
+    }
+    else if (arg == "--iblanking")
+    {
+      o.IBlanking = true;
+    }
+    else if (arg == "--tf-absolute")
+    {
+      o.TfAbsolute = true;
+    }
+    else if (arg == "--vtk-pixel-convention")
+    {
+      o.VTKPixelConvention = true;
+    }
+    else if (arg == "--input" || arg == "--xyz" || arg == "--q" || arg == "--scalar" ||
+      arg == "--tf" || arg == "--out" || arg == "--stats")
+    {
+      if (!next(v) || v.empty())
+      {
+        return bad(arg + " needs a value");
+      }
+      std::string& dst = arg == "--input" ? o.Input
+        : arg == "--xyz"                  ? o.Xyz
+        : arg == "--q"                    ? o.Q
+        : arg == "--scalar"               ? o.Scalar
+        : arg == "--tf"                   ? o.TfFile
+        : arg == "--out"                  ? o.Out
+                                          : o.Stats;
+      dst = v;
+    }
+    else if (arg == "--tetrahedra")
+    {
+      if (!next(v) || (v != "five" && v != "six" && v != "5" && v != "6"))
+      {
+        return bad("--tetrahedra must be five or six");
+      }
+      o.Tetrahedra = (v == "six" || v == "6") ? 6 : 5;
+    }
+    else if (arg == "--algorithm")
+    {
+      if (!next(v) ||
+        std::find_if(std::begin(algorithms), std::end(algorithms),
+          [&](const char* a) { return v == a; }) == std::end(algorithms))
+      {
+        return bad("unknown --algorithm '" + v + "'");
+      }
+      o.Algorithm = v;
+    }
+    else if (arg == "--size")
+    {
+      const auto parts = next(v) ? Split(v, 'x') : std::vector<std::string>();
+      if (parts.size() != 2 || !ParseInt(parts[0], o.Width) || !ParseInt(parts[1], o.Height) ||
+        o.Width < 1 || o.Height < 1 || o.Width > 16384 || o.Height > 16384)
+      {
+        return bad("--size must be WxH with 1 <= W, H <= 16384");
+      }
+    }
+    else if (arg == "--view")
+    {
+      const auto parts = next(v) ? Split(v, ',') : std::vector<std::string>();
+      if (parts.size() != 3 || !ParseDouble(parts[0], o.View[0]) ||
+        !ParseDouble(parts[1], o.View[1]) || !ParseDouble(parts[2], o.View[2]))
+      {
+        return bad("--view must be THETA,PHI,OMEGA in degrees");
+      }
+    }
+    else if (arg == "--perspective")
+    {
+      if (!next(v) || !ParseDouble(v, o.Perspective) || o.Perspective < 0 ||
+        o.Perspective >= 180)
+      {
+        return bad("--perspective must be an angle in [0, 180) degrees");
+      }
+    }
+    else if (arg == "--sampling")
+    {
+      if (!next(v))
+      {
+        return bad("--sampling needs a value");
+      }
+      o.SamplingText = v;
+      if (v == "midpoint")
+      {
+        o.Sampling = tetspan::SamplingMode::MidPoint;
+      }
+      else if (v == "exact")
+      {
+        o.Sampling = tetspan::SamplingMode::Exact;
+      }
+      else if (v.rfind("equidistant:", 0) == 0 &&
+        ParseDouble(v.substr(std::strlen("equidistant:")), o.SampleDistance) &&
+        o.SampleDistance > 0)
+      {
+        o.Sampling = tetspan::SamplingMode::Equidistant;
+      }
+      else
+      {
+        return bad("--sampling must be midpoint, equidistant:DT (DT > 0) or exact");
+      }
+    }
+    else if (arg == "--opacity-scale")
+    {
+      if (!next(v) || !ParseDouble(v, o.OpacityScale) || o.OpacityScale < 0)
+      {
+        return bad("--opacity-scale must be a number >= 0");
+      }
+    }
+    else if (arg == "--ert")
+    {
+      if (!next(v) || !ParseDouble(v, o.Ert) || o.Ert <= 0)
+      {
+        return bad("--ert must be a number > 0");
+      }
+    }
+    else if (arg == "--threads")
+    {
+      if (!next(v) || !ParseInt(v, o.Threads) || o.Threads < 0)
+      {
+        return bad("--threads must be an integer >= 0");
+      }
+    }
+    else if (arg == "--repeat")
+    {
+      if (!next(v) || !ParseInt(v, o.Repeat) || o.Repeat < 1)
+      {
+        return bad("--repeat must be an integer >= 1");
+      }
+    }
+    else
+    {
+      return bad("unknown argument '" + arg + "'");
+    }
+  }
+  const bool plot3d = !o.Xyz.empty() || !o.Q.empty();
+  if (o.Input.empty() == !plot3d)
+  {
+    return bad("give either --input FILE or --xyz FILE --q FILE");
+  }
+  if (plot3d && (o.Xyz.empty() || o.Q.empty()))
+  {
+    return bad("Plot3D input needs both --xyz and --q");
+  }
+  if (o.VTKPixelConvention && o.IsVTK())
+  {
+    return bad("--vtk-pixel-convention applies to the TetSpan core only");
+  }
+  return 0;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Input
+
+bool EndsWith(const std::string& s, const std::string& suffix)
+{
+  if (s.size() < suffix.size())
+  {
+    return false;
+  }
+  return std::equal(suffix.rbegin(), suffix.rend(), s.rbegin(),
+    [](char a, char b) { return std::tolower(a) == std::tolower(b); });
+}
+
+bool AllTetrahedra(vtkUnstructuredGrid* grid)
+{
+  for (vtkIdType c = 0; c < grid->GetNumberOfCells(); ++c)
+  {
+    if (grid->GetCellType(c) != VTK_TETRA)
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
+/// Plot3D function numbers of vtkMultiBlockPLOT3DReader, by the array name the reader gives.
+int Plot3DFunctionNumber(const std::string& name)
+{
+  static const std::map<std::string, int> functions = { { "Density", 100 }, { "Pressure", 110 },
+    { "Temperature", 120 }, { "Enthalpy", 130 }, { "InternalEnergy", 140 },
+    { "KineticEnergy", 144 }, { "VelocityMagnitude", 153 }, { "StagnationEnergy", 163 },
+    { "Entropy", 170 }, { "Swirl", 184 }, { "VorticityMagnitude", 211 } };
+  const auto it = functions.find(name);
+  return it == functions.end() ? -1 : it->second;
+}
+
+vtkSmartPointer<vtkUnstructuredGrid> LoadGrid(Options& o, std::string* error)
+{
+  auto fail = [&](const std::string& why) {
+    *error = why;
+    return vtkSmartPointer<vtkUnstructuredGrid>();
+  };
+  vtkSmartPointer<vtkUnstructuredGrid> grid;
+  if (!o.Xyz.empty())
+  {
+    // The settings of /work/shared/data/README.md: binary, big-endian, one grid, no records.
+    vtkNew<vtkMultiBlockPLOT3DReader> reader;
+    reader->SetXYZFileName(o.Xyz.c_str());
+    reader->SetQFileName(o.Q.c_str());
+    reader->SetBinaryFile(1);
+    reader->SetMultiGrid(0);
+    reader->SetHasByteCount(0);
+    reader->SetByteOrderToBigEndian();
+    reader->SetIBlanking(o.IBlanking ? 1 : 0);
+    reader->SetTwoDimensionalGeometry(0);
+    reader->SetForceRead(1);
+    reader->SetScalarFunctionNumber(100);
+    reader->SetVectorFunctionNumber(202);
+    if (o.Scalar.empty())
+    {
+      o.Scalar = "Density";
+    }
+    const int fn = Plot3DFunctionNumber(o.Scalar);
+    if (fn > 0 && fn != 100)
+    {
+      reader->AddFunction(fn);
+    }
+    reader->Update();
+    vtkMultiBlockDataSet* blocks = reader->GetOutput();
+    if (!blocks || blocks->GetNumberOfBlocks() == 0 || !blocks->GetBlock(0))
+    {
+      return fail("cannot read the Plot3D files " + o.Xyz + " and " + o.Q);
+    }
+#ifdef TETSPAN_TOOLS_HAVE_FILTERS
+    vtkNew<vtkTetSpanStructuredToTetrahedra> tetra;
+    tetra->SetInputConnection(reader->GetOutputPort());
+    tetra->SetMode(o.Tetrahedra == 6 ? vtkTetSpanStructuredToTetrahedra::SIX_TETRAHEDRA
+                                     : vtkTetSpanStructuredToTetrahedra::FIVE_TETRAHEDRA);
+    tetra->SetNumberOfThreads(o.Threads);
+    tetra->Update();
+    grid = tetra->GetOutput();
+#else
+    if (o.Tetrahedra == 6)
+    {
+      return fail("--tetrahedra six needs vtkTetSpanStructuredToTetrahedra (TetSpan::Filters)");
+    }
+    vtkNew<vtkDataSetTriangleFilter> tetra;
+    tetra->SetInputData(blocks->GetBlock(0));
+    tetra->TetrahedraOnlyOn();
+    tetra->Update();
+    grid = tetra->GetOutput();
+#endif
+  }
+  else
+  {
+    if (EndsWith(o.Input, ".vtu"))
+    {
+      vtkNew<vtkXMLUnstructuredGridReader> reader;
+      reader->SetFileName(o.Input.c_str());
+      reader->Update();
+      grid = reader->GetOutput();
+    }
+    else if (EndsWith(o.Input, ".vtk"))
+    {
+      vtkNew<vtkUnstructuredGridReader> reader;
+      reader->SetFileName(o.Input.c_str());
+      reader->Update();
+      grid = reader->GetOutput();
+    }
+    else
+    {
+      return fail("--input must be a .vtu or .vtk unstructured grid: " + o.Input);
+    }
+    if (!grid || grid->GetNumberOfCells() == 0)
+    {
+      return fail("cannot read an unstructured grid from " + o.Input);
+    }
+    if (!AllTetrahedra(grid))
+    {
+#ifdef TETSPAN_TOOLS_HAVE_FILTERS
+      vtkNew<vtkTetSpanTetrahedralConnectivity> split;
+      split->SetNumberOfThreads(o.Threads);
+#else
+      vtkNew<vtkDataSetTriangleFilter> split;
+      split->TetrahedraOnlyOn();
+#endif
+      split->SetInputData(grid);
+      split->Update();
+      grid = split->GetOutput();
+    }
+  }
+  if (!grid || grid->GetNumberOfCells() == 0 || grid->GetNumberOfPoints() == 0)
+  {
+    return fail("the tetrahedralized input is empty");
+  }
+  return grid;
+}
+
+struct ScalarField
+{
+  std::string Name;      ///< the array rendered (a derived magnitude array for vectors)
+  bool CellData = false;
+  std::vector<double> Values;
+  double Range[2] = { 0, 1 };
+};
+
+bool SelectScalars(vtkUnstructuredGrid* grid, const std::string& requested, ScalarField& out,
+  std::string* error)
+{
+  vtkDataArray* array = nullptr;
+  bool cell = false;
+  if (!requested.empty())
+  {
+    array = grid->GetPointData()->GetArray(requested.c_str());
+    if (!array)
+    {
+      array = grid->GetCellData()->GetArray(requested.c_str());
+      cell = array != nullptr;
+    }
+    if (!array)
+    {
+      *error = "no point or cell array named '" + requested + "'";
+      return false;
+    }
+  }
+  else
+  {
+    array = grid->GetPointData()->GetScalars();
+    for (int i = 0; !array && i < grid->GetPointData()->GetNumberOfArrays(); ++i)
+    {
+      array = grid->GetPointData()->GetArray(i);
+    }
+    for (int i = 0; !array && i < grid->GetCellData()->GetNumberOfArrays(); ++i)
+    {
+      array = grid->GetCellData()->GetArray(i);
+      cell = array != nullptr;
+    }
+    if (!array || !array->GetName())
+    {
+      *error = "the input has no named point or cell array to render";
+      return false;
+    }
+  }
+  const vtkIdType n = array->GetNumberOfTuples();
+  const int nc = array->GetNumberOfComponents();
+  out.CellData = cell;
+  out.Values.resize(n);
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    if (nc == 1)
+    {
+      out.Values[i] = array->GetComponent(i, 0);
+    }
+    else
+    {
+      double s = 0.0;
+      for (int c = 0; c < nc; ++c)
+      {
+        const double v = array->GetComponent(i, c);
+        s += v * v;
+      }
+      out.Values[i] = std::sqrt(s);
+    }
+  }
+  out.Name = array->GetName();
+  if (nc != 1)
+  {
+    // VTK's mappers get the same magnitude the core renders.
+    vtkNew<vtkDoubleArray> magnitude;
+    out.Name += "_Magnitude";
+    magnitude->SetName(out.Name.c_str());
+    magnitude->SetArray(out.Values.data(), n, 1);
+    auto* data = cell ? static_cast<vtkDataSetAttributes*>(grid->GetCellData())
+                      : static_cast<vtkDataSetAttributes*>(grid->GetPointData());
+    data->AddArray(magnitude);
+  }
+  double lo = INFINITY, hi = -INFINITY;
+  for (const double v : out.Values)
+  {
+    if (std::isfinite(v))
+    {
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  }
+  if (!(lo <= hi))
+  {
+    *error = "array '" + out.Name + "' has no finite value";
+    return false;
+  }
+  out.Range[0] = lo;
+  out.Range[1] = hi;
+  return true;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Transfer function
+
+/// Fills the VTK functions (opacity node values are tau per world unit) that both renderers use.
+bool BuildTransferFunctions(const Options& o, const double range[2], double diagonal,
+  vtkColorTransferFunction* ctf, vtkPiecewiseFunction* pwf, std::string& description,
+  std::string* error)
+{
+  const double lo = range[0];
+  const double hi = range[1] > range[0] ? range[1] : range[0] + 1.0;
+  const double tauMax = o.OpacityScale * DefaultOpacityGain / std::max(diagonal, 1e-300);
+  ctf->RemoveAllPoints();
+  pwf->RemoveAllPoints();
+  if (o.TfFile.empty())
+  {
+    ctf->SetColorSpaceToRGB();
+    ctf->AddRGBPoint(lo, 0, 0, 1);
+    ctf->AddRGBPoint(0.5 * (lo + hi), 1, 1, 1);
+    ctf->AddRGBPoint(hi, 1, 0, 0);
+    pwf->AddPoint(lo, 0.0);
+    pwf->AddPoint(hi, tauMax);
+    description = "default";
+    return true;
+  }
+  std::ifstream in(o.TfFile);
+  if (!in)
+  {
+    *error = "cannot open the transfer function " + o.TfFile;
+    return false;
+  }
+  Json::Value root;
+  Json::CharReaderBuilder builder;
+  std::string parseErrors;
+  if (!Json::parseFromStream(builder, in, &root, &parseErrors))
+  {
+    *error = "cannot parse " + o.TfFile + ": " + parseErrors;
+    return false;
+  }
+  const Json::Value* preset = nullptr;
+  if (root.isArray())
+  {
+    for (const Json::Value& p : root)
+    {
+      if (p.isObject() && p.isMember("RGBPoints"))
+      {
+        preset = &p;
+        break;
+      }
+    }
+  }
+  else if (root.isObject() && root.isMember("RGBPoints"))
+  {
+    preset = &root;
+  }
+  if (!preset || !(*preset)["RGBPoints"].isArray() || (*preset)["RGBPoints"].size() < 4 ||
+    (*preset)["RGBPoints"].size() % 4 != 0)
+  {
+    *error = o.TfFile + " has no preset with RGBPoints [x r g b ...]";
+    return false;
+  }
+  auto numbers = [](const Json::Value& list) {
+    std::vector<double> v;
+    for (const Json::Value& x : list)
+    {
+      v.push_back(x.isNumeric() ? x.asDouble() : NAN);
+    }
+    return v;
+  };
+  // Maps a preset's x span onto the scalar range (ParaView's "apply preset" with rescaling).
+  auto remap = [&](std::vector<double>& v, int stride) {
+    if (o.TfAbsolute || v.size() < static_cast<size_t>(stride))
+    {
+      return;
+    }
+    double x0 = INFINITY, x1 = -INFINITY;
+    for (size_t i = 0; i < v.size(); i += stride)
+    {
+      x0 = std::min(x0, v[i]);
+      x1 = std::max(x1, v[i]);
+    }
+    for (size_t i = 0; i < v.size(); i += stride)
+    {
+      v[i] = x1 > x0 ? lo + (v[i] - x0) * (hi - lo) / (x1 - x0) : lo;
+    }
+  };
+  std::vector<double> rgb = numbers((*preset)["RGBPoints"]);
+  if (std::any_of(rgb.begin(), rgb.end(), [](double x) { return !std::isfinite(x); }))
+  {
+    *error = o.TfFile + ": RGBPoints must be numbers";
+    return false;
+  }
+  remap(rgb, 4);
+  const std::string space = (*preset).get("ColorSpace", "RGB").asString();
+  if (space == "HSV")
+  {
+    ctf->SetColorSpaceToHSV();
+  }
+  else if (space == "Lab")
+  {
+    ctf->SetColorSpaceToLab();
+  }
+  else if (space == "Lab/CIEDE2000")
+  {
+    ctf->SetColorSpaceToLabCIEDE2000();
+  }
+  else if (space == "Diverging")
+  {
+    ctf->SetColorSpaceToDiverging();
+  }
+  else if (space == "Step")
+  {
+    ctf->SetColorSpaceToStep();
+  }
+  else
+  {
+    ctf->SetColorSpaceToRGB();
+  }
+  for (size_t i = 0; i + 3 < rgb.size(); i += 4)
+  {
+    ctf->AddRGBPoint(rgb[i], rgb[i + 1], rgb[i + 2], rgb[i + 3]);
+  }
+  if ((*preset).isMember("Points") && (*preset)["Points"].isArray() &&
+    (*preset)["Points"].size() >= 4 && (*preset)["Points"].size() % 4 == 0)
+  {
+    std::vector<double> pts = numbers((*preset)["Points"]);
+    if (std::any_of(pts.begin(), pts.end(), [](double x) { return !std::isfinite(x); }))
+    {
+      *error = o.TfFile + ": Points must be numbers";
+      return false;
+    }
+    remap(pts, 4);
+    for (size_t i = 0; i + 3 < pts.size(); i += 4)
+    {
+      pwf->AddPoint(pts[i], pts[i + 1] * tauMax, pts[i + 2], pts[i + 3]);
+    }
+  }
+  else
+  {
+    pwf->AddPoint(lo, 0.0);
+    pwf->AddPoint(hi, tauMax);
+  }
+  description = o.TfFile;
+  if ((*preset).isMember("Name") && (*preset)["Name"].isString())
+  {
+    description += " (" + (*preset)["Name"].asString() + ")";
+  }
+  return true;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Rendering
+
+struct RunResult
+{
+  std::vector<double> Times;
+  std::vector<float> RGBA; // bottom row first, premultiplied
+  tetspan::RenderStatistics Stats;
+  bool HaveStats = false;
+  int64_t CoveredPixels = 0;
+  std::string AlgorithmUsed;
+};
+
+bool ParseCoreAlgorithm(const std::string& name, tetspan::Algorithm& a)
+{
+  static const std::map<std::string, tetspan::Algorithm> names = {
+    { "koyamada", tetspan::Algorithm::Koyamada }, { "sbrc", tetspan::Algorithm::SBRC },
+    { "hsbrc-ea", tetspan::Algorithm::HSBRC_EA }, { "hsbrc-bba", tetspan::Algorithm::HSBRC_BBA },
+    { "mc", tetspan::Algorithm::MeltingCells }, { "auto", tetspan::Algorithm::Auto }
+  };
+  const auto it = names.find(name);
+  if (it == names.end())
+  {
+    return false;
+  }
+  a = it->second;
+  return true;
+}
+
+bool RenderWithCore(const Options& o, std::shared_ptr<tetspan::Mesh> mesh,
+  const ScalarField& scalars, const tetspan::TransferFunction& tf, const tetspan::Camera& camera,
+  RunResult& result, std::string* error)
+{
+  tetspan::Renderer renderer;
+  renderer.SetMesh(mesh);
+  if (!renderer.SetScalars(scalars.Values.data(), static_cast<int64_t>(scalars.Values.size()),
+        scalars.CellData, error))
+  {
+    return false;
+  }
+  tetspan::RenderOptions options;
+  ParseCoreAlgorithm(o.Algorithm, options.Method);
+  options.Sampling = o.Sampling;
+  options.SampleDistance = o.SampleDistance;
+  options.EarlyRayTermination = o.Ert;
+  options.NumberOfThreads = o.Threads;
+  tetspan::Image image;
+  for (int r = 0; r < o.Repeat; ++r)
+  {
+    const auto t0 = Clock::now();
+    if (!renderer.Render(camera, tf, options, image, result.Stats, error))
+    {
+      return false;
+    }
+    result.Times.push_back(Seconds(t0, Clock::now()));
+  }
+  result.HaveStats = true;
+  result.AlgorithmUsed = result.Stats.AlgorithmUsed;
+  result.RGBA = std::move(image.RGBA);
+  for (size_t p = 3; p < result.RGBA.size(); p += 4)
+  {
+    result.CoveredPixels += result.RGBA[p] > 0.0f ? 1 : 0;
+  }
+  return true;
+}
+
+/// VTK camera that reproduces tetspan::Camera::Orbit (parallel or perspective, pixel centres).
+void SetVTKCamera(const tetspan::Camera& cam, const double center[3], double perspectiveAngle,
+  vtkCamera* vcam)
+{
+  const double* m = cam.EyeFromWorld;
+  // The eye looks down -z_eye: the world direction of +z_eye is row 2, of +y_eye row 1.
+  const double zAxis[3] = { m[8], m[9], m[10] };
+  const double yAxis[3] = { m[4], m[5], m[6] };
+  // t_z = -row2 . center - eyeDistance.
+  const double distance = -(m[11] + zAxis[0] * center[0] + zAxis[1] * center[1] + zAxis[2] * center[2]);
+  vcam->SetFocalPoint(center[0], center[1], center[2]);
+  vcam->SetPosition(center[0] + distance * zAxis[0], center[1] + distance * zAxis[1],
+    center[2] + distance * zAxis[2]);
+  vcam->SetViewUp(yAxis[0], yAxis[1], yAxis[2]);
+  vcam->SetWindowCenter(0.0, 0.0);
+  if (perspectiveAngle > 0.0)
+  {
+    vcam->SetParallelProjection(0);
+    vcam->SetUseHorizontalViewAngle(0);
+    vcam->SetViewAngle(perspectiveAngle);
+  }
+  else
+  {
+    vcam->SetParallelProjection(1);
+    vcam->SetParallelScale(0.5 * cam.Height / cam.Fy);
+  }
+}
+
+bool RenderWithVTK(const Options& o, vtkUnstructuredGrid* grid, const ScalarField& scalars,
+  vtkColorTransferFunction* ctf, vtkPiecewiseFunction* pwf, const tetspan::Camera& camera,
+  const double center[3], RunResult& result, std::string* error)
+{
+  const char* display = std::getenv("DISPLAY");
+  if (!display || !*display)
+  {
+    *error = "the vtk-* algorithms need an X display (Debian's VTK renders offscreen through "
+             "GLX): set DISPLAY or run under xvfb-run -a -s \"-screen 0 1280x1024x24\"";
+    return false;
+  }
+  vtkNew<vtkVolumeProperty> property;
+  property->SetColor(ctf);
+  property->SetScalarOpacity(pwf);
+  property->SetScalarOpacityUnitDistance(1.0);
+  property->SetInterpolationTypeToLinear();
+  property->ShadeOff();
+
+  vtkSmartPointer<vtkUnstructuredGridVolumeMapper> mapper;
+  if (o.Algorithm == "vtk-bunyk" || o.Algorithm == "vtk-bunyk-linear")
+  {
+    vtkNew<vtkUnstructuredGridVolumeRayCastMapper> rc;
+    rc->AutoAdjustSampleDistancesOff();
+    rc->SetImageSampleDistance(1.0);
+    rc->SetMinimumImageSampleDistance(1.0);
+    rc->SetMaximumImageSampleDistance(1.0);
+    if (o.Threads > 0)
+    {
+      rc->SetNumberOfThreads(o.Threads);
+    }
+    if (o.Algorithm == "vtk-bunyk-linear")
+    {
+      vtkNew<vtkUnstructuredGridLinearRayIntegrator> linear;
+      rc->SetRayIntegrator(linear);
+    }
+    mapper = rc;
+  }
+  else if (o.Algorithm == "vtk-zsweep")
+  {
+    vtkNew<vtkUnstructuredGridVolumeZSweepMapper> zs;
+    zs->AutoAdjustSampleDistancesOff();
+    zs->SetImageSampleDistance(1.0);
+    zs->SetMinimumImageSampleDistance(1.0);
+    zs->SetMaximumImageSampleDistance(1.0);
+    mapper = zs;
+  }
+  else
+  {
+    mapper = vtkSmartPointer<vtkProjectedTetrahedraMapper>::New();
+  }
+  mapper->SetInputData(grid);
+  mapper->SelectScalarArray(scalars.Name.c_str());
+  if (scalars.CellData)
+  {
+    mapper->SetScalarModeToUseCellFieldData();
+  }
+  else
+  {
+    mapper->SetScalarModeToUsePointFieldData();
+  }
+
+  vtkNew<vtkVolume> volume;
+  volume->SetMapper(mapper);
+  volume->SetProperty(property);
+
+  vtkNew<vtkRenderer> ren;
+  ren->SetBackground(0, 0, 0);
+  ren->SetBackgroundAlpha(0.0);
+  ren->AddVolume(volume);
+  vtkNew<vtkCamera> vcam;
+  SetVTKCamera(camera, center, o.Perspective, vcam);
+  ren->SetActiveCamera(vcam);
+  ren->ResetCameraClippingRange();
+
+  vtkNew<vtkRenderWindow> win;
+  win->SetOffScreenRendering(1);
+  win->SetAlphaBitPlanes(1);
+  win->SetMultiSamples(0);
+  win->SetSize(o.Width, o.Height);
+  win->AddRenderer(ren);
+
+  for (int r = 0; r < o.Repeat; ++r)
+  {
+    const auto t0 = Clock::now();
+    win->Render();
+    win->WaitForCompletion();
+    result.Times.push_back(Seconds(t0, Clock::now()));
+    if (r == 0)
+    {
+      auto* pt = vtkProjectedTetrahedraMapper::SafeDownCast(mapper);
+      if (pt && !pt->IsSupported(win))
+      {
+        *error = "vtkProjectedTetrahedraMapper is not supported by this OpenGL context";
+        return false;
+      }
+    }
+  }
+
+  vtkNew<vtkWindowToImageFilter> grab;
+  grab->SetInput(win);
+  grab->SetInputBufferTypeToRGBA();
+  grab->ReadFrontBufferOff();
+  grab->ShouldRerenderOff();
+  grab->Update();
+  vtkImageData* img = grab->GetOutput();
+  int dims[3];
+  img->GetDimensions(dims);
+  auto* bytes = vtkUnsignedCharArray::SafeDownCast(img->GetPointData()->GetScalars());
+  if (!bytes || dims[0] != o.Width || dims[1] != o.Height || bytes->GetNumberOfComponents() != 4)
+  {
+    *error = "could not read back the RGBA framebuffer";
+    return false;
+  }
+  // The framebuffer holds VTK's premultiplied RGBA8 (blended with ONE, ONE_MINUS_SRC_ALPHA over
+  // a transparent black background), bottom row first like the core's image.
+  const size_t n = static_cast<size_t>(o.Width) * o.Height;
+  result.RGBA.resize(4 * n);
+  const unsigned char* src = bytes->GetPointer(0);
+  for (size_t k = 0; k < 4 * n; ++k)
+  {
+    result.RGBA[k] = src[k] / 255.0f;
+  }
+  for (size_t p = 0; p < n; ++p)
+  {
+    result.CoveredPixels += src[4 * p + 3] > 0 ? 1 : 0;
+  }
+  result.AlgorithmUsed = o.Algorithm;
+  return true;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Statistics
+
+std::string JsonString(const std::string& s)
+{
+  std::string out = "\"";
+  for (const char c : s)
+  {
+    if (c == '"' || c == '\\')
+    {
+      out += '\\';
+      out += c;
+    }
+    else if (static_cast<unsigned char>(c) < 0x20)
+    {
+      char buf[8];
+      std::snprintf(buf, sizeof(buf), "\\u%04x", c);
+      out += buf;
+    }
+    else
+    {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+std::string JsonNumber(double v)
+{
+  if (!std::isfinite(v))
+  {
+    return "null";
+  }
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.17g", v);
+  return buf;
+}
+
+std::string JsonNumbers(const std::vector<double>& v)
+{
+  std::string s = "[";
+  for (size_t i = 0; i < v.size(); ++i)
+  {
+    s += (i ? ", " : "") + JsonNumber(v[i]);
+  }
+  return s + "]";
+}
+
+struct Summary
+{
+  double Median = 0, Min = 0, Max = 0;
+};
+
+Summary Summarize(std::vector<double> t)
+{
+  Summary s;
+  if (t.empty())
+  {
+    return s;
+  }
+  std::sort(t.begin(), t.end());
+  const size_t n = t.size();
+  s.Median = n % 2 ? t[n / 2] : 0.5 * (t[n / 2 - 1] + t[n / 2]);
+  s.Min = t.front();
+  s.Max = t.back();
+  return s;
+}
+
+bool WriteStats(const std::string& path, const Options& o, const ScalarField& scalars,
+  const tetspan::Mesh& mesh, const double worldBounds[6], const std::string& tfDescription,
+  const tetspan::TransferFunction& tf, double loadSeconds, double meshSeconds,
+  const RunResult& r, std::string* error)
+{
+  const Summary s = Summarize(r.Times);
+  const tetspan::RenderStatistics& st = r.Stats;
+  std::ostringstream j;
+  j << "{\n";
+  j << "  \"tool\": \"tetspan-render\",\n";
+  j << "  \"renderer\": " << JsonString(o.IsVTK() ? "vtk" : "tetspan") << ",\n";
+  j << "  \"algorithm\": " << JsonString(o.Algorithm) << ",\n";
+  j << "  \"algorithm_used\": " << JsonString(r.AlgorithmUsed) << ",\n";
+  j << "  \"sampling\": " << JsonString(o.IsVTK() ? "n/a" : o.SamplingText) << ",\n";
+  j << "  \"sample_distance\": " << JsonNumber(o.SampleDistance) << ",\n";
+  j << "  \"ert\": " << JsonNumber(o.Ert) << ",\n";
+  j << "  \"opacity_scale\": " << JsonNumber(o.OpacityScale) << ",\n";
+  j << "  \"threads_requested\": " << o.Threads << ",\n";
+  j << "  \"vtk_pixel_convention\": " << (o.VTKPixelConvention ? "true" : "false") << ",\n";
+  j << "  \"input\": {";
+  if (!o.Input.empty())
+  {
+    j << "\"file\": " << JsonString(o.Input);
+  }
+  else
+  {
+    j << "\"xyz\": " << JsonString(o.Xyz) << ", \"q\": " << JsonString(o.Q)
+      << ", \"iblanking\": " << (o.IBlanking ? "true" : "false")
+      << ", \"tetrahedra\": " << o.Tetrahedra;
+  }
+  j << "},\n";
+  j << "  \"scalar\": {\"name\": " << JsonString(scalars.Name)
+    << ", \"association\": " << JsonString(scalars.CellData ? "cell" : "point")
+    << ", \"range\": [" << JsonNumber(scalars.Range[0]) << ", " << JsonNumber(scalars.Range[1])
+    << "]},\n";
+  j << "  \"transfer_function\": {\"source\": " << JsonString(tfDescription)
+    << ", \"nodes\": " << tf.GetNodes().size() << ", \"max_tau\": " << JsonNumber(tf.GetMaxTau())
+    << "},\n";
+  j << "  \"mesh\": {\"N\": " << mesh.NumPoints << ", \"C\": " << mesh.NumTets
+    << ", \"boundary_faces\": " << mesh.BoundaryFaces.size()
+    << ", \"flipped_tets\": " << mesh.FlippedTets
+    << ", \"degenerate_tets\": " << mesh.DegenerateTets
+    << ", \"non_manifold_faces\": " << mesh.NonManifoldFaces
+    << ", \"core_bytes\": " << mesh.CoreBytes() << ", \"bounds\": [";
+  for (int k = 0; k < 6; ++k)
+  {
+    j << (k ? ", " : "") << JsonNumber(worldBounds[k]);
+  }
+  j << "]},\n";
+  j << "  \"image\": {\"width\": " << o.Width << ", \"height\": " << o.Height
+    << ", \"covered_pixels\": " << r.CoveredPixels << "},\n";
+  j << "  \"view\": [" << JsonNumber(o.View[0]) << ", " << JsonNumber(o.View[1]) << ", "
+    << JsonNumber(o.View[2]) << "],\n";
+  j << "  \"perspective\": " << JsonNumber(o.Perspective) << ",\n";
+  j << "  \"load_seconds\": " << JsonNumber(loadSeconds) << ",\n";
+  j << "  \"mesh_build_seconds\": " << JsonNumber(meshSeconds) << ",\n";
+  j << "  \"repeat\": " << o.Repeat << ",\n";
+  j << "  \"times\": " << JsonNumbers(r.Times) << ",\n";
+  j << "  \"median\": " << JsonNumber(s.Median) << ",\n";
+  j << "  \"min\": " << JsonNumber(s.Min) << ",\n";
+  j << "  \"max\": " << JsonNumber(s.Max) << ",\n";
+  if (r.HaveStats)
+  {
+    j << "  \"statistics\": {\n";
+    j << "    \"AlgorithmUsed\": " << JsonString(st.AlgorithmUsed) << ",\n";
+    j << "    \"TimeTotal\": " << JsonNumber(st.TimeTotal) << ",\n";
+    j << "    \"TimeProjection\": " << JsonNumber(st.TimeProjection) << ",\n";
+    j << "    \"TimeRayGeneration\": " << JsonNumber(st.TimeRayGeneration) << ",\n";
+    j << "    \"TimeWalk\": " << JsonNumber(st.TimeWalk) << ",\n";
+    j << "    \"TimeIntersection\": " << JsonNumber(st.TimeIntersection) << ",\n";
+    j << "    \"TimeSampling\": " << JsonNumber(st.TimeSampling) << ",\n";
+    j << "    \"Pixels\": " << st.Pixels << ",\n";
+    j << "    \"RaySegments\": " << st.RaySegments << ",\n";
+    j << "    \"Intersections\": " << st.Intersections << ",\n";
+    j << "    \"EdgeTests\": " << st.EdgeTests << ",\n";
+    j << "    \"Samples\": " << st.Samples << ",\n";
+    j << "    \"CellsTouched\": " << st.CellsTouched << ",\n";
+    j << "    \"TerminatedRays\": " << st.TerminatedRays << ",\n";
+    j << "    \"DepthClippedRays\": " << st.DepthClippedRays << ",\n";
+    j << "    \"SkippedOverlaps\": " << st.SkippedOverlaps << ",\n";
+    j << "    \"WalkFailures\": " << st.WalkFailures << ",\n";
+    j << "    \"FrontBoundaryFaces\": " << st.FrontBoundaryFaces << ",\n";
+    j << "    \"CoreBytes\": " << st.CoreBytes << ",\n";
+    j << "    \"FrameBytes\": " << st.FrameBytes << ",\n";
+    j << "    \"ScreenBytes\": " << st.ScreenBytes << ",\n";
+    j << "    \"Threads\": " << st.Threads << ",\n";
+    j << "    \"Aborted\": " << (st.Aborted ? "true" : "false") << "\n";
+    j << "  }\n";
+  }
+  else
+  {
+    j << "  \"statistics\": null\n";
+  }
+  j << "}\n";
+  std::ofstream out(path);
+  out << j.str();
+  out.close();
+  if (!out)
+  {
+    *error = "cannot write " + path;
+    return false;
+  }
+  return true;
+}
+}
+
+int main(int argc, char* argv[])
+{
+  Options o;
+  const int parsed = ParseArguments(argc, argv, o);
+  if (parsed != 0)
+  {
+    return parsed < 0 ? 0 : parsed;
+  }
+  std::string error;
+  auto die = [&](const std::string& why) {
+    std::fprintf(stderr, "tetspan-render: %s\n", why.c_str());
+    return 1;
+  };
+
+  const auto tLoad = Clock::now();
+  vtkSmartPointer<vtkUnstructuredGrid> grid = LoadGrid(o, &error);
+  if (!grid)
+  {
+    return die(error);
+  }
+  ScalarField scalars;
+  if (!SelectScalars(grid, o.Scalar, scalars, &error))
+  {
+    return die(error);
+  }
+  const auto tMesh = Clock::now();
+  std::shared_ptr<tetspan::Mesh> mesh = tetspan::bridge::BuildMesh(grid, o.Threads, &error);
+  if (!mesh)
+  {
+    return die(error);
+  }
+  const auto tReady = Clock::now();
+
+  double worldBounds[6];
+  for (int k = 0; k < 3; ++k)
+  {
+    worldBounds[2 * k] = mesh->Bounds[2 * k] + mesh->Origin[k];
+    worldBounds[2 * k + 1] = mesh->Bounds[2 * k + 1] + mesh->Origin[k];
+  }
+  const double center[3] = { 0.5 * (worldBounds[0] + worldBounds[1]),
+    0.5 * (worldBounds[2] + worldBounds[3]), 0.5 * (worldBounds[4] + worldBounds[5]) };
+  const double diagonal = std::sqrt(std::pow(worldBounds[1] - worldBounds[0], 2) +
+    std::pow(worldBounds[3] - worldBounds[2], 2) + std::pow(worldBounds[5] - worldBounds[4], 2));
+
+  vtkNew<vtkColorTransferFunction> ctf;
+  vtkNew<vtkPiecewiseFunction> pwf;
+  std::string tfDescription;
+  if (!BuildTransferFunctions(o, scalars.Range, diagonal, ctf, pwf, tfDescription, &error))
+  {
+    return die(error);
+  }
+  tetspan::TransferFunction tf;
+  tetspan::bridge::BuildTransferFunction(ctf, nullptr, pwf, 1.0, tf);
+
+  tetspan::Camera camera = tetspan::Camera::Orbit(worldBounds, o.View[0], o.View[1], o.View[2],
+    o.Width, o.Height, o.Perspective);
+  RunResult result;
+  bool ok;
+  if (o.IsVTK())
+  {
+    ok = RenderWithVTK(o, grid, scalars, ctf, pwf, camera, center, result, &error);
+  }
+  else
+  {
+    if (o.VTKPixelConvention)
+    {
+      // Ray i through x = i, where VTK's ray caster and ZSweep put it.
+      camera.Cx += 0.5;
+      camera.Cy += 0.5;
+    }
+    ok = RenderWithCore(o, mesh, scalars, tf, camera, result, &error);
+  }
+  if (!ok)
+  {
+    return die(error);
+  }
+
+  const Summary s = Summarize(result.Times);
+  if (o.IsVTK())
+  {
+    std::printf("%s %dx%d: median %.4f s (min %.4f, max %.4f, %d repeats); covered pixels %lld; "
+                "N=%lld C=%lld\n",
+      o.Algorithm.c_str(), o.Width, o.Height, s.Median, s.Min, s.Max, o.Repeat,
+      static_cast<long long>(result.CoveredPixels), static_cast<long long>(mesh->NumPoints),
+      static_cast<long long>(mesh->NumTets));
+  }
+  else
+  {
+    const tetspan::RenderStatistics& st = result.Stats;
+    std::printf("%s (%s) %s %dx%d: median %.4f s (min %.4f, max %.4f, %d repeats, %d threads); "
+                "P=%lld R=%lld I=%lld; N=%lld C=%lld\n",
+      o.Algorithm.c_str(), st.AlgorithmUsed.c_str(), o.SamplingText.c_str(), o.Width, o.Height,
+      s.Median, s.Min, s.Max, o.Repeat, st.Threads, static_cast<long long>(st.Pixels),
+      static_cast<long long>(st.RaySegments), static_cast<long long>(st.Intersections),
+      static_cast<long long>(mesh->NumPoints), static_cast<long long>(mesh->NumTets));
+  }
+
+  if (!o.Out.empty() &&
+    !tetspan::tools::WriteImage(o.Out, o.Width, o.Height, result.RGBA.data(), &error))
+  {
+    return die(error);
+  }
+  if (!o.Stats.empty() &&
+    !WriteStats(o.Stats, o, scalars, *mesh, worldBounds, tfDescription, tf,
+      Seconds(tLoad, tMesh), Seconds(tMesh, tReady), result, &error))
+  {
+    return die(error);
+  }
+  return 0;
+}

@@ -1,0 +1,78 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// vtkTetSpanVolumeMapper in Exact mode against vtkUnstructuredGridVolumeRayCastMapper with
+// vtkUnstructuredGridLinearRayIntegrator (VTK's exact integrator), same property, same camera,
+// same window: the framebuffers must agree to PSNR >= 40 dB, on black (premultiplied colour) and
+// on white (which brings in alpha). The transfer function's opacity nodes are colour nodes, so
+// VTK's integrator (which splits only at colour nodes) is exact as well. Both mappers cast rays
+// through pixel corners (VTKPixelConvention, VTK's convention) and draw with the same helper.
+#include "TetSpanRenderTestScenes.h"
+#include "TetSpanTestUtilities.h"
+#include "vtkTetSpanVolumeMapper.h"
+
+#include "vtkImageData.h"
+#include "vtkNew.h"
+#include "vtkRenderWindow.h"
+#include "vtkRenderer.h"
+#include "vtkUnstructuredGrid.h"
+#include "vtkUnstructuredGridLinearRayIntegrator.h"
+#include "vtkUnstructuredGridVolumeRayCastMapper.h"
+#include "vtkVolume.h"
+#include "vtkVolumeProperty.h"
+
+#include <cstdio>
+
+using namespace tetspan_testing;
+
+int TestTetSpanVolumeMapperVTKAgreement(int argc, char* argv[])
+{
+  const char* datasets[] = { "spx", "bluntfin" };
+  const double views[2][3] = { { 0, 0, 0 }, { 45, 45, 45 } };
+  for (const char* name : datasets)
+  {
+    double range[2];
+    auto grid = LoadTetDataset(argc, argv, name, range);
+    TETSPAN_CHECK(grid != nullptr);
+    if (!grid)
+    {
+      continue;
+    }
+    auto property = MakeTestProperty(range, grid->GetLength());
+    vtkNew<vtkTetSpanVolumeMapper> tetspan;
+    tetspan->SetInputData(grid);
+    tetspan->SetSamplingModeToExact();
+    vtkNew<vtkUnstructuredGridVolumeRayCastMapper> bunyk;
+    bunyk->SetInputData(grid);
+    bunyk->AutoAdjustSampleDistancesOff();
+    bunyk->SetImageSampleDistance(1.0);
+    vtkNew<vtkUnstructuredGridLinearRayIntegrator> linear;
+    bunyk->SetRayIntegrator(linear);
+    vtkNew<vtkVolume> volume;
+    volume->SetProperty(property);
+    vtkNew<vtkRenderer> ren;
+    ren->AddVolume(volume);
+    vtkNew<vtkRenderWindow> win;
+    win->SetOffScreenRendering(1);
+    win->SetSize(300, 300);
+    win->AddRenderer(ren);
+    for (const auto& v : views)
+    {
+      SetThesisCamera(ren, grid->GetBounds(), v[0], v[1], v[2]);
+      for (int white = 0; white < 2; ++white)
+      {
+        ren->SetBackground(white, white, white);
+        volume->SetMapper(tetspan);
+        auto a = Grab(win);
+        volume->SetMapper(bunyk);
+        auto b = Grab(win);
+        const ImageDifference d = CompareImages(a, b, 3);
+        std::printf("%s view (%g,%g,%g) %s background: PSNR %.2f dB, RMSE %.5f, max %.3f, "
+                    "TetSpan %.3f s\n",
+          name, v[0], v[1], v[2], white ? "white" : "black", d.PSNR, d.RMSE, d.MaxAbs,
+          tetspan->GetLastRenderTime());
+        TETSPAN_CHECK(d.PSNR >= 40.0);
+        TETSPAN_CHECK(tetspan->GetLastNumberOfIntersections() > 0);
+      }
+    }
+  }
+  return TestResult("TestTetSpanVolumeMapperVTKAgreement");
+}

@@ -1,0 +1,51 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file TetSpanRenderTestScenes.h
+ * @brief Scenes shared by the renderer tests: the datasets as tetrahedral grids with a scalar,
+ * a transfer function whose opacity nodes are colour nodes (so that VTK's linear integrator,
+ * which only splits at colour nodes, is exact too), cameras in the thesis's views, and image
+ * comparison of two renders.
+ */
+#ifndef TetSpanRenderTestScenes_h
+#define TetSpanRenderTestScenes_h
+
+#include "vtkSmartPointer.h"
+
+#include <string>
+
+class vtkImageData;
+class vtkRenderer;
+class vtkRenderWindow;
+class vtkUnstructuredGrid;
+class vtkVolumeProperty;
+
+namespace tetspan_testing
+{
+
+/// "bluntfin", "combustor", "loxpost" (Plot3D, density, 5-tet split) or "spx", "post".
+vtkSmartPointer<vtkUnstructuredGrid> LoadTetDataset(
+  int argc, char* argv[], const std::string& name, double range[2]);
+
+/// Blue-white-red colour ramp and a piecewise opacity with nodes at the colour nodes; the
+/// attenuation is scaled so that a ray through the whole mesh has an optical depth ~ depthScale.
+vtkSmartPointer<vtkVolumeProperty> MakeTestProperty(
+  const double range[2], double meshLength, double depthScale = 8.0);
+
+/// Parallel camera in the thesis's view (theta, phi, omega) around the grid's bounds.
+void SetThesisCamera(vtkRenderer* ren, const double bounds[6], double theta, double phi,
+  double omega, bool perspective = false);
+
+/// Grabs the RGBA framebuffer of the window (rendering first).
+vtkSmartPointer<vtkImageData> Grab(vtkRenderWindow* win);
+
+struct ImageDifference
+{
+  double RMSE = 0;    ///< over normalized channels
+  double PSNR = 0;    ///< dB, peak 1
+  double MaxAbs = 0;  ///< normalized
+};
+ImageDifference CompareImages(vtkImageData* a, vtkImageData* b, int components = 3);
+
+} // namespace tetspan_testing
+
+#endif
