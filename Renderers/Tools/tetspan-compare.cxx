@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -27,15 +28,20 @@ void Usage(FILE* f)
     "Exit status 2 on bad usage, unreadable files or images of different sizes.\n");
 }
 
-// JSON has no infinity; %.17g keeps doubles exact.
+// JSON has no infinity: null.
 std::string JsonNumber(double v)
 {
   if (!std::isfinite(v))
   {
     return "null";
   }
+  // Shortest of %.15g / %.17g that reads back as the same double.
   char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.17g", v);
+  std::snprintf(buf, sizeof(buf), "%.15g", v);
+  if (std::strtod(buf, nullptr) != v)
+  {
+    std::snprintf(buf, sizeof(buf), "%.17g", v);
+  }
   return buf;
 }
 

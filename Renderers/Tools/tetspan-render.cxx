@@ -47,6 +47,7 @@
 #include <OpenImageIO/oiioversion.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -69,7 +70,7 @@ double Seconds(Clock::time_point a, Clock::time_point b)
 }
 
 /// Attenuation of the default (and preset) transfer function: tau = S * Gain * opacity / D.
-constexpr double DefaultOpacityGain = 4.0;
+constexpr double DefaultOpacityGain = 40.0;
 
 void Usage(FILE* f)
 {
@@ -595,7 +596,8 @@ bool SelectScalars(vtkUnstructuredGrid* grid, const std::string& requested, Scal
     vtkNew<vtkDoubleArray> magnitude;
     out.Name += "_Magnitude";
     magnitude->SetName(out.Name.c_str());
-    magnitude->SetArray(out.Values.data(), n, 1);
+    magnitude->SetNumberOfTuples(n);
+    std::copy(out.Values.begin(), out.Values.end(), magnitude->GetPointer(0));
     auto* data = cell ? static_cast<vtkDataSetAttributes*>(grid->GetCellData())
                       : static_cast<vtkDataSetAttributes*>(grid->GetPointData());
     data->AddArray(magnitude);
@@ -1025,8 +1027,13 @@ std::string JsonNumber(double v)
   {
     return "null";
   }
+  // Shortest of %.15g / %.17g that reads back as the same double.
   char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.17g", v);
+  std::snprintf(buf, sizeof(buf), "%.15g", v);
+  if (std::strtod(buf, nullptr) != v)
+  {
+    std::snprintf(buf, sizeof(buf), "%.17g", v);
+  }
   return buf;
 }
 

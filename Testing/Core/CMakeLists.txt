@@ -1,7 +1,8 @@
 # Each TestCore<Thing>.cxx is its own executable returning 0 on success.
 set(core_tests
   TestCoreTopology
-  TestCoreKoyamadaOracle)
+  TestCoreKoyamadaOracle
+  TestCoreRendererCases)
 
 foreach (test IN LISTS core_tests)
   add_executable(${test} ${test}.cxx)
