@@ -13,3 +13,11 @@ foreach (t IN LISTS pv_tests)
             --temp "${TETSPAN_TEST_OUTPUT_DIR}" --baseline "${TETSPAN_BASELINE_DIR}")
   set_tests_properties(${t} PROPERTIES LABELS "python")
 endforeach ()
+
+# The plain-VTK Python example, with Debian's python3 (which has ParaView's vtkmodules).
+add_test(NAME TestPythonVolumeMapper
+  COMMAND /usr/bin/python3 "${CMAKE_CURRENT_SOURCE_DIR}/TestPythonVolumeMapper.py"
+          "${PROJECT_SOURCE_DIR}/Examples/Python/tetspan_vtk_render.py"
+          "${TETSPAN_TEST_OUTPUT_DIR}/TestPythonVolumeMapper.png")
+set_tests_properties(TestPythonVolumeMapper PROPERTIES LABELS "python"
+  ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/python3/site-packages")
