@@ -44,8 +44,7 @@ struct BandContext
   const Mesh& M;
   const Frame& F;
   const Camera& C;
-  const double* PointScalars; ///< null when scalars are per cell
-  const double* CellScalars;  ///< null when scalars are per point
+  const double* CellScalars; ///< null when scalars are per point (then in the frame's vertices)
   const SegmentIntegrator& Integrator;
   double TerminationAlpha; ///< > 1 when early ray termination is off
   const float* MaxDepth;   ///< per image pixel, or null

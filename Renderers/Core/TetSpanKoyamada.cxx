@@ -93,10 +93,8 @@ inline int SlotOf(int fin, int x)
 void RenderBandKoyamada(const BandContext& ctx, const BandScreen& screen, WalkCounters& counters)
 {
   const Mesh& mesh = ctx.M;
-  const int32_t* tets = mesh.Tets.data();
-  const int32_t* neighbors = mesh.Neighbors.data();
-  const uint8_t* neighborFaces = mesh.NeighborFaces.data();
-  const int64_t* fxy = ctx.F.FixedXY.data();
+  const CellRecord* cells = mesh.Cells.data();
+  const ProjectedVertex* pv = ctx.F.Vertices.data();
   const double inf = std::numeric_limits<double>::infinity();
   WalkCounters cnt;
 
@@ -146,7 +144,7 @@ void RenderBandKoyamada(const BandContext& ctx, const BandScreen& screen, WalkCo
             ctx.Touched[cell] = 1;
           }
           const uint64_t t0 = ctx.Dissect ? TETSPAN_TICKS() : 0;
-          const int32_t* tv = &tets[4 * cell];
+          const int32_t* tv = cells[cell].Vertex;
           const int32_t apex = tv[fin];
           const ExitCandidates& cand = Exits.ByEntry[fin];
           int sigma[3] = { 2, 2, 2 }; // 2 = not evaluated yet
@@ -160,7 +158,7 @@ void RenderBandKoyamada(const BandContext& ctx, const BandScreen& screen, WalkCo
               int& sg = sigma[SlotOf(fin, x)];
               if (sg == 2)
               {
-                sg = EdgeSign(fxy, apex, tv[x], px, py);
+                sg = EdgeSign(pv, apex, tv[x], px, py);
                 ++cnt.EdgeTests;
               }
               ok = sg == cand.Required[c][m];
@@ -178,8 +176,7 @@ void RenderBandKoyamada(const BandContext& ctx, const BandScreen& screen, WalkCo
           }
           const int* fv = TetFaceVertices[exitFace];
           double z1, s1;
-          if (!InterpolateOnFace(ctx.F, ctx.PointScalars, tv[fv[0]], tv[fv[1]], tv[fv[2]], pxd,
-                pyd, z1, s1))
+          if (!InterpolateOnFace(ctx.F, tv[fv[0]], tv[fv[1]], tv[fv[2]], pxd, pyd, z1, s1))
           {
             z1 = z0;
             s1 = s0;
@@ -226,14 +223,14 @@ void RenderBandKoyamada(const BandContext& ctx, const BandScreen& screen, WalkCo
             rayDone = true;
             break;
           }
-          const int32_t next = neighbors[4 * cell + exitFace];
+          const int32_t next = cells[cell].Next[exitFace];
           if (next < 0)
           {
             lastExit = z1;
             break;
           }
-          fin = neighborFaces[4 * cell + exitFace];
-          cell = next;
+          fin = next & 3;
+          cell = next >> 2;
           z0 = z1;
           s0 = s1;
         }

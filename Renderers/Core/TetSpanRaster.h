@@ -28,13 +28,13 @@ using WideInt = __int128;
 
 /// Sign (+1 / -1, or 0 for a projected edge of zero length) of the directed edge u->v at the
 /// fixed-point pixel centre (px, py).
-inline int EdgeSign(const int64_t* fixedXY, int32_t u, int32_t v, int64_t px, int64_t py)
+inline int EdgeSign(const ProjectedVertex* pv, int32_t u, int32_t v, int64_t px, int64_t py)
 {
   const bool flip = u > v;
-  const int32_t a = flip ? v : u;
-  const int32_t b = flip ? u : v;
-  const int64_t xa = fixedXY[2 * a], ya = fixedXY[2 * a + 1];
-  const int64_t dx = fixedXY[2 * b] - xa, dy = fixedXY[2 * b + 1] - ya;
+  const ProjectedVertex& a = pv[flip ? v : u];
+  const ProjectedVertex& b = pv[flip ? u : v];
+  const int64_t xa = a.FX, ya = a.FY;
+  const int64_t dx = b.FX - xa, dy = b.FY - ya;
   const WideInt e = WideInt(dx) * (py - ya) - WideInt(dy) * (px - xa);
   int s;
   if (e != 0)
@@ -57,48 +57,48 @@ inline int EdgeSign(const int64_t* fixedXY, int32_t u, int32_t v, int64_t px, in
 }
 
 /// Edge function of u->v at the double pixel centre (px, py), for interpolation weights.
-inline double EdgeValue(const double* xy, int32_t u, int32_t v, double px, double py)
+inline double EdgeValue(const ProjectedVertex* pv, int32_t u, int32_t v, double px, double py)
 {
   const bool flip = u > v;
-  const int32_t a = flip ? v : u;
-  const int32_t b = flip ? u : v;
-  const double xa = xy[2 * a], ya = xy[2 * a + 1];
-  const double e = (xy[2 * b] - xa) * (py - ya) - (xy[2 * b + 1] - ya) * (px - xa);
+  const ProjectedVertex& a = pv[flip ? v : u];
+  const ProjectedVertex& b = pv[flip ? u : v];
+  const double e = (b.X - a.X) * (py - a.Y) - (b.Y - a.Y) * (px - a.X);
   return flip ? -e : e;
 }
 
-/// Depth and scalar where the ray of pixel (px, py) crosses the plane of triangle (u, v, w),
-/// perspective-correct when the frame is perspective. Returns false for a degenerate triangle.
-inline bool InterpolateOnFace(const Frame& frame, const double* scalars, int32_t u, int32_t v,
-  int32_t w, double px, double py, double& depth, double& scalar)
+/// Depth and scalar (the vertices' Scalar) where the ray of pixel (px, py) crosses the plane of
+/// triangle (u, v, w), perspective-correct when the frame is perspective. Returns false for a
+/// degenerate triangle.
+inline bool InterpolateOnFace(const Frame& frame, int32_t u, int32_t v, int32_t w, double px,
+  double py, double& depth, double& scalar)
 {
-  const double* xy = frame.XY.data();
-  double eu = EdgeValue(xy, v, w, px, py);
-  double ev = EdgeValue(xy, w, u, px, py);
-  double ew = EdgeValue(xy, u, v, px, py);
+  const ProjectedVertex* pv = frame.Vertices.data();
+  double eu = EdgeValue(pv, v, w, px, py);
+  double ev = EdgeValue(pv, w, u, px, py);
+  double ew = EdgeValue(pv, u, v, px, py);
   const double sum = eu + ev + ew;
   if (sum == 0.0)
   {
     return false;
   }
+  const ProjectedVertex &a = pv[u], &b = pv[v], &c = pv[w];
   if (frame.Perspective)
   {
-    const double* inv = frame.InvDepth.data();
-    eu *= inv[u];
-    ev *= inv[v];
-    ew *= inv[w];
+    eu *= a.InvDepth;
+    ev *= b.InvDepth;
+    ew *= c.InvDepth;
     const double q = eu + ev + ew;
     if (q == 0.0)
     {
       return false;
     }
     depth = sum / q;
-    scalar = scalars ? (eu * scalars[u] + ev * scalars[v] + ew * scalars[w]) / q : 0.0;
+    scalar = (eu * a.Scalar + ev * b.Scalar + ew * c.Scalar) / q;
     return true;
   }
-  const double* d = frame.Depth.data();
-  depth = (eu * d[u] + ev * d[v] + ew * d[w]) / sum;
-  scalar = scalars ? (eu * scalars[u] + ev * scalars[v] + ew * scalars[w]) / sum : 0.0;
+  const double inv = 1.0 / sum;
+  depth = (eu * a.Depth + ev * b.Depth + ew * c.Depth) * inv;
+  scalar = (eu * a.Scalar + ev * b.Scalar + ew * c.Scalar) * inv;
   return true;
 }
 

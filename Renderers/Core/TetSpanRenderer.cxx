@@ -189,7 +189,7 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
   // View-dependent work: vertex projection.
   auto t0 = Clock::now();
   Frame& frame = this->CurrentFrame;
-  if (!frame.Project(*mesh, camera, *this->Pool))
+  if (!frame.Project(*mesh, camera, this->CellScalars ? nullptr : this->Scalars.data(), *this->Pool))
   {
     return fail(std::to_string(frame.VerticesOutsideGuardBand) +
       " mesh vertices lie behind the camera's near plane or far outside the view; a camera "
@@ -197,8 +197,7 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
   }
   auto t1 = Clock::now();
   stats.TimeProjection = Seconds(t0, t1);
-  stats.FrameBytes = static_cast<int64_t>(frame.FixedXY.size() * sizeof(int64_t) +
-    (frame.XY.size() + frame.Depth.size() + frame.InvDepth.size()) * sizeof(double));
+  stats.FrameBytes = static_cast<int64_t>(frame.Vertices.size() * sizeof(ProjectedVertex));
 
   Scratch& work = *this->Work;
   work.Bins.Build(*mesh, frame, camera, options.BandHeight);
@@ -214,7 +213,6 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
   const SegmentIntegrator integrator(tf, options.Sampling, options.SampleDistance);
   const double ert = options.EarlyRayTermination;
   const BandContext ctx{ *mesh, frame, camera,
-    this->CellScalars ? nullptr : this->Scalars.data(),
     this->CellScalars ? this->Scalars.data() : nullptr, integrator,
     (ert >= 1.0 || !(ert > 0.0)) ? 2.0 : ert, options.MaxDepth,
     options.CountTouchedCells ? work.Touched.data() : nullptr, options.Dissect, image };
@@ -229,7 +227,7 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
     }
     BandScreen& screen = work.Screens[thread];
     const auto a = Clock::now();
-    screen.Build(*mesh, frame, camera, work.Bins, static_cast<int>(band), ctx.PointScalars);
+    screen.Build(*mesh, frame, camera, work.Bins, static_cast<int>(band));
     const auto b = Clock::now();
     RenderBandKoyamada(ctx, screen, work.Counters[thread]);
     const auto c = Clock::now();

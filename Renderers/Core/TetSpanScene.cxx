@@ -14,8 +14,7 @@ namespace tetspan
 int64_t Mesh::CoreBytes() const
 {
   return static_cast<int64_t>(this->Points.size() * sizeof(double) +
-    this->Tets.size() * sizeof(int32_t) + this->Neighbors.size() * sizeof(int32_t) +
-    this->NeighborFaces.size() * sizeof(uint8_t) + this->BoundaryFaces.size() * sizeof(int32_t));
+    this->Cells.size() * sizeof(CellRecord) + this->BoundaryFaces.size() * sizeof(int32_t));
 }
 
 namespace
@@ -60,6 +59,7 @@ bool Mesh::Build(const double* worldPoints, int64_t numPoints, const int64_t* te
   {
     return fail("the mesh has no points or no tetrahedra");
   }
+  // Next[] packs 4 * cell + face into an int32.
   if (numPoints >= std::numeric_limits<int32_t>::max() ||
     numTets >= std::numeric_limits<int32_t>::max() / 4)
   {
@@ -103,7 +103,7 @@ bool Mesh::Build(const double* worldPoints, int64_t numPoints, const int64_t* te
   }
   // Tets: reject invalid ids; a tet touching a non-finite point is dropped from rendering by
   // collapsing it onto its first vertex (zero volume, never entered).
-  this->Tets.resize(4 * numTets);
+  std::vector<int32_t> tetIds(4 * numTets);
   int64_t nonFinite = 0;
   for (int64_t t = 0; t < numTets; ++t)
   {
@@ -116,7 +116,7 @@ bool Mesh::Build(const double* worldPoints, int64_t numPoints, const int64_t* te
         return fail("tetrahedron " + std::to_string(t) + " refers to point id " +
           std::to_string(id) + " outside [0, " + std::to_string(numPoints) + ")");
       }
-      this->Tets[4 * t + k] = static_cast<int32_t>(id);
+      tetIds[4 * t + k] = static_cast<int32_t>(id);
       const double* p = &worldPoints[3 * id];
       finite = finite && std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
     }
@@ -126,26 +126,26 @@ bool Mesh::Build(const double* worldPoints, int64_t numPoints, const int64_t* te
     }
   }
   const OrientationReport orient =
-    OrientTetsPositive(this->Points.data(), numPoints, this->Tets.data(), numTets);
+    OrientTetsPositive(this->Points.data(), numPoints, tetIds.data(), numTets);
   this->FlippedTets = orient.Flipped;
   this->DegenerateTets = orient.Degenerate + nonFinite;
 
-  this->Neighbors.resize(4 * numTets);
-  this->NeighborFaces.resize(4 * numTets);
+  std::vector<int32_t> nbIds(4 * numTets);
+  std::vector<uint8_t> nbFaces(4 * numTets);
   bool haveAdjacency = false;
   if (neighbors && neighborFaces && orient.Flipped == 0)
   {
     for (int64_t i = 0; i < 4 * numTets; ++i)
     {
-      this->Neighbors[i] = static_cast<int32_t>(neighbors[i] < 0 ? -1 : neighbors[i]);
-      this->NeighborFaces[i] = neighborFaces[i];
+      nbIds[i] = static_cast<int32_t>(neighbors[i] < 0 ? -1 : neighbors[i]);
+      nbFaces[i] = neighborFaces[i];
     }
-    haveAdjacency = NeighborsConsistent(this->Tets, this->Neighbors, this->NeighborFaces, numTets);
+    haveAdjacency = NeighborsConsistent(tetIds, nbIds, nbFaces, numTets);
   }
   if (!haveAdjacency)
   {
-    const AdjacencyReport adj = BuildTetAdjacency(this->Tets.data(), numTets, numPoints,
-      this->Neighbors.data(), this->NeighborFaces.data(), numThreads);
+    const AdjacencyReport adj = BuildTetAdjacency(
+      tetIds.data(), numTets, numPoints, nbIds.data(), nbFaces.data(), numThreads);
     this->NonManifoldFaces = adj.NonManifoldFaces;
   }
   // Tets with a non-finite point must never be walked into: make their faces boundary on both
@@ -158,7 +158,7 @@ bool Mesh::Build(const double* worldPoints, int64_t numPoints, const int64_t* te
     {
       for (int k = 0; k < 4; ++k)
       {
-        const double* p = &this->Points[3 * this->Tets[4 * t + k]];
+        const double* p = &this->Points[3 * tetIds[4 * t + k]];
         if (!(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2])))
         {
           bad[t] = 1;
@@ -168,26 +168,27 @@ bool Mesh::Build(const double* worldPoints, int64_t numPoints, const int64_t* te
       {
         for (int f = 0; f < 4; ++f)
         {
-          const int32_t n = this->Neighbors[4 * t + f];
+          const int32_t n = nbIds[4 * t + f];
           if (n >= 0)
           {
-            this->Neighbors[4 * n + this->NeighborFaces[4 * t + f]] = -1;
-            this->Neighbors[4 * t + f] = -1;
+            nbIds[4 * n + nbFaces[4 * t + f]] = -1;
+            nbIds[4 * t + f] = -1;
           }
         }
       }
     }
   }
+  this->Cells.resize(numTets);
   this->BoundaryFaces.clear();
   for (int64_t t = 0; t < numTets; ++t)
   {
-    if (!bad.empty() && bad[t])
-    {
-      continue;
-    }
+    CellRecord& cell = this->Cells[t];
     for (int f = 0; f < 4; ++f)
     {
-      if (this->Neighbors[4 * t + f] < 0)
+      cell.Vertex[f] = tetIds[4 * t + f];
+      const int32_t n = nbIds[4 * t + f];
+      cell.Next[f] = n < 0 ? -1 : 4 * n + nbFaces[4 * t + f];
+      if (n < 0 && (bad.empty() || !bad[t]))
       {
         this->BoundaryFaces.push_back(static_cast<int32_t>(4 * t + f));
       }
@@ -301,21 +302,12 @@ Camera Camera::Orbit(const double b[6], double theta, double phi, double omega, 
   return cam;
 }
 
-bool Frame::Project(const Mesh& mesh, const Camera& camera, ThreadPool& pool)
+bool Frame::Project(
+  const Mesh& mesh, const Camera& camera, const double* pointScalars, ThreadPool& pool)
 {
   const int64_t n = mesh.NumPoints;
-  this->FixedXY.resize(2 * n);
-  this->XY.resize(2 * n);
-  this->Depth.resize(n);
+  this->Vertices.resize(n);
   this->Perspective = camera.Perspective;
-  if (camera.Perspective)
-  {
-    this->InvDepth.resize(n);
-  }
-  else
-  {
-    this->InvDepth.clear();
-  }
   const double* m = camera.EyeFromWorld;
   // Fold the mesh origin into the translation: eye = R (p + o) + t = R p + (R o + t).
   double t[3];
@@ -339,6 +331,9 @@ bool Frame::Project(const Mesh& mesh, const Camera& camera, ThreadPool& pool)
       const double ye = m[4] * p[0] + m[5] * p[1] + m[6] * p[2] + t[1];
       const double ze = m[8] * p[0] + m[9] * p[1] + m[10] * p[2] + t[2];
       const double depth = -ze;
+      ProjectedVertex& pv = this->Vertices[i];
+      pv.InvDepth = 1.0;
+      pv.Scalar = pointScalars ? pointScalars[i] : 0.0;
       double x, y;
       // Non-finite points only belong to tets the mesh already excluded from rendering.
       const bool finitePoint = std::isfinite(xe) && std::isfinite(ye) && std::isfinite(ze);
@@ -347,7 +342,7 @@ bool Frame::Project(const Mesh& mesh, const Camera& camera, ThreadPool& pool)
       {
         ok = ok && depth > camera.NearDepth;
         const double inv = ok ? 1.0 / depth : 0.0;
-        this->InvDepth[i] = inv;
+        pv.InvDepth = inv;
         x = camera.Cx + camera.Fx * xe * inv;
         y = camera.Cy + camera.Fy * ye * inv;
       }
@@ -362,11 +357,11 @@ bool Frame::Project(const Mesh& mesh, const Camera& camera, ThreadPool& pool)
         outside[c] += finitePoint ? 1 : 0;
         x = y = 0.0;
       }
-      this->XY[2 * i] = x;
-      this->XY[2 * i + 1] = y;
-      this->FixedXY[2 * i] = static_cast<int64_t>(std::llround(x * SubPixel));
-      this->FixedXY[2 * i + 1] = static_cast<int64_t>(std::llround(y * SubPixel));
-      this->Depth[i] = depth;
+      pv.X = x;
+      pv.Y = y;
+      pv.FX = static_cast<int64_t>(std::llround(x * SubPixel));
+      pv.FY = static_cast<int64_t>(std::llround(y * SubPixel));
+      pv.Depth = depth;
       if (ok)
       {
         dmin[c] = std::min(dmin[c], depth);

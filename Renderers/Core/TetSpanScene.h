@@ -27,6 +27,15 @@ namespace tetspan
 
 class ThreadPool;
 
+/// One tet with its face neighbours, packed in 32 bytes so that a walk step touches one cache
+/// line: Vertex[i] are point ids, Next[i] = 4 * neighbour + (face in the neighbour) across face
+/// i (opposite vertex i), or -1 on the boundary.
+struct alignas(32) CellRecord
+{
+  int32_t Vertex[4];
+  int32_t Next[4];
+};
+
 /// Tetrahedral mesh with face adjacency (see TetSpanTopology.h for the conventions).
 struct Mesh
 {
@@ -35,9 +44,7 @@ struct Mesh
   std::vector<double> Points; ///< 3 * NumPoints, relative to Origin
   double Origin[3] = { 0, 0, 0 };
   double Bounds[6] = { 0, 0, 0, 0, 0, 0 }; ///< of Points (relative to Origin)
-  std::vector<int32_t> Tets;               ///< 4 * NumTets, positively oriented
-  std::vector<int32_t> Neighbors;          ///< 4 * NumTets, -1 on the boundary
-  std::vector<uint8_t> NeighborFaces;      ///< 4 * NumTets
+  std::vector<CellRecord> Cells;           ///< NumTets, positively oriented, with adjacency
   std::vector<int32_t> BoundaryFaces;      ///< tet * 4 + face for every boundary face
   int64_t FlippedTets = 0;
   int64_t DegenerateTets = 0;
@@ -88,7 +95,17 @@ struct Camera
     int width, int height, double perspectiveAngle = 0.0, double margin = 0.02);
 };
 
-/// Per-frame projection of the mesh vertices (structure of arrays).
+/// One projected vertex, one cache line: what a walk step reads of a vertex.
+struct alignas(64) ProjectedVertex
+{
+  int64_t FX, FY;  ///< snapped pixel coordinates * SubPixel
+  double X, Y;     ///< pixel coordinates
+  double Depth;    ///< along the view direction (world units)
+  double InvDepth; ///< 1 / Depth (perspective only)
+  double Scalar;   ///< point scalar (0 with cell scalars)
+};
+
+/// Per-frame projection of the mesh vertices.
 struct Frame
 {
   /// 1/2^18 pixel: snapping moves a vertex by at most 2e-6 pixel, far below image precision.
@@ -98,16 +115,14 @@ struct Frame
   /// functions (products of two differences) in 128-bit integers.
   static constexpr double GuardBandPixels = double(int64_t(1) << (60 - SubPixelBits));
 
-  std::vector<int64_t> FixedXY; ///< 2 per vertex, snapped pixel coordinates * SubPixel
-  std::vector<double> XY;       ///< 2 per vertex, pixel coordinates
-  std::vector<double> Depth;    ///< per vertex, depth along the view direction (world units)
-  std::vector<double> InvDepth; ///< per vertex, 1/depth (perspective only)
+  std::vector<ProjectedVertex> Vertices;
   bool Perspective = false;
   int64_t VerticesOutsideGuardBand = 0; ///< vertices behind the eye or too far off screen
   double DepthRange[2] = { 0, 0 };
 
-  /// Projects all vertices (threaded). Returns false if some vertex cannot be projected.
-  bool Project(const Mesh& mesh, const Camera& camera, ThreadPool& pool);
+  /// Projects all vertices (threaded) and attaches the point scalars (may be null). Returns false
+  /// if some vertex cannot be projected.
+  bool Project(const Mesh& mesh, const Camera& camera, const double* pointScalars, ThreadPool& pool);
 };
 
 } // namespace tetspan

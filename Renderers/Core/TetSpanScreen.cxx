@@ -13,7 +13,7 @@ namespace
 {
 inline void FaceVertices(const Mesh& mesh, int32_t face, int32_t out[3])
 {
-  const int32_t* tv = &mesh.Tets[4 * (face >> 2)];
+  const int32_t* tv = mesh.Cells[face >> 2].Vertex;
   const int* fv = TetFaceVertices[face & 3];
   out[0] = tv[fv[0]];
   out[1] = tv[fv[1]];
@@ -26,7 +26,7 @@ void FaceBins::Build(const Mesh& mesh, const Frame& frame, const Camera& camera,
   this->BandHeight = std::max(1, bandHeight);
   this->NumBands = (camera.Height + this->BandHeight - 1) / this->BandHeight;
   this->BandStart.assign(this->NumBands + 1, 0);
-  const int64_t* fxy = frame.FixedXY.data();
+  const ProjectedVertex* pv = frame.Vertices.data();
   const int64_t S = Frame::SubPixel;
   // Front faces and their band ranges (first pass counts, second pass fills).
   std::vector<int32_t> front;
@@ -37,9 +37,9 @@ void FaceBins::Build(const Mesh& mesh, const Frame& frame, const Camera& camera,
   {
     int32_t v[3];
     FaceVertices(mesh, face, v);
-    const int64_t ux = fxy[2 * v[0]], uy = fxy[2 * v[0] + 1];
-    const int64_t vx = fxy[2 * v[1]], vy = fxy[2 * v[1] + 1];
-    const int64_t wx = fxy[2 * v[2]], wy = fxy[2 * v[2] + 1];
+    const int64_t ux = pv[v[0]].FX, uy = pv[v[0]].FY;
+    const int64_t vx = pv[v[1]].FX, vy = pv[v[1]].FY;
+    const int64_t wx = pv[v[2]].FX, wy = pv[v[2]].FY;
     if (WideInt(vx - ux) * (wy - uy) - WideInt(vy - uy) * (wx - ux) <= 0)
     {
       continue;
@@ -80,27 +80,26 @@ void FaceBins::Build(const Mesh& mesh, const Frame& frame, const Camera& camera,
   }
 }
 
-void BandScreen::Build(const Mesh& mesh, const Frame& frame, const Camera& camera,
-  const FaceBins& bins, int band, const double* scalars)
+void BandScreen::Build(
+  const Mesh& mesh, const Frame& frame, const Camera& camera, const FaceBins& bins, int band)
 {
   this->Width = camera.Width;
   this->Y0 = band * bins.BandHeight;
   this->Y1 = std::min(camera.Height, this->Y0 + bins.BandHeight);
   const int numPixels = this->Width * (this->Y1 - this->Y0);
   this->Unsorted.clear();
-  const int64_t* fxy = frame.FixedXY.data();
+  const ProjectedVertex* pv = frame.Vertices.data();
   for (int32_t k = bins.BandStart[band]; k < bins.BandStart[band + 1]; ++k)
   {
     const int32_t face = bins.BandFaces[k];
     int32_t v[3];
     FaceVertices(mesh, face, v);
-    ScanConvertFrontTriangle(fxy, v[0], v[1], v[2], this->Width, this->Y0, this->Y1,
+    ScanConvertFrontTriangle(pv, v[0], v[1], v[2], this->Width, this->Y0, this->Y1,
       [&](int i, int j) {
         Fragment f;
         f.Face = face;
         f.Pixel = (j - this->Y0) * this->Width + i;
-        if (!InterpolateOnFace(frame, scalars, v[0], v[1], v[2], i + 0.5, j + 0.5, f.Depth,
-              f.Scalar))
+        if (!InterpolateOnFace(frame, v[0], v[1], v[2], i + 0.5, j + 0.5, f.Depth, f.Scalar))
         {
           return;
         }

@@ -49,9 +49,9 @@ struct FaceBins
 class BandScreen
 {
 public:
-  /// Scan-converts the band's faces. scalars may be null (cell scalars).
-  void Build(const Mesh& mesh, const Frame& frame, const Camera& camera, const FaceBins& bins,
-    int band, const double* scalars);
+  /// Scan-converts the band's faces.
+  void Build(
+    const Mesh& mesh, const Frame& frame, const Camera& camera, const FaceBins& bins, int band);
 
   int Y0 = 0, Y1 = 0, Width = 0;
   /// Fragments of pixel p (inside the band): Sorted[Start[p] .. Start[p+1]).
@@ -73,7 +73,7 @@ private:
 /// triangles cover nothing.
 template <typename Emit>
 void ScanConvertFrontTriangle(
-  const int64_t* fixedXY, int32_t u, int32_t v, int32_t w, int width, int y0, int y1, Emit emit);
+  const ProjectedVertex* pv, int32_t u, int32_t v, int32_t w, int width, int y0, int y1, Emit emit);
 
 } // namespace tetspan
 

@@ -18,13 +18,13 @@ struct DirectedEdge
   WideInt StepY; // change per pixel up
   bool TieInside;
 
-  void Setup(const int64_t* fixedXY, int32_t u, int32_t v, int64_t px, int64_t py)
+  void Setup(const ProjectedVertex* pv, int32_t u, int32_t v, int64_t px, int64_t py)
   {
     const bool flip = u > v;
-    const int32_t a = flip ? v : u;
-    const int32_t b = flip ? u : v;
-    const int64_t xa = fixedXY[2 * a], ya = fixedXY[2 * a + 1];
-    const int64_t dx = fixedXY[2 * b] - xa, dy = fixedXY[2 * b + 1] - ya;
+    const ProjectedVertex& a = pv[flip ? v : u];
+    const ProjectedVertex& b = pv[flip ? u : v];
+    const int64_t xa = a.FX, ya = a.FY;
+    const int64_t dx = b.FX - xa, dy = b.FY - ya;
     const int64_t sgn = flip ? -1 : 1;
     this->E = sgn * (WideInt(dx) * (py - ya) - WideInt(dy) * (px - xa));
     this->StepX = -sgn * WideInt(dy) * Frame::SubPixel;
@@ -38,11 +38,11 @@ struct DirectedEdge
 
 template <typename Emit>
 void ScanConvertFrontTriangle(
-  const int64_t* fixedXY, int32_t u, int32_t v, int32_t w, int width, int y0, int y1, Emit emit)
+  const ProjectedVertex* pv, int32_t u, int32_t v, int32_t w, int width, int y0, int y1, Emit emit)
 {
-  const int64_t ux = fixedXY[2 * u], uy = fixedXY[2 * u + 1];
-  const int64_t vx = fixedXY[2 * v], vy = fixedXY[2 * v + 1];
-  const int64_t wx = fixedXY[2 * w], wy = fixedXY[2 * w + 1];
+  const int64_t ux = pv[u].FX, uy = pv[u].FY;
+  const int64_t vx = pv[v].FX, vy = pv[v].FY;
+  const int64_t wx = pv[w].FX, wy = pv[w].FY;
   const WideInt area2 = WideInt(vx - ux) * (wy - uy) - WideInt(vy - uy) * (wx - ux);
   if (area2 <= 0)
   {
@@ -71,9 +71,9 @@ void ScanConvertFrontTriangle(
   detail::DirectedEdge e0, e1, e2;
   const int64_t px0 = PixelCenterFixed(static_cast<int>(i0));
   const int64_t py0 = PixelCenterFixed(static_cast<int>(j0));
-  e0.Setup(fixedXY, u, v, px0, py0);
-  e1.Setup(fixedXY, v, w, px0, py0);
-  e2.Setup(fixedXY, w, u, px0, py0);
+  e0.Setup(pv, u, v, px0, py0);
+  e1.Setup(pv, v, w, px0, py0);
+  e2.Setup(pv, w, u, px0, py0);
   WideInt r0 = e0.E, r1 = e1.E, r2 = e2.E;
   for (int64_t j = j0; j <= j1; ++j)
   {

@@ -1,0 +1,54 @@
+# Smoke tests of the command-line tools on the Blunt Fin at 64x64. The checks are done by
+# tetspan_tools_check.py (real assertions on exit status, statistics and image metrics).
+# vtk-bunyk opens an offscreen GLX window: scripts/run-tests.sh runs ctest under xvfb-run.
+set(python /usr/bin/python3)
+set(check "${CMAKE_CURRENT_SOURCE_DIR}/tetspan_tools_check.py")
+set(out "${TETSPAN_TEST_OUTPUT_DIR}")
+set(bluntfin
+  --xyz "${TETSPAN_DATA_DIR}/bluntfinxyz.bin" --q "${TETSPAN_DATA_DIR}/bluntfinq.bin"
+  --scalar Density --size 64x64 --view 0,0,0)
+
+add_test(NAME TetSpanToolsRenderMidPoint
+  COMMAND ${python} ${check} render "${out}/tools_bluntfin_midpoint.json" --min-intersections 1000
+    -- $<TARGET_FILE:tetspan-render> ${bluntfin} --algorithm koyamada --sampling midpoint
+    --repeat 2 --out "${out}/tools_bluntfin_midpoint.png"
+    --stats "${out}/tools_bluntfin_midpoint.json")
+add_test(NAME TetSpanToolsRenderExact
+  COMMAND ${python} ${check} render "${out}/tools_bluntfin_exact.json" --min-intersections 1000
+    -- $<TARGET_FILE:tetspan-render> ${bluntfin} --algorithm koyamada --sampling exact
+    --out "${out}/tools_bluntfin_exact.png" --stats "${out}/tools_bluntfin_exact.json")
+add_test(NAME TetSpanToolsRenderVTKBunyk
+  COMMAND ${python} ${check} render "${out}/tools_bluntfin_vtk_bunyk.json" --vtk
+    -- $<TARGET_FILE:tetspan-render> ${bluntfin} --algorithm vtk-bunyk
+    --out "${out}/tools_bluntfin_vtk_bunyk.png" --stats "${out}/tools_bluntfin_vtk_bunyk.json")
+# A 32x32 image for the size-mismatch check.
+add_test(NAME TetSpanToolsRenderSmall
+  COMMAND ${python} ${check} render "${out}/tools_bluntfin_32.json"
+    -- $<TARGET_FILE:tetspan-render> --xyz "${TETSPAN_DATA_DIR}/bluntfinxyz.bin"
+    --q "${TETSPAN_DATA_DIR}/bluntfinq.bin" --size 32x32 --sampling equidistant:0.05
+    --out "${out}/tools_bluntfin_32.png" --stats "${out}/tools_bluntfin_32.json")
+
+add_test(NAME TetSpanToolsCompareSelf
+  COMMAND ${python} ${check} compare-self $<TARGET_FILE:tetspan-compare>
+    "${out}/tools_bluntfin_midpoint.png")
+# MidPoint and Exact sampling of the same scene agree closely but not exactly.
+add_test(NAME TetSpanToolsCompareMidPointExact
+  COMMAND ${python} ${check} compare-close $<TARGET_FILE:tetspan-compare>
+    "${out}/tools_bluntfin_midpoint.png" "${out}/tools_bluntfin_exact.png" 40)
+add_test(NAME TetSpanToolsCompareSizeMismatch
+  COMMAND ${python} ${check} compare-size $<TARGET_FILE:tetspan-compare>
+    "${out}/tools_bluntfin_midpoint.png" "${out}/tools_bluntfin_32.png")
+
+set_tests_properties(TetSpanToolsRenderMidPoint PROPERTIES FIXTURES_SETUP TetSpanToolsMidPoint)
+set_tests_properties(TetSpanToolsRenderExact PROPERTIES FIXTURES_SETUP TetSpanToolsExact)
+set_tests_properties(TetSpanToolsRenderSmall PROPERTIES FIXTURES_SETUP TetSpanToolsSmall)
+set_tests_properties(TetSpanToolsCompareSelf PROPERTIES FIXTURES_REQUIRED TetSpanToolsMidPoint)
+set_tests_properties(TetSpanToolsCompareMidPointExact PROPERTIES
+  FIXTURES_REQUIRED "TetSpanToolsMidPoint;TetSpanToolsExact")
+set_tests_properties(TetSpanToolsCompareSizeMismatch PROPERTIES
+  FIXTURES_REQUIRED "TetSpanToolsMidPoint;TetSpanToolsSmall")
+set_tests_properties(
+  TetSpanToolsRenderMidPoint TetSpanToolsRenderExact TetSpanToolsRenderVTKBunyk
+  TetSpanToolsRenderSmall TetSpanToolsCompareSelf TetSpanToolsCompareMidPointExact
+  TetSpanToolsCompareSizeMismatch
+  PROPERTIES LABELS "tools" TIMEOUT 300)
