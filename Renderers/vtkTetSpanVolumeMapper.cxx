@@ -199,7 +199,7 @@ void vtkTetSpanVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 
   tetspan::RenderOptions options;
   options.Method = static_cast<tetspan::Algorithm>(this->Algorithm);
-  if (options.Method != tetspan::Algorithm::Koyamada)
+  if (!tetspan::IsAlgorithmAvailable(options.Method))
   {
     vtkWarningMacro(<< this->GetAlgorithmAsString()
                     << " is not available yet; rendering with Koyamada (same image).");

@@ -11,20 +11,51 @@
 #include "TetSpanRenderer.h"
 #include "TetSpanScene.h"
 #include "TetSpanScreen.h"
+#include "TetSpanThreadPool.h"
 
+#include <algorithm>
+#include <atomic>
 #include <cstdint>
+#include <functional>
+#include <vector>
 
 namespace tetspan
 {
 
+/// Per-thread counters; summed into RenderStatistics after the frame.
 struct WalkCounters
 {
   int64_t Pixels = 0, RaySegments = 0, Intersections = 0, EdgeTests = 0, Samples = 0;
   int64_t Terminated = 0, DepthClipped = 0, Overlaps = 0, Failures = 0;
   uint64_t TicksIntersection = 0, TicksSampling = 0;
+  // SBRC / H-SBRC (thesis 3.3-3.4).
+  int64_t CellsActivated = 0, SpansCreated = 0, SpanLookups = 0, EdgesInserted = 0,
+          EdgeLookups = 0, KoyamadaCells = 0, SpanCells = 0;
+  int64_t PeakHashEntries = 0, PeakMainBuffer = 0, PeakActiveCells = 0; // maxima, not sums
+  uint64_t TicksActivation = 0, TicksSpanCreation = 0, TicksSpanLookup = 0;
+  // Melting Cells (thesis 3.5).
+  int64_t CellsInCycles = 0, SkippedOpaqueSamples = 0, PeakQueue = 0;
+  uint64_t TicksPreprocessing = 0;
 
   void Add(const WalkCounters& o)
   {
+    CellsActivated += o.CellsActivated;
+    SpansCreated += o.SpansCreated;
+    SpanLookups += o.SpanLookups;
+    EdgesInserted += o.EdgesInserted;
+    EdgeLookups += o.EdgeLookups;
+    KoyamadaCells += o.KoyamadaCells;
+    SpanCells += o.SpanCells;
+    PeakHashEntries = std::max(PeakHashEntries, o.PeakHashEntries);
+    PeakMainBuffer = std::max(PeakMainBuffer, o.PeakMainBuffer);
+    PeakActiveCells = std::max(PeakActiveCells, o.PeakActiveCells);
+    TicksActivation += o.TicksActivation;
+    TicksSpanCreation += o.TicksSpanCreation;
+    TicksSpanLookup += o.TicksSpanLookup;
+    CellsInCycles += o.CellsInCycles;
+    SkippedOpaqueSamples += o.SkippedOpaqueSamples;
+    PeakQueue = std::max(PeakQueue, o.PeakQueue);
+    TicksPreprocessing += o.TicksPreprocessing;
     Pixels += o.Pixels;
     RaySegments += o.RaySegments;
     Intersections += o.Intersections;
@@ -53,8 +84,31 @@ struct BandContext
   Image& Out;
 };
 
+/// What a frame's algorithm gets from Renderer::Render: the per-pixel context, the threads, the
+/// front boundary faces binned by band, and per-thread scratch and counters.
+struct FrameContext
+{
+  const BandContext& Band;
+  ThreadPool& Pool;
+  const FaceBins& Bins;
+  std::vector<BandScreen>& Screens;   ///< one per thread
+  std::vector<WalkCounters>& Counters; ///< one per thread
+  std::vector<double>& RayGenSeconds; ///< per thread: building Screens (T_R)
+  std::vector<double>& WalkSeconds;   ///< per thread: everything else
+  const std::function<bool(double)>& Progress;
+  std::atomic<bool>& Abort;
+};
+
+/// Builds each band's Screen and calls walk(screen, counters, thread) on it, bands in parallel,
+/// with progress reported on the calling thread and abort honoured between bands.
+void ForEachBand(FrameContext& frame,
+  const std::function<void(const BandScreen&, WalkCounters&, int)>& walk);
+
 /// Koyamada's ray caster over one band of the Screen.
 void RenderBandKoyamada(const BandContext& ctx, const BandScreen& screen, WalkCounters& counters);
+
+/// The algorithms' frame entry points.
+void RenderFrameKoyamada(FrameContext& frame);
 
 /// Writes the accumulated ray into the output image.
 inline void StorePixel(Image& out, int i, int j, const RayAccumulator& acc)

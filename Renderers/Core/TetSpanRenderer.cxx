@@ -36,6 +36,17 @@ const char* AlgorithmName(Algorithm a)
   return "Unknown";
 }
 
+bool IsAlgorithmAvailable(Algorithm a)
+{
+  switch (a)
+  {
+    case Algorithm::Koyamada:
+      return true;
+    default:
+      return false;
+  }
+}
+
 const char* SamplingModeName(SamplingMode m)
 {
   switch (m)
@@ -166,12 +177,8 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
   {
     return fail("invalid camera projection");
   }
-  Algorithm method = options.Method;
-  if (method != Algorithm::Koyamada)
-  {
-    // The other algorithms share this core and land in their own changes.
-    method = Algorithm::Koyamada;
-  }
+  const Algorithm method = IsAlgorithmAvailable(options.Method) ? options.Method
+                                                                 : Algorithm::Koyamada;
   stats.AlgorithmUsed = AlgorithmName(method);
   stats.CoreBytes = mesh->CoreBytes();
 
@@ -218,27 +225,15 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
     options.CountTouchedCells ? work.Touched.data() : nullptr, options.Dissect, image };
 
   std::atomic<bool> abort(false);
-  std::atomic<int64_t> bandsDone(0);
-  const int numBands = work.Bins.NumBands;
-  this->Pool->ParallelFor(numBands, [&](int64_t band, int thread) {
-    if (abort.load(std::memory_order_relaxed))
-    {
-      return;
-    }
-    BandScreen& screen = work.Screens[thread];
-    const auto a = Clock::now();
-    screen.Build(*mesh, frame, camera, work.Bins, static_cast<int>(band));
-    const auto b = Clock::now();
-    RenderBandKoyamada(ctx, screen, work.Counters[thread]);
-    const auto c = Clock::now();
-    rayGenSeconds[thread] += Seconds(a, b);
-    walkSeconds[thread] += Seconds(b, c);
-    const int64_t done = bandsDone.fetch_add(1, std::memory_order_relaxed) + 1;
-    if (thread == 0 && options.Progress && options.Progress(double(done) / numBands))
-    {
-      abort.store(true);
-    }
-  });
+  FrameContext fc{ ctx, *this->Pool, work.Bins, work.Screens, work.Counters, rayGenSeconds,
+    walkSeconds, options.Progress, abort };
+  switch (method)
+  {
+    case Algorithm::Koyamada:
+    default:
+      RenderFrameKoyamada(fc);
+      break;
+  }
   stats.Aborted = abort.load();
 
   WalkCounters total;
@@ -260,11 +255,32 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
   stats.DepthClippedRays = total.DepthClipped;
   stats.SkippedOverlaps = total.Overlaps;
   stats.WalkFailures = total.Failures;
-  if (options.Dissect)
+  stats.CellsActivated = total.CellsActivated;
+  stats.SpansCreated = total.SpansCreated;
+  stats.SpanLookups = total.SpanLookups;
+  stats.EdgesInserted = total.EdgesInserted;
+  stats.EdgeLookups = total.EdgeLookups;
+  stats.KoyamadaCells = total.KoyamadaCells;
+  stats.SpanCells = total.SpanCells;
+  stats.PeakHashEntries = total.PeakHashEntries;
+  stats.PeakMainBuffer = total.PeakMainBuffer;
+  stats.PeakActiveCells = total.PeakActiveCells;
+  stats.CellsInCycles = total.CellsInCycles;
+  stats.SkippedOpaqueSamples = total.SkippedOpaqueSamples;
+  stats.PeakQueue = total.PeakQueue;
+  if (options.Dissect || total.TicksPreprocessing)
   {
+    // Only measured when used: the first call calibrates the counter for 20 ms.
     const double rate = TicksPerSecond() * numThreads;
-    stats.TimeIntersection = total.TicksIntersection / rate;
-    stats.TimeSampling = total.TicksSampling / rate;
+    stats.TimePreprocessing = total.TicksPreprocessing / rate;
+    if (options.Dissect)
+    {
+      stats.TimeIntersection = total.TicksIntersection / rate;
+      stats.TimeSampling = total.TicksSampling / rate;
+      stats.TimeSpanLookup = total.TicksSpanLookup / rate;
+      stats.TimeCellActivation = total.TicksActivation / rate;
+      stats.TimeSpanCreation = total.TicksSpanCreation / rate;
+    }
   }
   if (options.CountTouchedCells)
   {
@@ -277,6 +293,40 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
   }
   stats.TimeTotal = Seconds(tStart, Clock::now());
   return true;
+}
+
+void ForEachBand(
+  FrameContext& fc, const std::function<void(const BandScreen&, WalkCounters&, int)>& walk)
+{
+  const BandContext& ctx = fc.Band;
+  std::atomic<int64_t> bandsDone(0);
+  const int numBands = fc.Bins.NumBands;
+  fc.Pool.ParallelFor(numBands, [&](int64_t band, int thread) {
+    if (fc.Abort.load(std::memory_order_relaxed))
+    {
+      return;
+    }
+    BandScreen& screen = fc.Screens[thread];
+    const auto a = Clock::now();
+    screen.Build(ctx.M, ctx.F, ctx.C, fc.Bins, static_cast<int>(band));
+    const auto b = Clock::now();
+    walk(screen, fc.Counters[thread], thread);
+    const auto c = Clock::now();
+    fc.RayGenSeconds[thread] += Seconds(a, b);
+    fc.WalkSeconds[thread] += Seconds(b, c);
+    const int64_t done = bandsDone.fetch_add(1, std::memory_order_relaxed) + 1;
+    if (thread == 0 && fc.Progress && fc.Progress(double(done) / numBands))
+    {
+      fc.Abort.store(true);
+    }
+  });
+}
+
+void RenderFrameKoyamada(FrameContext& fc)
+{
+  ForEachBand(fc, [&](const BandScreen& screen, WalkCounters& counters, int) {
+    RenderBandKoyamada(fc.Band, screen, counters);
+  });
 }
 
 } // namespace tetspan

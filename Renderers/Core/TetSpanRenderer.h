@@ -37,6 +37,8 @@ enum class Algorithm : int
 };
 
 const char* AlgorithmName(Algorithm a);
+/// Whether the core implements the algorithm; the others render with Koyamada (same image).
+bool IsAlgorithmAvailable(Algorithm a);
 const char* SamplingModeName(SamplingMode m);
 
 struct RenderOptions
@@ -75,6 +77,25 @@ struct RenderStatistics
   int64_t SkippedOverlaps = 0; ///< entries behind the previous exit (broken meshes only)
   int64_t WalkFailures = 0;    ///< cells without an exit face (degenerate projections)
   int64_t FrontBoundaryFaces = 0;
+  // SBRC / H-SBRC (thesis 3.3-3.4); times summed over threads / threads, only with Dissect.
+  double TimeSpanLookup = 0;      ///< T_I'
+  double TimeCellActivation = 0;  ///< T_CA
+  double TimeSpanCreation = 0;    ///< T_SC
+  int64_t CellsActivated = 0;
+  int64_t SpansCreated = 0;
+  int64_t SpanLookups = 0;
+  int64_t EdgesInserted = 0;
+  int64_t EdgeLookups = 0;
+  int64_t KoyamadaCells = 0;      ///< H-SBRC: intersections done with Koyamada's test
+  int64_t SpanCells = 0;          ///< H-SBRC: intersections done with spans
+  int64_t PeakHashEntries = 0;
+  int64_t PeakMainBuffer = 0;     ///< bytes
+  int64_t PeakActiveCells = 0;
+  // Melting Cells (thesis 3.5).
+  double TimePreprocessing = 0;   ///< T_Pre
+  int64_t CellsInCycles = 0;
+  int64_t SkippedOpaqueSamples = 0;
+  int64_t PeakQueue = 0;
   int64_t CoreBytes = 0;       ///< mesh arrays
   int64_t FrameBytes = 0;      ///< projected vertices
   int64_t ScreenBytes = 0;     ///< peak Screen (ray lists) over all threads
