@@ -19,6 +19,14 @@
 #include <functional>
 #include <vector>
 
+#if defined(__x86_64__) || defined(_M_X64)
+#include <x86intrin.h>
+/// Time-stamp counter for the optional time dissection (T_I, T_S, ...).
+#define TETSPAN_TICKS() __rdtsc()
+#else
+#define TETSPAN_TICKS() 0ull
+#endif
+
 namespace tetspan
 {
 

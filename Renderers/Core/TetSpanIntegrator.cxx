@@ -56,6 +56,19 @@ double SegmentIntegrator::GaussianIntegral(double a, double b)
   }
   // The slope of the optical depth is at most max(tau0, tau1) * l = max(a, a + 2b).
   const double maxSlope = std::max(a, a + 2.0 * b);
+  if (maxSlope * uEnd <= 0.1)
+  {
+    // 3-point Gauss-Legendre: the error term f^(6)/2016000 is below 1e-12 here.
+    constexpr double n3[3] = { 0.11270166537925831, 0.5, 0.88729833462074169 };
+    constexpr double w3[3] = { 0.27777777777777778, 0.44444444444444444, 0.27777777777777778 };
+    double sum = 0.0;
+    for (int k = 0; k < 3; ++k)
+    {
+      const double u = n3[k] * uEnd;
+      sum += w3[k] * std::exp(-(a * u + b * u * u));
+    }
+    return sum * uEnd;
+  }
   const int pieces = std::max(1, std::min(4096, static_cast<int>(std::ceil(maxSlope * uEnd))));
   const double h = uEnd / pieces;
   double sum = 0.0;
@@ -158,53 +171,28 @@ int SegmentIntegrator::IntegrateExact(
   return pieces;
 }
 
-int SegmentIntegrator::Integrate(
+int SegmentIntegrator::IntegrateEquidistant(
   double s0, double s1, double t0, double t1, RayAccumulator& acc) const
 {
   const double length = t1 - t0;
-  if (!(length > 0.0))
+  const double dt = this->SampleDistance;
+  // Samples at (k + 1/2) dt in [t0, t1), each standing for a slab of length dt.
+  const double k = std::ceil(t0 / dt - 0.5);
+  int count = 0;
+  for (double t = (k + 0.5) * dt; t < t1; t += dt)
   {
-    return 0;
-  }
-  switch (this->Mode)
-  {
-    case SamplingMode::MidPoint:
+    const double s = s0 + (s1 - s0) * ((t - t0) / length);
+    double v[4];
+    this->TF.Evaluate(s, v);
+    ++count;
+    if (v[3] > 0.0)
     {
-      double v[4];
-      this->TF.Evaluate(0.5 * (s0 + s1), v);
-      if (v[3] > 0.0)
-      {
-        const double alpha = -std::expm1(-v[3] * length);
-        const double c[3] = { v[0] * alpha, v[1] * alpha, v[2] * alpha };
-        Composite(acc, c, 1.0 - alpha);
-      }
-      return 1;
+      const double alpha = -std::expm1(-v[3] * dt);
+      const double c[3] = { v[0] * alpha, v[1] * alpha, v[2] * alpha };
+      Composite(acc, c, 1.0 - alpha);
     }
-    case SamplingMode::Equidistant:
-    {
-      const double dt = this->SampleDistance;
-      // Samples at (k + 1/2) dt in [t0, t1).
-      double k = std::ceil(t0 / dt - 0.5);
-      int count = 0;
-      for (double t = (k + 0.5) * dt; t < t1; t += dt)
-      {
-        const double s = s0 + (s1 - s0) * ((t - t0) / length);
-        double v[4];
-        this->TF.Evaluate(s, v);
-        ++count;
-        if (v[3] > 0.0)
-        {
-          const double alpha = -std::expm1(-v[3] * dt);
-          const double c[3] = { v[0] * alpha, v[1] * alpha, v[2] * alpha };
-          Composite(acc, c, 1.0 - alpha);
-        }
-      }
-      return count;
-    }
-    case SamplingMode::Exact:
-    default:
-      return this->IntegrateExact(s0, s1, length, acc);
   }
+  return count;
 }
 
 } // namespace tetspan

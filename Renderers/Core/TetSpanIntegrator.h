@@ -18,13 +18,16 @@
  *   the segment is split at transfer-function nodes and each piece has linear tau and c. By parts,
  *   C = c0 - c1 exp(-T) + (c1 - c0) J with J = int_0^1 exp(-(A u + B u^2)) du, A = tau0 l,
  *   B = (tau1 - tau0) l / 2, T = A + B. J is closed form when tau is constant and otherwise
- *   5-point Gauss-Legendre on sub-intervals over which the optical depth grows by at most 1
- *   (relative error below 1e-12); the integrand beyond optical depth 60 is dropped (< 1e-26).
+ *   Gauss-Legendre on sub-intervals over which the optical depth grows by at most 1 (5 points;
+ *   3 points when it grows by at most 0.1 over the whole piece), relative error below 1e-12;
+ *   the integrand beyond optical depth 60 is dropped (< 1e-26).
  */
 #ifndef TetSpanIntegrator_h
 #define TetSpanIntegrator_h
 
 #include "TetSpanTransferFunction.h"
+
+#include <cmath>
 
 namespace tetspan
 {
@@ -54,7 +57,31 @@ public:
    * ray goes from t0 to t1 (world units, t1 >= t0). Returns the number of transfer-function
    * evaluations or pieces (a sampling-work counter for the statistics).
    */
-  int Integrate(double s0, double s1, double t0, double t1, RayAccumulator& acc) const;
+  int Integrate(double s0, double s1, double t0, double t1, RayAccumulator& acc) const
+  {
+    const double length = t1 - t0;
+    if (!(length > 0.0))
+    {
+      return 0;
+    }
+    if (this->Mode == SamplingMode::MidPoint)
+    {
+      double v[4];
+      this->TF.Evaluate(0.5 * (s0 + s1), v);
+      if (v[3] > 0.0)
+      {
+        const double alpha = -std::expm1(-v[3] * length);
+        const double w = acc.T * alpha;
+        acc.R += w * v[0];
+        acc.G += w * v[1];
+        acc.B += w * v[2];
+        acc.T -= w;
+      }
+      return 1;
+    }
+    return this->Mode == SamplingMode::Exact ? this->IntegrateExact(s0, s1, length, acc)
+                                             : this->IntegrateEquidistant(s0, s1, t0, t1, acc);
+  }
 
   /// Exact contribution of a piece with linear colour/tau (exposed for the tests).
   static void IntegrateLinearPiece(const double c0[3], const double c1[3], double tau0,
@@ -67,6 +94,7 @@ public:
 
 private:
   int IntegrateExact(double s0, double s1, double length, RayAccumulator& acc) const;
+  int IntegrateEquidistant(double s0, double s1, double t0, double t1, RayAccumulator& acc) const;
 
   const TransferFunction& TF;
   SamplingMode Mode;

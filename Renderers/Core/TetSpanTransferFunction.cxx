@@ -48,6 +48,17 @@ void TransferFunction::Finalize()
   {
     this->MaxTau = std::max(this->MaxTau, n.Tau);
   }
+  this->Slopes.assign(this->Nodes.empty() ? 0 : this->Nodes.size() - 1, Slope{ 0, 0, 0, 0 });
+  for (size_t i = 0; i + 1 < this->Nodes.size(); ++i)
+  {
+    const Node& a = this->Nodes[i];
+    const Node& b = this->Nodes[i + 1];
+    const double w = b.S - a.S;
+    if (w > 0.0)
+    {
+      this->Slopes[i] = { (b.R - a.R) / w, (b.G - a.G) / w, (b.B - a.B) / w, (b.Tau - a.Tau) / w };
+    }
+  }
   this->Buckets.clear();
   this->BucketScale = 0.0;
   const size_t n = this->Nodes.size();
@@ -75,72 +86,19 @@ void TransferFunction::Finalize()
   ++this->Version;
 }
 
-int TransferFunction::FindInterval(double s) const
+void TransferFunction::EvaluateOutside(int i, double out[4]) const
 {
   const int n = static_cast<int>(this->Nodes.size());
-  if (n == 0 || !(s >= this->Nodes.front().S))
+  if (n == 0 || !this->Clamping)
   {
-    return -1;
-  }
-  if (s >= this->Nodes.back().S)
-  {
-    return n - 1;
-  }
-  int i;
-  if (!this->Buckets.empty())
-  {
-    const size_t b = static_cast<size_t>((s - this->Nodes.front().S) * this->BucketScale);
-    i = this->Buckets[std::min(b, this->Buckets.size() - 1)];
-    while (i + 1 < n - 1 && this->Nodes[i + 1].S <= s)
-    {
-      ++i;
-    }
-  }
-  else
-  {
-    i = 0;
-    while (i + 1 < n - 1 && this->Nodes[i + 1].S <= s)
-    {
-      ++i;
-    }
-  }
-  return i;
-}
-
-void TransferFunction::EvaluateInInterval(int i, double s, double out[4]) const
-{
-  const int n = static_cast<int>(this->Nodes.size());
-  if (i < 0 || i >= n - 1)
-  {
-    if (n == 0 || !this->Clamping)
-    {
-      out[0] = out[1] = out[2] = out[3] = 0.0;
-      return;
-    }
-    const Node& e = i < 0 ? this->Nodes.front() : this->Nodes.back();
-    out[0] = e.R;
-    out[1] = e.G;
-    out[2] = e.B;
-    out[3] = e.Tau;
+    out[0] = out[1] = out[2] = out[3] = 0.0;
     return;
   }
-  const Node& a = this->Nodes[i];
-  const Node& b = this->Nodes[i + 1];
-  const double w = (b.S > a.S) ? std::min(1.0, std::max(0.0, (s - a.S) / (b.S - a.S))) : 0.0;
-  out[0] = a.R + w * (b.R - a.R);
-  out[1] = a.G + w * (b.G - a.G);
-  out[2] = a.B + w * (b.B - a.B);
-  out[3] = a.Tau + w * (b.Tau - a.Tau);
-}
-
-void TransferFunction::Evaluate(double s, double out[4]) const
-{
-  if (std::isnan(s))
-  {
-    out[0] = out[1] = out[2] = out[3] = 0.0; // NaN scalar = transparent (documented)
-    return;
-  }
-  this->EvaluateInInterval(this->FindInterval(s), s, out);
+  const Node& e = i < 0 ? this->Nodes.front() : this->Nodes.back();
+  out[0] = e.R;
+  out[1] = e.G;
+  out[2] = e.B;
+  out[3] = e.Tau;
 }
 
 double TransferFunction::EvaluateTau(double s) const

@@ -11,6 +11,7 @@
 #ifndef TetSpanTransferFunction_h
 #define TetSpanTransferFunction_h
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -23,6 +24,11 @@ public:
   struct Node
   {
     double S;
+    double R, G, B, Tau;
+  };
+  /// Per-interval slopes (d channel / d s) from node i to i+1, precomputed by Finalize().
+  struct Slope
+  {
     double R, G, B, Tau;
   };
 
@@ -41,14 +47,61 @@ public:
   double GetMaxTau() const { return this->MaxTau; }
 
   /// Index i of the interval [S_i, S_i+1) holding s: -1 below the first node, n-1 above the last.
-  int FindInterval(double s) const;
+  int FindInterval(double s) const
+  {
+    const Node* nodes = this->Nodes.data();
+    const int n = static_cast<int>(this->Nodes.size());
+    if (n == 0 || !(s >= nodes[0].S))
+    {
+      return -1;
+    }
+    if (s >= nodes[n - 1].S)
+    {
+      return n - 1;
+    }
+    int i = 0;
+    if (!this->Buckets.empty())
+    {
+      const size_t b = static_cast<size_t>((s - nodes[0].S) * this->BucketScale);
+      i = this->Buckets[std::min(b, this->Buckets.size() - 1)];
+    }
+    while (i + 1 < n - 1 && nodes[i + 1].S <= s)
+    {
+      ++i;
+    }
+    return i;
+  }
 
-  /// Evaluates all channels at s (rgbTau[0..3]).
-  void Evaluate(double s, double rgbTau[4]) const;
+  /// Evaluates all channels at s (rgbTau[0..3]); NaN gives zero (transparent).
+  void Evaluate(double s, double rgbTau[4]) const
+  {
+    if (s != s)
+    {
+      rgbTau[0] = rgbTau[1] = rgbTau[2] = rgbTau[3] = 0.0;
+      return;
+    }
+    this->EvaluateInInterval(this->FindInterval(s), s, rgbTau);
+  }
 
   /// Evaluates the linear piece of interval i (as returned by FindInterval) at s; used by the
   /// Exact integrator so that a piece never picks up the value across a jump.
-  void EvaluateInInterval(int i, double s, double rgbTau[4]) const;
+  void EvaluateInInterval(int i, double s, double rgbTau[4]) const
+  {
+    const int n = static_cast<int>(this->Nodes.size());
+    if (i < 0 || i >= n - 1)
+    {
+      this->EvaluateOutside(i, rgbTau);
+      return;
+    }
+    const Node& a = this->Nodes[i];
+    const Slope& d = this->Slopes[i];
+    // Clamped to the interval so that rounding never extrapolates past a node.
+    const double ds = std::min(std::max(s - a.S, 0.0), this->Nodes[i + 1].S - a.S);
+    rgbTau[0] = a.R + ds * d.R;
+    rgbTau[1] = a.G + ds * d.G;
+    rgbTau[2] = a.B + ds * d.B;
+    rgbTau[3] = a.Tau + ds * d.Tau;
+  }
 
   /// Attenuation only (cheaper; used to skip fully transparent cells).
   double EvaluateTau(double s) const;
@@ -57,7 +110,10 @@ public:
   uint64_t GetVersion() const { return this->Version; }
 
 private:
+  void EvaluateOutside(int i, double rgbTau[4]) const;
+
   std::vector<Node> Nodes;
+  std::vector<Slope> Slopes;
   bool Clamping = true;
   double MaxTau = 0.0;
   uint64_t Version = 0;

@@ -1,0 +1,139 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file TetSpanWalk.h
+ * @brief What every traversal shares: Koyamada's exit test (the exact edge-sign form) and the
+ * integration of one ray segment inside one cell with its clamps. Koyamada walks with these;
+ * H-SBRC uses the exit test for the cells it does not activate; Melting Cells falls back to them
+ * for the pixels of cells in visibility cycles.
+ */
+#ifndef TetSpanWalk_h
+#define TetSpanWalk_h
+
+#include "TetSpanAlgorithms.h"
+#include "TetSpanRaster.h"
+#include "TetSpanTopology.h"
+
+#include <cmath>
+
+namespace tetspan
+{
+
+/**
+ * Exit face of a ray that entered tet `cell` through face `fin` at the pixel centre (px, py):
+ * the one other face that is back-facing and contains the pixel. Only the three edges from the
+ * apex (the vertex opposite fin) to the entry face's vertices are tested, with the exact signs of
+ * TetSpanRaster.h; the entry face's own edges are known to have the front sign. With
+ * (a, b, c) = vertices fin+1, fin+2, fin+3 (mod 4) and t_x = s * sign(apex -> x), s = +1 for even
+ * fin (the cyclic order is the outward order) and -1 for odd fin, the exit face is
+ *   opposite c if t_a > 0 and t_b < 0,  opposite a if t_b > 0 and t_c < 0,
+ *   opposite b if t_c > 0 and t_a < 0.
+ * Returns -1 when no face qualifies (a projected edge of zero length). edgeTests counts signs.
+ */
+inline int FindExitFace(const CellRecord& cell, int fin, const ProjectedVertex* pv, int64_t px,
+  int64_t py, int64_t& edgeTests)
+{
+  const int la = (fin + 1) & 3, lb = (fin + 2) & 3, lc = (fin + 3) & 3;
+  const int32_t apex = cell.Vertex[fin];
+  const int s = (fin & 1) ? -1 : 1;
+  const int ta = s * EdgeSign(pv, apex, cell.Vertex[la], px, py);
+  const int tb = s * EdgeSign(pv, apex, cell.Vertex[lb], px, py);
+  edgeTests += 2;
+  if (ta > 0 && tb < 0)
+  {
+    return lc;
+  }
+  const int tc = s * EdgeSign(pv, apex, cell.Vertex[lc], px, py);
+  ++edgeTests;
+  if (tb > 0 && tc < 0)
+  {
+    return la;
+  }
+  if (tc > 0 && ta < 0)
+  {
+    return lb;
+  }
+  return -1;
+}
+
+/// Per-ray constants of one pixel.
+struct PixelRay
+{
+  int64_t FX, FY;        ///< fixed-point pixel centre
+  double X, Y;           ///< pixel centre
+  double LengthPerDepth; ///< world length per unit of depth along this ray
+  double MaxDepth;       ///< opaque geometry (infinity when none)
+
+  PixelRay(const BandContext& ctx, int i, int j)
+    : FX(PixelCenterFixed(i))
+    , FY(PixelCenterFixed(j))
+    , X(i + 0.5)
+    , Y(j + 0.5)
+    , LengthPerDepth(ctx.C.LengthPerDepth(i + 0.5, j + 0.5))
+    , MaxDepth(ctx.MaxDepth ? static_cast<double>(ctx.MaxDepth[static_cast<size_t>(j) * ctx.C.Width + i])
+                            : HUGE_VAL)
+  {
+  }
+};
+
+enum class StepEnd
+{
+  Continue,   ///< the ray goes on into the neighbour (or leaves the mesh)
+  Terminated, ///< early ray termination
+  Clipped     ///< reached opaque geometry
+};
+
+/**
+ * Integrates the ray from (z0, s0) to the exit point on face `exitFace` of `cell`, and returns
+ * the exit depth/scalar in z1, s1. The exit is clamped so it never lies in front of the entry
+ * (slivers), is clipped at the pixel's MaxDepth, NaN scalars are transparent, and cell scalars
+ * replace the interpolated ones.
+ */
+inline StepEnd IntegrateCellStep(const BandContext& ctx, const PixelRay& ray, const CellRecord& c,
+  int32_t cellId, int exitFace, double z0, double s0, double& z1, double& s1,
+  RayAccumulator& acc, WalkCounters& cnt)
+{
+  const int* fv = TetFaceVertices[exitFace];
+  if (!InterpolateOnFace(ctx.F, c.Vertex[fv[0]], c.Vertex[fv[1]], c.Vertex[fv[2]], ray.X, ray.Y,
+        z1, s1))
+  {
+    z1 = z0;
+    s1 = s0;
+  }
+  if (z1 < z0)
+  {
+    z1 = z0;
+  }
+  bool clipped = false;
+  if (z1 > ray.MaxDepth)
+  {
+    const double w = z1 > z0 ? (ray.MaxDepth - z0) / (z1 - z0) : 0.0;
+    s1 = s0 + (s1 - s0) * w;
+    z1 = ray.MaxDepth;
+    clipped = true;
+  }
+  double sa = s0, sb = s1;
+  if (ctx.CellScalars)
+  {
+    sa = sb = ctx.CellScalars[cellId];
+  }
+  if (!std::isnan(sa) && !std::isnan(sb))
+  {
+    cnt.Samples +=
+      ctx.Integrator.Integrate(sa, sb, z0 * ray.LengthPerDepth, z1 * ray.LengthPerDepth, acc);
+  }
+  if (acc.Alpha() >= ctx.TerminationAlpha)
+  {
+    ++cnt.Terminated;
+    return StepEnd::Terminated;
+  }
+  if (clipped)
+  {
+    ++cnt.DepthClipped;
+    return StepEnd::Clipped;
+  }
+  return StepEnd::Continue;
+}
+
+} // namespace tetspan
+
+#endif
