@@ -2,10 +2,13 @@
 #include "TetSpanRenderer.h"
 
 #include "TetSpanAlgorithms.h"
+#include "TetSpanSBRC.h"
 #include "TetSpanScreen.h"
 
 #include <algorithm>
 #include <chrono>
+#include <fstream>
+#include <sstream>
 #include <cmath>
 #include <limits>
 
@@ -41,6 +44,11 @@ bool IsAlgorithmAvailable(Algorithm a)
   switch (a)
   {
     case Algorithm::Koyamada:
+    case Algorithm::SBRC:
+    case Algorithm::HSBRC_EA:
+    case Algorithm::HSBRC_BBA:
+      return true;
+    case Algorithm::MeltingCells:
       return true;
     default:
       return false;
@@ -95,6 +103,7 @@ struct Renderer::Scratch
   std::vector<BandScreen> Screens; // one per thread
   std::vector<WalkCounters> Counters;
   std::vector<uint8_t> Touched;
+  std::shared_ptr<void> AlgorithmCache[8]; // per-algorithm state kept between frames
 };
 
 Renderer::Renderer()
@@ -207,7 +216,14 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
   stats.FrameBytes = static_cast<int64_t>(frame.Vertices.size() * sizeof(ProjectedVertex));
 
   Scratch& work = *this->Work;
-  work.Bins.Build(*mesh, frame, camera, options.BandHeight);
+  // SBRC's spans and activations pay off over many rows of a cell: taller bands (still several
+  // per thread for load balance); Koyamada's rays are independent, so short bands balance best.
+  const bool spans = method == Algorithm::SBRC || method == Algorithm::HSBRC_EA ||
+    method == Algorithm::HSBRC_BBA;
+  const int bandHeight = spans
+    ? std::max(options.BandHeight, std::min(128, camera.Height / (8 * numThreads)))
+    : options.BandHeight;
+  work.Bins.Build(*mesh, frame, camera, bandHeight);
   stats.FrontBoundaryFaces = work.Bins.FrontFaces;
   work.Screens.resize(numThreads);
   work.Counters.assign(numThreads, WalkCounters());
@@ -227,11 +243,24 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
   std::atomic<bool> abort(false);
   FrameContext fc{ ctx, *this->Pool, work.Bins, work.Screens, work.Counters, rayGenSeconds,
     walkSeconds, options.Progress, abort };
+  fc.Cache = work.AlgorithmCache;
   switch (method)
   {
+    case Algorithm::SBRC:
+      RenderFrameSBRC(fc, SBRCVariant::SBRC, options.Cost);
+      break;
+    case Algorithm::HSBRC_EA:
+      RenderFrameSBRC(fc, SBRCVariant::HybridExactArea, options.Cost);
+      break;
+    case Algorithm::HSBRC_BBA:
+      RenderFrameSBRC(fc, SBRCVariant::HybridBoundingBoxArea, options.Cost);
+      break;
     case Algorithm::Koyamada:
     default:
       RenderFrameKoyamada(fc);
+      break;
+    case Algorithm::MeltingCells:
+      RenderFrameMeltingCells(fc);
       break;
   }
   stats.Aborted = abort.load();
@@ -293,6 +322,37 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
   }
   stats.TimeTotal = Seconds(tStart, Clock::now());
   return true;
+}
+
+bool HybridCost::Load(const std::string& path)
+{
+  std::ifstream in(path);
+  if (!in)
+  {
+    return false;
+  }
+  std::string line, text;
+  while (std::getline(in, line))
+  {
+    text += line.substr(0, line.find('#')) + " ";
+  }
+  std::istringstream values(text);
+  HybridCost c;
+  if (!(values >> c.Delta >> c.Kappa >> c.Lambda >> c.Mu) || !(c.Delta > 0) || c.Kappa < 0 ||
+    c.Lambda < 0 || c.Mu < 0)
+  {
+    return false;
+  }
+  *this = c;
+  return true;
+}
+
+bool HybridCost::Save(const std::string& path) const
+{
+  std::ofstream out(path);
+  out << "# TetSpan H-SBRC cost model (ns): delta kappa lambda mu\n"
+      << this->Delta << " " << this->Kappa << " " << this->Lambda << " " << this->Mu << "\n";
+  return static_cast<bool>(out);
 }
 
 void ForEachBand(

@@ -41,6 +41,25 @@ const char* AlgorithmName(Algorithm a);
 bool IsAlgorithmAvailable(Algorithm a);
 const char* SamplingModeName(SamplingMode m);
 
+/**
+ * H-SBRC's cost model (thesis Eqs. 10-11): a cell is rendered with Koyamada's test when
+ * 2 * Delta * a <= Kappa + Lambda * a + Mu * h, a its projected area in pixels (Exact Area or
+ * Bounding Box Area heuristic) and h the scanlines it spans. Units: nanoseconds. The defaults
+ * were measured on the 2-core development machine; `tetspan-calibrate` fits them on the running
+ * machine and writes a file that LoadHybridCost reads.
+ */
+struct HybridCost
+{
+  double Delta = 9.0;   ///< one Koyamada intersection test (half an exit search)
+  double Kappa = 250.0; ///< activating a cell
+  double Lambda = 6.0;  ///< one span pixel (creation and look-up)
+  double Mu = 45.0;     ///< one span (edge look-ups, face setup)
+
+  /// Reads "delta kappa lambda mu" (whitespace separated, '#' comments); false if unreadable.
+  bool Load(const std::string& path);
+  bool Save(const std::string& path) const;
+};
+
 struct RenderOptions
 {
   Algorithm Method = Algorithm::Koyamada;
@@ -52,6 +71,7 @@ struct RenderOptions
   bool CountTouchedCells = false;        ///< distinct cells touched (costs a byte per cell)
   bool Dissect = false;                  ///< split the walk time into T_I and T_S (slower)
   int BandHeight = 8;                    ///< rows per work item
+  HybridCost Cost;                       ///< H-SBRC's schema choice
   /// Called on the calling thread with the fraction done; return true to abort the frame.
   std::function<bool(double)> Progress;
 };
