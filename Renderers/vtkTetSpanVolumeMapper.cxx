@@ -19,6 +19,7 @@
 #include "vtkVolumeProperty.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <sstream>
 #include <vector>
@@ -44,6 +45,8 @@ struct vtkTetSpanVolumeMapper::Internals
   std::vector<float> MaxDepth;
   tetspan::RenderStatistics Stats;
   std::string StatsJSON;
+  tetspan::HybridCost Cost;
+  std::string CostFileLoaded;
 };
 
 vtkTetSpanVolumeMapper::vtkTetSpanVolumeMapper()
@@ -55,6 +58,7 @@ vtkTetSpanVolumeMapper::vtkTetSpanVolumeMapper()
 vtkTetSpanVolumeMapper::~vtkTetSpanVolumeMapper()
 {
   this->ImageDisplayHelper->Delete();
+  this->SetHybridCostFile(nullptr);
 }
 
 const char* vtkTetSpanVolumeMapper::GetAlgorithmAsString()
@@ -213,6 +217,21 @@ void vtkTetSpanVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   options.SampleDistance = sampleDistance > 0.0 ? sampleDistance : 1.0;
   options.EarlyRayTermination = this->EarlyRayTerminationOpacity;
   options.NumberOfThreads = threads;
+  {
+    const char* env = std::getenv("TETSPAN_HYBRID_COST");
+    const std::string costFile =
+      this->HybridCostFile && *this->HybridCostFile ? this->HybridCostFile : (env ? env : "");
+    if (costFile != in.CostFileLoaded)
+    {
+      in.Cost = tetspan::HybridCost();
+      if (!costFile.empty() && !in.Cost.Load(costFile))
+      {
+        vtkWarningMacro("Cannot read the H-SBRC cost model " << costFile << "; using defaults.");
+      }
+      in.CostFileLoaded = costFile;
+    }
+    options.Cost = in.Cost;
+  }
 
   // Opaque geometry: sample the z-buffer at each ray, as the VTK ray caster does.
   vtkRenderWindow* renWin = ren->GetRenderWindow();
@@ -368,6 +387,9 @@ const char* vtkTetSpanVolumeMapper::GetLastStatisticsAsJSON()
     << ", \"Samples\": " << s.Samples << ", \"TerminatedRays\": " << s.TerminatedRays
     << ", \"DepthClippedRays\": " << s.DepthClippedRays << ", \"CoreBytes\": " << s.CoreBytes
     << ", \"FrameBytes\": " << s.FrameBytes << ", \"ScreenBytes\": " << s.ScreenBytes
+    << ", \"CellsActivated\": " << s.CellsActivated << ", \"SpansCreated\": " << s.SpansCreated
+    << ", \"KoyamadaCells\": " << s.KoyamadaCells << ", \"SpanCells\": " << s.SpanCells
+    << ", \"CellsInCycles\": " << s.CellsInCycles
     << ", \"Aborted\": " << (s.Aborted ? "true" : "false") << "}";
   this->Internal->StatsJSON = o.str();
   return this->Internal->StatsJSON.c_str();
@@ -384,6 +406,8 @@ void vtkTetSpanVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "ImageSampleDistance: " << this->ImageSampleDistance << "\n";
   os << indent << "IntermixIntersectingGeometry: " << this->IntermixIntersectingGeometry << "\n";
   os << indent << "VTKPixelConvention: " << this->VTKPixelConvention << "\n";
+  os << indent << "HybridCostFile: " << (this->HybridCostFile ? this->HybridCostFile : "(none)")
+     << "\n";
   os << indent << "ImageInUseSize: " << this->ImageInUseSize[0] << " " << this->ImageInUseSize[1]
      << "\n";
   os << indent << "ImageDisplayHelper: " << this->ImageDisplayHelper << "\n";

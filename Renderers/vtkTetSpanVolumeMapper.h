@@ -19,8 +19,12 @@
  * - Exact: analytic integration of the linear scalar through the piecewise-linear transfer
  *   functions, splitting at every transfer-function node.
  *
- * Algorithm chooses the traversal. Koyamada is available now; SBRC, HSBRC_EA, HSBRC_BBA,
- * MeltingCells and Auto currently fall back to Koyamada with a warning (same image).
+ * Algorithm chooses the traversal: Koyamada's ray caster, Span-Buffer Ray Casting (SBRC), Hybrid
+ * SBRC with the Exact Area or Bounding Box Area heuristic, Melting Cells, or Auto (H-SBRC EA,
+ * whose per-cell cost model picks the cheaper schema). All give the same image; an algorithm the
+ * core does not provide falls back to Koyamada with a warning. H-SBRC's cost model is read from
+ * HybridCostFile (written by `tetspan-render --calibrate FILE`), or from the file named by the
+ * environment variable TETSPAN_HYBRID_COST, else built-in defaults are used.
  *
  * Point scalars are interpolated linearly in each tetrahedron; cell scalars are constant per
  * cell. Scalar selection follows vtkAbstractMapper (SetScalarMode, SelectScalarArray). NaN
@@ -106,6 +110,13 @@ public:
   ///@}
 
   ///@{
+  /// H-SBRC cost model file (see class documentation); empty (default): TETSPAN_HYBRID_COST or
+  /// the built-in coefficients.
+  vtkSetStringMacro(HybridCostFile);
+  vtkGetStringMacro(HybridCostFile);
+  ///@}
+
+  ///@{
   /// Threads used by the renderer; 0 (default) means all hardware threads.
   vtkSetClampMacro(NumberOfThreads, int, 0, 1024);
   vtkGetMacro(NumberOfThreads, int);
@@ -169,6 +180,7 @@ protected:
   vtkTypeBool IntermixIntersectingGeometry = 1;
   vtkTypeBool VTKPixelConvention = 1;
   int ImageInUseSize[2] = { 0, 0 };
+  char* HybridCostFile = nullptr;
 
   vtkRayCastImageDisplayHelper* ImageDisplayHelper = nullptr;
 

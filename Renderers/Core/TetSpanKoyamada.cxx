@@ -47,8 +47,15 @@ void RenderBandKoyamada(const BandContext& ctx, const BandScreen& screen, WalkCo
         int32_t cell = frag.Face >> 2;
         int fin = frag.Face & 3;
         double z0 = frag.Depth, s0 = frag.Scalar;
+        // A straight ray meets a tet once: more steps than cells means a broken mesh.
+        int64_t stepsLeft = ctx.M.NumTets + 1;
         for (;;)
         {
+          if (--stepsLeft < 0)
+          {
+            ++cnt.Failures;
+            break;
+          }
           ++cnt.Intersections;
           if (ctx.Touched)
           {

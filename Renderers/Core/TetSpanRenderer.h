@@ -160,6 +160,17 @@ private:
   std::unique_ptr<Scratch> Work;
 };
 
+/**
+ * Measures H-SBRC's cost model on this machine, as the thesis did (least squares over
+ * instrumented renders): the scene is rendered on one thread with Koyamada and with SBRC, with
+ * the time dissection on, at 0.5, 1, 1.5 and 2 times the camera's image size. Delta is T_I per
+ * exit test counted two per intersection (Eq. 10), Kappa T_CA per activated cell, and Lambda, Mu
+ * the least-squares fit of T_SC + T_I' = Lambda I + Mu H over the sizes. A report of the fit is
+ * appended to `report` when given.
+ */
+HybridCost CalibrateHybridCost(Renderer& renderer, const Camera& camera,
+  const TransferFunction& tf, const RenderOptions& options, std::string* report);
+
 } // namespace tetspan
 
 #endif

@@ -408,8 +408,15 @@ private:
       int32_t cell = frag.Face >> 2;
       int fin = frag.Face & 3;
       double z0 = frag.Depth, s0 = frag.Scalar;
+      // A straight ray meets a tet once: more steps than cells means a broken mesh.
+      int64_t stepsLeft = this->Ctx.M.NumTets + 1;
       for (;;)
       {
+        if (--stepsLeft < 0)
+        {
+          ++cnt.Failures;
+          break;
+        }
         ++cnt.Intersections;
         if (this->Ctx.Touched)
         {
@@ -454,11 +461,27 @@ private:
             break;
           }
           exitFace = sp->Face;
-          const uint64_t t1 = this->Ctx.Dissect ? TETSPAN_TICKS() : 0;
-          end = this->Integrate(ray, cell, z0, s0, sp->Depth, sp->Scalar, z1, s1, acc);
-          if (this->Ctx.Dissect)
+          if (exitFace == fin)
           {
-            cnt.TicksSampling += TETSPAN_TICKS() - t1;
+            // A zero-volume tet has no consistent outward orientation: its entry face can look
+            // back-facing. Koyamada's test never returns the entry face.
+            exitFace = FindExitFace(c, fin, this->PV, ray.FX, ray.FY, cnt.EdgeTests);
+            if (exitFace < 0)
+            {
+              ++cnt.Failures;
+              lastExit = z0;
+              break;
+            }
+            end = IntegrateCellStep(this->Ctx, ray, c, cell, exitFace, z0, s0, z1, s1, acc, cnt);
+          }
+          else
+          {
+            const uint64_t t1 = this->Ctx.Dissect ? TETSPAN_TICKS() : 0;
+            end = this->Integrate(ray, cell, z0, s0, sp->Depth, sp->Scalar, z1, s1, acc);
+            if (this->Ctx.Dissect)
+            {
+              cnt.TicksSampling += TETSPAN_TICKS() - t1;
+            }
           }
         }
         if (end != StepEnd::Continue)
@@ -698,9 +721,12 @@ private:
       const int32_t u = c.Vertex[fv[0]], v = c.Vertex[fv[1]], w = c.Vertex[fv[2]];
       const int face = iv[k].Face;
       const int32_t x0 = iv[k].Lo, x1 = iv[k].Hi;
-      if (frame.Perspective)
+      const ProjectedVertex* pv = frame.Vertices.data();
+      const bool finite = std::isfinite(pv[u].Scalar + pv[v].Scalar + pv[w].Scalar);
+      if (frame.Perspective || !finite)
       {
-        // Depth is not affine in screen space under perspective: interpolate every pixel.
+        // Depth is not affine in screen space under perspective, and an infinite scalar makes
+        // steps meaningless: interpolate every pixel exactly as Koyamada's test does.
         for (int32_t x = x0; x < x1; ++x)
         {
           SpanPixel& p = span[x - lo];

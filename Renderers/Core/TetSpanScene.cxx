@@ -128,12 +128,78 @@ bool Mesh::Build(const double* worldPoints, int64_t numPoints, const int64_t* te
   const OrientationReport orient =
     OrientTetsPositive(this->Points.data(), numPoints, tetIds.data(), numTets);
   this->FlippedTets = orient.Flipped;
-  this->DegenerateTets = orient.Degenerate + nonFinite;
+  this->DegenerateTets = orient.Degenerate;
+  this->NonFiniteTets = nonFinite;
 
-  std::vector<int32_t> nbIds(4 * numTets);
-  std::vector<uint8_t> nbFaces(4 * numTets);
+  // Coincident points (collapsed edges of curvilinear grids, duplicated seams) are one vertex for
+  // the topology: the tets between copies have no volume and would separate real neighbours
+  // with inconsistently oriented faces, so they are left out and their neighbours meet directly.
+  std::vector<int32_t> canonical(numPoints);
+  {
+    // Only finite points take part (NaN breaks the ordering); the others stay unique.
+    const double* pts = this->Points.data();
+    std::vector<int32_t> order;
+    order.reserve(numPoints);
+    for (int64_t i = 0; i < numPoints; ++i)
+    {
+      canonical[i] = static_cast<int32_t>(i);
+      const double* p = pts + 3 * i;
+      if (std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]))
+      {
+        order.push_back(static_cast<int32_t>(i));
+      }
+    }
+    std::sort(order.begin(), order.end(), [pts](int32_t a, int32_t b) {
+      const double *pa = pts + 3 * a, *pb = pts + 3 * b;
+      return pa[0] < pb[0] || (pa[0] == pb[0] && (pa[1] < pb[1] || (pa[1] == pb[1] && (pa[2] < pb[2] || (pa[2] == pb[2] && a < b)))));
+    });
+    this->DuplicatePoints = 0;
+    for (size_t k = 0; k < order.size(); ++k)
+    {
+      const int32_t i = order[k];
+      const double* p = pts + 3 * i;
+      if (k > 0)
+      {
+        const double* q = pts + 3 * order[k - 1];
+        if (p[0] == q[0] && p[1] == q[1] && p[2] == q[2])
+        {
+          canonical[i] = canonical[order[k - 1]];
+          ++this->DuplicatePoints;
+          continue;
+        }
+      }
+      canonical[i] = i;
+    }
+  }
+  std::vector<uint8_t> bad(numTets, 0);
+  std::vector<int32_t> topoIds(4 * numTets);
+  std::vector<int32_t> compact; // good tet index -> tet
+  compact.reserve(numTets);
+  int64_t collapsed = 0;
+  for (int64_t t = 0; t < numTets; ++t)
+  {
+    int32_t v[4];
+    for (int k = 0; k < 4; ++k)
+    {
+      v[k] = canonical[tetIds[4 * t + k]];
+    }
+    const bool repeated = v[0] == v[1] || v[0] == v[2] || v[0] == v[3] || v[1] == v[2] ||
+      v[1] == v[3] || v[2] == v[3];
+    if (repeated)
+    {
+      bad[t] = 1;
+      ++collapsed;
+      continue;
+    }
+    std::copy(v, v + 4, &topoIds[4 * compact.size()]);
+    compact.push_back(static_cast<int32_t>(t));
+  }
+  this->CollapsedTets = collapsed;
+
+  std::vector<int32_t> nbIds(4 * numTets, -1);
+  std::vector<uint8_t> nbFaces(4 * numTets, 255);
   bool haveAdjacency = false;
-  if (neighbors && neighborFaces && orient.Flipped == 0)
+  if (neighbors && neighborFaces && orient.Flipped == 0 && this->DuplicatePoints == 0)
   {
     for (int64_t i = 0; i < 4 * numTets; ++i)
     {
@@ -144,16 +210,28 @@ bool Mesh::Build(const double* worldPoints, int64_t numPoints, const int64_t* te
   }
   if (!haveAdjacency)
   {
+    const int64_t numGood = static_cast<int64_t>(compact.size());
+    std::vector<int32_t> nbCompact(4 * numGood);
+    std::vector<uint8_t> nbfCompact(4 * numGood);
     const AdjacencyReport adj = BuildTetAdjacency(
-      tetIds.data(), numTets, numPoints, nbIds.data(), nbFaces.data(), numThreads);
+      topoIds.data(), numGood, numPoints, nbCompact.data(), nbfCompact.data(), numThreads);
     this->NonManifoldFaces = adj.NonManifoldFaces;
+    std::fill(nbIds.begin(), nbIds.end(), -1);
+    for (int64_t g = 0; g < numGood; ++g)
+    {
+      const int32_t t = compact[g];
+      for (int f = 0; f < 4; ++f)
+      {
+        const int32_t n = nbCompact[4 * g + f];
+        nbIds[4 * t + f] = n < 0 ? -1 : compact[n];
+        nbFaces[4 * t + f] = nbfCompact[4 * g + f];
+      }
+    }
   }
   // Tets with a non-finite point must never be walked into: make their faces boundary on both
   // sides and skip them as boundary faces.
-  std::vector<uint8_t> bad;
   if (nonFinite)
   {
-    bad.assign(numTets, 0);
     for (int64_t t = 0; t < numTets; ++t)
     {
       for (int k = 0; k < 4; ++k)
@@ -188,7 +266,7 @@ bool Mesh::Build(const double* worldPoints, int64_t numPoints, const int64_t* te
       cell.Vertex[f] = tetIds[4 * t + f];
       const int32_t n = nbIds[4 * t + f];
       cell.Next[f] = n < 0 ? -1 : 4 * n + nbFaces[4 * t + f];
-      if (n < 0 && (bad.empty() || !bad[t]))
+      if (n < 0 && !bad[t])
       {
         this->BoundaryFaces.push_back(static_cast<int32_t>(4 * t + f));
       }

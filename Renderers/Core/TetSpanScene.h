@@ -47,7 +47,10 @@ struct Mesh
   std::vector<CellRecord> Cells;           ///< NumTets, positively oriented, with adjacency
   std::vector<int32_t> BoundaryFaces;      ///< tet * 4 + face for every boundary face
   int64_t FlippedTets = 0;
-  int64_t DegenerateTets = 0;
+  int64_t DegenerateTets = 0;   ///< zero or near-zero volume (still walked)
+  int64_t NonFiniteTets = 0;    ///< touching a NaN/Inf point: never walked
+  int64_t DuplicatePoints = 0;  ///< points with the coordinates of another point
+  int64_t CollapsedTets = 0;    ///< tets with two coincident vertices: left out of the topology
   int64_t NonManifoldFaces = 0;
 
   /// Bytes of the core structures (the thesis's 28N + 33C, here with double coordinates).

@@ -13,7 +13,8 @@ foreach (oiio_target IN ITEMS OpenImageIO::OpenImageIO OpenImageIO::OpenImageIO_
           list(APPEND oiio_existing "${dir}")
         endif ()
       endforeach ()
-      set_target_properties(${oiio_target} PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${oiio_existing}")
+      set_target_properties(${oiio_target} PROPERTIES
+        INTERFACE_INCLUDE_DIRECTORIES "${oiio_existing}")
     endif ()
   endif ()
 endforeach ()
@@ -44,3 +45,8 @@ vtk_module_autoinit(TARGETS tetspan-render MODULES
   VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)
 
 install(TARGETS tetspan-render tetspan-compare RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
+if (CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(tetspan-render PRIVATE -Wall -Wextra)
+  target_compile_options(tetspan-compare PRIVATE -Wall -Wextra)
+  target_compile_options(TetSpanToolsImage PRIVATE -Wall -Wextra)
+endif ()

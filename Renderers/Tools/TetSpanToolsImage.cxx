@@ -125,7 +125,8 @@ bool ReadImage(const std::string& path, int& width, int& height, int& channelsIn
     return fail("cannot read the pixels of " + path + ": " + in->geterror());
   }
   in->close();
-  const int alpha = spec.alpha_channel >= 0 ? spec.alpha_channel : (nch == 2 || nch >= 4 ? nch - 1 : -1);
+  const int alpha =
+    spec.alpha_channel >= 0 ? spec.alpha_channel : (nch == 2 || nch >= 4 ? nch - 1 : -1);
   const bool gray = nch <= 2;
   const size_t n = static_cast<size_t>(width) * height;
   rgba.resize(4 * n);

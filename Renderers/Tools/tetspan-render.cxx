@@ -107,6 +107,9 @@ void Usage(FILE* f)
     "                        by P, then z by O, view along -z (tetspan::Camera::Orbit, bounding\n"
     "                        sphere fitted with a 2%% margin). Default 0,0,0\n"
     "  --perspective ANGLE   vertical view angle in degrees, 0 = parallel (default 0)\n"
+    "  --cost FILE           H-SBRC cost model (delta kappa lambda mu, ns) to use\n"
+    "  --calibrate FILE      fit the H-SBRC cost model on this machine and scene (thesis Eqs.\n"
+    "                        10-11, least squares over instrumented renders), write it to FILE\n"
     "  --vtk-pixel-convention  TetSpan core only: cast ray i at pixel corner x = i as VTK's\n"
     "                        mappers do (Cx, Cy + 0.5) instead of at the pixel centre i + 0.5\n"
     "  --repeat N            render N times (the per-frame work is redone each time); the\n"
@@ -160,6 +163,8 @@ struct Options
   int Threads = 0;
   int Repeat = 1;
   bool VTKPixelConvention = false;
+  std::string CostFile;      // H-SBRC cost model to use (--cost)
+  std::string CalibrateFile; // fit the cost model here and write it (--calibrate)
 
   bool IsVTK() const { return this->Algorithm.rfind("vtk-", 0) == 0; }
 };
@@ -251,7 +256,8 @@ int ParseArguments(int argc, char* argv[], Options& o)
       o.VTKPixelConvention = true;
     }
     else if (arg == "--input" || arg == "--xyz" || arg == "--q" || arg == "--scalar" ||
-      arg == "--tf" || arg == "--out" || arg == "--stats")
+      arg == "--tf" || arg == "--out" || arg == "--stats" || arg == "--cost" ||
+      arg == "--calibrate")
     {
       if (!next(v) || v.empty())
       {
@@ -263,6 +269,8 @@ int ParseArguments(int argc, char* argv[], Options& o)
         : arg == "--scalar"               ? o.Scalar
         : arg == "--tf"                   ? o.TfFile
         : arg == "--out"                  ? o.Out
+        : arg == "--cost"                 ? o.CostFile
+        : arg == "--calibrate"            ? o.CalibrateFile
                                           : o.Stats;
       dst = v;
     }
@@ -395,7 +403,7 @@ bool EndsWith(const std::string& s, const std::string& suffix)
     return false;
   }
   return std::equal(suffix.rbegin(), suffix.rend(), s.rbegin(),
-    [](char a, char b) { return std::tolower(a) == std::tolower(b); });
+    [](unsigned char a, unsigned char b) { return std::tolower(a) == std::tolower(b); });
 }
 
 bool AllTetrahedra(vtkUnstructuredGrid* grid)
@@ -816,6 +824,25 @@ bool RenderWithCore(const Options& o, std::shared_ptr<tetspan::Mesh> mesh,
   options.SampleDistance = o.SampleDistance;
   options.EarlyRayTermination = o.Ert;
   options.NumberOfThreads = o.Threads;
+  if (!o.CostFile.empty() && !options.Cost.Load(o.CostFile))
+  {
+    *error = "cannot read the H-SBRC cost model " + o.CostFile;
+    return false;
+  }
+  if (!o.CalibrateFile.empty())
+  {
+    std::string report;
+    const tetspan::HybridCost cost =
+      tetspan::CalibrateHybridCost(renderer, camera, tf, options, &report);
+    std::printf("%s", report.c_str());
+    if (!cost.Save(o.CalibrateFile))
+    {
+      *error = "cannot write " + o.CalibrateFile;
+      return false;
+    }
+    std::printf("tetspan-render: H-SBRC cost model written to %s\n", o.CalibrateFile.c_str());
+    options.Cost = cost;
+  }
   tetspan::Image image;
   for (int r = 0; r < o.Repeat; ++r)
   {
@@ -845,7 +872,8 @@ void SetVTKCamera(const tetspan::Camera& cam, const double center[3], double per
   const double zAxis[3] = { m[8], m[9], m[10] };
   const double yAxis[3] = { m[4], m[5], m[6] };
   // t_z = -row2 . center - eyeDistance.
-  const double distance = -(m[11] + zAxis[0] * center[0] + zAxis[1] * center[1] + zAxis[2] * center[2]);
+  const double distance =
+    -(m[11] + zAxis[0] * center[0] + zAxis[1] * center[1] + zAxis[2] * center[2]);
   vcam->SetFocalPoint(center[0], center[1], center[2]);
   vcam->SetPosition(center[0] + distance * zAxis[0], center[1] + distance * zAxis[1],
     center[2] + distance * zAxis[2]);
@@ -1109,6 +1137,9 @@ bool WriteStats(const std::string& path, const Options& o, const ScalarField& sc
     << ", \"boundary_faces\": " << mesh.BoundaryFaces.size()
     << ", \"flipped_tets\": " << mesh.FlippedTets
     << ", \"degenerate_tets\": " << mesh.DegenerateTets
+    << ", \"duplicate_points\": " << mesh.DuplicatePoints
+    << ", \"collapsed_tets\": " << mesh.CollapsedTets
+    << ", \"non_finite_tets\": " << mesh.NonFiniteTets
     << ", \"non_manifold_faces\": " << mesh.NonManifoldFaces
     << ", \"core_bytes\": " << mesh.CoreBytes() << ", \"bounds\": [";
   for (int k = 0; k < 6; ++k)
@@ -1149,6 +1180,23 @@ bool WriteStats(const std::string& path, const Options& o, const ScalarField& sc
     j << "    \"SkippedOverlaps\": " << st.SkippedOverlaps << ",\n";
     j << "    \"WalkFailures\": " << st.WalkFailures << ",\n";
     j << "    \"FrontBoundaryFaces\": " << st.FrontBoundaryFaces << ",\n";
+    j << "    \"TimeSpanLookup\": " << JsonNumber(st.TimeSpanLookup) << ",\n";
+    j << "    \"TimeCellActivation\": " << JsonNumber(st.TimeCellActivation) << ",\n";
+    j << "    \"TimeSpanCreation\": " << JsonNumber(st.TimeSpanCreation) << ",\n";
+    j << "    \"CellsActivated\": " << st.CellsActivated << ",\n";
+    j << "    \"SpansCreated\": " << st.SpansCreated << ",\n";
+    j << "    \"SpanLookups\": " << st.SpanLookups << ",\n";
+    j << "    \"EdgesInserted\": " << st.EdgesInserted << ",\n";
+    j << "    \"EdgeLookups\": " << st.EdgeLookups << ",\n";
+    j << "    \"KoyamadaCells\": " << st.KoyamadaCells << ",\n";
+    j << "    \"SpanCells\": " << st.SpanCells << ",\n";
+    j << "    \"PeakHashEntries\": " << st.PeakHashEntries << ",\n";
+    j << "    \"PeakMainBuffer\": " << st.PeakMainBuffer << ",\n";
+    j << "    \"PeakActiveCells\": " << st.PeakActiveCells << ",\n";
+    j << "    \"TimePreprocessing\": " << JsonNumber(st.TimePreprocessing) << ",\n";
+    j << "    \"CellsInCycles\": " << st.CellsInCycles << ",\n";
+    j << "    \"SkippedOpaqueSamples\": " << st.SkippedOpaqueSamples << ",\n";
+    j << "    \"PeakQueue\": " << st.PeakQueue << ",\n";
     j << "    \"CoreBytes\": " << st.CoreBytes << ",\n";
     j << "    \"FrameBytes\": " << st.FrameBytes << ",\n";
     j << "    \"ScreenBytes\": " << st.ScreenBytes << ",\n";
