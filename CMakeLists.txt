@@ -51,7 +51,7 @@ if (NOT TETSPAN_CORE_ONLY)
   find_package(Python3 COMPONENTS Interpreter Development)
   if (TARGET VTK::WrappingPythonCore AND Python3_FOUND)
     vtk_module_wrap_python(
-      MODULES TetSpan::Filters TetSpan::Renderers
+      MODULES TetSpan::Filters TetSpan::Renderers TetSpan::Representations
       TARGET TetSpan::Python
       WRAPPED_MODULES tetspan_wrapped_modules
       PYTHON_PACKAGE "tetspan"

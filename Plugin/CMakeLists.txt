@@ -1,7 +1,17 @@
+# The TetSpan ParaView plugin: the filters (Filters menu, category "TetSpan") and the
+# "TetSpan Volume" representation of unstructured grids.
 paraview_add_plugin(TetSpan
+  REQUIRED_ON_CLIENT
+  REQUIRED_ON_SERVER
   VERSION "${PROJECT_VERSION}"
-  MODULES TetSpan::Filters TetSpan::Renderers
+  MODULES
+    TetSpan::Filters
+    TetSpan::Renderers
+    TetSpan::Representations
   MODULE_FILES
     "${PROJECT_SOURCE_DIR}/Filters/vtk.module"
     "${PROJECT_SOURCE_DIR}/Renderers/vtk.module"
-  SERVER_MANAGER_XML TetSpanFilters.xml)
+    "${CMAKE_CURRENT_SOURCE_DIR}/Representations/vtk.module"
+  SERVER_MANAGER_XML
+    TetSpanFilters.xml
+    TetSpanRepresentations.xml)

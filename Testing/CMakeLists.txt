@@ -5,6 +5,9 @@ file(MAKE_DIRECTORY "${TETSPAN_TEST_OUTPUT_DIR}")
 
 # Core tests: plain C++ on flat arrays, no VTK, no window.
 add_subdirectory(Core)
+# Hard cases, soak test and fuzz-harness replay (issue 8): core only, no VTK.
+add_subdirectory(HardCases)
+add_subdirectory(Fuzz)
 
 if (NOT TETSPAN_CORE_ONLY)
   add_subdirectory(Cxx)

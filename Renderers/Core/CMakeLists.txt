@@ -8,6 +8,8 @@ add_library(TetSpanCore STATIC
   TetSpanScreen.cxx
   TetSpanRenderer.cxx
   TetSpanKoyamada.cxx
+  TetSpanSBRC.cxx
+  TetSpanMeltingCells.cxx
   TetSpanThreadPool.cxx)
 target_include_directories(TetSpanCore PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_compile_features(TetSpanCore PUBLIC cxx_std_17)

@@ -17,6 +17,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <vector>
 
 #if defined(__x86_64__) || defined(_M_X64)
@@ -105,6 +106,8 @@ struct FrameContext
   std::vector<double>& WalkSeconds;   ///< per thread: everything else
   const std::function<bool(double)>& Progress;
   std::atomic<bool>& Abort;
+  /// Per-algorithm caches that live as long as the renderer (Renderer::Scratch), or null.
+  std::shared_ptr<void>* Cache = nullptr;
 };
 
 /// Builds each band's Screen and calls walk(screen, counters, thread) on it, bands in parallel,
@@ -117,6 +120,7 @@ void RenderBandKoyamada(const BandContext& ctx, const BandScreen& screen, WalkCo
 
 /// The algorithms' frame entry points.
 void RenderFrameKoyamada(FrameContext& frame);
+void RenderFrameMeltingCells(FrameContext& frame);
 
 /// Writes the accumulated ray into the output image.
 inline void StorePixel(Image& out, int i, int j, const RayAccumulator& acc)

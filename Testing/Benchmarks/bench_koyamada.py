@@ -133,6 +133,7 @@ def main():
     timed = 3 if opts.quick else 5
     threads = ["--threads", str(opts.threads)]
     started = time.time()
+    load_before = os.getloadavg()
     rows = []
     for name, tag, scene_args in datasets:
         scene = data_args(scene_args)
@@ -155,14 +156,15 @@ def main():
                 times = stats["times"][1:]  # the first render is the warm-up
                 cmp = compare(bin_dir, ref["corner" if method.startswith("vtk") else "centre"],
                               image, log)
-                row["methods"][method] = {"median": statistics.median(times), "repeats": n,
-                                          "compare": cmp}
+                row["methods"][method] = {"median": statistics.median(times), "min": min(times),
+                                          "repeats": n, "compare": cmp}
                 row["N"], row["C"] = stats["mesh"]["N"], stats["mesh"]["C"]
                 print("%-10s %4d %-18s %8s ms  PSNR %6s dB  RMSE %.2e" %
                       (name, size, method, fmt_time(statistics.median(times)),
                        fmt_psnr(cmp), cmp["rmse"]), flush=True)
             rows.append(row)
     elapsed = time.time() - started
+    load_after = os.getloadavg()
 
     model, cpus, version = machine_info(bin_dir)
     m = [x[0] for x in METHODS]
@@ -175,13 +177,17 @@ def main():
                  % ("xvfb-run -a /usr/bin/python3 Testing/Benchmarks/bench_koyamada.py" +
                     (" --quick" if opts.quick else ""), time.strftime("%Y-%m-%d %H:%M"),
                     elapsed, "all" if opts.threads == 0 else opts.threads))
+    lines.append("- Load average (1/5/15 min) before: %.2f/%.2f/%.2f, after: %.2f/%.2f/%.2f. On a "
+                 "shared machine other processes compete for the cores; the min column is then "
+                 "the more robust figure." % (load_before + load_after))
     lines.append("")
-    lines.append("Times: wall time of one full render in ms, median of %d after one warm-up "
-                 "render%s. TetSpan: `tetspan::Renderer::Render` (vertex projection, ray "
-                 "generation, walk); VTK: `vtkRenderWindow::Render` + `WaitForCompletion` of an "
-                 "offscreen 1-volume window (includes drawing the image texture). Default transfer "
-                 "function of tetspan-render (blue-white-red, linear opacity, "
-                 "tau = 40 a(s) / bbox diagonal); view (0,0,0), parallel projection; ERT 0.99."
+    lines.append("Times: wall time of one full render in ms, median (min) of %d after one warm-up "
+                 "render%s; ratios of the medians. TetSpan: `tetspan::Renderer::Render` "
+                 "(vertex projection, ray generation, walk); VTK: `vtkRenderWindow::Render` + "
+                 "`WaitForCompletion` of an offscreen 1-volume window (includes drawing the "
+                 "image texture). Default transfer function of tetspan-render (blue-white-red, "
+                 "linear opacity, tau = 40 a(s) / bbox diagonal); view (0,0,0), parallel "
+                 "projection; ERT 0.99."
                  % (timed, "" if opts.quick else "; vtk-bunyk-linear at 900x900: median of 3"))
     lines.append("")
     lines.append("| dataset | size | N | C | Koyamada MidPoint | Koyamada Exact | Bunyk (default) "
@@ -189,11 +195,10 @@ def main():
     lines.append("|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         t = {k: r["methods"][k]["median"] for k in m}
-        lines.append("| %s | %d² | %d | %d | %s | %s | %s | %s | %.1f× | %.1f× |" % (
-            r["dataset"], r["size"], r["N"], r["C"], fmt_time(t["koyamada-midpoint"]),
-            fmt_time(t["koyamada-exact"]), fmt_time(t["vtk-bunyk"]),
-            fmt_time(t["vtk-bunyk-linear"]), t["vtk-bunyk"] / t["koyamada-midpoint"],
-            t["vtk-bunyk-linear"] / t["koyamada-exact"]))
+        cells = ["%s (%s)" % (fmt_time(t[k]), fmt_time(r["methods"][k]["min"])) for k in m]
+        lines.append("| %s | %d² | %d | %d | %s | %.1f× | %.1f× |" % (
+            r["dataset"], r["size"], r["N"], r["C"], " | ".join(cells),
+            t["vtk-bunyk"] / t["koyamada-midpoint"], t["vtk-bunyk-linear"] / t["koyamada-exact"]))
     lines.append("")
     lines.append("Image error against the double-precision Koyamada Exact reference (--ert 1.0, "
                  "float EXR), PSNR in dB / RMSE over RGBA. TetSpan images: float EXR, reference at "

@@ -2,7 +2,9 @@
 set(core_tests
   TestCoreTopology
   TestCoreKoyamadaOracle
-  TestCoreRendererCases)
+  TestCoreRendererCases
+  TestCoreMeltingCells
+  TestCoreSBRC)
 
 foreach (test IN LISTS core_tests)
   add_executable(${test} ${test}.cxx)

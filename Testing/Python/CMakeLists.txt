@@ -1,18 +1,32 @@
 # pvpython / python3 tests. They load the plugin and the wrapped modules from the build tree.
 find_program(PVPYTHON_EXECUTABLE pvpython REQUIRED)
+find_program(PVBATCH_EXECUTABLE pvbatch)
 set(TETSPAN_PLUGIN_FILE
   "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/${PARAVIEW_PLUGIN_SUBDIR}/TetSpan/TetSpan.so")
 
 set(pv_tests
-  TestPVStructuredToTetrahedra)
+  TestPVStructuredToTetrahedra
+  TestPVPluginLoad
+  TestPVTetSpanRepresentation)
 foreach (t IN LISTS pv_tests)
   add_test(NAME ${t}
     COMMAND "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
             "${CMAKE_CURRENT_SOURCE_DIR}/${t}.py"
             --plugin "${TETSPAN_PLUGIN_FILE}" --data "${TETSPAN_DATA_DIR}"
             --temp "${TETSPAN_TEST_OUTPUT_DIR}" --baseline "${TETSPAN_BASELINE_DIR}")
-  set_tests_properties(${t} PROPERTIES LABELS "python")
+  set_tests_properties(${t} PROPERTIES LABELS "python" TIMEOUT 120)
 endforeach ()
+
+# The same representation script under pvbatch (its screenshots get their own names).
+if (PVBATCH_EXECUTABLE)
+  add_test(NAME TestPVBatchTetSpanRepresentation
+    COMMAND "${PVBATCH_EXECUTABLE}" --force-offscreen-rendering
+            "${CMAKE_CURRENT_SOURCE_DIR}/TestPVTetSpanRepresentation.py"
+            --plugin "${TETSPAN_PLUGIN_FILE}" --data "${TETSPAN_DATA_DIR}"
+            --temp "${TETSPAN_TEST_OUTPUT_DIR}" --baseline "${TETSPAN_BASELINE_DIR}"
+            --name TestPVBatchTetSpanRepresentation)
+  set_tests_properties(TestPVBatchTetSpanRepresentation PROPERTIES LABELS "python" TIMEOUT 120)
+endif ()
 
 # The plain-VTK Python example, with Debian's python3 (which has ParaView's vtkmodules).
 add_test(NAME TestPythonVolumeMapper
@@ -21,3 +35,24 @@ add_test(NAME TestPythonVolumeMapper
           "${TETSPAN_TEST_OUTPUT_DIR}/TestPythonVolumeMapper.png")
 set_tests_properties(TestPythonVolumeMapper PROPERTIES LABELS "python"
   ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/python3/site-packages")
+
+# Smoke tests of the examples (Examples/README.md), small images.
+add_test(NAME TestExamplePVBluntFin
+  COMMAND "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
+          "${PROJECT_SOURCE_DIR}/Examples/Python/pv_bluntfin.py"
+          --plugin "${TETSPAN_PLUGIN_FILE}" --data "${TETSPAN_DATA_DIR}" --size 320 240
+          --algorithm Koyamada --out "${TETSPAN_TEST_OUTPUT_DIR}/ExamplePVBluntFin.png")
+add_test(NAME TestExamplePVCompareAlgorithms
+  COMMAND "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
+          "${PROJECT_SOURCE_DIR}/Examples/Python/pv_compare_algorithms.py"
+          --plugin "${TETSPAN_PLUGIN_FILE}" --data "${TETSPAN_DATA_DIR}" --size 480 320
+          --out "${TETSPAN_TEST_OUTPUT_DIR}/ExamplePVCompareAlgorithms.png")
+set_tests_properties(TestExamplePVBluntFin TestExamplePVCompareAlgorithms PROPERTIES
+  LABELS "python;examples" TIMEOUT 120 PASS_REGULAR_EXPRESSION "wrote ")
+if (TARGET TetSpanPlot3DRender)
+  add_test(NAME TestExampleCxxPlot3DRender
+    COMMAND TetSpanPlot3DRender "${TETSPAN_DATA_DIR}/bluntfinxyz.bin"
+            "${TETSPAN_DATA_DIR}/bluntfinq.bin"
+            "${TETSPAN_TEST_OUTPUT_DIR}/ExampleCxxPlot3DRender.png" 0 200)
+  set_tests_properties(TestExampleCxxPlot3DRender PROPERTIES LABELS "examples" TIMEOUT 120)
+endif ()

@@ -1,0 +1,3 @@
+# ParaView representation that renders unstructured grids with vtkTetSpanVolumeMapper.
+vtk_module_add_module(TetSpan::Representations
+  CLASSES vtkTetSpanVolumeRepresentation)

@@ -1,0 +1,153 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkTetSpanVolumeRepresentation.h"
+
+#include "vtkInformation.h"
+#include "vtkObjectFactory.h"
+#include "vtkPVLODVolume.h"
+#include "vtkPVRenderView.h"
+#include "vtkTetSpanVolumeMapper.h"
+
+namespace
+{
+constexpr const char* MapperName = "TetSpan";
+}
+
+vtkStandardNewMacro(vtkTetSpanVolumeRepresentation);
+
+vtkTetSpanVolumeRepresentation::vtkTetSpanVolumeRepresentation()
+{
+  this->AddVolumeMapper(MapperName, this->TetSpanMapper);
+  this->Superclass::SetActiveVolumeMapper(MapperName);
+  this->Actor->SetMapper(this->TetSpanMapper);
+}
+
+vtkTetSpanVolumeRepresentation::~vtkTetSpanVolumeRepresentation() = default;
+
+vtkTetSpanVolumeMapper* vtkTetSpanVolumeRepresentation::GetTetSpanMapper()
+{
+  return this->TetSpanMapper;
+}
+
+void vtkTetSpanVolumeRepresentation::SetActiveVolumeMapper(const char*)
+{
+  this->Superclass::SetActiveVolumeMapper(MapperName);
+}
+
+// Mapper settings only need a new frame, which ParaView requests after every property change;
+// MarkModified() would re-run the preprocessing and the data delivery for nothing.
+void vtkTetSpanVolumeRepresentation::SetAlgorithm(int v)
+{
+  this->TetSpanMapper->SetAlgorithm(v);
+}
+int vtkTetSpanVolumeRepresentation::GetAlgorithm()
+{
+  return this->TetSpanMapper->GetAlgorithm();
+}
+void vtkTetSpanVolumeRepresentation::SetSamplingMode(int v)
+{
+  this->TetSpanMapper->SetSamplingMode(v);
+}
+int vtkTetSpanVolumeRepresentation::GetSamplingMode()
+{
+  return this->TetSpanMapper->GetSamplingMode();
+}
+void vtkTetSpanVolumeRepresentation::SetSampleDistance(double v)
+{
+  this->TetSpanMapper->SetSampleDistance(v);
+}
+double vtkTetSpanVolumeRepresentation::GetSampleDistance()
+{
+  return this->TetSpanMapper->GetSampleDistance();
+}
+void vtkTetSpanVolumeRepresentation::SetEarlyRayTerminationOpacity(double v)
+{
+  this->TetSpanMapper->SetEarlyRayTerminationOpacity(v);
+}
+double vtkTetSpanVolumeRepresentation::GetEarlyRayTerminationOpacity()
+{
+  return this->TetSpanMapper->GetEarlyRayTerminationOpacity();
+}
+void vtkTetSpanVolumeRepresentation::SetNumberOfThreads(int v)
+{
+  this->TetSpanMapper->SetNumberOfThreads(v);
+}
+int vtkTetSpanVolumeRepresentation::GetNumberOfThreads()
+{
+  return this->TetSpanMapper->GetNumberOfThreads();
+}
+void vtkTetSpanVolumeRepresentation::SetIntermixIntersectingGeometry(int v)
+{
+  this->TetSpanMapper->SetIntermixIntersectingGeometry(v);
+}
+int vtkTetSpanVolumeRepresentation::GetIntermixIntersectingGeometry()
+{
+  return this->TetSpanMapper->GetIntermixIntersectingGeometry();
+}
+
+void vtkTetSpanVolumeRepresentation::SetImageSampleDistance(double v)
+{
+  v = v < 0.1 ? 0.1 : (v > 100.0 ? 100.0 : v);
+  if (v != this->ImageSampleDistance)
+  {
+    this->ImageSampleDistance = v;
+    this->TetSpanMapper->SetImageSampleDistance(static_cast<float>(v));
+  }
+}
+
+void vtkTetSpanVolumeRepresentation::SetInteractiveImageSampleDistance(double v)
+{
+  v = v <= 0.0 ? 0.0 : (v > 100.0 ? 100.0 : v);
+  if (v != this->InteractiveImageSampleDistance)
+  {
+    this->InteractiveImageSampleDistance = v;
+  }
+}
+
+const char* vtkTetSpanVolumeRepresentation::GetLastStatisticsAsJSON()
+{
+  return this->TetSpanMapper->GetLastStatisticsAsJSON();
+}
+const char* vtkTetSpanVolumeRepresentation::GetLastAlgorithmUsed()
+{
+  return this->TetSpanMapper->GetLastAlgorithmUsed();
+}
+double vtkTetSpanVolumeRepresentation::GetLastRenderTime()
+{
+  return this->TetSpanMapper->GetLastRenderTime();
+}
+
+int vtkTetSpanVolumeRepresentation::ProcessViewRequest(
+  vtkInformationRequestKey* request_type, vtkInformation* inInfo, vtkInformation* outInfo)
+{
+  if (!this->Superclass::ProcessViewRequest(request_type, inInfo, outInfo))
+  {
+    return 0;
+  }
+  if (request_type == vtkPVView::REQUEST_RENDER())
+  {
+    // The superclass switched the LOD actor to its geometry when the view asks for LOD. With an
+    // interactive image sample distance the volume stays, with coarser rays, instead.
+    const bool lod = inInfo->Has(vtkPVRenderView::USE_LOD()) != 0;
+    if (lod && this->InteractiveImageSampleDistance > 0.0)
+    {
+      this->Actor->SetEnableLOD(0);
+      this->TetSpanMapper->SetImageSampleDistance(
+        static_cast<float>(this->InteractiveImageSampleDistance));
+    }
+    else
+    {
+      this->TetSpanMapper->SetImageSampleDistance(static_cast<float>(this->ImageSampleDistance));
+    }
+  }
+  return 1;
+}
+
+void vtkTetSpanVolumeRepresentation::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "ImageSampleDistance: " << this->ImageSampleDistance << "\n";
+  os << indent << "InteractiveImageSampleDistance: " << this->InteractiveImageSampleDistance
+     << "\n";
+  os << indent << "TetSpanMapper:\n";
+  this->TetSpanMapper->PrintSelf(os, indent.GetNextIndent());
+}

@@ -1,0 +1,94 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @class vtkTetSpanVolumeRepresentation
+ * @brief ParaView representation rendering unstructured grids with vtkTetSpanVolumeMapper.
+ *
+ * A vtkUnstructuredGridVolumeRepresentation (so ParaView's preprocessing, data delivery, colour
+ * and opacity transfer functions, scalar selection and geometric level of detail all behave as
+ * in the built-in "Volume" representation) whose only volume mapper is a
+ * vtkTetSpanVolumeMapper, registered with AddVolumeMapper("TetSpan", ...) and made active in the
+ * constructor. The server-manager proxy (TetSpanRepresentations.xml) adds it to
+ * UnstructuredGridRepresentation as the representation type "TetSpan Volume".
+ *
+ * Level of detail: while ParaView renders interactively with LOD (vtkPVRenderView::USE_LOD), an
+ * InteractiveImageSampleDistance > 0 keeps volume rendering on but casts one ray per
+ * InteractiveImageSampleDistance^2 pixels; 0 (default) uses ParaView's LOD geometry (the
+ * decimated surface or outline) instead, exactly like the built-in volume representation.
+ */
+#ifndef vtkTetSpanVolumeRepresentation_h
+#define vtkTetSpanVolumeRepresentation_h
+
+#include "TetSpanRepresentationsModule.h" // for export macro
+#include "vtkNew.h"                       // for vtkNew
+#include "vtkUnstructuredGridVolumeRepresentation.h"
+
+class vtkTetSpanVolumeMapper;
+
+class TETSPANREPRESENTATIONS_EXPORT vtkTetSpanVolumeRepresentation
+  : public vtkUnstructuredGridVolumeRepresentation
+{
+public:
+  static vtkTetSpanVolumeRepresentation* New();
+  vtkTypeMacro(vtkTetSpanVolumeRepresentation, vtkUnstructuredGridVolumeRepresentation);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// The mapper this representation renders with (never null).
+  vtkTetSpanVolumeMapper* GetTetSpanMapper();
+
+  /// The representation has a single mapper: any name selects "TetSpan". (The proxy inherits
+  /// the built-in SelectMapper property, whose default would otherwise pick projected tetra.)
+  void SetActiveVolumeMapper(const char*) override;
+
+  ///@{
+  /// Forwarded to vtkTetSpanVolumeMapper (see there for the meaning and ranges).
+  void SetAlgorithm(int);
+  int GetAlgorithm();
+  void SetSamplingMode(int);
+  int GetSamplingMode();
+  void SetSampleDistance(double);
+  double GetSampleDistance();
+  void SetEarlyRayTerminationOpacity(double);
+  double GetEarlyRayTerminationOpacity();
+  void SetNumberOfThreads(int);
+  int GetNumberOfThreads();
+  void SetIntermixIntersectingGeometry(int);
+  int GetIntermixIntersectingGeometry();
+  ///@}
+
+  ///@{
+  /// Pixels per ray in still renders (default 1).
+  void SetImageSampleDistance(double);
+  vtkGetMacro(ImageSampleDistance, double);
+  ///@}
+
+  ///@{
+  /// Pixels per ray during interactive (LOD) renders; 0 (default) shows ParaView's LOD geometry
+  /// instead of the volume while interacting.
+  void SetInteractiveImageSampleDistance(double);
+  vtkGetMacro(InteractiveImageSampleDistance, double);
+  ///@}
+
+  ///@{
+  /// Statistics of the mapper's last frame.
+  const char* GetLastStatisticsAsJSON();
+  const char* GetLastAlgorithmUsed();
+  double GetLastRenderTime();
+  ///@}
+
+  int ProcessViewRequest(vtkInformationRequestKey* request_type, vtkInformation* inInfo,
+    vtkInformation* outInfo) override;
+
+protected:
+  vtkTetSpanVolumeRepresentation();
+  ~vtkTetSpanVolumeRepresentation() override;
+
+  vtkNew<vtkTetSpanVolumeMapper> TetSpanMapper;
+  double ImageSampleDistance = 1.0;
+  double InteractiveImageSampleDistance = 0.0;
+
+private:
+  vtkTetSpanVolumeRepresentation(const vtkTetSpanVolumeRepresentation&) = delete;
+  void operator=(const vtkTetSpanVolumeRepresentation&) = delete;
+};
+
+#endif

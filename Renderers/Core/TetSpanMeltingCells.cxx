@@ -1,0 +1,1178 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Melting Cells (thesis 3.5, appendix 6.2): object-space visibility ordering built on the fly by a
+// topological sort over in-degrees, on the Screen, fill rule and integrators of the ray casters,
+// with the cycle handling the thesis lacked. See TetSpanMeltingCells.h for the outline.
+//
+// Why the image is Koyamada's: a pixel's ray enters a cell through a face that covers the pixel
+// (the front boundary face of its fragment, or the back face of the previous cell). Under the fill
+// rule's symbolic perturbation the pixel centre is in general position, so it lies in exactly one
+// back face of the cell, and that is the face whose two apex edges pass Koyamada's exit test. MC
+// scan-converts that same back face (reversed to counter-clockwise) and calls the same
+// InterpolateOnFace and SegmentIntegrator with the same arguments, so each pixel sees the same
+// sequence of (depth, scalar) pairs, clamps, clips and integrations as in Koyamada's walk.
+//
+// Invariant (also after forcing a cell): when a cell is processed, every pixel it covers is either
+// in it or already past it. Each pixel records the cell it is in (4 * cell + entry face); a cell
+// only advances the pixels that are in it, and the Koyamada walk of the fallback advances pixels
+// exactly like Koyamada does, so whatever order the cells come in, every pixel's integration is
+// Koyamada's; any pixel left active when all cells are done is walked to its end.
+#include "TetSpanMeltingCells.h"
+
+#include "TetSpanAlgorithms.h"
+#include "TetSpanRaster.h"
+#include "TetSpanTopology.h"
+#include "TetSpanWalk.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <memory>
+
+#if defined(__x86_64__) || defined(_M_X64)
+#include <x86intrin.h>
+#define TETSPAN_MC_TICKS() __rdtsc()
+#else
+#define TETSPAN_MC_TICKS() 0ull
+#endif
+
+namespace tetspan
+{
+
+namespace
+{
+std::atomic<int64_t> gFrames(0), gViewBuilds(0), gImageBuilds(0), gStalls(0), gForced(0),
+  gWalkedPixels(0), gWalkSteps(0);
+
+using Clock = std::chrono::steady_clock;
+double Seconds(Clock::time_point a, Clock::time_point b)
+{
+  return std::chrono::duration<double>(b - a).count();
+}
+
+// ---- Pixel coverage helpers (the rounding of ScanConvertFrontTriangle) ----
+inline int64_t FirstPixel(int64_t lo)
+{
+  const int64_t S = Frame::SubPixel;
+  const int64_t n = lo - S / 2;
+  return n >= 0 ? (n + S - 1) / S : -((-n) / S);
+}
+inline int64_t LastPixel(int64_t hi)
+{
+  const int64_t S = Frame::SubPixel;
+  const int64_t n = hi - S / 2;
+  return n >= 0 ? n / S : -((-n + S - 1) / S);
+}
+
+inline WideInt Area2(const ProjectedVertex* pv, int32_t u, int32_t v, int32_t w)
+{
+  const int64_t ux = pv[u].FX, uy = pv[u].FY;
+  return WideInt(pv[v].FX - ux) * (pv[w].FY - uy) - WideInt(pv[v].FY - uy) * (pv[w].FX - ux);
+}
+
+// ---- Data ----
+struct Frag
+{
+  double Depth;
+  int32_t Face; // tet * 4 + local face of the front boundary face
+};
+
+/// The state of one pixel's ray (the thesis's first ray segment with its Sample), one cache line.
+struct alignas(64) PixelState
+{
+  RayAccumulator Acc;
+  double Z, S;           // current position: depth and scalar where the ray entered Code's cell
+  double LengthPerDepth;
+  int32_t Code;          // 4 * cell + entry face, or PixelDone / PixelOpaque
+  int32_t Frag;          // index (into Frags) of the current segment's fragment
+};
+constexpr int32_t PixelDone = -1;
+constexpr int32_t PixelOpaque = -2;
+
+/// Tiles [T0, T1] whose rows meet the cell's pixel bounding box; its entries start at Base.
+struct CellTiles
+{
+  int32_t Base;
+  int32_t T0, T1; // T1 < T0: the bounding box holds no pixel centre
+};
+
+struct MeshKey
+{
+  const Mesh* Ptr = nullptr;
+  const void* CellsData = nullptr;
+  const void* PointsData = nullptr;
+  int64_t NumTets = 0, NumPoints = 0;
+  uint64_t Hash = 0;
+  bool operator==(const MeshKey& o) const
+  {
+    return Ptr == o.Ptr && CellsData == o.CellsData && PointsData == o.PointsData &&
+      NumTets == o.NumTets && NumPoints == o.NumPoints && Hash == o.Hash;
+  }
+};
+
+MeshKey MakeMeshKey(const Mesh& m)
+{
+  MeshKey k;
+  k.Ptr = &m;
+  k.CellsData = m.Cells.data();
+  k.PointsData = m.Points.data();
+  k.NumTets = m.NumTets;
+  k.NumPoints = m.NumPoints;
+  // FNV-1a over a sample of cell records and points (a replaced mesh at the same address).
+  uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](const void* p, size_t n) {
+    const unsigned char* b = static_cast<const unsigned char*>(p);
+    for (size_t i = 0; i < n; ++i)
+    {
+      h = (h ^ b[i]) * 1099511628211ull;
+    }
+  };
+  const int samples = 64;
+  for (int s = 0; s < samples && m.NumTets > 0; ++s)
+  {
+    mix(&m.Cells[static_cast<size_t>(m.NumTets - 1) * s / (samples - 1)], sizeof(CellRecord));
+  }
+  for (int s = 0; s < samples && m.NumPoints > 0; ++s)
+  {
+    mix(&m.Points[3 * (static_cast<size_t>(m.NumPoints - 1) * s / (samples - 1))],
+      3 * sizeof(double));
+  }
+  k.Hash = h;
+  return k;
+}
+
+struct ViewCache
+{
+  bool Valid = false;
+  MeshKey Mesh_;
+  std::vector<double> Key;
+  uint64_t Generation = 0;
+  /// Per cell: bit f = face f front (counter-clockwise), bit 4 + f = back (clockwise).
+  std::vector<uint8_t> Mask;
+};
+
+struct ImageCache
+{
+  bool Valid = false;
+  MeshKey Mesh_;
+  std::vector<double> Key;
+  uint64_t ViewGeneration = 0;
+  int Width = 0, Height = 0, TileRows = 0, NumTiles = 0;
+  std::vector<int32_t> FragStart; // per image pixel (row-major) + 1
+  std::vector<Frag> Frags;
+  std::vector<CellTiles> Tiles;   // per cell
+  std::vector<int32_t> TileStart; // NumTiles + 1
+  std::vector<int32_t> TileCells; // cells of each tile, in cell order
+  std::vector<int32_t> InitDeg;   // per entry: internal + external in-degree in that tile
+};
+
+struct ThreadScratch
+{
+  std::vector<PixelState> Pixels;
+  std::vector<int32_t> Queue;
+  std::vector<int32_t> CycleCells;
+  // Strongly connected components.
+  std::vector<int32_t> NodeCell, EdgeSrc, EdgeDst, AdjStart, Adj, Index, Low, Comp, Stack,
+    CallNode, CallEdge, ForceOrder;
+  std::vector<uint8_t> OnStack;
+};
+
+struct MeltingCellsCache
+{
+  ViewCache View;
+  ImageCache Image;
+  uint64_t NextGeneration = 1;
+  std::vector<int32_t> Deg;   // per entry, working copy of InitDeg
+  std::vector<uint8_t> State; // per entry: 0 waiting, 1 queued, 2 processed
+  std::vector<int32_t> NodeOf; // per entry, SCC node index during a stall
+  std::vector<ThreadScratch> Threads;
+};
+
+constexpr uint8_t Waiting = 0, Queued = 1, Processed = 2;
+
+// ---- One tile: its own pixels, in-degrees and CellQueue ----
+class TileMelter
+{
+public:
+  TileMelter(const BandContext& ctx, const ViewCache& view, const ImageCache& image,
+    MeltingCellsCache& cache, ThreadScratch& ts, WalkCounters& cnt, int tile, bool lifo,
+    FrameContext& fc, int thread, int64_t tilesDone)
+    : Ctx(ctx)
+    , Cells(ctx.M.Cells.data())
+    , PV(ctx.F.Vertices.data())
+    , Mask(view.Mask.data())
+    , Img(image)
+    , Deg(cache.Deg.data())
+    , State(cache.State.data())
+    , NodeOf(cache.NodeOf.data())
+    , TS(ts)
+    , Cnt(cnt)
+    , Tile(tile)
+    , Lifo(lifo)
+    , FC(fc)
+    , Thread(thread)
+    , TilesDone(tilesDone)
+  {
+    this->W = image.Width;
+    this->Y0 = tile * image.TileRows;
+    this->Y1 = std::min(image.Height, this->Y0 + image.TileRows);
+  }
+
+  void Run();
+
+private:
+  int32_t Entry(int32_t cell) const
+  {
+    const CellTiles& t = this->Img.Tiles[cell];
+    return (this->Tile >= t.T0 && this->Tile <= t.T1) ? t.Base + (this->Tile - t.T0) : -1;
+  }
+  PixelState& Pixel(int i, int j) { return this->TS.Pixels[static_cast<size_t>(j - this->Y0) * this->W + i]; }
+  size_t ImagePixel(int i, int j) const { return static_cast<size_t>(j) * this->W + i; }
+  double MaxDepthAt(size_t p) const
+  {
+    return this->Ctx.MaxDepth ? static_cast<double>(this->Ctx.MaxDepth[p])
+                              : std::numeric_limits<double>::infinity();
+  }
+
+  void Push(int32_t cell, int32_t e)
+  {
+    this->State[e] = Queued;
+    this->TS.Queue[this->Tail++] = cell;
+    this->Cnt.PeakQueue = std::max<int64_t>(this->Cnt.PeakQueue, this->Tail - this->Head);
+  }
+  /// Removes one dependency of cell (internal or external); enqueues it when none are left.
+  void Release(int32_t cell)
+  {
+    const int32_t e = this->Entry(cell);
+    if (e >= 0 && this->State[e] == Waiting && --this->Deg[e] <= 0)
+    {
+      this->Push(cell, e);
+    }
+  }
+  void ReleaseFrom(size_t p, int32_t k)
+  {
+    const int32_t end = this->Img.FragStart[p + 1];
+    for (; k < end; ++k)
+    {
+      this->Release(this->Img.Frags[k].Face >> 2);
+    }
+  }
+  void StartSegment(PixelState& P, int i, int j, int32_t k)
+  {
+    const int32_t face = this->Img.Frags[k].Face;
+    const int32_t* tv = this->Cells[face >> 2].Vertex;
+    const int* fv = TetFaceVertices[face & 3];
+    double z, s;
+    if (!InterpolateOnFace(this->Ctx.F, tv[fv[0]], tv[fv[1]], tv[fv[2]], i + 0.5, j + 0.5, z, s))
+    {
+      z = this->Img.Frags[k].Depth;
+      s = 0.0; // cannot happen: the Screen drops such fragments
+    }
+    ++this->Cnt.RaySegments;
+    P.Frag = k;
+    P.Code = face;
+    P.Z = z;
+    P.S = s;
+  }
+  /// The ray left the volume at depth lastExit: continue with the next fragment (Koyamada's
+  /// overlap and depth-limit rules), releasing the cells of the fragments passed.
+  void Advance(PixelState& P, int i, int j, double lastExit)
+  {
+    const size_t p = this->ImagePixel(i, j);
+    const int32_t end = this->Img.FragStart[p + 1];
+    const double maxDepth = this->MaxDepthAt(p);
+    for (int32_t k = P.Frag + 1; k < end; ++k)
+    {
+      const Frag& f = this->Img.Frags[k];
+      this->Release(f.Face >> 2);
+      if (f.Depth < lastExit)
+      {
+        ++this->Cnt.Overlaps;
+        continue;
+      }
+      if (f.Depth >= maxDepth)
+      {
+        ++this->Cnt.DepthClipped;
+        this->ReleaseFrom(p, k + 1);
+        P.Code = PixelDone;
+        return;
+      }
+      this->StartSegment(P, i, j, k);
+      return;
+    }
+    P.Code = PixelDone;
+  }
+  /// The pixel's ray, in cell, leaves it through face: Koyamada's integration step.
+  void Step(PixelState& P, int i, int j, int32_t cell, int face);
+  /// Koyamada's walk from the pixel's state until it is in cell target (or done).
+  void Walk(PixelState& P, int i, int j, int32_t target);
+  void Process(int32_t cell, int32_t e);
+  void Force(int32_t cell, int32_t e);
+  void ComputeComponents();
+  template <typename Emit>
+  void ForEachBackFacePixel(int32_t cell, int face, Emit emit)
+  {
+    const int32_t* tv = this->Cells[cell].Vertex;
+    const int* fv = TetFaceVertices[face];
+    // Reversed, the clockwise back face is counter-clockwise: same fill rule, same pixels.
+    ScanConvertFrontTriangle(this->PV, tv[fv[2]], tv[fv[1]], tv[fv[0]], this->W, this->Y0,
+      this->Y1, emit);
+  }
+
+  const BandContext& Ctx;
+  const CellRecord* Cells;
+  const ProjectedVertex* PV;
+  const uint8_t* Mask;
+  const ImageCache& Img;
+  int32_t* Deg;
+  uint8_t* State;
+  int32_t* NodeOf;
+  ThreadScratch& TS;
+  WalkCounters& Cnt;
+  int Tile;
+  bool Lifo;
+  FrameContext& FC;
+  int Thread;
+  int64_t TilesDone;
+  int W = 0, Y0 = 0, Y1 = 0;
+  int64_t Head = 0, Tail = 0;
+  int64_t ProcessedCells = 0, TileCount = 0;
+  bool ComponentsDone = false;
+  size_t ForcePos = 0;
+};
+
+void TileMelter::Step(PixelState& P, int i, int j, int32_t cell, int face)
+{
+  const BandContext& ctx = this->Ctx;
+  ++this->Cnt.Intersections;
+  if (ctx.Touched)
+  {
+    ctx.Touched[cell] = 1;
+  }
+  const uint64_t t0 = ctx.Dissect ? TETSPAN_MC_TICKS() : 0;
+  // The same integration step (clamps, depth limit, NaN and cell scalars) as Koyamada's walk.
+  PixelRay ray(ctx, i, j);
+  ray.LengthPerDepth = P.LengthPerDepth;
+  double z1, s1;
+  const StepEnd end =
+    IntegrateCellStep(ctx, ray, this->Cells[cell], cell, face, P.Z, P.S, z1, s1, P.Acc, this->Cnt);
+  if (ctx.Dissect)
+  {
+    this->Cnt.TicksSampling += TETSPAN_MC_TICKS() - t0;
+  }
+  if (end != StepEnd::Continue)
+  {
+    // Early ray termination or opaque geometry: the pixel stops, later cells skip it, and the
+    // cells of its later segments are released.
+    this->ReleaseFrom(this->ImagePixel(i, j), P.Frag + 1);
+    P.Code = end == StepEnd::Terminated ? PixelOpaque : PixelDone;
+    return;
+  }
+  const int32_t next = this->Cells[cell].Next[face];
+  if (next < 0)
+  {
+    this->Advance(P, i, j, z1);
+    return;
+  }
+  P.Code = next;
+  P.Z = z1;
+  P.S = s1;
+}
+
+void TileMelter::Walk(PixelState& P, int i, int j, int32_t target)
+{
+  const int64_t px = PixelCenterFixed(i), py = PixelCenterFixed(j);
+  int64_t steps = 0;
+  // A ray crosses each cell at most once; more steps than cells means an inverted mesh.
+  const int64_t maxSteps = this->Ctx.M.NumTets + 4;
+  while (P.Code >= 0 && (P.Code >> 2) != target)
+  {
+    if (++steps > maxSteps)
+    {
+      ++this->Cnt.Failures;
+      this->ReleaseFrom(this->ImagePixel(i, j), P.Frag + 1);
+      P.Code = PixelDone;
+      break;
+    }
+    const int32_t cell = P.Code >> 2;
+    const int fin = P.Code & 3;
+    const int exitFace = FindExitFace(this->Cells[cell], fin, this->PV, px, py, this->Cnt.EdgeTests);
+    if (exitFace < 0)
+    {
+      ++this->Cnt.Intersections;
+      ++this->Cnt.Failures;
+      this->Advance(P, i, j, P.Z);
+      continue;
+    }
+    this->Step(P, i, j, cell, exitFace);
+  }
+  this->Cnt.KoyamadaCells += steps;
+  gWalkSteps.fetch_add(steps, std::memory_order_relaxed);
+}
+
+void TileMelter::Process(int32_t cell, int32_t e)
+{
+  this->State[e] = Processed;
+  ++this->ProcessedCells;
+  const uint8_t mask = this->Mask[cell];
+  const CellRecord& rec = this->Cells[cell];
+  for (int f = 0; f < 4; ++f)
+  {
+    if (!(mask & (0x10 << f)))
+    {
+      continue;
+    }
+    if (rec.Next[f] >= 0)
+    {
+      this->Release(rec.Next[f] >> 2); // the neighbour behind this internal back face
+    }
+    this->ForEachBackFacePixel(cell, f, [&](int i, int j) {
+      PixelState& P = this->Pixel(i, j);
+      if (P.Code < 0)
+      {
+        if (P.Code == PixelOpaque)
+        {
+          ++this->Cnt.SkippedOpaqueSamples;
+        }
+        return;
+      }
+      if ((P.Code >> 2) == cell)
+      {
+        this->Step(P, i, j, cell, f);
+      }
+    });
+  }
+}
+
+void TileMelter::Force(int32_t cell, int32_t e)
+{
+  gForced.fetch_add(1, std::memory_order_relaxed);
+  const uint8_t mask = this->Mask[cell];
+  const int32_t* tv = this->Cells[cell].Vertex;
+  int64_t walked = 0;
+  for (int f = 0; f < 4; ++f)
+  {
+    if (!(mask & (0x10 << f)))
+    {
+      continue;
+    }
+    const int* fv = TetFaceVertices[f];
+    this->ForEachBackFacePixel(cell, f, [&](int i, int j) {
+      PixelState& P = this->Pixel(i, j);
+      if (P.Code < 0 || (P.Code >> 2) == cell)
+      {
+        return;
+      }
+      double zf, sf;
+      if (InterpolateOnFace(this->Ctx.F, tv[fv[0]], tv[fv[1]], tv[fv[2]], i + 0.5, j + 0.5, zf,
+            sf) &&
+        P.Z > zf)
+      {
+        return; // already past this cell
+      }
+      ++walked;
+      this->Walk(P, i, j, cell);
+    });
+  }
+  gWalkedPixels.fetch_add(walked, std::memory_order_relaxed);
+  this->Process(cell, e);
+}
+
+void TileMelter::ComputeComponents()
+{
+  ThreadScratch& ts = this->TS;
+  const ImageCache& img = this->Img;
+  const int32_t b = img.TileStart[this->Tile], end = img.TileStart[this->Tile + 1];
+  ts.NodeCell.clear();
+  for (int32_t k = b; k < end; ++k)
+  {
+    const int32_t cell = img.TileCells[k];
+    const int32_t e = this->Entry(cell);
+    if (this->State[e] == Waiting)
+    {
+      this->NodeOf[e] = static_cast<int32_t>(ts.NodeCell.size());
+      ts.NodeCell.push_back(cell);
+    }
+    else
+    {
+      this->NodeOf[e] = -1;
+    }
+  }
+  const int32_t n = static_cast<int32_t>(ts.NodeCell.size());
+  auto nodeOf = [&](int32_t cell) {
+    const int32_t e = this->Entry(cell);
+    return e >= 0 ? this->NodeOf[e] : -1;
+  };
+  ts.EdgeSrc.clear();
+  ts.EdgeDst.clear();
+  // Internal: a cell before the neighbour behind its back face.
+  for (int32_t u = 0; u < n; ++u)
+  {
+    const int32_t cell = ts.NodeCell[u];
+    const uint8_t mask = this->Mask[cell];
+    for (int f = 0; f < 4; ++f)
+    {
+      const int32_t next = this->Cells[cell].Next[f];
+      if ((mask & (0x10 << f)) && next >= 0)
+      {
+        const int32_t v = nodeOf(next >> 2);
+        if (v >= 0)
+        {
+          ts.EdgeSrc.push_back(u);
+          ts.EdgeDst.push_back(v);
+        }
+      }
+    }
+  }
+  // External: along each active pixel, the current cell before the cells of the later segments
+  // (the current cell reaches its segment's exit cell through internal edges, so these edges
+  // give the same components as the exit cell -> next entry cell pairs).
+  for (int j = this->Y0; j < this->Y1; ++j)
+  {
+    for (int i = 0; i < this->W; ++i)
+    {
+      const PixelState& P = this->Pixel(i, j);
+      if (P.Code < 0)
+      {
+        continue;
+      }
+      int32_t prev = nodeOf(P.Code >> 2);
+      const size_t p = this->ImagePixel(i, j);
+      for (int32_t k = P.Frag + 1; k < img.FragStart[p + 1]; ++k)
+      {
+        const int32_t v = nodeOf(img.Frags[k].Face >> 2);
+        if (v < 0)
+        {
+          continue;
+        }
+        if (prev >= 0 && prev != v)
+        {
+          ts.EdgeSrc.push_back(prev);
+          ts.EdgeDst.push_back(v);
+        }
+        prev = v;
+      }
+    }
+  }
+  // CSR.
+  ts.AdjStart.assign(static_cast<size_t>(n) + 1, 0);
+  for (const int32_t u : ts.EdgeSrc)
+  {
+    ++ts.AdjStart[u + 1];
+  }
+  for (int32_t u = 0; u < n; ++u)
+  {
+    ts.AdjStart[u + 1] += ts.AdjStart[u];
+  }
+  ts.Adj.resize(ts.EdgeSrc.size());
+  {
+    std::vector<int32_t> fill(ts.AdjStart.begin(), ts.AdjStart.end() - 1);
+    for (size_t m = 0; m < ts.EdgeSrc.size(); ++m)
+    {
+      ts.Adj[fill[ts.EdgeSrc[m]]++] = ts.EdgeDst[m];
+    }
+  }
+  // Tarjan, iterative. Components come out sinks first.
+  ts.Index.assign(n, -1);
+  ts.Low.assign(n, 0);
+  ts.Comp.assign(n, -1);
+  ts.OnStack.assign(n, 0);
+  ts.Stack.clear();
+  ts.CallNode.clear();
+  ts.CallEdge.clear();
+  int32_t counter = 0, numComp = 0;
+  for (int32_t s = 0; s < n; ++s)
+  {
+    if (ts.Index[s] >= 0)
+    {
+      continue;
+    }
+    ts.Index[s] = ts.Low[s] = counter++;
+    ts.Stack.push_back(s);
+    ts.OnStack[s] = 1;
+    ts.CallNode.push_back(s);
+    ts.CallEdge.push_back(ts.AdjStart[s]);
+    while (!ts.CallNode.empty())
+    {
+      const int32_t v = ts.CallNode.back();
+      const int32_t it = ts.CallEdge.back();
+      if (it < ts.AdjStart[v + 1])
+      {
+        ts.CallEdge.back() = it + 1;
+        const int32_t w = ts.Adj[it];
+        if (ts.Index[w] < 0)
+        {
+          ts.Index[w] = ts.Low[w] = counter++;
+          ts.Stack.push_back(w);
+          ts.OnStack[w] = 1;
+          ts.CallNode.push_back(w);
+          ts.CallEdge.push_back(ts.AdjStart[w]);
+        }
+        else if (ts.OnStack[w])
+        {
+          ts.Low[v] = std::min(ts.Low[v], ts.Index[w]);
+        }
+        continue;
+      }
+      if (ts.Low[v] == ts.Index[v])
+      {
+        for (;;)
+        {
+          const int32_t x = ts.Stack.back();
+          ts.Stack.pop_back();
+          ts.OnStack[x] = 0;
+          ts.Comp[x] = numComp;
+          if (x == v)
+          {
+            break;
+          }
+        }
+        ++numComp;
+      }
+      ts.CallNode.pop_back();
+      ts.CallEdge.pop_back();
+      if (!ts.CallNode.empty())
+      {
+        const int32_t parent = ts.CallNode.back();
+        ts.Low[parent] = std::min(ts.Low[parent], ts.Low[v]);
+      }
+    }
+  }
+  // Cells in non-trivial components; the force order lists sources first.
+  std::vector<int32_t> size(numComp, 0);
+  for (int32_t u = 0; u < n; ++u)
+  {
+    ++size[ts.Comp[u]];
+  }
+  for (int32_t u = 0; u < n; ++u)
+  {
+    if (size[ts.Comp[u]] > 1)
+    {
+      ts.CycleCells.push_back(ts.NodeCell[u]);
+    }
+  }
+  std::vector<int32_t> start(static_cast<size_t>(numComp) + 1, 0);
+  for (int32_t u = 0; u < n; ++u)
+  {
+    ++start[numComp - ts.Comp[u]]; // reversed component order
+  }
+  for (int32_t c = 0; c < numComp; ++c)
+  {
+    start[c + 1] += start[c];
+  }
+  ts.ForceOrder.resize(n);
+  for (int32_t u = 0; u < n; ++u)
+  {
+    ts.ForceOrder[start[numComp - 1 - ts.Comp[u]]++] = ts.NodeCell[u];
+  }
+}
+
+void TileMelter::Run()
+{
+  const ImageCache& img = this->Img;
+  const BandContext& ctx = this->Ctx;
+  ThreadScratch& ts = this->TS;
+  const int32_t cb = img.TileStart[this->Tile], ce = img.TileStart[this->Tile + 1];
+  this->TileCount = ce - cb;
+  for (int32_t k = cb; k < ce; ++k)
+  {
+    const int32_t e = this->Entry(img.TileCells[k]);
+    this->Deg[e] = img.InitDeg[e];
+    this->State[e] = Waiting;
+  }
+  ts.Queue.resize(std::max<int64_t>(1, this->TileCount));
+  ts.ForceOrder.clear();
+  this->Head = this->Tail = 0;
+
+  // The first ray segment of every pixel (its Sample is the pixel's accumulator).
+  ts.Pixels.resize(static_cast<size_t>(this->Y1 - this->Y0) * this->W);
+  for (int j = this->Y0; j < this->Y1; ++j)
+  {
+    for (int i = 0; i < this->W; ++i)
+    {
+      PixelState& P = this->Pixel(i, j);
+      P.Acc = RayAccumulator();
+      P.Code = PixelDone;
+      const size_t p = this->ImagePixel(i, j);
+      const int32_t first = img.FragStart[p], last = img.FragStart[p + 1];
+      if (first == last)
+      {
+        continue;
+      }
+      ++this->Cnt.Pixels;
+      P.LengthPerDepth = ctx.C.LengthPerDepth(i + 0.5, j + 0.5);
+      P.Frag = first;
+      if (img.Frags[first].Depth >= this->MaxDepthAt(p))
+      {
+        ++this->Cnt.DepthClipped;
+        this->ReleaseFrom(p, first + 1);
+        continue;
+      }
+      this->StartSegment(P, i, j, first);
+    }
+  }
+  // Seed the CellQueue with the unobstructed cells.
+  for (int32_t k = cb; k < ce; ++k)
+  {
+    const int32_t cell = img.TileCells[k];
+    const int32_t e = this->Entry(cell);
+    if (this->State[e] == Waiting && this->Deg[e] <= 0)
+    {
+      this->Push(cell, e);
+    }
+  }
+
+  bool aborted = false;
+  int64_t sinceCheck = 0;
+  for (;;)
+  {
+    while (this->Tail > this->Head)
+    {
+      const int32_t cell =
+        this->Lifo ? ts.Queue[--this->Tail] : ts.Queue[this->Head++];
+      if (this->Lifo && this->Tail == this->Head)
+      {
+        this->Head = this->Tail = 0;
+      }
+      this->Process(cell, this->Entry(cell));
+      if (++sinceCheck >= 8192)
+      {
+        sinceCheck = 0;
+        if (this->FC.Abort.load(std::memory_order_relaxed))
+        {
+          aborted = true;
+          break;
+        }
+        if (this->Thread == 0 && this->FC.Progress && this->TileCount > 0 &&
+          this->FC.Progress((this->TilesDone + double(this->ProcessedCells) / this->TileCount) /
+            std::max(1, img.NumTiles)))
+        {
+          this->FC.Abort.store(true);
+          aborted = true;
+          break;
+        }
+      }
+    }
+    if (aborted || this->ProcessedCells >= this->TileCount)
+    {
+      break;
+    }
+    // The queue ran dry with cells left: a visibility cycle (or cells behind one).
+    gStalls.fetch_add(1, std::memory_order_relaxed);
+    if (!this->ComponentsDone)
+    {
+      this->ComputeComponents();
+      this->ComponentsDone = true;
+      this->ForcePos = 0;
+    }
+    int32_t forced = -1;
+    while (this->ForcePos < ts.ForceOrder.size())
+    {
+      const int32_t cell = ts.ForceOrder[this->ForcePos++];
+      if (this->State[this->Entry(cell)] == Waiting)
+      {
+        forced = cell;
+        break;
+      }
+    }
+    if (forced < 0)
+    {
+      for (int32_t k = cb; k < ce && forced < 0; ++k)
+      {
+        if (this->State[this->Entry(img.TileCells[k])] == Waiting)
+        {
+          forced = img.TileCells[k];
+        }
+      }
+    }
+    if (forced < 0)
+    {
+      break;
+    }
+    this->Force(forced, this->Entry(forced));
+  }
+
+  // Pixels still active (cycles broken late, degenerate input): finish them by ray casting.
+  int64_t walked = 0;
+  for (int j = this->Y0; j < this->Y1 && !aborted; ++j)
+  {
+    for (int i = 0; i < this->W; ++i)
+    {
+      PixelState& P = this->Pixel(i, j);
+      if (P.Code >= 0)
+      {
+        ++walked;
+        this->Walk(P, i, j, -1);
+      }
+    }
+  }
+  gWalkedPixels.fetch_add(walked, std::memory_order_relaxed);
+  for (int j = this->Y0; j < this->Y1; ++j)
+  {
+    for (int i = 0; i < this->W; ++i)
+    {
+      const size_t p = this->ImagePixel(i, j);
+      if (img.FragStart[p] != img.FragStart[p + 1])
+      {
+        StorePixel(ctx.Out, i, j, this->Pixel(i, j).Acc);
+      }
+    }
+  }
+}
+
+std::vector<double> ViewKey(const Camera& c)
+{
+  std::vector<double> k = { c.Perspective ? 1.0 : 0.0 };
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int q = 0; q < 3; ++q)
+    {
+      k.push_back(c.EyeFromWorld[4 * r + q]);
+    }
+    // The orientation of a projected face depends on the eye position only in perspective.
+    k.push_back(c.Perspective ? c.EyeFromWorld[4 * r + 3] : 0.0);
+  }
+  return k;
+}
+
+std::vector<double> ImageKey(const Camera& c, int tileRows, int bandHeight)
+{
+  std::vector<double> k(c.EyeFromWorld, c.EyeFromWorld + 12);
+  const double more[] = { double(c.Width), double(c.Height), c.Perspective ? 1.0 : 0.0, c.Fx, c.Fy,
+    c.Cx, c.Cy, c.NearDepth, double(tileRows), double(bandHeight) };
+  k.insert(k.end(), std::begin(more), std::end(more));
+  return k;
+}
+
+bool SameKey(const std::vector<double>& a, const std::vector<double>& b)
+{
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+void BuildView(const Mesh& mesh, const Frame& frame, ThreadPool& pool, ViewCache& view)
+{
+  view.Mask.resize(mesh.NumTets);
+  const ProjectedVertex* pv = frame.Vertices.data();
+  const int64_t chunk = 16384;
+  pool.ParallelFor((mesh.NumTets + chunk - 1) / chunk, [&](int64_t item, int) {
+    const int64_t b = item * chunk, e = std::min<int64_t>(mesh.NumTets, b + chunk);
+    for (int64_t c = b; c < e; ++c)
+    {
+      const int32_t* tv = mesh.Cells[c].Vertex;
+      uint8_t m = 0;
+      for (int f = 0; f < 4; ++f)
+      {
+        const int* fv = TetFaceVertices[f];
+        const WideInt a = Area2(pv, tv[fv[0]], tv[fv[1]], tv[fv[2]]);
+        m |= a > 0 ? uint8_t(1u << f) : (a < 0 ? uint8_t(0x10u << f) : uint8_t(0));
+      }
+      view.Mask[c] = m;
+    }
+  });
+}
+
+/// The Screen of the whole image (flattened BandScreens). Returns false if it is too large for
+/// 32-bit fragment indices.
+bool BuildScreen(FrameContext& fc, ImageCache& img)
+{
+  const BandContext& ctx = fc.Band;
+  const int numBands = fc.Bins.NumBands;
+  const int W = ctx.C.Width, H = ctx.C.Height;
+  std::vector<std::vector<Frag>> bandFrags(numBands);
+  std::vector<std::vector<int32_t>> bandStart(numBands);
+  fc.Pool.ParallelFor(numBands, [&](int64_t band, int thread) {
+    const auto a = Clock::now();
+    BandScreen& screen = fc.Screens[thread];
+    screen.Build(ctx.M, ctx.F, ctx.C, fc.Bins, static_cast<int>(band));
+    std::vector<Frag>& out = bandFrags[band];
+    out.resize(screen.Sorted.size());
+    for (size_t k = 0; k < screen.Sorted.size(); ++k)
+    {
+      out[k].Depth = screen.Sorted[k].Depth;
+      out[k].Face = screen.Sorted[k].Face;
+    }
+    bandStart[band] = screen.Start;
+    fc.RayGenSeconds[thread] += Seconds(a, Clock::now());
+  });
+  std::vector<int64_t> base(static_cast<size_t>(numBands) + 1, 0);
+  for (int b = 0; b < numBands; ++b)
+  {
+    base[b + 1] = base[b] + static_cast<int64_t>(bandFrags[b].size());
+  }
+  if (base[numBands] >= std::numeric_limits<int32_t>::max())
+  {
+    return false;
+  }
+  img.Frags.resize(base[numBands]);
+  img.FragStart.resize(static_cast<size_t>(W) * H + 1);
+  fc.Pool.ParallelFor(numBands, [&](int64_t band, int thread) {
+    const auto a = Clock::now();
+    const int y0 = static_cast<int>(band) * fc.Bins.BandHeight;
+    const int y1 = std::min(H, y0 + fc.Bins.BandHeight);
+    std::copy(bandFrags[band].begin(), bandFrags[band].end(), img.Frags.begin() + base[band]);
+    const int n = W * (y1 - y0);
+    for (int l = 0; l < n; ++l)
+    {
+      img.FragStart[static_cast<size_t>(y0) * W + l] =
+        static_cast<int32_t>(base[band] + bandStart[band][l]);
+    }
+    std::vector<Frag>().swap(bandFrags[band]);
+    fc.RayGenSeconds[thread] += Seconds(a, Clock::now());
+  });
+  img.FragStart[static_cast<size_t>(W) * H] = static_cast<int32_t>(base[numBands]);
+  return true;
+}
+
+/// Tiles of each cell (pixel bounding box) and the per-tile in-degrees.
+void BuildDependencies(FrameContext& fc, const ViewCache& view, ImageCache& img)
+{
+  const BandContext& ctx = fc.Band;
+  const Mesh& mesh = ctx.M;
+  const ProjectedVertex* pv = ctx.F.Vertices.data();
+  const int W = img.Width, H = img.Height, R = img.TileRows;
+  img.Tiles.resize(mesh.NumTets);
+  const int64_t chunk = 16384;
+  fc.Pool.ParallelFor((mesh.NumTets + chunk - 1) / chunk, [&](int64_t item, int) {
+    const int64_t b = item * chunk, e = std::min<int64_t>(mesh.NumTets, b + chunk);
+    for (int64_t c = b; c < e; ++c)
+    {
+      const int32_t* tv = mesh.Cells[c].Vertex;
+      int64_t x0 = pv[tv[0]].FX, x1 = x0, y0 = pv[tv[0]].FY, y1 = y0;
+      for (int q = 1; q < 4; ++q)
+      {
+        x0 = std::min(x0, pv[tv[q]].FX);
+        x1 = std::max(x1, pv[tv[q]].FX);
+        y0 = std::min(y0, pv[tv[q]].FY);
+        y1 = std::max(y1, pv[tv[q]].FY);
+      }
+      const int64_t i0 = std::max<int64_t>(0, FirstPixel(x0));
+      const int64_t i1 = std::min<int64_t>(W - 1, LastPixel(x1));
+      const int64_t j0 = std::max<int64_t>(0, FirstPixel(y0));
+      const int64_t j1 = std::min<int64_t>(H - 1, LastPixel(y1));
+      CellTiles& t = img.Tiles[c];
+      if (i0 > i1 || j0 > j1)
+      {
+        t.T0 = 0;
+        t.T1 = -1;
+      }
+      else
+      {
+        t.T0 = static_cast<int32_t>(j0 / R);
+        t.T1 = static_cast<int32_t>(j1 / R);
+      }
+    }
+  });
+  img.TileStart.assign(static_cast<size_t>(img.NumTiles) + 1, 0);
+  int64_t entries = 0;
+  for (int64_t c = 0; c < mesh.NumTets; ++c)
+  {
+    CellTiles& t = img.Tiles[c];
+    t.Base = static_cast<int32_t>(entries);
+    for (int32_t q = t.T0; q <= t.T1; ++q)
+    {
+      ++img.TileStart[q + 1];
+    }
+    entries += std::max(0, t.T1 - t.T0 + 1);
+  }
+  for (int q = 0; q < img.NumTiles; ++q)
+  {
+    img.TileStart[q + 1] += img.TileStart[q];
+  }
+  img.TileCells.resize(entries);
+  {
+    std::vector<int32_t> fill(img.TileStart.begin(), img.TileStart.end() - 1);
+    for (int64_t c = 0; c < mesh.NumTets; ++c)
+    {
+      const CellTiles& t = img.Tiles[c];
+      for (int32_t q = t.T0; q <= t.T1; ++q)
+      {
+        img.TileCells[fill[q]++] = static_cast<int32_t>(c);
+      }
+    }
+  }
+  img.InitDeg.assign(entries, 0);
+  const uint8_t* mask = view.Mask.data();
+  fc.Pool.ParallelFor(img.NumTiles, [&](int64_t tile, int) {
+    const int T = static_cast<int>(tile);
+    auto entry = [&](int32_t cell) {
+      const CellTiles& t = img.Tiles[cell];
+      return (T >= t.T0 && T <= t.T1) ? t.Base + (T - t.T0) : -1;
+    };
+    // Internal: one per front internal face whose neighbour also meets the tile.
+    for (int32_t k = img.TileStart[T]; k < img.TileStart[T + 1]; ++k)
+    {
+      const int32_t c = img.TileCells[k];
+      const CellRecord& rec = mesh.Cells[c];
+      int32_t deg = 0;
+      for (int f = 0; f < 4; ++f)
+      {
+        if ((mask[c] & (1u << f)) && rec.Next[f] >= 0 && entry(rec.Next[f] >> 2) >= 0)
+        {
+          ++deg;
+        }
+      }
+      img.InitDeg[entry(c)] = deg;
+    }
+    // External: one per ray segment that is not the first of its pixel.
+    const int y0 = T * R, y1 = std::min(H, y0 + R);
+    for (size_t p = static_cast<size_t>(y0) * W; p < static_cast<size_t>(y1) * W; ++p)
+    {
+      for (int32_t k = img.FragStart[p] + 1; k < img.FragStart[p + 1]; ++k)
+      {
+        const int32_t e = entry(img.Frags[k].Face >> 2);
+        if (e >= 0)
+        {
+          ++img.InitDeg[e];
+        }
+      }
+    }
+  });
+}
+} // namespace
+
+MeltingCellsSettings& GetMeltingCellsSettings()
+{
+  static MeltingCellsSettings settings;
+  return settings;
+}
+
+MeltingCellsCounters GetMeltingCellsCounters()
+{
+  MeltingCellsCounters c;
+  c.Frames = gFrames.load();
+  c.ViewBuilds = gViewBuilds.load();
+  c.ImageBuilds = gImageBuilds.load();
+  c.Stalls = gStalls.load();
+  c.ForcedCells = gForced.load();
+  c.WalkedPixels = gWalkedPixels.load();
+  c.WalkSteps = gWalkSteps.load();
+  return c;
+}
+
+void RenderFrameMeltingCells(FrameContext& fc)
+{
+  const BandContext& ctx = fc.Band;
+  const MeltingCellsSettings settings = GetMeltingCellsSettings();
+  const int numThreads = fc.Pool.GetNumberOfThreads();
+  const int W = ctx.C.Width, H = ctx.C.Height;
+  gFrames.fetch_add(1, std::memory_order_relaxed);
+
+  std::shared_ptr<MeltingCellsCache> cache;
+  if (fc.Cache)
+  {
+    std::shared_ptr<void>& slot = fc.Cache[static_cast<int>(Algorithm::MeltingCells)];
+    if (!slot)
+    {
+      slot = std::make_shared<MeltingCellsCache>();
+    }
+    cache = std::static_pointer_cast<MeltingCellsCache>(slot);
+  }
+  else
+  {
+    cache = std::make_shared<MeltingCellsCache>();
+  }
+  if (!settings.Cache)
+  {
+    cache->View.Valid = false;
+    cache->Image.Valid = false;
+  }
+  int tileRows = settings.TileRows > 0
+    ? settings.TileRows
+    : (numThreads <= 1 ? H : std::max(8, (H + 4 * numThreads - 1) / (4 * numThreads)));
+  tileRows = std::min(std::max(1, tileRows), H);
+  const int numTiles = (H + tileRows - 1) / tileRows;
+
+  const MeshKey meshKey = MakeMeshKey(ctx.M);
+  uint64_t prepTicks = 0;
+
+  // Visibility preprocessing, step 1: face orientations (the internal dependencies). Independent
+  // of the transfer function and of the image size.
+  ViewCache& view = cache->View;
+  const std::vector<double> viewKey = ViewKey(ctx.C);
+  if (!(view.Valid && view.Mesh_ == meshKey && SameKey(view.Key, viewKey)))
+  {
+    const uint64_t t0 = TETSPAN_MC_TICKS();
+    BuildView(ctx.M, ctx.F, fc.Pool, view);
+    prepTicks += TETSPAN_MC_TICKS() - t0;
+    view.Valid = true;
+    view.Mesh_ = meshKey;
+    view.Key = viewKey;
+    view.Generation = cache->NextGeneration++;
+    gViewBuilds.fetch_add(1, std::memory_order_relaxed);
+  }
+
+  // Step 2: the Screen, the tiles and the external dependencies. Independent of the transfer
+  // function.
+  ImageCache& img = cache->Image;
+  const std::vector<double> imageKey = ImageKey(ctx.C, tileRows, fc.Bins.BandHeight);
+  if (!(img.Valid && img.Mesh_ == meshKey && img.ViewGeneration == view.Generation &&
+        SameKey(img.Key, imageKey)))
+  {
+    img.Valid = false;
+    img.Width = W;
+    img.Height = H;
+    img.TileRows = tileRows;
+    img.NumTiles = numTiles;
+    if (!BuildScreen(fc, img))
+    {
+      // More ray segments than 32-bit indices: render with Koyamada's walk (same image).
+      RenderFrameKoyamada(fc);
+      return;
+    }
+    const uint64_t t0 = TETSPAN_MC_TICKS();
+    BuildDependencies(fc, view, img);
+    prepTicks += TETSPAN_MC_TICKS() - t0;
+    img.Valid = true;
+    img.Mesh_ = meshKey;
+    img.Key = imageKey;
+    img.ViewGeneration = view.Generation;
+    gImageBuilds.fetch_add(1, std::memory_order_relaxed);
+  }
+  // Wall-clock ticks; the renderer divides the sum over threads by the thread count.
+  fc.Counters[0].TicksPreprocessing += prepTicks * static_cast<uint64_t>(numThreads);
+
+  // Rendering: each tile melts its cells with its own queue; the in-degrees are copied.
+  cache->Deg.resize(img.InitDeg.size());
+  cache->State.resize(img.InitDeg.size());
+  cache->NodeOf.resize(img.InitDeg.size());
+  cache->Threads.resize(numThreads);
+  for (ThreadScratch& ts : cache->Threads)
+  {
+    ts.CycleCells.clear();
+  }
+  std::atomic<int64_t> tilesDone(0);
+  fc.Pool.ParallelFor(numTiles, [&](int64_t tile, int thread) {
+    if (fc.Abort.load(std::memory_order_relaxed))
+    {
+      return;
+    }
+    const auto a = Clock::now();
+    TileMelter melter(ctx, view, img, *cache, cache->Threads[thread], fc.Counters[thread],
+      static_cast<int>(tile), settings.Lifo, fc, thread, tilesDone.load());
+    melter.Run();
+    fc.WalkSeconds[thread] += Seconds(a, Clock::now());
+    const int64_t done = tilesDone.fetch_add(1) + 1;
+    if (thread == 0 && fc.Progress && fc.Progress(double(done) / numTiles))
+    {
+      fc.Abort.store(true);
+    }
+  });
+
+  // Distinct cells found in cycles (a cell can be in a cycle of several tiles).
+  std::vector<int32_t> cycle;
+  for (ThreadScratch& ts : cache->Threads)
+  {
+    cycle.insert(cycle.end(), ts.CycleCells.begin(), ts.CycleCells.end());
+  }
+  std::sort(cycle.begin(), cycle.end());
+  fc.Counters[0].CellsInCycles +=
+    static_cast<int64_t>(std::unique(cycle.begin(), cycle.end()) - cycle.begin());
+  if (!settings.Cache)
+  {
+    cache->View = ViewCache();
+    cache->Image = ImageCache();
+  }
+}
+
+} // namespace tetspan

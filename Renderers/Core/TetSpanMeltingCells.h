@@ -1,0 +1,66 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file TetSpanMeltingCells.h
+ * @brief Developer knobs and process-wide counters of the Melting Cells renderer (thesis 3.5).
+ *
+ * The algorithm itself is reached through Renderer::Render with Algorithm::MeltingCells (entry
+ * point RenderFrameMeltingCells in TetSpanAlgorithms.h). What is here exists for the tests and the
+ * benchmarks: the queue discipline and the tiling are not RenderOptions, and the counters say
+ * which cached parts of the preprocessing were rebuilt and how often the cycle fallback ran.
+ *
+ * Summary of the implementation (TetSpanMeltingCells.cxx):
+ * - the Screen (every front boundary face scan-converted, per-pixel lists sorted by depth) is the
+ *   one of the ray casters (BandScreen), flattened over the whole image;
+ * - InDegree(c) = internal dependencies (front internal faces, exact fixed-point orientation,
+ *   edge-on faces give none) + external ones (one per ray segment that is not its pixel's first,
+ *   released when the previous segment leaves the volume), counted per screen tile over the cells
+ *   whose pixel bounding box contains a pixel centre of the tile;
+ * - a cell is processed by scan-converting its back faces with the fill rule of TetSpanRaster.h
+ *   (the reversed vertex order of a clockwise face is counter-clockwise), so a pixel is covered by
+ *   exactly the back face that Koyamada's exit test would choose, and the per-pixel sequence of
+ *   (depth, scalar) pairs and integrations is Koyamada's, bit for bit;
+ * - a visibility cycle shows up as an empty queue with unprocessed cells: the strongly connected
+ *   components of the remaining dependency graph are counted (CellsInCycles), one cell of a
+ *   source component is forced (the pixels it covers that have not reached it yet are walked up
+ *   to it with Koyamada's exit test) and melting resumes; pixels left active at the end are walked
+ *   to completion, so the image is always Koyamada's;
+ * - tiles (row bands) are independent (own pixels, own in-degrees, own queue) and run in
+ *   parallel; the image does not depend on the tiling or the number of threads.
+ */
+#ifndef TetSpanMeltingCells_h
+#define TetSpanMeltingCells_h
+
+#include <cstdint>
+
+namespace tetspan
+{
+
+/// Process-wide developer settings, read once per frame.
+struct MeltingCellsSettings
+{
+  /// CellQueue discipline: false = FIFO (breadth first), true = LIFO (depth first).
+  bool Lifo = false;
+  /// Rows per screen tile; 0 = automatic (the whole image with one thread, otherwise about four
+  /// tiles per thread).
+  int TileRows = 0;
+  /// Reuse the visibility preprocessing between frames (see the counters below).
+  bool Cache = true;
+};
+MeltingCellsSettings& GetMeltingCellsSettings();
+
+/// Process-wide counters (monotonic; tests compare differences).
+struct MeltingCellsCounters
+{
+  int64_t Frames = 0;
+  int64_t ViewBuilds = 0;   ///< face orientations (internal dependencies) recomputed
+  int64_t ImageBuilds = 0;  ///< Screen, tiles and external dependencies recomputed
+  int64_t Stalls = 0;       ///< queue ran empty with cells left (per tile)
+  int64_t ForcedCells = 0;  ///< cells processed out of order to break a cycle
+  int64_t WalkedPixels = 0; ///< pixels advanced by the Koyamada walk of the cycle fallback
+  int64_t WalkSteps = 0;    ///< cell steps done by that walk
+};
+MeltingCellsCounters GetMeltingCellsCounters();
+
+} // namespace tetspan
+
+#endif

@@ -1,0 +1,604 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Melting Cells against Koyamada (the reference walk): the same image, to 1e-6 on the float RGBA
+// (bit-identical is expected), for every sampling mode, on
+// - box meshes under random parallel and perspective views, point and cell scalars, NaN scalars,
+//   a per-pixel depth limit, with and without early ray termination;
+// - non-convex unions (U shape, ring) and an SPX-like jittered non-convex mesh with holes under
+//   random views (several ray segments per pixel: external dependencies);
+// - meshes with real visibility cycles: three interlocking tets (a cyclic overlap of three
+//   separate components) and a twisted curvilinear grid seen across its axis, where the
+//   statistics must report cells in cycles;
+// - 1, 2 and 3 threads, forced tilings and a LIFO queue: identical images;
+// - caching: a transfer-function change reuses the whole visibility preprocessing, an image-size
+//   change rebuilds only the image-dependent part, a view change rebuilds both.
+// Also prints MC and Koyamada timings on a 40^3 box grid at 600x600 (TETSPAN_MC_BENCH=1).
+#include "TetSpanCoreMeshes.h"
+#include "TetSpanCoreTest.h"
+#include "TetSpanMeltingCells.h"
+#include "TetSpanRenderer.h"
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+using namespace tetspan;
+using namespace tetspan_test;
+
+namespace
+{
+double MaxDiff(const Image& a, const Image& b, int64_t* differing = nullptr)
+{
+  if (a.RGBA.size() != b.RGBA.size())
+  {
+    return 1e9;
+  }
+  double m = 0;
+  int64_t n = 0;
+  for (size_t i = 0; i < a.RGBA.size(); ++i)
+  {
+    const double d = std::fabs(static_cast<double>(a.RGBA[i]) - b.RGBA[i]);
+    n += d != 0.0;
+    m = std::max(m, d);
+  }
+  if (differing)
+  {
+    *differing = n;
+  }
+  return m;
+}
+
+struct Scene
+{
+  std::shared_ptr<Mesh> M;
+  std::vector<double> Scalars;
+  bool CellScalars = false;
+};
+
+Scene MakeScene(const RawMesh& raw, int field)
+{
+  Scene s;
+  s.M = BuildMesh(raw);
+  const size_t n = raw.Points.size() / 3;
+  s.Scalars.resize(n);
+  for (size_t i = 0; i < n; ++i)
+  {
+    const double x = raw.Points[3 * i], y = raw.Points[3 * i + 1], z = raw.Points[3 * i + 2];
+    s.Scalars[i] = field == 0 ? std::sin(1.7 * x) * std::cos(1.3 * y) + 0.4 * z : 0.3 * x - 0.2 * y;
+  }
+  return s;
+}
+
+TransferFunction ThreeNodeTF(double scale = 1.0)
+{
+  TransferFunction tf;
+  tf.AddNode(-1.5, 0.0, 0.2, 1.0, 0.3 * scale);
+  tf.AddNode(0.1, 1.0, 1.0, 0.0, 2.5 * scale);
+  tf.AddNode(1.5, 1.0, 0.0, 0.2, 0.8 * scale);
+  tf.Finalize();
+  return tf;
+}
+
+Image Render(Renderer& r, const Camera& cam, const TransferFunction& tf, const RenderOptions& opt,
+  RenderStatistics* statsOut = nullptr)
+{
+  Image img;
+  RenderStatistics stats;
+  std::string error;
+  if (!r.Render(cam, tf, opt, img, stats, &error))
+  {
+    std::fprintf(stderr, "render failed: %s\n", error.c_str());
+    ++tetspan_test::Failures();
+  }
+  if (statsOut)
+  {
+    *statsOut = stats;
+  }
+  return img;
+}
+
+struct Comparison
+{
+  double MaxDiff = 0;
+  int64_t Differing = 0;
+  RenderStatistics Koy, MC;
+};
+
+/// Renders with Koyamada and Melting Cells on separate renderers and compares.
+Comparison Compare(const Scene& scene, const Camera& cam, const TransferFunction& tf,
+  RenderOptions opt)
+{
+  Renderer rk, rm;
+  std::string error;
+  for (Renderer* r : { &rk, &rm })
+  {
+    r->SetMesh(scene.M);
+    TS_CHECK(r->SetScalars(scene.Scalars.data(), static_cast<int64_t>(scene.Scalars.size()),
+      scene.CellScalars, &error));
+  }
+  Comparison c;
+  opt.Method = Algorithm::Koyamada;
+  const Image a = Render(rk, cam, tf, opt, &c.Koy);
+  opt.Method = Algorithm::MeltingCells;
+  const Image b = Render(rm, cam, tf, opt, &c.MC);
+  TS_CHECK(c.MC.AlgorithmUsed == "MeltingCells");
+  c.MaxDiff = MaxDiff(a, b, &c.Differing);
+  return c;
+}
+
+/// Checks MC == Koyamada and the counters that must agree when nothing terminates early.
+void CheckEqual(const char* what, const Comparison& c, bool sameCounters)
+{
+  if (!(c.MaxDiff <= 1e-6))
+  {
+    std::fprintf(stderr, "%s: max |MC - Koyamada| = %g (%lld values differ)\n", what, c.MaxDiff,
+      static_cast<long long>(c.Differing));
+  }
+  TS_CHECK(c.MaxDiff <= 1e-6);
+  TS_CHECK(c.MC.Pixels == c.Koy.Pixels);
+  if (sameCounters)
+  {
+    TS_CHECK(c.MC.RaySegments == c.Koy.RaySegments);
+    TS_CHECK(c.MC.Intersections == c.Koy.Intersections);
+    TS_CHECK(c.MC.Samples == c.Koy.Samples);
+  }
+}
+
+const SamplingMode AllModes[3] = { SamplingMode::MidPoint, SamplingMode::Equidistant,
+  SamplingMode::Exact };
+
+RenderOptions Options(SamplingMode mode, double ert = 1.0, int threads = 1)
+{
+  RenderOptions opt;
+  opt.Sampling = mode;
+  opt.SampleDistance = 0.03;
+  opt.EarlyRayTermination = ert;
+  opt.NumberOfThreads = threads;
+  return opt;
+}
+
+void Bounds(const RawMesh& raw, double b[6])
+{
+  b[0] = b[2] = b[4] = 1e300;
+  b[1] = b[3] = b[5] = -1e300;
+  for (size_t i = 0; i < raw.Points.size(); ++i)
+  {
+    const int k = static_cast<int>(i % 3);
+    b[2 * k] = std::min(b[2 * k], raw.Points[i]);
+    b[2 * k + 1] = std::max(b[2 * k + 1], raw.Points[i]);
+  }
+}
+
+/// Three thin tets along the sides of a triangle, each rising from z = -1 to z = +1, so that A
+/// covers B at their crossing, B covers C and C covers A: a cyclic overlap seen along z.
+RawMesh MakeInterlockingTets()
+{
+  RawMesh m;
+  const double pi = 3.14159265358979323846;
+  double q[3][2];
+  for (int k = 0; k < 3; ++k)
+  {
+    q[k][0] = std::cos(2 * pi * k / 3 + 0.3);
+    q[k][1] = std::sin(2 * pi * k / 3 + 0.3);
+  }
+  const double w = 0.16, ext = 0.25;
+  for (int k = 0; k < 3; ++k)
+  {
+    const double* a = q[k];
+    const double* b = q[(k + 1) % 3];
+    const double d[2] = { b[0] - a[0], b[1] - a[1] };
+    const double len = std::hypot(d[0], d[1]);
+    const double n[2] = { -d[1] / len, d[0] / len };
+    auto at = [&](double t, double dn, double dz) {
+      m.Points.push_back(a[0] + t * d[0] + dn * n[0]);
+      m.Points.push_back(a[1] + t * d[1] + dn * n[1]);
+      m.Points.push_back(-1.0 + 2.0 * t + dz);
+    };
+    const int64_t base = static_cast<int64_t>(m.Points.size() / 3);
+    at(-ext, w, 0.0);
+    at(-ext, -w, 0.0);
+    at(1 + ext, 0.35 * w, w);
+    at(1 + ext, -0.35 * w, -w);
+    for (int v = 0; v < 4; ++v)
+    {
+      m.Tets.push_back(base + v);
+    }
+  }
+  return m;
+}
+
+/// A curvilinear grid: the z-slices of an n x n x nz slab of height h rotated progressively about
+/// z (by twist radians over the height), Kuhn-split into tets. With a strong twist per layer the
+/// face dependencies have cycles for many views, as the thesis's Delta Wing had at V2 / V3.
+RawMesh MakeTwistedGrid(int n, int nz, double twist, double h)
+{
+  const double lo[3] = { -1, -1, 0 }, hi[3] = { 1, 1, h };
+  RawMesh m = MakeBox(lo, hi, n, n, nz);
+  for (size_t i = 0; i < m.Points.size(); i += 3)
+  {
+    const double x = m.Points[i], y = m.Points[i + 1], z = m.Points[i + 2];
+    const double a = twist * z / h;
+    m.Points[i] = std::cos(a) * x - std::sin(a) * y;
+    m.Points[i + 1] = std::sin(a) * x + std::cos(a) * y;
+  }
+  return m;
+}
+
+/// SPX-like: a jittered box grid with holes (non-convex, irregular cells).
+RawMesh MakeJitteredHoles(int n, unsigned seed)
+{
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<uint8_t> keep(n * n * n);
+  for (auto& k : keep)
+  {
+    k = u(rng) > -0.5; // about a quarter of the cubes removed
+  }
+  const double lo[3] = { -1, -1, -1 }, hi[3] = { 1, 1, 1 };
+  RawMesh m = MakeBoxGrid(lo, hi, n, n, n,
+    [&](int i, int j, int k) { return keep[(k * n + j) * n + i] != 0; });
+  const double h = 2.0 / n;
+  for (size_t i = 0; i < m.Points.size(); ++i)
+  {
+    m.Points[i] += 0.15 * h * u(rng);
+  }
+  return m;
+}
+} // namespace
+
+int main()
+{
+  std::mt19937 rng(2024);
+  std::uniform_real_distribution<double> angle(0.0, 360.0);
+
+  // Box meshes, random views, all sampling modes, parallel and perspective.
+  {
+    const double lo[3] = { -1.0, -0.6, -0.8 }, hi[3] = { 1.1, 0.7, 0.9 };
+    const RawMesh raw = MakeBox(lo, hi, 4, 3, 3);
+    const Scene scene = MakeScene(raw, 0);
+    double b[6];
+    Bounds(raw, b);
+    const TransferFunction tf = ThreeNodeTF();
+    double worst = 0;
+    int64_t differing = 0;
+    for (int view = 0; view < 6; ++view)
+    {
+      const double th = angle(rng), ph = angle(rng), om = angle(rng);
+      for (int persp = 0; persp < 2; ++persp)
+      {
+        const Camera cam = Camera::Orbit(b, th, ph, om, 53, 41, persp ? 35.0 : 0.0, 0.05);
+        for (SamplingMode mode : AllModes)
+        {
+          const Comparison c = Compare(scene, cam, tf, Options(mode));
+          CheckEqual("box", c, true);
+          TS_CHECK(c.MC.CellsInCycles == 0);
+          worst = std::max(worst, c.MaxDiff);
+          differing += c.Differing;
+        }
+      }
+    }
+    // Axis views: pixel centres on vertices and edges, faces edge-on.
+    for (const auto& v : { std::array<double, 3>{ 0, 0, 0 }, std::array<double, 3>{ 0, 90, 0 },
+           std::array<double, 3>{ 90, 0, 0 } })
+    {
+      const double gb[6] = { -2, 2, -2, 2, -2, 2 };
+      const double glo[3] = { -2, -2, -2 }, ghi[3] = { 2, 2, 2 };
+      const Scene grid = MakeScene(MakeBox(glo, ghi, 4, 4, 4), 1);
+      Camera cam = Camera::Orbit(gb, v[0], v[1], v[2], 13, 13, 0.0, 0.0);
+      cam.Fx = cam.Fy = 2.0;
+      cam.Cx = cam.Cy = 6.5;
+      for (SamplingMode mode : AllModes)
+      {
+        const Comparison c = Compare(grid, cam, tf, Options(mode));
+        CheckEqual("axis-aligned grid", c, true);
+        worst = std::max(worst, c.MaxDiff);
+        differing += c.Differing;
+      }
+    }
+    std::printf("box meshes: max |MC - Koyamada| = %.3g, %lld values differ\n", worst,
+      static_cast<long long>(differing));
+
+    // Early ray termination: MC skips the opaque pixels' samples, the image stays Koyamada's.
+    const Camera cam = Camera::Orbit(b, 30, 40, 10, 64, 64);
+    const TransferFunction dense = ThreeNodeTF(8.0);
+    for (SamplingMode mode : AllModes)
+    {
+      const Comparison c = Compare(scene, cam, dense, Options(mode, 0.9));
+      CheckEqual("early ray termination", c, false);
+      TS_CHECK(c.MC.TerminatedRays == c.Koy.TerminatedRays);
+      TS_CHECK(c.MC.TerminatedRays > 0);
+      TS_CHECK(c.MC.SkippedOpaqueSamples > 0);
+      if (mode == SamplingMode::Exact)
+      {
+        std::printf("early termination at 0.9: %lld rays stopped, MC skipped %lld of %lld "
+                    "cell-pixel integrations (Koyamada did %lld)\n",
+          static_cast<long long>(c.MC.TerminatedRays),
+          static_cast<long long>(c.MC.SkippedOpaqueSamples),
+          static_cast<long long>(c.MC.SkippedOpaqueSamples + c.MC.Intersections),
+          static_cast<long long>(c.Koy.Intersections));
+      }
+    }
+
+    // Cell scalars, NaN scalars, a per-pixel depth limit.
+    Scene cells = scene;
+    cells.CellScalars = true;
+    cells.Scalars.resize(scene.M->NumTets);
+    for (int64_t t = 0; t < scene.M->NumTets; ++t)
+    {
+      cells.Scalars[t] = std::sin(0.37 * t);
+    }
+    Scene nan = scene;
+    for (size_t i = 0; i < nan.Scalars.size(); i += 7)
+    {
+      nan.Scalars[i] = std::numeric_limits<double>::quiet_NaN();
+    }
+    std::vector<float> depth(static_cast<size_t>(cam.Width) * cam.Height);
+    {
+      // Depth limits inside the mesh's depth range: some rays clipped in a cell, some before.
+      double o[3], d[3];
+      cam.PixelRay(cam.Width / 2.0, cam.Height / 2.0, o, d);
+      std::uniform_real_distribution<double> u(0.0, 1.0);
+      // The depth of the mesh centre is about |o| along the view for Orbit cameras.
+      const double centre = std::sqrt(o[0] * o[0] + o[1] * o[1] + o[2] * o[2]);
+      for (float& z : depth)
+      {
+        z = static_cast<float>(centre + 1.6 * (u(rng) - 0.5));
+      }
+    }
+    for (SamplingMode mode : AllModes)
+    {
+      CheckEqual("cell scalars", Compare(cells, cam, tf, Options(mode)), true);
+      CheckEqual("NaN scalars", Compare(nan, cam, tf, Options(mode)), true);
+      RenderOptions clip = Options(mode);
+      clip.MaxDepth = depth.data();
+      const Comparison c = Compare(scene, cam, tf, clip);
+      CheckEqual("depth limit", c, true);
+      TS_CHECK(c.MC.DepthClippedRays == c.Koy.DepthClippedRays);
+      TS_CHECK(c.MC.DepthClippedRays > 0);
+    }
+  }
+
+  // Non-convex unions: U shape and ring; SPX-like jittered mesh with holes.
+  {
+    const double glo[3] = { 0, 0, 0 }, ghi[3] = { 5, 5, 5 };
+    auto keepU = [](int i, int j, int) { return !(i == 2 && j >= 1); };
+    auto keepRing = [](int i, int, int k) { return !(i >= 1 && i <= 3 && k >= 1 && k <= 3); };
+    const RawMesh shapes[3] = { MakeBoxGrid(glo, ghi, 5, 5, 5, keepU),
+      MakeBoxGrid(glo, ghi, 5, 5, 5, keepRing), MakeJitteredHoles(6, 7) };
+    const char* names[3] = { "U shape", "ring", "jittered with holes" };
+    const TransferFunction tf = ThreeNodeTF(0.5);
+    for (int s = 0; s < 3; ++s)
+    {
+      const Scene scene = MakeScene(shapes[s], 0);
+      double b[6];
+      Bounds(shapes[s], b);
+      double worst = 0;
+      int64_t extra = 0;
+      for (int view = 0; view < 8; ++view)
+      {
+        const double th = view < 2 ? 0.0 : angle(rng);
+        const double ph = view == 1 ? 90.0 : (view < 2 ? 0.0 : angle(rng));
+        const double om = view < 2 ? 0.0 : angle(rng);
+        const Camera cam = Camera::Orbit(b, th, ph, om, 47, 43, view % 3 == 2 ? 30.0 : 0.0, 0.03);
+        const Comparison c = Compare(scene, cam, tf, Options(AllModes[view % 3]));
+        CheckEqual(names[s], c, true);
+        worst = std::max(worst, c.MaxDiff);
+        extra += c.MC.RaySegments - c.MC.Pixels;
+      }
+      std::printf("%s: max |MC - Koyamada| = %.3g, %lld extra ray segments\n", names[s], worst,
+        static_cast<long long>(extra));
+      TS_CHECK(extra > 0);
+    }
+  }
+
+  // Visibility cycles.
+  {
+    const TransferFunction tf = ThreeNodeTF(0.7);
+    // Three interlocking tets seen along z.
+    const RawMesh tets = MakeInterlockingTets();
+    const Scene scene = MakeScene(tets, 1);
+    double b[6];
+    Bounds(tets, b);
+    const MeltingCellsCounters before = GetMeltingCellsCounters();
+    for (SamplingMode mode : AllModes)
+    {
+      const Camera cam = Camera::Orbit(b, 0, 0, 0, 120, 120, 0.0, 0.05);
+      const Comparison c = Compare(scene, cam, tf, Options(mode));
+      CheckEqual("interlocking tets", c, true);
+      TS_CHECK(c.MC.CellsInCycles == 3);
+      if (mode == SamplingMode::Exact)
+      {
+        std::printf("interlocking tets: %lld cells in cycles, %lld ray segments over %lld pixels\n",
+          static_cast<long long>(c.MC.CellsInCycles), static_cast<long long>(c.MC.RaySegments),
+          static_cast<long long>(c.MC.Pixels));
+      }
+    }
+    const MeltingCellsCounters after = GetMeltingCellsCounters();
+    TS_CHECK(after.ForcedCells > before.ForcedCells);
+
+    // Twisted curvilinear grid (0.75 rad per layer, no inverted tet) seen across its axis and
+    // from views where its face dependencies are cyclic.
+    const RawMesh twisted = MakeTwistedGrid(4, 4, 3.0, 0.5);
+    const Scene ts = MakeScene(twisted, 0);
+    const double tb[6] = { -1.5, 1.5, -1.5, 1.5, 0, 0.5 };
+    int64_t cycles = 0;
+    for (const auto& v : { std::array<double, 3>{ 0, 90, 0 }, std::array<double, 3>{ 90, 0, 0 },
+           std::array<double, 3>{ 359, 335.7, 46.1 }, std::array<double, 3>{ 329, 164.6, 155.1 },
+           std::array<double, 3>{ 289, 33.4, 186.5 } })
+    {
+      for (SamplingMode mode : AllModes)
+      {
+        const Camera cam = Camera::Orbit(tb, v[0], v[1], v[2], 80, 80, 0.0, 0.03);
+        for (int threads : { 1, 2 })
+        {
+          const Comparison c = Compare(ts, cam, tf, Options(mode, 1.0, threads));
+          CheckEqual("twisted grid", c, true);
+          if (mode == SamplingMode::Exact && threads == 1)
+          {
+            std::printf("twisted grid view (%g,%g,%g): %lld cells in cycles, max diff %.3g\n",
+              v[0], v[1], v[2], static_cast<long long>(c.MC.CellsInCycles), c.MaxDiff);
+          }
+          cycles += c.MC.CellsInCycles;
+        }
+      }
+    }
+    TS_CHECK(cycles > 0);
+  }
+
+  // Threads, tilings and queue disciplines: identical images.
+  {
+    const RawMesh raw = MakeJitteredHoles(7, 11);
+    const Scene scene = MakeScene(raw, 0);
+    double b[6];
+    Bounds(raw, b);
+    const TransferFunction tf = ThreeNodeTF();
+    const Camera cam = Camera::Orbit(b, 25, 65, 15, 71, 59, 0.0, 0.03);
+    Renderer r;
+    r.SetMesh(scene.M);
+    std::string error;
+    TS_CHECK(r.SetScalars(scene.Scalars.data(), static_cast<int64_t>(scene.Scalars.size()), false,
+      &error));
+    RenderOptions opt = Options(SamplingMode::Exact);
+    opt.Method = Algorithm::Koyamada;
+    const Image ref = Render(r, cam, tf, opt);
+    opt.Method = Algorithm::MeltingCells;
+    MeltingCellsSettings& settings = GetMeltingCellsSettings();
+    const MeltingCellsSettings saved = settings;
+    for (int lifo = 0; lifo < 2; ++lifo)
+    {
+      for (int rows : { 0, 1, 5, 16 })
+      {
+        for (int threads : { 1, 2, 3 })
+        {
+          settings.Lifo = lifo != 0;
+          settings.TileRows = rows;
+          opt.NumberOfThreads = threads;
+          RenderStatistics st;
+          const Image img = Render(r, cam, tf, opt, &st);
+          const double d = MaxDiff(ref, img);
+          if (d != 0.0)
+          {
+            std::fprintf(stderr, "threads %d, tile rows %d, %s: max diff %g\n", threads, rows,
+              lifo ? "LIFO" : "FIFO", d);
+          }
+          TS_CHECK(d <= 1e-6);
+          TS_CHECK(st.PeakQueue > 0);
+        }
+      }
+    }
+    settings = saved;
+  }
+
+  // Caching of the visibility preprocessing.
+  {
+    const double lo[3] = { -1, -1, -1 }, hi[3] = { 1, 1, 1 };
+    const RawMesh raw = MakeBoxGrid(lo, hi, 6, 6, 6, [](int i, int, int k) { return i != 3 || k < 2; });
+    const Scene scene = MakeScene(raw, 0);
+    double b[6];
+    Bounds(raw, b);
+    Renderer r;
+    r.SetMesh(scene.M);
+    std::string error;
+    TS_CHECK(r.SetScalars(scene.Scalars.data(), static_cast<int64_t>(scene.Scalars.size()), false,
+      &error));
+    RenderOptions opt = Options(SamplingMode::Exact);
+    opt.Method = Algorithm::MeltingCells;
+    const Camera cam = Camera::Orbit(b, 20, 30, 40, 64, 48);
+    RenderStatistics s1, s2, s3, s4;
+    const MeltingCellsCounters c0 = GetMeltingCellsCounters();
+    Render(r, cam, ThreeNodeTF(), opt, &s1);
+    const MeltingCellsCounters c1 = GetMeltingCellsCounters();
+    TS_CHECK(c1.ViewBuilds == c0.ViewBuilds + 1 && c1.ImageBuilds == c0.ImageBuilds + 1);
+    TS_CHECK(s1.TimePreprocessing > 0);
+    // Transfer function only: nothing rebuilt, no preprocessing time.
+    const TransferFunction tf2 = ThreeNodeTF(3.0);
+    const Image img2 = Render(r, cam, tf2, opt, &s2);
+    const MeltingCellsCounters c2 = GetMeltingCellsCounters();
+    TS_CHECK(c2.ViewBuilds == c1.ViewBuilds && c2.ImageBuilds == c1.ImageBuilds);
+    TS_CHECK(s2.TimePreprocessing == 0.0 && s2.TimeRayGeneration == 0.0);
+    // The cached frame is still exact.
+    RenderOptions k = opt;
+    k.Method = Algorithm::Koyamada;
+    TS_CHECK(MaxDiff(img2, Render(r, cam, tf2, k)) <= 1e-6);
+    // New scalars: still nothing rebuilt (the Screen keeps geometry only).
+    std::vector<double> other(scene.Scalars.size());
+    for (size_t i = 0; i < other.size(); ++i)
+    {
+      other[i] = std::cos(3.0 * raw.Points[3 * i]);
+    }
+    TS_CHECK(r.SetScalars(other.data(), static_cast<int64_t>(other.size()), false, &error));
+    const Image img3 = Render(r, cam, tf2, opt);
+    TS_CHECK(GetMeltingCellsCounters().ImageBuilds == c2.ImageBuilds);
+    TS_CHECK(MaxDiff(img3, Render(r, cam, tf2, k)) <= 1e-6);
+    // Image size only: the face orientations are kept, the image part is rebuilt.
+    const MeltingCellsCounters c3 = GetMeltingCellsCounters();
+    const Camera big = Camera::Orbit(b, 20, 30, 40, 97, 71);
+    const Image img4 = Render(r, big, tf2, opt, &s3);
+    const MeltingCellsCounters c4 = GetMeltingCellsCounters();
+    TS_CHECK(c4.ViewBuilds == c3.ViewBuilds && c4.ImageBuilds == c3.ImageBuilds + 1);
+    TS_CHECK(MaxDiff(img4, Render(r, big, tf2, k)) <= 1e-6);
+    // New view: everything rebuilt.
+    const Camera turned = Camera::Orbit(b, 21, 30, 40, 97, 71);
+    Render(r, turned, tf2, opt, &s4);
+    const MeltingCellsCounters c5 = GetMeltingCellsCounters();
+    TS_CHECK(c5.ViewBuilds == c4.ViewBuilds + 1 && c5.ImageBuilds == c4.ImageBuilds + 1);
+    std::printf("cache: T_Pre first frame %.3g ms, TF change %.3g ms, resize %.3g ms, new view "
+                "%.3g ms\n",
+      1e3 * s1.TimePreprocessing, 1e3 * s2.TimePreprocessing, 1e3 * s3.TimePreprocessing,
+      1e3 * s4.TimePreprocessing);
+  }
+
+  // Timing (not a check): a 40^3 box grid at 600x600.
+  if (std::getenv("TETSPAN_MC_BENCH"))
+  {
+    const int n = std::atoi(std::getenv("TETSPAN_MC_BENCH")) > 1
+      ? std::atoi(std::getenv("TETSPAN_MC_BENCH"))
+      : 40;
+    const int size = std::getenv("TETSPAN_MC_SIZE") ? std::atoi(std::getenv("TETSPAN_MC_SIZE")) : 600;
+    const double lo[3] = { -1, -1, -1 }, hi[3] = { 1, 1, 1 };
+    const RawMesh raw = MakeBox(lo, hi, n, n, n);
+    const Scene scene = MakeScene(raw, 0);
+    double b[6];
+    Bounds(raw, b);
+    const Camera cam = Camera::Orbit(b, 20, 30, 10, size, size);
+    Renderer r;
+    r.SetMesh(scene.M);
+    std::string error;
+    r.SetScalars(scene.Scalars.data(), static_cast<int64_t>(scene.Scalars.size()), false, &error);
+    const TransferFunction tf = ThreeNodeTF(0.3);
+    std::printf("bench: %d^3 box (%lld tets), %dx%d\n", n,
+      static_cast<long long>(scene.M->NumTets), size, size);
+    for (SamplingMode mode : { SamplingMode::MidPoint, SamplingMode::Exact })
+    {
+      for (int threads : { 1, 2 })
+      {
+        for (Algorithm a : { Algorithm::Koyamada, Algorithm::MeltingCells })
+        {
+          RenderOptions opt = Options(mode, 1.0, threads);
+          opt.Method = a;
+          RenderStatistics st;
+          Render(r, cam, tf, opt, &st); // warm-up, fills the MC caches
+          double best = 1e9, bestTf = 1e9;
+          RenderStatistics first;
+          for (int rep = 0; rep < 3; ++rep)
+          {
+            GetMeltingCellsSettings().Cache = false; // full frame: preprocessing included
+            Render(r, cam, tf, opt, &first);
+            best = std::min(best, first.TimeTotal);
+            GetMeltingCellsSettings().Cache = true;
+            Render(r, cam, tf, opt, &st); // repopulate
+            Render(r, cam, ThreeNodeTF(0.31 + 0.01 * rep), opt, &st); // TF change only
+            bestTf = std::min(bestTf, st.TimeTotal);
+          }
+          std::printf("  %-12s %-8s threads %d: full frame %.3f s (T_R %.3f, T_Pre %.3f, walk "
+                      "%.3f), TF change %.3f s; I=%lld PeakQueue=%lld\n",
+            AlgorithmName(a), SamplingModeName(mode), threads, best, first.TimeRayGeneration,
+            first.TimePreprocessing, first.TimeWalk, bestTf,
+            static_cast<long long>(first.Intersections), static_cast<long long>(first.PeakQueue));
+        }
+      }
+    }
+  }
+  return TS_TEST_RESULT();
+}

@@ -1,0 +1,302 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// libFuzzer harness over the VTK-free renderer core (issue 8). The input bytes are decoded into a
+// small tet mesh (a Kuhn-split box grid of 1-3 cells per axis with jittered interior points,
+// optionally with cells removed, tets flipped or a point / scalar made non-finite), point or
+// cell scalars, a camera (random angles or exact axis views, parallel or perspective, 1..32
+// pixels), a transfer function (2-5 nodes) and render options. Invariants, for every Algorithm:
+// no crash (ASan/UBSan), Render succeeds (or fails with a message for all algorithms alike),
+// alpha in [0, 1], no NaN/Inf, colour >= 0, and the image equals Koyamada's within 1e-6.
+// A violated invariant calls abort(), which libFuzzer reports with the input that caused it.
+//
+// Built two ways: with clang -fsanitize=fuzzer as TetSpanFuzzRenderer (scripts/run-sanitizers.sh
+// runs it for a bounded time), and with any compiler as TetSpanFuzzReplay (TetSpanFuzzReplay.cxx),
+// which replays the corpus and a deterministic batch of random inputs under ctest.
+#include "TetSpanRenderer.h"
+#include "TetSpanScene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace
+{
+using namespace tetspan;
+
+class Bytes
+{
+public:
+  Bytes(const uint8_t* data, size_t size)
+    : Data(data)
+    , Size(size)
+  {
+  }
+  uint8_t U8()
+  {
+    return this->Pos < this->Size ? this->Data[this->Pos++] : 0;
+  }
+  uint16_t U16() { return static_cast<uint16_t>(this->U8() | (this->U8() << 8)); }
+  /// Uniform in [lo, hi].
+  double Real(double lo, double hi) { return lo + (hi - lo) * (this->U16() / 65535.0); }
+  int Int(int lo, int hi) { return lo + this->U8() % (hi - lo + 1); }
+
+private:
+  const uint8_t* Data;
+  size_t Size;
+  size_t Pos = 0;
+};
+
+[[noreturn]] void Fail(const char* what, Algorithm a, double value)
+{
+  std::fprintf(stderr, "TetSpanFuzzRenderer: invariant violated: %s (algorithm %s, value %.9g)\n",
+    what, AlgorithmName(a), value);
+  std::fflush(stderr);
+  std::abort();
+}
+}
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
+{
+  Bytes in(data, size);
+  // Mesh: (nx, ny, nz) in 1..3, jittered interior points.
+  const int nx = in.Int(1, 3), ny = in.Int(1, 3), nz = in.Int(1, 3);
+  const double jitter = in.Real(0.0, 0.45);
+  const int px = nx + 1, py = ny + 1, pz = nz + 1;
+  std::vector<double> points;
+  points.reserve(3 * px * py * pz);
+  for (int k = 0; k < pz; ++k)
+    for (int j = 0; j < py; ++j)
+      for (int i = 0; i < px; ++i)
+      {
+        const int idx[3] = { i, j, k }, n[3] = { nx, ny, nz };
+        for (int c = 0; c < 3; ++c)
+        {
+          const bool interior = idx[c] > 0 && idx[c] < n[c];
+          points.push_back(idx[c] + (interior ? in.Real(-jitter, jitter) : 0.0));
+        }
+      }
+  const uint8_t flags = in.U8();
+  const uint16_t removeMask = in.U16(); // bit c: remove cell c (of the first 16)
+  std::vector<int64_t> tets;
+  auto id = [&](int i, int j, int k) { return int64_t(i) + px * (int64_t(j) + py * int64_t(k)); };
+  const int perms[6][3] = { { 0, 1, 2 }, { 0, 2, 1 }, { 1, 0, 2 }, { 1, 2, 0 }, { 2, 0, 1 },
+    { 2, 1, 0 } };
+  int cell = 0;
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i, ++cell)
+      {
+        if ((flags & 1) && cell < 16 && ((removeMask >> cell) & 1))
+        {
+          continue;
+        }
+        for (const auto& p : perms)
+        {
+          int c[3] = { 0, 0, 0 };
+          int64_t v[4];
+          v[0] = id(i, j, k);
+          c[p[0]] = 1;
+          v[1] = id(i + c[0], j + c[1], k + c[2]);
+          c[p[1]] = 1;
+          v[2] = id(i + c[0], j + c[1], k + c[2]);
+          v[3] = id(i + 1, j + 1, k + 1);
+          tets.insert(tets.end(), v, v + 4);
+        }
+      }
+  if (tets.empty())
+  {
+    return 0;
+  }
+  const int64_t numPoints = static_cast<int64_t>(points.size() / 3);
+  const int64_t numTets = static_cast<int64_t>(tets.size() / 4);
+  if (flags & 2)
+  {
+    // Flip some tets.
+    const int every = in.Int(1, 7);
+    for (int64_t t = 0; t < numTets; t += every)
+    {
+      std::swap(tets[4 * t], tets[4 * t + 1]);
+    }
+  }
+  if (flags & 4)
+  {
+    // A non-finite point coordinate.
+    const int64_t p = in.U8() % numPoints;
+    points[3 * p + in.Int(0, 2)] =
+      (flags & 8) ? std::numeric_limits<double>::quiet_NaN() : std::numeric_limits<double>::infinity();
+  }
+  const double scale = (flags & 16) ? std::pow(10.0, in.Real(-4.0, 4.0)) : 1.0;
+  const double shift = (flags & 32) ? std::pow(10.0, in.Real(0.0, 7.0)) : 0.0;
+  for (double& v : points)
+  {
+    v = v * scale + shift;
+  }
+  auto mesh = std::make_shared<Mesh>();
+  std::string error;
+  if (!mesh->Build(points.data(), numPoints, tets.data(), numTets, nullptr, nullptr, 1, &error))
+  {
+    if (error.empty())
+    {
+      Fail("Mesh::Build failed without a message", Algorithm::Koyamada, 0);
+    }
+    return 0;
+  }
+  // Scalars.
+  const bool cellScalars = (flags & 64) != 0;
+  std::vector<double> scalars(cellScalars ? numTets : numPoints);
+  for (double& s : scalars)
+  {
+    s = in.Real(-0.2, 1.2);
+  }
+  if (flags & 128)
+  {
+    const uint8_t which = in.U8();
+#ifdef TETSPAN_FUZZ_SKIP_INF_SCALARS
+    // Known core bug, listed as fuzz_inf_scalars in TETSPAN_KNOWN_FAILING_HARDCASES.
+    const bool nan = true;
+#else
+    const bool nan = (which & 1) != 0;
+#endif
+    scalars[which % scalars.size()] = nan ? std::numeric_limits<double>::quiet_NaN()
+                                                  : ((which & 2) ? 1 : -1) *
+        std::numeric_limits<double>::infinity();
+  }
+  Renderer renderer;
+  renderer.SetMesh(mesh);
+  if (!renderer.SetScalars(scalars.data(), static_cast<int64_t>(scalars.size()), cellScalars, &error))
+  {
+    Fail("SetScalars refused matching scalars", Algorithm::Koyamada, 0);
+  }
+  // Camera around the finite bounding box of the transformed grid.
+  double b[6] = { mesh->Bounds[0] + mesh->Origin[0], mesh->Bounds[1] + mesh->Origin[0],
+    mesh->Bounds[2] + mesh->Origin[1], mesh->Bounds[3] + mesh->Origin[1],
+    mesh->Bounds[4] + mesh->Origin[2], mesh->Bounds[5] + mesh->Origin[2] };
+  const uint8_t camFlags = in.U8();
+  double angles[3];
+  for (double& a : angles)
+  {
+    a = (camFlags & 1) ? 90.0 * in.Int(0, 3) : in.Real(0.0, 360.0);
+  }
+  const int width = in.Int(1, 32), height = in.Int(1, 32);
+  const double fov = (camFlags & 2) ? in.Real(5.0, 100.0) : 0.0;
+  Camera cam = Camera::Orbit(b, angles[0], angles[1], angles[2], width, height, fov,
+    in.Real(-0.5, 0.3));
+  if (camFlags & 4)
+  {
+    // Integer scale: vertices (integer grid, no jitter) on pixel centres.
+    cam.Fx = cam.Fy = in.Int(1, 4) / scale;
+    cam.Cx = std::floor(cam.Cx) + 0.5;
+    cam.Cy = std::floor(cam.Cy) + 0.5;
+  }
+  if (camFlags & 8)
+  {
+    cam.Cx += in.Real(-40.0, 40.0);
+    cam.Cy += in.Real(-40.0, 40.0);
+  }
+  // Transfer function: 2-5 nodes.
+  TransferFunction tf;
+  const int nodes = in.Int(2, 5);
+  for (int k = 0; k < nodes; ++k)
+  {
+    const double s = in.Real(-0.3, 1.3);
+    const uint8_t kind = in.U8();
+    const double tau = kind < 16 ? 0.0 : (kind > 240 ? 1e6 : std::pow(10.0, in.Real(-2.0, 2.0)));
+    tf.AddNode(s, in.Real(0, 1), in.Real(0, 1), in.Real(0, 1), tau / scale);
+  }
+  tf.SetClamping((camFlags & 16) == 0);
+  tf.Finalize();
+  RenderOptions base;
+  base.Sampling = static_cast<SamplingMode>(in.U8() % 3);
+  base.SampleDistance = in.Real(0.02, 0.5) * scale;
+  base.EarlyRayTermination = (camFlags & 32) ? 0.99 : 1.0;
+  base.NumberOfThreads = 1 + (camFlags >> 6) % 2;
+
+  if (std::getenv("TETSPAN_FUZZ_VERBOSE"))
+  {
+    std::fprintf(stderr,
+      "grid %dx%dx%d jitter %.3g flags 0x%02x (remove %d mask 0x%04x, flip %d, non-finite point %d, "
+      "scale %.3g, shift %.3g, cell scalars %d, non-finite scalar %d), %lld tets\n",
+      nx, ny, nz, jitter, flags, flags & 1, removeMask, (flags >> 1) & 1, (flags >> 2) & 1, scale,
+      shift, (flags >> 6) & 1, (flags >> 7) & 1, static_cast<long long>(numTets));
+    std::fprintf(stderr, "camera %dx%d angles (%.6g, %.6g, %.6g) fov %.3g flags 0x%02x; %s, dt %.3g, "
+      "ERT %.2f, %d threads; TF:", width, height, angles[0], angles[1], angles[2], fov, camFlags,
+      SamplingModeName(base.Sampling), base.SampleDistance, base.EarlyRayTermination,
+      base.NumberOfThreads);
+    for (const auto& node : tf.GetNodes())
+    {
+      std::fprintf(stderr, " (%.4g: %.3g %.3g %.3g tau %.4g)", node.S, node.R, node.G, node.B,
+        node.Tau);
+    }
+    std::fprintf(stderr, "\n");
+    for (size_t i = 0; i < scalars.size(); ++i)
+    {
+      if (!std::isfinite(scalars[i]))
+      {
+        std::fprintf(stderr, "scalar %zu = %g\n", i, scalars[i]);
+      }
+    }
+  }
+  const Algorithm algorithms[] = { Algorithm::Koyamada, Algorithm::SBRC, Algorithm::HSBRC_EA,
+    Algorithm::HSBRC_BBA, Algorithm::MeltingCells, Algorithm::Auto };
+  Image reference;
+  bool referenceOk = false;
+  for (Algorithm a : algorithms)
+  {
+    RenderOptions opt = base;
+    opt.Method = a;
+    Image img;
+    RenderStatistics stats;
+    std::string err;
+    const bool ok = renderer.Render(cam, tf, opt, img, stats, &err);
+    if (!ok && err.empty())
+    {
+      Fail("Render failed without a message", a, 0);
+    }
+    if (a == Algorithm::Koyamada)
+    {
+      referenceOk = ok;
+    }
+    else if (ok != referenceOk)
+    {
+      Fail("Render succeeded for one algorithm and failed for another", a, ok);
+    }
+    if (img.RGBA.size() != static_cast<size_t>(width) * height * 4)
+    {
+      Fail("image has the wrong size", a, static_cast<double>(img.RGBA.size()));
+    }
+    for (size_t p = 0; p < img.RGBA.size(); p += 4)
+    {
+      for (int c = 0; c < 4; ++c)
+      {
+        const float v = img.RGBA[p + c];
+        if (!std::isfinite(v) || v < 0.0f)
+        {
+          Fail("pixel value not finite or negative", a, v);
+        }
+      }
+      if (img.RGBA[p + 3] > 1.0f)
+      {
+        Fail("alpha above 1", a, img.RGBA[p + 3]);
+      }
+    }
+    if (a == Algorithm::Koyamada)
+    {
+      reference = std::move(img);
+      continue;
+    }
+    for (size_t i = 0; i < img.RGBA.size(); ++i)
+    {
+      const double d = std::fabs(double(img.RGBA[i]) - double(reference.RGBA[i]));
+      if (!(d <= 1e-6))
+      {
+        Fail("image differs from Koyamada's by more than 1e-6", a, d);
+      }
+    }
+  }
+  return 0;
+}
