@@ -91,6 +91,7 @@ struct BandContext
   uint8_t* Touched;        ///< per cell, or null
   bool Dissect;
   Image& Out;
+  double OverlapTolerance; ///< depth rounding allowed between an exit and the next entry
 };
 
 /// What a frame's algorithm gets from Renderer::Render: the per-pixel context, the threads, the

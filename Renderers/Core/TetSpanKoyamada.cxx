@@ -33,7 +33,7 @@ void RenderBandKoyamada(const BandContext& ctx, const BandScreen& screen, WalkCo
       for (int32_t k = first; k < last && !rayDone; ++k)
       {
         const Fragment& frag = screen.Sorted[k];
-        if (frag.Depth < lastExit)
+        if (EntryBehindExit(frag.Depth, lastExit, ctx.OverlapTolerance))
         {
           ++cnt.Overlaps;
           continue;

@@ -150,6 +150,9 @@ struct ViewCache
   uint64_t Generation = 0;
   /// Per cell: bit f = face f front (counter-clockwise), bit 4 + f = back (clockwise).
   std::vector<uint8_t> Mask;
+  /// Per cell: zero volume (relative to the mesh size, as OrientTetsPositive counts it). Its
+  /// faces' orientations say nothing reliable, so each pixel is checked with the exit test.
+  std::vector<uint8_t> Degenerate;
 };
 
 struct ImageCache
@@ -202,6 +205,7 @@ public:
     , Cells(ctx.M.Cells.data())
     , PV(ctx.F.Vertices.data())
     , Mask(view.Mask.data())
+    , Degenerate(view.Degenerate.data())
     , Img(image)
     , Deg(cache.Deg.data())
     , State(cache.State.data())
@@ -286,7 +290,7 @@ private:
     {
       const Frag& f = this->Img.Frags[k];
       this->Release(f.Face >> 2);
-      if (f.Depth < lastExit)
+      if (EntryBehindExit(f.Depth, lastExit, this->Ctx.OverlapTolerance))
       {
         ++this->Cnt.Overlaps;
         continue;
@@ -324,6 +328,7 @@ private:
   const CellRecord* Cells;
   const ProjectedVertex* PV;
   const uint8_t* Mask;
+  const uint8_t* Degenerate;
   const ImageCache& Img;
   int32_t* Deg;
   uint8_t* State;
@@ -417,6 +422,7 @@ void TileMelter::Process(int32_t cell, int32_t e)
   ++this->ProcessedCells;
   const uint8_t mask = this->Mask[cell];
   const CellRecord& rec = this->Cells[cell];
+  const bool degenerate = this->Degenerate[cell] != 0;
   for (int f = 0; f < 4; ++f)
   {
     if (!(mask & (0x10 << f)))
@@ -437,10 +443,18 @@ void TileMelter::Process(int32_t cell, int32_t e)
         }
         return;
       }
-      if ((P.Code >> 2) == cell)
+      if ((P.Code >> 2) != cell)
       {
-        this->Step(P, i, j, cell, f);
+        return;
       }
+      // A zero-volume cell: take the face only where Koyamada's exit test takes it; the other
+      // pixels stay in the cell and are walked at the end, exactly as Koyamada walks them.
+      if (degenerate && FindExitFace(rec, P.Code & 3, this->PV, PixelCenterFixed(i),
+                          PixelCenterFixed(j), this->Cnt.EdgeTests) != f)
+      {
+        return;
+      }
+      this->Step(P, i, j, cell, f);
     });
   }
 }
@@ -853,6 +867,15 @@ bool SameKey(const std::vector<double>& a, const std::vector<double>& b)
 void BuildView(const Mesh& mesh, const Frame& frame, ThreadPool& pool, ViewCache& view)
 {
   view.Mask.resize(mesh.NumTets);
+  view.Degenerate.resize(mesh.NumTets);
+  double diag2 = 0.0;
+  for (int d = 0; d < 3; ++d)
+  {
+    const double e = mesh.Bounds[2 * d + 1] - mesh.Bounds[2 * d];
+    diag2 += e > 0 ? e * e : 0.0;
+  }
+  const double threshold = 1e-12 * diag2 * std::sqrt(diag2);
+  const double* pts = mesh.Points.data();
   const ProjectedVertex* pv = frame.Vertices.data();
   const int64_t chunk = 16384;
   pool.ParallelFor((mesh.NumTets + chunk - 1) / chunk, [&](int64_t item, int) {
@@ -868,6 +891,9 @@ void BuildView(const Mesh& mesh, const Frame& frame, ThreadPool& pool, ViewCache
         m |= a > 0 ? uint8_t(1u << f) : (a < 0 ? uint8_t(0x10u << f) : uint8_t(0));
       }
       view.Mask[c] = m;
+      const double vol = TetSignedVolume(
+        pts + 3 * tv[0], pts + 3 * tv[1], pts + 3 * tv[2], pts + 3 * tv[3]);
+      view.Degenerate[c] = !(std::fabs(vol) > threshold);
     }
   });
 }

@@ -158,7 +158,12 @@ bool Renderer::SetScalars(const double* values, int64_t count, bool cellScalars,
     }
     return false;
   }
-  this->Scalars.assign(values, values + count);
+  // Infinite scalars have no meaningful colour or opacity: like NaN they are transparent.
+  this->Scalars.resize(count);
+  for (int64_t i = 0; i < count; ++i)
+  {
+    this->Scalars[i] = std::isfinite(values[i]) ? values[i] : std::nan("");
+  }
   this->CellScalars = cellScalars;
   return true;
 }
@@ -227,6 +232,12 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
   Frame& frame = this->CurrentFrame;
   if (!frame.Project(*mesh, camera, this->CellScalars ? nullptr : this->Scalars.data(), *this->Pool))
   {
+    if (frame.VerticesOutsideGuardBand == mesh->UsedPoints)
+    {
+      // The whole mesh is behind the camera or astronomically far off screen: nothing to see.
+      stats.TimeTotal = Seconds(tStart, Clock::now());
+      return true;
+    }
     return fail(std::to_string(frame.VerticesOutsideGuardBand) +
       " mesh vertices lie behind the camera's near plane or far outside the view; a camera "
       "inside or very close to the mesh is not supported yet");
@@ -258,7 +269,8 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
   const BandContext ctx{ *mesh, frame, camera,
     this->CellScalars ? this->Scalars.data() : nullptr, integrator,
     (ert >= 1.0 || !(ert > 0.0)) ? 2.0 : ert, options.MaxDepth,
-    options.CountTouchedCells ? work.Touched.data() : nullptr, options.Dissect, image };
+    options.CountTouchedCells ? work.Touched.data() : nullptr, options.Dissect, image,
+    1e-9 * (std::fabs(frame.DepthRange[0]) + std::fabs(frame.DepthRange[1])) };
 
   std::atomic<bool> abort(false);
   FrameContext fc{ ctx, *this->Pool, work.Bins, work.Screens, work.Counters, rayGenSeconds,

@@ -140,7 +140,8 @@ public:
   void SetMesh(std::shared_ptr<const Mesh> mesh);
   const Mesh* GetMesh() const { return this->MeshPtr.get(); }
 
-  /// Point scalars (NumPoints values) or cell scalars (NumTets values). NaN = transparent.
+  /// Point scalars (NumPoints values) or cell scalars (NumTets values). NaN and +-Inf are
+  /// transparent: every segment touching such a value contributes nothing.
   bool SetScalars(const double* values, int64_t count, bool cellScalars, std::string* error);
 
   /// Renders one frame. Returns false (and sets error) on invalid input; the image is then

@@ -394,7 +394,7 @@ private:
     for (int32_t k = first; k < last && !rayDone; ++k)
     {
       const Fragment& frag = screen.Sorted[k];
-      if (frag.Depth < lastExit)
+      if (EntryBehindExit(frag.Depth, lastExit, this->Ctx.OverlapTolerance))
       {
         ++cnt.Overlaps;
         continue;
@@ -453,18 +453,11 @@ private:
         {
           ++cnt.SpanCells;
           const SpanPixel* sp = this->Lookup(slot, i);
-          if (!sp)
+          if (!sp || sp->Face == fin)
           {
-            // The pixel is not in the cell's row span: only a degenerate projection does that.
-            ++cnt.Failures;
-            lastExit = z0;
-            break;
-          }
-          exitFace = sp->Face;
-          if (exitFace == fin)
-          {
-            // A zero-volume tet has no consistent outward orientation: its entry face can look
-            // back-facing. Koyamada's test never returns the entry face.
+            // No span pixel, or the entry face looks back-facing: the mesh is folded or the tet
+            // has no volume, so there is no consistent outward orientation. Koyamada's test
+            // (which never returns the entry face) decides, exactly as the Koyamada walk would.
             exitFace = FindExitFace(c, fin, this->PV, ray.FX, ray.FY, cnt.EdgeTests);
             if (exitFace < 0)
             {
@@ -476,6 +469,7 @@ private:
           }
           else
           {
+            exitFace = sp->Face;
             const uint64_t t1 = this->Ctx.Dissect ? TETSPAN_TICKS() : 0;
             end = this->Integrate(ray, cell, z0, s0, sp->Depth, sp->Scalar, z1, s1, acc);
             if (this->Ctx.Dissect)
@@ -723,10 +717,14 @@ private:
       const int32_t x0 = iv[k].Lo, x1 = iv[k].Hi;
       const ProjectedVertex* pv = frame.Vertices.data();
       const bool finite = std::isfinite(pv[u].Scalar + pv[v].Scalar + pv[w].Scalar);
-      if (frame.Perspective || !finite)
+      // Equidistant samples sit at fixed ray distances, so a cell boundary moved by rounding can
+      // move a whole sample into the neighbour (visible with cell scalars): there, and where depth
+      // is not affine (perspective) or a scalar is infinite, interpolate every pixel exactly as
+      // Koyamada's test does, for bit-identical exits.
+      const bool exactPerPixel = frame.Perspective || !finite ||
+        this->Ctx.Integrator.GetMode() == SamplingMode::Equidistant;
+      if (exactPerPixel)
       {
-        // Depth is not affine in screen space under perspective, and an infinite scalar makes
-        // steps meaningless: interpolate every pixel exactly as Koyamada's test does.
         for (int32_t x = x0; x < x1; ++x)
         {
           SpanPixel& p = span[x - lo];

@@ -5,6 +5,7 @@
 #include "TetSpanTopology.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -194,6 +195,44 @@ bool Mesh::Build(const double* worldPoints, int64_t numPoints, const int64_t* te
     std::copy(v, v + 4, &topoIds[4 * compact.size()]);
     compact.push_back(static_cast<int32_t>(t));
   }
+  // A tet listed twice would be glued to its copy through all four faces and never entered:
+  // keep one copy.
+  {
+    std::vector<std::array<int32_t, 5>> keys(compact.size());
+    for (size_t g = 0; g < compact.size(); ++g)
+    {
+      std::array<int32_t, 5>& k = keys[g];
+      std::copy(&topoIds[4 * g], &topoIds[4 * g] + 4, k.begin());
+      std::sort(k.begin(), k.begin() + 4);
+      k[4] = static_cast<int32_t>(g);
+    }
+    std::sort(keys.begin(), keys.end());
+    std::vector<uint8_t> drop(compact.size(), 0);
+    this->DuplicateTets = 0;
+    for (size_t k = 1; k < keys.size(); ++k)
+    {
+      if (std::equal(keys[k].begin(), keys[k].begin() + 4, keys[k - 1].begin()))
+      {
+        drop[keys[k][4]] = 1;
+        ++this->DuplicateTets;
+      }
+    }
+    if (this->DuplicateTets)
+    {
+      size_t kept = 0;
+      for (size_t g = 0; g < compact.size(); ++g)
+      {
+        if (drop[g])
+        {
+          bad[compact[g]] = 1;
+          continue;
+        }
+        std::copy(&topoIds[4 * g], &topoIds[4 * g] + 4, &topoIds[4 * kept]);
+        compact[kept++] = compact[g];
+      }
+      compact.resize(kept);
+    }
+  }
   this->CollapsedTets = collapsed;
 
   std::vector<int32_t> nbIds(4 * numTets, -1);
@@ -228,6 +267,65 @@ bool Mesh::Build(const double* worldPoints, int64_t numPoints, const int64_t* te
       }
     }
   }
+  // An exactly flat tet has no orientation of its own: give it the one that makes its faces
+  // opposite to those of its non-flat neighbours, so that a ray entering it sees a front face.
+  {
+    auto flat = [&](int64_t t) {
+      const int32_t* v = &tetIds[4 * t];
+      const double* pts = this->Points.data();
+      return TetSignedVolume(pts + 3 * v[0], pts + 3 * v[1], pts + 3 * v[2], pts + 3 * v[3]) == 0.0;
+    };
+    auto faceIds = [&](int64_t t, int f, int32_t out[3]) {
+      for (int k = 0; k < 3; ++k)
+      {
+        out[k] = tetIds[4 * t + TetFaceVertices[f][k]];
+      }
+    };
+    for (int64_t t = 0; t < numTets; ++t)
+    {
+      if (bad[t] || !flat(t))
+      {
+        continue;
+      }
+      for (int f = 0; f < 4; ++f)
+      {
+        const int32_t n = nbIds[4 * t + f];
+        if (n < 0 || flat(n))
+        {
+          continue;
+        }
+        int32_t mine[3], theirs[3];
+        faceIds(t, f, mine);
+        faceIds(n, nbFaces[4 * t + f], theirs);
+        // Opposite orientation: theirs is a rotation of (mine[2], mine[1], mine[0]).
+        bool opposite = false;
+        for (int r = 0; r < 3; ++r)
+        {
+          opposite = opposite ||
+            (theirs[r] == mine[2] && theirs[(r + 1) % 3] == mine[1] &&
+              theirs[(r + 2) % 3] == mine[0]);
+        }
+        if (!opposite)
+        {
+          // Swap vertices 2 and 3: faces 2 and 3 trade places, all faces reverse.
+          std::swap(tetIds[4 * t + 2], tetIds[4 * t + 3]);
+          std::swap(nbIds[4 * t + 2], nbIds[4 * t + 3]);
+          std::swap(nbFaces[4 * t + 2], nbFaces[4 * t + 3]);
+          for (int g = 2; g < 4; ++g)
+          {
+            const int32_t m = nbIds[4 * t + g];
+            if (m >= 0)
+            {
+              nbFaces[4 * m + nbFaces[4 * t + g]] = static_cast<uint8_t>(g);
+            }
+          }
+          ++this->FlippedTets;
+        }
+        break;
+      }
+    }
+  }
+
   // Tets with a non-finite point must never be walked into: make their faces boundary on both
   // sides and skip them as boundary faces.
   if (nonFinite)
@@ -255,6 +353,22 @@ bool Mesh::Build(const double* worldPoints, int64_t numPoints, const int64_t* te
         }
       }
     }
+  }
+  this->PointUsed.assign(numPoints, 0);
+  for (int64_t t = 0; t < numTets; ++t)
+  {
+    if (!bad[t])
+    {
+      for (int k = 0; k < 4; ++k)
+      {
+        this->PointUsed[tetIds[4 * t + k]] = 1;
+      }
+    }
+  }
+  this->UsedPoints = 0;
+  for (const uint8_t u : this->PointUsed)
+  {
+    this->UsedPoints += u;
   }
   this->Cells.resize(numTets);
   this->BoundaryFaces.clear();
@@ -432,7 +546,9 @@ bool Frame::Project(
       ok = ok && std::fabs(x) < guard && std::fabs(y) < guard;
       if (!ok)
       {
-        outside[c] += finitePoint ? 1 : 0;
+        // Points no rendered tet uses (or non-finite ones, which only such tets use) do not
+        // matter wherever they project.
+        outside[c] += (finitePoint && mesh.PointUsed[i]) ? 1 : 0;
         x = y = 0.0;
       }
       pv.X = x;

@@ -46,11 +46,14 @@ struct Mesh
   double Bounds[6] = { 0, 0, 0, 0, 0, 0 }; ///< of Points (relative to Origin)
   std::vector<CellRecord> Cells;           ///< NumTets, positively oriented, with adjacency
   std::vector<int32_t> BoundaryFaces;      ///< tet * 4 + face for every boundary face
+  std::vector<uint8_t> PointUsed;          ///< 1 for points of tets that are rendered
+  int64_t UsedPoints = 0;
   int64_t FlippedTets = 0;
   int64_t DegenerateTets = 0;   ///< zero or near-zero volume (still walked)
   int64_t NonFiniteTets = 0;    ///< touching a NaN/Inf point: never walked
   int64_t DuplicatePoints = 0;  ///< points with the coordinates of another point
   int64_t CollapsedTets = 0;    ///< tets with two coincident vertices: left out of the topology
+  int64_t DuplicateTets = 0;    ///< further copies of a tet (same four vertices): left out
   int64_t NonManifoldFaces = 0;
 
   /// Bytes of the core structures (the thesis's 28N + 33C, here with double coordinates).
@@ -120,7 +123,7 @@ struct Frame
 
   std::vector<ProjectedVertex> Vertices;
   bool Perspective = false;
-  int64_t VerticesOutsideGuardBand = 0; ///< vertices behind the eye or too far off screen
+  int64_t VerticesOutsideGuardBand = 0; ///< used vertices behind the eye or too far off screen
   double DepthRange[2] = { 0, 0 };
 
   /// Projects all vertices (threaded) and attaches the point scalars (may be null). Returns false

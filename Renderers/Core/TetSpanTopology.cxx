@@ -369,7 +369,9 @@ OrientationReport OrientTetsPositive(const double* points, int64_t numPoints, In
     {
       ++report.Degenerate;
     }
-    else if (vol < 0.0)
+    // Even a sliver's sign says how its faces are oriented; only an exactly flat tet has none
+    // (the renderer orients those from their neighbours).
+    if (vol < 0.0)
     {
       std::swap(ids[2], ids[3]);
       ++report.Flipped;

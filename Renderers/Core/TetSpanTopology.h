@@ -47,8 +47,9 @@ struct OrientationReport
 };
 
 /**
- * Makes every tet positively oriented in place by swapping two vertices of negative tets.
- * points: 3*numPoints doubles. Degenerate tets are counted and left as they are.
+ * Makes every tet positively oriented in place by swapping two vertices of negative tets, slivers
+ * included. points: 3*numPoints doubles. Tets with |volume| below the tolerance are counted as
+ * Degenerate; exactly flat ones (volume 0) cannot be oriented and are left as they are.
  */
 template <typename IndexT>
 OrientationReport OrientTetsPositive(const double* points, int64_t numPoints, IndexT* tets,

@@ -29,6 +29,16 @@ namespace tetspan
  *   opposite b if t_c > 0 and t_a < 0.
  * Returns -1 when no face qualifies (a projected edge of zero length). edgeTests counts signs.
  */
+/// Exact twice-signed projected area of face f of the cell (negative: back-facing).
+inline WideInt FaceArea2(const CellRecord& cell, int f, const ProjectedVertex* pv)
+{
+  const int* fv = TetFaceVertices[f];
+  const ProjectedVertex& u = pv[cell.Vertex[fv[0]]];
+  const ProjectedVertex& v = pv[cell.Vertex[fv[1]]];
+  const ProjectedVertex& w = pv[cell.Vertex[fv[2]]];
+  return WideInt(v.FX - u.FX) * (w.FY - u.FY) - WideInt(v.FY - u.FY) * (w.FX - u.FX);
+}
+
 inline int FindExitFace(const CellRecord& cell, int fin, const ProjectedVertex* pv, int64_t px,
   int64_t py, int64_t& edgeTests)
 {
@@ -38,21 +48,33 @@ inline int FindExitFace(const CellRecord& cell, int fin, const ProjectedVertex* 
   const int ta = s * EdgeSign(pv, apex, cell.Vertex[la], px, py);
   const int tb = s * EdgeSign(pv, apex, cell.Vertex[lb], px, py);
   edgeTests += 2;
-  if (ta > 0 && tb < 0)
+  // The sign pattern alone assumes a proper projection; a face seen exactly edge-on (zero
+  // projected area) is never an exit, which is also how SBRC classifies back faces.
+  if (ta > 0 && tb < 0 && FaceArea2(cell, lc, pv) < 0)
   {
     return lc;
   }
   const int tc = s * EdgeSign(pv, apex, cell.Vertex[lc], px, py);
   ++edgeTests;
-  if (tb > 0 && tc < 0)
+  if (tb > 0 && tc < 0 && FaceArea2(cell, la, pv) < 0)
   {
     return la;
   }
-  if (tc > 0 && ta < 0)
+  if (tc > 0 && ta < 0 && FaceArea2(cell, lb, pv) < 0)
   {
     return lb;
   }
   return -1;
+}
+
+/**
+ * Whether a ray segment's entry lies in front of where the previous segment left the mesh:
+ * overlapping components (broken meshes) are skipped, but a re-entry at the exit depth (a crack
+ * between non-matching faces) differs from it only by rounding and must be followed.
+ */
+inline bool EntryBehindExit(double entryDepth, double lastExit, double tolerance)
+{
+  return entryDepth < lastExit - tolerance;
 }
 
 /// Per-ray constants of one pixel.

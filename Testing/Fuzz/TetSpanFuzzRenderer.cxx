@@ -65,7 +65,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
   Bytes in(data, size);
   // Mesh: (nx, ny, nz) in 1..3, jittered interior points.
   const int nx = in.Int(1, 3), ny = in.Int(1, 3), nz = in.Int(1, 3);
-  const double jitter = in.Real(0.0, 0.45);
+  // Interior points move by at most 0.12 cell per axis, so no Kuhn tet folds over (two vertices
+  // approach by at most 0.42 < 0.577, the smallest altitude): a folded mesh has no defined image,
+  // and the object-space Melting Cells cannot agree with the ray casters on one.
+  const double jitter = in.Real(0.0, 0.12);
   const int px = nx + 1, py = ny + 1, pz = nz + 1;
   std::vector<double> points;
   points.reserve(3 * px * py * pz);
@@ -289,9 +292,21 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
       reference = std::move(img);
       continue;
     }
+    if (std::getenv("TETSPAN_FUZZ_VERBOSE"))
+    {
+      std::fprintf(stderr, "%s: P %lld R %lld I %lld failures %lld overlaps %lld terminated %lld\n",
+        AlgorithmName(a), (long long)stats.Pixels, (long long)stats.RaySegments,
+        (long long)stats.Intersections, (long long)stats.WalkFailures,
+        (long long)stats.SkippedOverlaps, (long long)stats.TerminatedRays);
+    }
     for (size_t i = 0; i < img.RGBA.size(); ++i)
     {
       const double d = std::fabs(double(img.RGBA[i]) - double(reference.RGBA[i]));
+      if (std::getenv("TETSPAN_FUZZ_VERBOSE") && !(d <= 1e-6))
+      {
+        std::fprintf(stderr, "  pixel %zu channel %zu: %.9g vs Koyamada %.9g\n", i / 4 / width,
+          (i / 4) % width, img.RGBA[i], reference.RGBA[i]);
+      }
       if (!(d <= 1e-6))
       {
         Fail("image differs from Koyamada's by more than 1e-6", a, d);

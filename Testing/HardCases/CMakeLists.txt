@@ -52,19 +52,9 @@ set(TETSPAN_HARDCASES
 # "Not Run (Disabled)"); remove a name when the core is fixed. Run one by hand with
 #   TestHardCases <name>      (TETSPAN_HARDCASES_ALGORITHMS=Koyamada,SBRC restricts the loop)
 set(TETSPAN_KNOWN_FAILING_HARDCASES
-  degenerate_sliver_orientation  # slivers below 1e-12 relative volume are not re-oriented; SBRC hangs
-  degenerate_flat_caps           # exactly flat tets: walk failures (Koyamada), SBRC hangs
-  degenerate_flat_quads          # flat quad tets / mismatched diagonals: walk failures, skipped overlaps
-  degenerate_quad_sliver         # 1e-12 sliver not re-oriented
-  unused_point_behind_eye        # Frame::Project fails on an unused vertex behind the eye
   camera_on_boundary_face        # "camera inside ... not supported yet"
   camera_inside                  # "camera inside ... not supported yet"
-  mesh_far_outside_view          # guard band: error instead of an empty image
-  mesh_behind_camera             # error instead of an empty image
-  nan_inf_scalars                # +-Inf point scalars give NaN pixels in Exact mode
-  non_manifold_faces             # overlapping tets: SBRC / H-SBRC images differ from Koyamada's
-  fuzz_inf_scalars               # (fuzz harness) same bug: the harness makes only NaN scalars
-  fuzz_known_failing             # Testing/Fuzz/known-failing/*: SBRC differs from Koyamada (NaN cell scalar)
+  fuzz_known_failing             # Testing/Fuzz/known-failing/ is empty: every input found so far is fixed
   )
 # Read by Testing/Fuzz (added after this directory).
 set(TETSPAN_KNOWN_FAILING_HARDCASES "${TETSPAN_KNOWN_FAILING_HARDCASES}" PARENT_SCOPE)
