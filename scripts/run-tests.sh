@@ -11,6 +11,7 @@ if [ -z "$ntests" ] || [ "$ntests" -eq 0 ]; then
   exit 1
 fi
 echo "[tests] running $ntests tests"
-cd build
-xvfb-run -a -s "-screen 0 1280x1024x24" \
-  ctest --output-on-failure --no-tests=error --timeout 900 -j "$(nproc)" "$@"
+(cd build && xvfb-run -a -s "-screen 0 1280x1024x24" \
+  ctest --output-on-failure --no-tests=error --timeout 900 -j "$(nproc)" "$@")
+# The core and the hard-case suite under AddressSanitizer/UBSan, then a bounded libFuzzer run.
+"$root/scripts/run-sanitizers.sh"
