@@ -20,8 +20,8 @@
  *   functions, splitting at every transfer-function node.
  *
  * Algorithm chooses the traversal: Koyamada's ray caster, Span-Buffer Ray Casting (SBRC), Hybrid
- * SBRC with the Exact Area or Bounding Box Area heuristic, Melting Cells, or Auto (H-SBRC EA,
- * whose per-cell cost model picks the cheaper schema). All give the same image; an algorithm the
+ * SBRC with the Exact Area or Bounding Box Area heuristic, Melting Cells, or Auto (currently
+ * Koyamada, the fastest on the benchmarked machine: Testing/Benchmarks/RESULTS-algorithms.md). All give the same image; an algorithm the
  * core does not provide falls back to Koyamada with a warning. H-SBRC's cost model is read from
  * HybridCostFile (written by `tetspan-render --calibrate FILE`), or from the file named by the
  * environment variable TETSPAN_HYBRID_COST, else built-in defaults are used.

@@ -208,10 +208,11 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
   {
     return fail("invalid camera projection");
   }
-  // Auto is H-SBRC with the Exact Area heuristic: its per-cell cost model already picks the
-  // cheaper schema for every cell (see Testing/Benchmarks/RESULTS.md for the comparison).
+  // Auto is Koyamada: on the measured machine it is the fastest or within 10% of the fastest on
+  // every row of Testing/Benchmarks/RESULTS-algorithms.md (spans do not repay their setup when
+  // the exit test is a few exact edge signs).
   const Algorithm requested =
-    options.Method == Algorithm::Auto ? Algorithm::HSBRC_EA : options.Method;
+    options.Method == Algorithm::Auto ? Algorithm::Koyamada : options.Method;
   const Algorithm method = IsAlgorithmAvailable(requested) ? requested : Algorithm::Koyamada;
   stats.AlgorithmUsed = AlgorithmName(method);
   stats.CoreBytes = mesh->CoreBytes();

@@ -471,7 +471,8 @@ private:
           {
             exitFace = sp->Face;
             const uint64_t t1 = this->Ctx.Dissect ? TETSPAN_TICKS() : 0;
-            end = this->Integrate(ray, cell, z0, s0, sp->Depth, sp->Scalar, z1, s1, acc);
+            end = IntegrateToExit(
+              this->Ctx, ray, cell, z0, s0, sp->Depth, sp->Scalar, z1, s1, acc, cnt);
             if (this->Ctx.Dissect)
             {
               cnt.TicksSampling += TETSPAN_TICKS() - t1;
@@ -496,44 +497,6 @@ private:
       }
     }
     StorePixel(this->Ctx.Out, i, j, acc);
-  }
-
-  /// The same clamps and integration as IntegrateCellStep, from a span's exit values.
-  StepEnd Integrate(const PixelRay& ray, int32_t cell, double z0, double s0, double zExit,
-    double sExit, double& z1, double& s1, RayAccumulator& acc)
-  {
-    WalkCounters& cnt = this->Cnt;
-    z1 = zExit < z0 ? z0 : zExit;
-    s1 = sExit;
-    bool clipped = false;
-    if (z1 > ray.MaxDepth)
-    {
-      const double w = z1 > z0 ? (ray.MaxDepth - z0) / (z1 - z0) : 0.0;
-      s1 = s0 + (s1 - s0) * w;
-      z1 = ray.MaxDepth;
-      clipped = true;
-    }
-    double sa = s0, sb = s1;
-    if (this->Ctx.CellScalars)
-    {
-      sa = sb = this->Ctx.CellScalars[cell];
-    }
-    if (!std::isnan(sa) && !std::isnan(sb))
-    {
-      cnt.Samples += this->Ctx.Integrator.Integrate(
-        sa, sb, z0 * ray.LengthPerDepth, z1 * ray.LengthPerDepth, acc);
-    }
-    if (acc.Alpha() >= this->Ctx.TerminationAlpha)
-    {
-      ++cnt.Terminated;
-      return StepEnd::Terminated;
-    }
-    if (clipped)
-    {
-      ++cnt.DepthClipped;
-      return StepEnd::Clipped;
-    }
-    return StepEnd::Continue;
   }
 
   /// The cell's schema: UseKoyamada, or the index of its ActiveCell (activating it first).

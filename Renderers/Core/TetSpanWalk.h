@@ -105,26 +105,16 @@ enum class StepEnd
 };
 
 /**
- * Integrates the ray from (z0, s0) to the exit point on face `exitFace` of `cell`, and returns
- * the exit depth/scalar in z1, s1. The exit is clamped so it never lies in front of the entry
- * (slivers), is clipped at the pixel's MaxDepth, NaN scalars are transparent, and cell scalars
- * replace the interpolated ones.
+ * Integrates the ray from (z0, s0) to the exit (zExit, sExit) of cell `cellId`, returning the
+ * exit actually reached in z1, s1: never in front of the entry (slivers), clipped at the pixel's
+ * MaxDepth; NaN scalars are transparent and cell scalars replace the interpolated ones.
  */
-inline StepEnd IntegrateCellStep(const BandContext& ctx, const PixelRay& ray, const CellRecord& c,
-  int32_t cellId, int exitFace, double z0, double s0, double& z1, double& s1,
-  RayAccumulator& acc, WalkCounters& cnt)
+inline StepEnd IntegrateToExit(const BandContext& ctx, const PixelRay& ray, int32_t cellId,
+  double z0, double s0, double zExit, double sExit, double& z1, double& s1, RayAccumulator& acc,
+  WalkCounters& cnt)
 {
-  const int* fv = TetFaceVertices[exitFace];
-  if (!InterpolateOnFace(ctx.F, c.Vertex[fv[0]], c.Vertex[fv[1]], c.Vertex[fv[2]], ray.X, ray.Y,
-        z1, s1))
-  {
-    z1 = z0;
-    s1 = s0;
-  }
-  if (z1 < z0)
-  {
-    z1 = z0;
-  }
+  z1 = zExit < z0 ? z0 : zExit;
+  s1 = sExit;
   bool clipped = false;
   if (z1 > ray.MaxDepth)
   {
@@ -154,6 +144,22 @@ inline StepEnd IntegrateCellStep(const BandContext& ctx, const PixelRay& ray, co
     return StepEnd::Clipped;
   }
   return StepEnd::Continue;
+}
+
+/// IntegrateToExit with the exit point interpolated on face `exitFace` of the cell.
+inline StepEnd IntegrateCellStep(const BandContext& ctx, const PixelRay& ray, const CellRecord& c,
+  int32_t cellId, int exitFace, double z0, double s0, double& z1, double& s1,
+  RayAccumulator& acc, WalkCounters& cnt)
+{
+  const int* fv = TetFaceVertices[exitFace];
+  double zExit, sExit;
+  if (!InterpolateOnFace(ctx.F, c.Vertex[fv[0]], c.Vertex[fv[1]], c.Vertex[fv[2]], ray.X, ray.Y,
+        zExit, sExit))
+  {
+    zExit = z0;
+    sExit = s0;
+  }
+  return IntegrateToExit(ctx, ray, cellId, z0, s0, zExit, sExit, z1, s1, acc, cnt);
 }
 
 } // namespace tetspan

@@ -6,7 +6,8 @@ set(filter_tests
 set(renderer_tests
   TestTetSpanVolumeMapperVTKAgreement
   TestTetSpanVolumeMapperIntermix
-  TestTetSpanVolumeMapperDatasets)
+  TestTetSpanVolumeMapperDatasets
+  TestTetSpanAlgorithmsSameImage)
 
 set(all_tests ${filter_tests} ${renderer_tests})
 set(test_sources)

@@ -56,3 +56,14 @@ if (TARGET TetSpanPlot3DRender)
             "${TETSPAN_TEST_OUTPUT_DIR}/ExampleCxxPlot3DRender.png" 0 200)
   set_tests_properties(TestExampleCxxPlot3DRender PROPERTIES LABELS "examples" TIMEOUT 120)
 endif ()
+
+# ParaView GUI test: the paraview client under the suite's X server runs the script, which
+# applies the filter and the TetSpan representation in the GUI's view and compares a screenshot.
+find_program(PARAVIEW_EXECUTABLE paraview)
+if (PARAVIEW_EXECUTABLE)
+  add_test(NAME TestGUITetSpanRepresentation
+    COMMAND "${PARAVIEW_EXECUTABLE}" --dr
+            "--script=${CMAKE_CURRENT_SOURCE_DIR}/TestGUITetSpanRepresentation.py")
+  set_tests_properties(TestGUITetSpanRepresentation PROPERTIES LABELS "python;gui" TIMEOUT 180
+    ENVIRONMENT "TETSPAN_PLUGIN=${TETSPAN_PLUGIN_FILE};TETSPAN_DATA=${TETSPAN_DATA_DIR};TETSPAN_BASELINE=${TETSPAN_BASELINE_DIR}/TestGUITetSpanRepresentation.png;TETSPAN_TEMP=${TETSPAN_TEST_OUTPUT_DIR}")
+endif ()
