@@ -35,8 +35,8 @@
  * scalars while the array is unchanged, and nothing view-dependent survives a camera move; a
  * transfer-function change re-renders without any preprocessing.
  *
- * Limitation: the camera must be outside the mesh (every vertex in front of the eye); otherwise
- * an error is reported and nothing is drawn.
+ * A perspective camera inside the mesh (or with mesh vertices behind the eye) is supported: rays
+ * then start at the eye, in the tet found by point location, and walk with 3D edge tests.
  */
 #ifndef vtkTetSpanVolumeMapper_h
 #define vtkTetSpanVolumeMapper_h

@@ -8,6 +8,7 @@ add_library(TetSpanCore STATIC
   TetSpanScreen.cxx
   TetSpanRenderer.cxx
   TetSpanKoyamada.cxx
+  TetSpanInside.cxx
   TetSpanSBRC.cxx
   TetSpanMeltingCells.cxx
   TetSpanThreadPool.cxx)

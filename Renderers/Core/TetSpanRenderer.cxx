@@ -2,6 +2,7 @@
 #include "TetSpanRenderer.h"
 
 #include "TetSpanAlgorithms.h"
+#include "TetSpanInside.h"
 #include "TetSpanSBRC.h"
 #include "TetSpanScreen.h"
 
@@ -213,7 +214,7 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
   // the exit test is a few exact edge signs).
   const Algorithm requested =
     options.Method == Algorithm::Auto ? Algorithm::Koyamada : options.Method;
-  const Algorithm method = IsAlgorithmAvailable(requested) ? requested : Algorithm::Koyamada;
+  Algorithm method = IsAlgorithmAvailable(requested) ? requested : Algorithm::Koyamada;
   stats.AlgorithmUsed = AlgorithmName(method);
   stats.CoreBytes = mesh->CoreBytes();
 
@@ -231,7 +232,11 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
   // View-dependent work: vertex projection.
   auto t0 = Clock::now();
   Frame& frame = this->CurrentFrame;
-  if (!frame.Project(*mesh, camera, this->CellScalars ? nullptr : this->Scalars.data(), *this->Pool))
+  const bool projected =
+    frame.Project(*mesh, camera, this->CellScalars ? nullptr : this->Scalars.data(), *this->Pool);
+  bool inside = false;
+  InsideStart insideStart;
+  if (!projected)
   {
     if (frame.VerticesOutsideGuardBand == mesh->UsedPoints)
     {
@@ -239,9 +244,21 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
       stats.TimeTotal = Seconds(tStart, Clock::now());
       return true;
     }
-    return fail(std::to_string(frame.VerticesOutsideGuardBand) +
-      " mesh vertices lie behind the camera's near plane or far outside the view; a camera "
-      "inside or very close to the mesh is not supported yet");
+    if (!camera.Perspective)
+    {
+      return fail(std::to_string(frame.VerticesOutsideGuardBand) +
+        " mesh vertices project farther than 2^42 pixels off screen; zoom out");
+    }
+    // Vertices behind the eye: the camera is inside or very close to the mesh. Rays start at the
+    // eye (point location) and walk with 3D edge tests.
+    inside = true;
+    const double* m = camera.EyeFromWorld;
+    double eyeLocal[3];
+    for (int k = 0; k < 3; ++k)
+    {
+      eyeLocal[k] = -(m[k] * m[3] + m[4 + k] * m[7] + m[8 + k] * m[11]) - mesh->Origin[k];
+    }
+    LocateEye(*mesh, frame, eyeLocal, insideStart);
   }
   auto t1 = Clock::now();
   stats.TimeProjection = Seconds(t0, t1);
@@ -273,6 +290,12 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
     options.CountTouchedCells ? work.Touched.data() : nullptr, options.Dissect, image,
     1e-9 * (std::fabs(frame.DepthRange[0]) + std::fabs(frame.DepthRange[1])) };
 
+  if (inside)
+  {
+    // Only the ray casters' 3D walk handles vertices behind the eye: same image for any choice.
+    method = Algorithm::Koyamada;
+    stats.AlgorithmUsed = AlgorithmName(method);
+  }
   std::atomic<bool> abort(false);
   FrameContext fc{ ctx, *this->Pool, work.Bins, work.Screens, work.Counters, rayGenSeconds,
     walkSeconds, options.Progress, abort };
@@ -290,7 +313,16 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
       break;
     case Algorithm::Koyamada:
     default:
-      RenderFrameKoyamada(fc);
+      if (inside)
+      {
+        ForEachBand(fc, [&](const BandScreen& screen, WalkCounters& counters, int) {
+          RenderBandKoyamadaInside(fc.Band, screen, insideStart, counters);
+        });
+      }
+      else
+      {
+        RenderFrameKoyamada(fc);
+      }
       break;
     case Algorithm::MeltingCells:
       RenderFrameMeltingCells(fc);

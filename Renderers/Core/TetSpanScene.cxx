@@ -499,6 +499,7 @@ bool Frame::Project(
 {
   const int64_t n = mesh.NumPoints;
   this->Vertices.resize(n);
+  this->Eye.resize(3 * n);
   this->Perspective = camera.Perspective;
   const double* m = camera.EyeFromWorld;
   // Fold the mesh origin into the translation: eye = R (p + o) + t = R p + (R o + t).
@@ -544,6 +545,10 @@ bool Frame::Project(
         y = camera.Cy + camera.Fy * ye;
       }
       ok = ok && std::fabs(x) < guard && std::fabs(y) < guard;
+      pv.Projectable = ok ? 1 : 0;
+      this->Eye[3 * i] = xe;
+      this->Eye[3 * i + 1] = ye;
+      this->Eye[3 * i + 2] = ze;
       if (!ok)
       {
         // Points no rendered tet uses (or non-finite ones, which only such tets use) do not

@@ -109,6 +109,7 @@ struct alignas(64) ProjectedVertex
   double Depth;    ///< along the view direction (world units)
   double InvDepth; ///< 1 / Depth (perspective only)
   double Scalar;   ///< point scalar (0 with cell scalars)
+  int32_t Projectable; ///< 0 when behind the eye or outside the guard band (FX, FY meaningless)
 };
 
 /// Per-frame projection of the mesh vertices.
@@ -122,6 +123,9 @@ struct Frame
   static constexpr double GuardBandPixels = double(int64_t(1) << (60 - SubPixelBits));
 
   std::vector<ProjectedVertex> Vertices;
+  /// Eye coordinates of every vertex (3 per vertex), kept for the camera-inside walk whose rays
+  /// start at the eye and meet vertices behind it.
+  std::vector<double> Eye;
   bool Perspective = false;
   int64_t VerticesOutsideGuardBand = 0; ///< used vertices behind the eye or too far off screen
   double DepthRange[2] = { 0, 0 };

@@ -37,6 +37,10 @@ void FaceBins::Build(const Mesh& mesh, const Frame& frame, const Camera& camera,
   {
     int32_t v[3];
     FaceVertices(mesh, face, v);
+    if (!pv[v[0]].Projectable || !pv[v[1]].Projectable || !pv[v[2]].Projectable)
+    {
+      continue; // partly behind the eye: only the camera-inside walk can see it
+    }
     const int64_t ux = pv[v[0]].FX, uy = pv[v[0]].FY;
     const int64_t vx = pv[v[1]].FX, vy = pv[v[1]].FY;
     const int64_t wx = pv[v[2]].FX, wy = pv[v[2]].FY;

@@ -52,8 +52,6 @@ set(TETSPAN_HARDCASES
 # "Not Run (Disabled)"); remove a name when the core is fixed. Run one by hand with
 #   TestHardCases <name>      (TETSPAN_HARDCASES_ALGORITHMS=Koyamada,SBRC restricts the loop)
 set(TETSPAN_KNOWN_FAILING_HARDCASES
-  camera_on_boundary_face        # "camera inside ... not supported yet"
-  camera_inside                  # "camera inside ... not supported yet"
   fuzz_known_failing             # Testing/Fuzz/known-failing/ is empty: every input found so far is fixed
   )
 # Read by Testing/Fuzz (added after this directory).
