@@ -105,6 +105,9 @@ def fmt_psnr(c):
     return "inf" if c["psnr"] is None else "%.1f" % c["psnr"]
 
 
+KEEP_MARKER = "<!-- Sections below are kept when the benchmark is re-run. -->"
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -221,8 +224,15 @@ def main():
                  "(vtkTetSpanStructuredToTetrahedra). Images and per-run JSON statistics are in "
                  "`%s`." % os.path.relpath(workdir, ROOT))
     lines.append("")
+    # Hand-written sections after the marker (analysis, hard cases) survive a re-run.
+    kept = ""
+    if os.path.exists(opts.results):
+        with open(opts.results) as f:
+            old = f.read()
+        if KEEP_MARKER in old:
+            kept = "\n\n" + old[old.index(KEEP_MARKER):]
     with open(opts.results, "w") as f:
-        f.write("\n".join(lines))
+        f.write("\n".join(lines).rstrip("\n") + kept)
     print("\n".join(lines))
     print("wrote " + opts.results)
 
