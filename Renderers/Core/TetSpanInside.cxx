@@ -172,99 +172,33 @@ void RenderBandKoyamadaInside(const BandContext& ctx, const BandScreen& screen,
   const CellRecord* cells = ctx.M.Cells.data();
   const double* eye = ctx.F.Eye.data();
   WalkCounters cnt;
+  const SegmentStart fromEye{ start.Cell, -1, 0.0, start.Scalar };
+  double d[3];
+  auto step = [&](const PixelRay& ray, int32_t cell, int fin, double z0, double s0, int& exitFace,
+                double& z1, double& s1, RayAccumulator& acc) {
+    const CellRecord& c = cells[cell];
+    exitFace = fin < 0 ? FirstExitFace3D(c, eye, d, cnt.EdgeTests)
+                       : FindExitFace3D(c, fin, eye, d, cnt.EdgeTests);
+    if (exitFace < 0)
+    {
+      return StepEnd::Continue;
+    }
+    double zExit, sExit;
+    if (!Interpolate3D(ctx.F, c, exitFace, d, zExit, sExit))
+    {
+      zExit = z0;
+      sExit = s0;
+    }
+    return IntegrateToExit(ctx, ray, cell, z0, s0, zExit, sExit, z1, s1, acc, cnt);
+  };
   for (int j = screen.Y0; j < screen.Y1; ++j)
   {
     for (int i = 0; i < screen.Width; ++i)
     {
-      const int local = (j - screen.Y0) * screen.Width + i;
-      const int32_t first = screen.Start[local], last = screen.Start[local + 1];
-      if (start.Cell < 0 && first == last)
-      {
-        continue;
-      }
-      ++cnt.Pixels;
-      const PixelRay ray(ctx, i, j);
-      const double d[3] = { (ray.X - ctx.C.Cx) / ctx.C.Fx, (ray.Y - ctx.C.Cy) / ctx.C.Fy, -1.0 };
-      RayAccumulator acc;
-      double lastExit = 0.0; // the eye: nothing behind it is seen
-      bool rayDone = false;
-      // Segment -1 starts at the eye; the others are the Screen's re-entries.
-      for (int32_t k = start.Cell >= 0 ? first - 1 : first; k < last && !rayDone; ++k)
-      {
-        int32_t cell;
-        int fin;
-        double z0, s0;
-        if (k < first)
-        {
-          cell = start.Cell;
-          fin = -1;
-          z0 = 0.0;
-          s0 = start.Scalar;
-        }
-        else
-        {
-          const Fragment& frag = screen.Sorted[k];
-          if (EntryBehindExit(frag.Depth, lastExit, ctx.OverlapTolerance))
-          {
-            ++cnt.Overlaps;
-            continue;
-          }
-          if (frag.Depth >= ray.MaxDepth)
-          {
-            ++cnt.DepthClipped;
-            break;
-          }
-          cell = frag.Face >> 2;
-          fin = frag.Face & 3;
-          z0 = frag.Depth;
-          s0 = frag.Scalar;
-        }
-        ++cnt.RaySegments;
-        int64_t stepsLeft = ctx.M.NumTets + 1;
-        for (;;)
-        {
-          if (--stepsLeft < 0)
-          {
-            ++cnt.Failures;
-            break;
-          }
-          ++cnt.Intersections;
-          const CellRecord& c = cells[cell];
-          const int exitFace = fin < 0 ? FirstExitFace3D(c, eye, d, cnt.EdgeTests)
-                                       : FindExitFace3D(c, fin, eye, d, cnt.EdgeTests);
-          if (exitFace < 0)
-          {
-            ++cnt.Failures;
-            lastExit = z0;
-            break;
-          }
-          double zExit, sExit;
-          if (!Interpolate3D(ctx.F, c, exitFace, d, zExit, sExit))
-          {
-            zExit = z0;
-            sExit = s0;
-          }
-          double z1, s1;
-          const StepEnd end =
-            IntegrateToExit(ctx, ray, cell, z0, s0, zExit, sExit, z1, s1, acc, cnt);
-          if (end != StepEnd::Continue)
-          {
-            rayDone = true;
-            break;
-          }
-          const int32_t next = c.Next[exitFace];
-          if (next < 0)
-          {
-            lastExit = z1;
-            break;
-          }
-          fin = next & 3;
-          cell = next >> 2;
-          z0 = z1;
-          s0 = s1;
-        }
-      }
-      StorePixel(ctx.Out, i, j, acc);
+      d[0] = (i + 0.5 - ctx.C.Cx) / ctx.C.Fx;
+      d[1] = (j + 0.5 - ctx.C.Cy) / ctx.C.Fy;
+      d[2] = -1.0;
+      WalkPixel(ctx, screen, i, j, start.Cell >= 0 ? &fromEye : nullptr, cnt, step);
     }
   }
   counters.Add(cnt);

@@ -378,125 +378,57 @@ public:
 private:
   void RenderPixel(int i, int j)
   {
-    const BandScreen& screen = this->Screen;
-    const int local = (j - screen.Y0) * screen.Width + i;
-    const int32_t first = screen.Start[local], last = screen.Start[local + 1];
-    if (first == last)
-    {
-      return;
-    }
     WalkCounters& cnt = this->Cnt;
-    ++cnt.Pixels;
-    const PixelRay ray(this->Ctx, i, j);
-    RayAccumulator acc;
-    double lastExit = -HUGE_VAL;
-    bool rayDone = false;
-    for (int32_t k = first; k < last && !rayDone; ++k)
-    {
-      const Fragment& frag = screen.Sorted[k];
-      if (EntryBehindExit(frag.Depth, lastExit, this->Ctx.OverlapTolerance))
+    auto step = [&](const PixelRay& ray, int32_t cell, int fin, double z0, double s0,
+                  int& exitFace, double& z1, double& s1, RayAccumulator& acc) {
+      const CellRecord& c = this->Cells[cell];
+      const int32_t slot = this->Schema(cell);
+      const SpanPixel* sp = nullptr;
+      if (slot == UseKoyamada)
       {
-        ++cnt.Overlaps;
-        continue;
+        ++cnt.KoyamadaCells;
       }
-      if (frag.Depth >= ray.MaxDepth)
+      else
       {
-        ++cnt.DepthClipped;
-        break;
+        ++cnt.SpanCells;
+        sp = this->Lookup(slot, i);
       }
-      ++cnt.RaySegments;
-      int32_t cell = frag.Face >> 2;
-      int fin = frag.Face & 3;
-      double z0 = frag.Depth, s0 = frag.Scalar;
-      // A straight ray meets a tet once: more steps than cells means a broken mesh.
-      int64_t stepsLeft = this->Ctx.M.NumTets + 1;
-      for (;;)
+      if (!sp || sp->Face == fin)
       {
-        if (--stepsLeft < 0)
+        // Koyamada's schema; or no span pixel, or the entry face looks back-facing: the mesh is
+        // folded or the tet has no volume, so there is no consistent outward orientation, and
+        // Koyamada's test (which never returns the entry face) decides, as the Koyamada walk
+        // would.
+        const uint64_t t0 = this->Ctx.Dissect ? TETSPAN_TICKS() : 0;
+        exitFace = FindExitFace(c, fin, this->PV, ray.FX, ray.FY, cnt.EdgeTests);
+        if (this->Ctx.Dissect)
         {
-          ++cnt.Failures;
-          break;
+          cnt.TicksIntersection += TETSPAN_TICKS() - t0;
         }
-        ++cnt.Intersections;
-        if (this->Ctx.Touched)
+        if (exitFace < 0)
         {
-          this->Ctx.Touched[cell] = 1;
+          return StepEnd::Continue;
         }
-        const CellRecord& c = this->Cells[cell];
-        double z1, s1;
-        StepEnd end;
-        int exitFace;
-        const int32_t slot = this->Schema(cell);
-        if (slot == UseKoyamada)
+        const uint64_t t1 = this->Ctx.Dissect ? TETSPAN_TICKS() : 0;
+        const StepEnd end =
+          IntegrateCellStep(this->Ctx, ray, c, cell, exitFace, z0, s0, z1, s1, acc, cnt);
+        if (this->Ctx.Dissect)
         {
-          ++cnt.KoyamadaCells;
-          const uint64_t t0 = this->Ctx.Dissect ? TETSPAN_TICKS() : 0;
-          exitFace = FindExitFace(c, fin, this->PV, ray.FX, ray.FY, cnt.EdgeTests);
-          if (this->Ctx.Dissect)
-          {
-            cnt.TicksIntersection += TETSPAN_TICKS() - t0;
-          }
-          if (exitFace < 0)
-          {
-            ++cnt.Failures;
-            lastExit = z0;
-            break;
-          }
-          const uint64_t t1 = this->Ctx.Dissect ? TETSPAN_TICKS() : 0;
-          end = IntegrateCellStep(this->Ctx, ray, c, cell, exitFace, z0, s0, z1, s1, acc, cnt);
-          if (this->Ctx.Dissect)
-          {
-            cnt.TicksSampling += TETSPAN_TICKS() - t1;
-          }
+          cnt.TicksSampling += TETSPAN_TICKS() - t1;
         }
-        else
-        {
-          ++cnt.SpanCells;
-          const SpanPixel* sp = this->Lookup(slot, i);
-          if (!sp || sp->Face == fin)
-          {
-            // No span pixel, or the entry face looks back-facing: the mesh is folded or the tet
-            // has no volume, so there is no consistent outward orientation. Koyamada's test
-            // (which never returns the entry face) decides, exactly as the Koyamada walk would.
-            exitFace = FindExitFace(c, fin, this->PV, ray.FX, ray.FY, cnt.EdgeTests);
-            if (exitFace < 0)
-            {
-              ++cnt.Failures;
-              lastExit = z0;
-              break;
-            }
-            end = IntegrateCellStep(this->Ctx, ray, c, cell, exitFace, z0, s0, z1, s1, acc, cnt);
-          }
-          else
-          {
-            exitFace = sp->Face;
-            const uint64_t t1 = this->Ctx.Dissect ? TETSPAN_TICKS() : 0;
-            end = IntegrateToExit(
-              this->Ctx, ray, cell, z0, s0, sp->Depth, sp->Scalar, z1, s1, acc, cnt);
-            if (this->Ctx.Dissect)
-            {
-              cnt.TicksSampling += TETSPAN_TICKS() - t1;
-            }
-          }
-        }
-        if (end != StepEnd::Continue)
-        {
-          rayDone = true;
-          break;
-        }
-        const int32_t next = c.Next[exitFace];
-        if (next < 0)
-        {
-          lastExit = z1;
-          break;
-        }
-        fin = next & 3;
-        cell = next >> 2;
-        z0 = z1;
-        s0 = s1;
+        return end;
       }
-    }
-    StorePixel(this->Ctx.Out, i, j, acc);
+      exitFace = sp->Face;
+      const uint64_t t1 = this->Ctx.Dissect ? TETSPAN_TICKS() : 0;
+      const StepEnd end =
+        IntegrateToExit(this->Ctx, ray, cell, z0, s0, sp->Depth, sp->Scalar, z1, s1, acc, cnt);
+      if (this->Ctx.Dissect)
+      {
+        cnt.TicksSampling += TETSPAN_TICKS() - t1;
+      }
+      return end;
+    };
+    WalkPixel(this->Ctx, this->Screen, i, j, nullptr, cnt, step);
   }
 
   /// The cell's schema: UseKoyamada, or the index of its ActiveCell (activating it first).

@@ -162,6 +162,108 @@ inline StepEnd IntegrateCellStep(const BandContext& ctx, const PixelRay& ray, co
   return IntegrateToExit(ctx, ray, cellId, z0, s0, zExit, sExit, z1, s1, acc, cnt);
 }
 
+/// Where a ray segment starts: a cell, the face it enters through (-1: it starts inside, at the
+/// eye), and the depth and scalar there.
+struct SegmentStart
+{
+  int32_t Cell;
+  int Face;
+  double Depth;
+  double Scalar;
+};
+
+/**
+ * The per-pixel walk every ray caster shares: the pixel's segments from the Screen in depth order
+ * (overlaps skipped, opaque geometry respected, an optional first segment from the eye), each
+ * followed cell to cell through face neighbours, bounded by the number of cells. What differs
+ * between the algorithms is how one cell's exit is found: `step(cell, fin, z0, s0, exitFace, z1,
+ * s1, acc)` finds it (exitFace < 0: walk failure), integrates to it and returns how the step ended.
+ */
+template <typename Step>
+inline void WalkPixel(const BandContext& ctx, const BandScreen& screen, int i, int j,
+  const SegmentStart* eyeStart, WalkCounters& cnt, Step&& step)
+{
+  const int local = (j - screen.Y0) * screen.Width + i;
+  const int32_t first = screen.Start[local], last = screen.Start[local + 1];
+  if (!eyeStart && first == last)
+  {
+    return;
+  }
+  ++cnt.Pixels;
+  const PixelRay ray(ctx, i, j);
+  const CellRecord* cells = ctx.M.Cells.data();
+  RayAccumulator acc;
+  double lastExit = eyeStart ? 0.0 : -HUGE_VAL; // nothing behind the eye is seen
+  bool rayDone = false;
+  for (int32_t k = eyeStart ? first - 1 : first; k < last && !rayDone; ++k)
+  {
+    SegmentStart s;
+    if (k < first)
+    {
+      s = *eyeStart;
+    }
+    else
+    {
+      const Fragment& frag = screen.Sorted[k];
+      if (EntryBehindExit(frag.Depth, lastExit, ctx.OverlapTolerance))
+      {
+        ++cnt.Overlaps;
+        continue;
+      }
+      if (frag.Depth >= ray.MaxDepth)
+      {
+        ++cnt.DepthClipped;
+        break;
+      }
+      s = SegmentStart{ frag.Face >> 2, frag.Face & 3, frag.Depth, frag.Scalar };
+    }
+    ++cnt.RaySegments;
+    int32_t cell = s.Cell;
+    int fin = s.Face;
+    double z0 = s.Depth, s0 = s.Scalar;
+    // A straight ray meets a tet once: more steps than cells means a broken mesh.
+    int64_t stepsLeft = ctx.M.NumTets + 1;
+    for (;;)
+    {
+      if (--stepsLeft < 0)
+      {
+        ++cnt.Failures;
+        break;
+      }
+      ++cnt.Intersections;
+      if (ctx.Touched)
+      {
+        ctx.Touched[cell] = 1;
+      }
+      int exitFace;
+      double z1, s1;
+      const StepEnd end = step(ray, cell, fin, z0, s0, exitFace, z1, s1, acc);
+      if (exitFace < 0)
+      {
+        ++cnt.Failures;
+        lastExit = z0;
+        break;
+      }
+      if (end != StepEnd::Continue)
+      {
+        rayDone = true;
+        break;
+      }
+      const int32_t next = cells[cell].Next[exitFace];
+      if (next < 0)
+      {
+        lastExit = z1;
+        break;
+      }
+      fin = next & 3;
+      cell = next >> 2;
+      z0 = z1;
+      s0 = s1;
+    }
+  }
+  StorePixel(ctx.Out, i, j, acc);
+}
+
 } // namespace tetspan
 
 #endif
