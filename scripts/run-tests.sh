@@ -11,7 +11,9 @@ if [ -z "$ntests" ] || [ "$ntests" -eq 0 ]; then
   exit 1
 fi
 echo "[tests] running $ntests tests"
-(cd build && xvfb-run -a -s "-screen 0 1280x1024x24" \
+# -noreset: Xvfb otherwise resets whenever its last client leaves, and a test that connects
+# during the reset (tests run in parallel) fails with "bad X server connection".
+(cd build && xvfb-run -a -s "-screen 0 1280x1024x24 -noreset" \
   ctest --output-on-failure --no-tests=error --timeout 900 -j "$(nproc)" "$@")
 # The core and the hard-case suite under AddressSanitizer/UBSan, then a bounded libFuzzer run.
 "$root/scripts/run-sanitizers.sh"
