@@ -130,11 +130,9 @@ bool LocateEye(const Mesh& mesh, const Frame& frame, const double eyeLocal[3], I
   {
     const CellRecord& c = mesh.Cells[t];
     const double* p[4];
-    bool walkable = false;
     for (int k = 0; k < 4; ++k)
     {
       p[k] = pts + 3 * c.Vertex[k];
-      walkable = walkable || c.Next[k] >= 0;
     }
     const double vol = TetSignedVolume(p[0], p[1], p[2], p[3]);
     if (!(vol > 0.0))
@@ -150,7 +148,6 @@ bool LocateEye(const Mesh& mesh, const Frame& frame, const double eyeLocal[3], I
       b[k] = TetSignedVolume(q[0], q[1], q[2], q[3]) / vol;
       lowest = std::min(lowest, b[k]);
     }
-    (void)walkable;
     if (lowest > best)
     {
       best = lowest;

@@ -20,8 +20,8 @@ int64_t Mesh::CoreBytes() const
 
 namespace
 {
-bool NeighborsConsistent(const std::vector<int32_t>& tets, const std::vector<int32_t>& nb,
-  const std::vector<uint8_t>& nbf, int64_t numTets)
+bool NeighborsConsistent(
+  const std::vector<int32_t>& nb, const std::vector<uint8_t>& nbf, int64_t numTets)
 {
   for (int64_t t = 0; t < numTets; ++t)
   {
@@ -37,7 +37,6 @@ bool NeighborsConsistent(const std::vector<int32_t>& tets, const std::vector<int
       {
         return false;
       }
-      (void)tets;
     }
   }
   return true;
@@ -245,7 +244,7 @@ bool Mesh::Build(const double* worldPoints, int64_t numPoints, const int64_t* te
       nbIds[i] = static_cast<int32_t>(neighbors[i] < 0 ? -1 : neighbors[i]);
       nbFaces[i] = neighborFaces[i];
     }
-    haveAdjacency = NeighborsConsistent(tetIds, nbIds, nbFaces, numTets);
+    haveAdjacency = NeighborsConsistent(nbIds, nbFaces, numTets);
   }
   if (!haveAdjacency)
   {
