@@ -27,10 +27,12 @@
 #include "vtkNew.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
+#include "vtkPoints.h"
 #include "vtkProjectedTetrahedraMapper.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
 #include "vtkSmartPointer.h"
+#include "vtkStructuredGrid.h"
 #include "vtkUnsignedCharArray.h"
 #include "vtkUnstructuredGrid.h"
 #include "vtkUnstructuredGridLinearRayIntegrator.h"
@@ -84,6 +86,9 @@ void Usage(FILE* f)
     "  --xyz F --q F         Plot3D grid and solution (binary, big-endian, single grid, no byte\n"
     "                        counts), tetrahedralized with vtkTetSpanStructuredToTetrahedra\n"
     "  --iblanking           the Plot3D grid file carries IBlank values (LOX Post)\n"
+    "  --refine R            refine the Plot3D grid R times per axis (trilinear in index space:\n"
+    "                        points and point data) before splitting; 2 turns the Blunt Fin's\n"
+    "                        187k tets into 1.5M (the thesis's Delta Wing scale)\n"
     "  --tetrahedra five|six hexahedron split for Plot3D input (default five)\n"
     "  --scalar NAME         point (else cell) array; default: Density for Plot3D (other Plot3D\n"
     "                        function names such as Pressure, Temperature, VelocityMagnitude,\n"
@@ -151,6 +156,7 @@ struct Options
   bool IBlanking = false;
   bool TfAbsolute = false;
   int Tetrahedra = 5;
+  int Refine = 1; // --refine R: structured grid refined R times per axis before splitting
   std::string Algorithm = "koyamada";
   int Width = 600, Height = 600;
   double View[3] = { 0, 0, 0 };
@@ -273,6 +279,14 @@ int ParseArguments(int argc, char* argv[], Options& o)
         : arg == "--calibrate"            ? o.CalibrateFile
                                           : o.Stats;
       dst = v;
+    }
+    else if (arg == "--refine")
+    {
+      if (!next(v) || std::atoi(v.c_str()) < 1 || std::atoi(v.c_str()) > 8)
+      {
+        return bad("--refine must be an integer in 1..8");
+      }
+      o.Refine = std::atoi(v.c_str());
     }
     else if (arg == "--tetrahedra")
     {
@@ -429,6 +443,9 @@ int Plot3DFunctionNumber(const std::string& name)
   return it == functions.end() ? -1 : it->second;
 }
 
+/// Defined below, next to the other scene helpers.
+vtkSmartPointer<vtkStructuredGrid> RefineStructuredGrid(vtkStructuredGrid* in, int r);
+
 vtkSmartPointer<vtkUnstructuredGrid> LoadGrid(Options& o, std::string* error)
 {
   auto fail = [&](const std::string& why) {
@@ -466,9 +483,19 @@ vtkSmartPointer<vtkUnstructuredGrid> LoadGrid(Options& o, std::string* error)
     {
       return fail("cannot read the Plot3D files " + o.Xyz + " and " + o.Q);
     }
+    vtkSmartPointer<vtkDataObject> structured = blocks->GetBlock(0);
+    if (o.Refine > 1)
+    {
+      auto* sg = vtkStructuredGrid::SafeDownCast(blocks->GetBlock(0));
+      if (!sg)
+      {
+        return fail("--refine needs a structured Plot3D grid");
+      }
+      structured = RefineStructuredGrid(sg, o.Refine);
+    }
 #ifdef TETSPAN_TOOLS_HAVE_FILTERS
     vtkNew<vtkTetSpanStructuredToTetrahedra> tetra;
-    tetra->SetInputConnection(reader->GetOutputPort());
+    tetra->SetInputData(structured);
     tetra->SetMode(o.Tetrahedra == 6 ? vtkTetSpanStructuredToTetrahedra::SIX_TETRAHEDRA
                                      : vtkTetSpanStructuredToTetrahedra::FIVE_TETRAHEDRA);
     tetra->SetNumberOfThreads(o.Threads);
@@ -480,7 +507,7 @@ vtkSmartPointer<vtkUnstructuredGrid> LoadGrid(Options& o, std::string* error)
       return fail("--tetrahedra six needs vtkTetSpanStructuredToTetrahedra (TetSpan::Filters)");
     }
     vtkNew<vtkDataSetTriangleFilter> tetra;
-    tetra->SetInputData(blocks->GetBlock(0));
+    tetra->SetInputData(structured);
     tetra->TetrahedraOnlyOn();
     tetra->Update();
     grid = tetra->GetOutput();
@@ -790,6 +817,107 @@ struct RunResult
   int64_t CoveredPixels = 0;
   std::string AlgorithmUsed;
 };
+
+/// The grid refined r times per axis: points and point data trilinear in index space (a
+/// curvilinear grid stays curvilinear), blanking dropped.
+vtkSmartPointer<vtkStructuredGrid> RefineStructuredGrid(vtkStructuredGrid* in, int r)
+{
+  int d[3];
+  in->GetDimensions(d);
+  const int n[3] = { (d[0] - 1) * r + 1, (d[1] - 1) * r + 1, (d[2] - 1) * r + 1 };
+  auto out = vtkSmartPointer<vtkStructuredGrid>::New();
+  out->SetDimensions(n);
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(vtkIdType(n[0]) * n[1] * n[2]);
+  vtkPointData* inPD = in->GetPointData();
+  vtkPointData* outPD = out->GetPointData();
+  std::vector<vtkDataArray*> arrays;
+  for (int a = 0; a < inPD->GetNumberOfArrays(); ++a)
+  {
+    vtkDataArray* src = inPD->GetArray(a);
+    if (!src || std::string(src->GetName() ? src->GetName() : "") == "IBlank")
+    {
+      continue;
+    }
+    vtkSmartPointer<vtkDataArray> dst;
+    dst.TakeReference(vtkDataArray::CreateDataArray(VTK_DOUBLE));
+    dst->SetName(src->GetName());
+    dst->SetNumberOfComponents(src->GetNumberOfComponents());
+    dst->SetNumberOfTuples(points->GetNumberOfPoints());
+    outPD->AddArray(dst);
+    arrays.push_back(src);
+  }
+  if (inPD->GetScalars() && inPD->GetScalars()->GetName())
+  {
+    outPD->SetActiveScalars(inPD->GetScalars()->GetName());
+  }
+  auto id = [](const int* dims, int i, int j, int k) {
+    return vtkIdType(i) + dims[0] * (vtkIdType(j) + dims[1] * vtkIdType(k));
+  };
+  std::vector<double> tuple(16), acc(16);
+  for (int k = 0; k < n[2]; ++k)
+    for (int j = 0; j < n[1]; ++j)
+      for (int i = 0; i < n[0]; ++i)
+      {
+        const int c[3] = { i, j, k };
+        int lo[3];
+        double w[3];
+        for (int a = 0; a < 3; ++a)
+        {
+          lo[a] = std::min(c[a] / r, d[a] - 2 < 0 ? 0 : d[a] - 2);
+          w[a] = double(c[a] - lo[a] * r) / r;
+        }
+        double p[3] = { 0, 0, 0 };
+        const vtkIdType target = id(n, i, j, k);
+        for (size_t a = 0; a < arrays.size(); ++a)
+        {
+          std::fill(acc.begin(), acc.end(), 0.0);
+          const int nc = arrays[a]->GetNumberOfComponents();
+          for (int corner = 0; corner < 8; ++corner)
+          {
+            const int o[3] = { corner & 1, (corner >> 1) & 1, (corner >> 2) & 1 };
+            const double cw = (o[0] ? w[0] : 1 - w[0]) * (o[1] ? w[1] : 1 - w[1]) *
+              (o[2] ? w[2] : 1 - w[2]);
+            if (cw == 0.0)
+            {
+              continue;
+            }
+            const vtkIdType s = id(d, std::min(lo[0] + o[0], d[0] - 1),
+              std::min(lo[1] + o[1], d[1] - 1), std::min(lo[2] + o[2], d[2] - 1));
+            for (int q = 0; q < nc; ++q)
+            {
+              acc[q] += cw * arrays[a]->GetComponent(s, q);
+            }
+          }
+          for (int q = 0; q < nc; ++q)
+          {
+            outPD->GetArray(static_cast<int>(a))->SetComponent(target, q, acc[q]);
+          }
+        }
+        for (int corner = 0; corner < 8; ++corner)
+        {
+          const int o[3] = { corner & 1, (corner >> 1) & 1, (corner >> 2) & 1 };
+          const double cw = (o[0] ? w[0] : 1 - w[0]) * (o[1] ? w[1] : 1 - w[1]) *
+            (o[2] ? w[2] : 1 - w[2]);
+          if (cw == 0.0)
+          {
+            continue;
+          }
+          double x[3];
+          in->GetPoint(id(d, std::min(lo[0] + o[0], d[0] - 1), std::min(lo[1] + o[1], d[1] - 1),
+                         std::min(lo[2] + o[2], d[2] - 1)),
+            x);
+          for (int a = 0; a < 3; ++a)
+          {
+            p[a] += cw * x[a];
+          }
+        }
+        points->SetPoint(target, p);
+      }
+  out->SetPoints(points);
+  return out;
+}
 
 bool ParseCoreAlgorithm(const std::string& name, tetspan::Algorithm& a)
 {

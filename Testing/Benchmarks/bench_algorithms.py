@@ -33,6 +33,8 @@ DATASETS = [
     ("LOX Post", ["--xyz", "postxyz.bin", "--q", "postq.bin", "--iblanking",
                   "--scalar", "StagnationEnergy"]),
 ]
+LARGE = [("Blunt Fin x2 (1.5M tets)", ["--xyz", "bluntfinxyz.bin", "--q", "bluntfinq.bin",
+                                       "--refine", "2"])]
 VIEWS = [("V1", "0,0,0"), ("V2", "0,90,0"), ("V3", "90,0,0"), ("V4", "45,45,45")]
 ALGORITHMS = ["koyamada", "sbrc", "hsbrc-ea", "hsbrc-bba", "mc", "auto"]
 # Thesis Table 4.7/4.8 (times normalized to Koyamada, averaged over the views), where given.
@@ -52,7 +54,8 @@ def render(bin_dir, scene, algorithm, size, view, repeat, extra=()):
     with tempfile.TemporaryDirectory() as tmp:
         stats = os.path.join(tmp, "s.json")
         cmd = [os.path.join(bin_dir, "tetspan-render")] + scene + [
-            "--algorithm", algorithm, "--size", "%dx%d" % (size, size), "--view", view,
+            "--algorithm", algorithm, "--size", size if isinstance(size, str) else "%dx%d" % (size, size),
+            "--view", view,
             "--sampling", "midpoint", "--repeat", str(repeat), "--stats", stats,
             "--out", os.path.join(tmp, "i.png")] + list(extra)
         subprocess.run(cmd, check=True, capture_output=True, text=True)
@@ -64,11 +67,19 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--build", default=os.path.join(ROOT, "build"))
     parser.add_argument("--quick", action="store_true", help="Blunt Fin at 300x300 only")
+    parser.add_argument("--large", action="store_true",
+                        help="the 1.5M-tet refined Blunt Fin at 600x600 and 1920x1080, and the "
+                             "Blunt Fin at 1920x1080 (writes RESULTS-algorithms-large.md)")
     parser.add_argument("--out", default=os.path.join(HERE, "RESULTS-algorithms.md"))
     opts = parser.parse_args()
     bin_dir = os.path.join(opts.build, "bin")
     datasets = DATASETS[:1] if opts.quick else DATASETS
     sizes = [300] if opts.quick else [300, 600, 900]
+    if opts.large:
+        datasets = [DATASETS[0]] + LARGE
+        sizes = ["1920x1080", 600]
+        if opts.out == os.path.join(HERE, "RESULTS-algorithms.md"):
+            opts.out = os.path.join(HERE, "RESULTS-algorithms-large.md")
     repeat = 3 if opts.quick else 4  # the first is the warm-up
     started = time.time()
     load0 = os.getloadavg()[0]
@@ -85,7 +96,7 @@ def main():
                     row["alg"][alg] = {"median": statistics.median(times), "min": min(times),
                                        "stats": st}
                 k = row["alg"]["koyamada"]["median"]
-                print("%-10s %4d %s  Koyamada %7.1f ms  " % (name, size, vname, 1e3 * k) +
+                print("%-10s %9s %s  Koyamada %7.1f ms  " % (name, size, vname, 1e3 * k) +
                       "  ".join("%s %.2f" % (a, row["alg"][a]["median"] / k)
                                 for a in ALGORITHMS[1:]), flush=True)
                 rows.append(row)
@@ -116,7 +127,8 @@ def write_report(opts, rows, sizes, datasets, elapsed, load0, load1, bin_dir):
                "sampling, early termination 0.99, all cores, median of %s timed renders after "
                "a warm-up; times normalized to Koyamada measured in the same run. H-SBRC uses "
                "the built-in cost model (no calibration file).\n"
-               % (" --quick" if opts.quick else "", "2" if opts.quick else "3"))
+               % (" --quick" if opts.quick else (" --large" if opts.large else ""),
+                  "2" if opts.quick else "3"))
     # Tables 4.7-4.8: normalized, averaged over views.
     out.append("## Times normalized to Koyamada, averaged over V1..V4 (Tables 4.7-4.8)\n")
     out.append("| dataset | size | Koyamada (ms) | " +
@@ -128,7 +140,7 @@ def write_report(opts, rows, sizes, datasets, elapsed, load0, load1, bin_dir):
             k = statistics.mean(r["alg"]["koyamada"]["median"] for r in sel)
             cells = ["%.2f" % statistics.mean(r["alg"][a]["median"] / r["alg"]["koyamada"]["median"]
                                               for r in sel) for a in ALGORITHMS[1:]]
-            out.append("| %s | %d | %.1f | %s | %s |" % (name, size, 1e3 * k, " | ".join(cells),
+            out.append("| %s | %s | %.1f | %s | %s |" % (name, size, 1e3 * k, " | ".join(cells),
                                                          THESIS.get(("sbrc", size), "-")))
     out.append("")
     # Per view with counters (Tables 4.3-4.6).
@@ -144,7 +156,7 @@ def write_report(opts, rows, sizes, datasets, elapsed, load0, load1, bin_dir):
         sb = a["sbrc"]["stats"]
         ea = a["hsbrc-ea"]["stats"]
         share = ea["SpanCells"] / max(1, ea["SpanCells"] + ea["KoyamadaCells"])
-        out.append("| %s | %d | %s | %d | %d | %d | %s | %d | %d | %.2f |" % (
+        out.append("| %s | %s | %s | %d | %d | %d | %s | %d | %d | %.2f |" % (
             r["dataset"], r["size"], r["view"], st["Pixels"], st["RaySegments"],
             st["Intersections"], " | ".join("%.1f" % (1e3 * a[x]["median"]) for x in ALGORITHMS),
             sb["CellsActivated"], sb["SpansCreated"], share))
@@ -162,7 +174,7 @@ def write_report(opts, rows, sizes, datasets, elapsed, load0, load1, bin_dir):
         k = r["alg"]["koyamada"]["stats"]
         s = r["alg"]["sbrc"]["stats"]
         mb = 1.0 / (1 << 20)
-        out.append("| %s | %d | %.1f | %.2f | %.2f | %d | %.2f |" % (
+        out.append("| %s | %s | %.1f | %.2f | %.2f | %d | %.2f |" % (
             r["dataset"], r["size"], k["CoreBytes"] * mb, (k["FrameBytes"] + k["ScreenBytes"]) * mb,
             (s["FrameBytes"] + s["ScreenBytes"] + s["PeakMainBuffer"]) * mb,
             s["PeakHashEntries"], s["PeakMainBuffer"] * mb))

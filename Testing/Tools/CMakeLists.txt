@@ -52,3 +52,11 @@ set_tests_properties(
   TetSpanToolsRenderSmall TetSpanToolsCompareSelf TetSpanToolsCompareMidPointExact
   TetSpanToolsCompareSizeMismatch
   PROPERTIES LABELS "tools" TIMEOUT 300)
+
+# --refine: the Blunt Fin refined twice per axis (8x the tets) renders.
+add_test(NAME TetSpanToolsRenderRefined
+  COMMAND ${python} ${check} render "${out}/tools_bluntfin_refined.json" --min-intersections 1000
+    -- $<TARGET_FILE:tetspan-render> ${bluntfin} --refine 2
+    --out "${out}/tools_bluntfin_refined.png" --stats "${out}/tools_bluntfin_refined.json")
+
+set_tests_properties(TetSpanToolsRenderRefined PROPERTIES LABELS "tools" TIMEOUT 300)
