@@ -250,8 +250,11 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
         " mesh vertices project farther than 2^42 pixels off screen; zoom out");
     }
     // Vertices behind the eye: the camera is inside or very close to the mesh. Rays start at the
-    // eye (point location) and walk with 3D edge tests.
+    // eye (point location) and walk with 3D edge tests, which only the Koyamada walk has (the
+    // image is the same for any algorithm).
     inside = true;
+    method = Algorithm::Koyamada;
+    stats.AlgorithmUsed = AlgorithmName(method);
     const double* m = camera.EyeFromWorld;
     double eyeLocal[3];
     for (int k = 0; k < 3; ++k)
@@ -290,12 +293,6 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
     options.CountTouchedCells ? work.Touched.data() : nullptr, options.Dissect, image,
     1e-9 * (std::fabs(frame.DepthRange[0]) + std::fabs(frame.DepthRange[1])) };
 
-  if (inside)
-  {
-    // Only the ray casters' 3D walk handles vertices behind the eye: same image for any choice.
-    method = Algorithm::Koyamada;
-    stats.AlgorithmUsed = AlgorithmName(method);
-  }
   std::atomic<bool> abort(false);
   FrameContext fc{ ctx, *this->Pool, work.Bins, work.Screens, work.Counters, rayGenSeconds,
     walkSeconds, options.Progress, abort };
