@@ -855,11 +855,18 @@ vtkSmartPointer<vtkStructuredGrid> RefineStructuredGrid(vtkStructuredGrid* in, i
   auto id = [](const int* dims, int i, int j, int k) {
     return vtkIdType(i) + dims[0] * (vtkIdType(j) + dims[1] * vtkIdType(k));
   };
-  std::vector<double> tuple(16), acc(16);
+  int maxComponents = 1;
+  for (vtkDataArray* a : arrays)
+  {
+    maxComponents = std::max(maxComponents, a->GetNumberOfComponents());
+  }
+  std::vector<double> acc(maxComponents);
   for (int k = 0; k < n[2]; ++k)
     for (int j = 0; j < n[1]; ++j)
       for (int i = 0; i < n[0]; ++i)
       {
+        // The 8 corners of the source cell and their trilinear weights, shared by the point and
+        // by every point-data array.
         const int c[3] = { i, j, k };
         int lo[3];
         double w[3];
@@ -868,26 +875,37 @@ vtkSmartPointer<vtkStructuredGrid> RefineStructuredGrid(vtkStructuredGrid* in, i
           lo[a] = std::min(c[a] / r, d[a] - 2 < 0 ? 0 : d[a] - 2);
           w[a] = double(c[a] - lo[a] * r) / r;
         }
-        double p[3] = { 0, 0, 0 };
+        vtkIdType cornerId[8];
+        double cornerWeight[8];
+        for (int corner = 0; corner < 8; ++corner)
+        {
+          const int o[3] = { corner & 1, (corner >> 1) & 1, (corner >> 2) & 1 };
+          cornerWeight[corner] = (o[0] ? w[0] : 1 - w[0]) * (o[1] ? w[1] : 1 - w[1]) *
+            (o[2] ? w[2] : 1 - w[2]);
+          cornerId[corner] = id(d, std::min(lo[0] + o[0], d[0] - 1),
+            std::min(lo[1] + o[1], d[1] - 1), std::min(lo[2] + o[2], d[2] - 1));
+        }
         const vtkIdType target = id(n, i, j, k);
+        double p[3] = { 0, 0, 0 };
+        for (int corner = 0; corner < 8; ++corner)
+        {
+          double x[3];
+          in->GetPoint(cornerId[corner], x);
+          for (int a = 0; a < 3; ++a)
+          {
+            p[a] += cornerWeight[corner] * x[a];
+          }
+        }
+        points->SetPoint(target, p);
         for (size_t a = 0; a < arrays.size(); ++a)
         {
-          std::fill(acc.begin(), acc.end(), 0.0);
           const int nc = arrays[a]->GetNumberOfComponents();
+          std::fill(acc.begin(), acc.begin() + nc, 0.0);
           for (int corner = 0; corner < 8; ++corner)
           {
-            const int o[3] = { corner & 1, (corner >> 1) & 1, (corner >> 2) & 1 };
-            const double cw = (o[0] ? w[0] : 1 - w[0]) * (o[1] ? w[1] : 1 - w[1]) *
-              (o[2] ? w[2] : 1 - w[2]);
-            if (cw == 0.0)
-            {
-              continue;
-            }
-            const vtkIdType s = id(d, std::min(lo[0] + o[0], d[0] - 1),
-              std::min(lo[1] + o[1], d[1] - 1), std::min(lo[2] + o[2], d[2] - 1));
             for (int q = 0; q < nc; ++q)
             {
-              acc[q] += cw * arrays[a]->GetComponent(s, q);
+              acc[q] += cornerWeight[corner] * arrays[a]->GetComponent(cornerId[corner], q);
             }
           }
           for (int q = 0; q < nc; ++q)
@@ -895,25 +913,6 @@ vtkSmartPointer<vtkStructuredGrid> RefineStructuredGrid(vtkStructuredGrid* in, i
             outPD->GetArray(static_cast<int>(a))->SetComponent(target, q, acc[q]);
           }
         }
-        for (int corner = 0; corner < 8; ++corner)
-        {
-          const int o[3] = { corner & 1, (corner >> 1) & 1, (corner >> 2) & 1 };
-          const double cw = (o[0] ? w[0] : 1 - w[0]) * (o[1] ? w[1] : 1 - w[1]) *
-            (o[2] ? w[2] : 1 - w[2]);
-          if (cw == 0.0)
-          {
-            continue;
-          }
-          double x[3];
-          in->GetPoint(id(d, std::min(lo[0] + o[0], d[0] - 1), std::min(lo[1] + o[1], d[1] - 1),
-                         std::min(lo[2] + o[2], d[2] - 1)),
-            x);
-          for (int a = 0; a < 3; ++a)
-          {
-            p[a] += cw * x[a];
-          }
-        }
-        points->SetPoint(target, p);
       }
   out->SetPoints(points);
   return out;
