@@ -19,7 +19,7 @@ foreach (oiio_target IN ITEMS OpenImageIO::OpenImageIO OpenImageIO::OpenImageIO_
   endif ()
 endforeach ()
 
-add_library(TetSpanToolsImage STATIC TetSpanToolsImage.cxx)
+add_library(TetSpanToolsImage STATIC TetSpanToolsImage.cxx TetSpanToolsJson.cxx)
 target_include_directories(TetSpanToolsImage PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(TetSpanToolsImage PRIVATE OpenImageIO::OpenImageIO)
 

@@ -7,6 +7,7 @@
 // stored (premultiplied colour and alpha, no alpha association on read). A file without alpha
 // reads as alpha 1. Exit status: 0 compared, 2 bad usage, unreadable file or unequal sizes.
 #include "TetSpanToolsImage.h"
+#include "TetSpanToolsJson.h"
 
 #include <algorithm>
 #include <cmath>
@@ -15,6 +16,9 @@
 #include <cstring>
 #include <string>
 #include <vector>
+
+using tetspan::tools::JsonNumber;
+using tetspan::tools::JsonString;
 
 namespace
 {
@@ -28,46 +32,7 @@ void Usage(FILE* f)
     "Exit status 2 on bad usage, unreadable files or images of different sizes.\n");
 }
 
-// JSON has no infinity: null.
-std::string JsonNumber(double v)
-{
-  if (!std::isfinite(v))
-  {
-    return "null";
-  }
-  // Shortest of %.15g / %.17g that reads back as the same double.
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.15g", v);
-  if (std::strtod(buf, nullptr) != v)
-  {
-    std::snprintf(buf, sizeof(buf), "%.17g", v);
-  }
-  return buf;
-}
 
-std::string JsonString(const std::string& s)
-{
-  std::string out = "\"";
-  for (const char c : s)
-  {
-    if (c == '"' || c == '\\')
-    {
-      out += '\\';
-      out += c;
-    }
-    else if (static_cast<unsigned char>(c) < 0x20)
-    {
-      char buf[8];
-      std::snprintf(buf, sizeof(buf), "\\u%04x", c);
-      out += buf;
-    }
-    else
-    {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
 }
 
 int main(int argc, char* argv[])

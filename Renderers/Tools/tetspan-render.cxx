@@ -6,6 +6,7 @@
 #include "TetSpanRenderer.h"
 #include "TetSpanScene.h"
 #include "TetSpanToolsImage.h"
+#include "TetSpanToolsJson.h"
 #include "TetSpanTransferFunction.h"
 #include "TetSpanVTKBridge.h"
 
@@ -61,6 +62,9 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+using tetspan::tools::JsonNumber;
+using tetspan::tools::JsonString;
 
 namespace
 {
@@ -1152,45 +1156,7 @@ bool RenderWithVTK(const Options& o, vtkUnstructuredGrid* grid, const ScalarFiel
 // ---------------------------------------------------------------------------------------------
 // Statistics
 
-std::string JsonString(const std::string& s)
-{
-  std::string out = "\"";
-  for (const char c : s)
-  {
-    if (c == '"' || c == '\\')
-    {
-      out += '\\';
-      out += c;
-    }
-    else if (static_cast<unsigned char>(c) < 0x20)
-    {
-      char buf[8];
-      std::snprintf(buf, sizeof(buf), "\\u%04x", c);
-      out += buf;
-    }
-    else
-    {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
 
-std::string JsonNumber(double v)
-{
-  if (!std::isfinite(v))
-  {
-    return "null";
-  }
-  // Shortest of %.15g / %.17g that reads back as the same double.
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.15g", v);
-  if (std::strtod(buf, nullptr) != v)
-  {
-    std::snprintf(buf, sizeof(buf), "%.17g", v);
-  }
-  return buf;
-}
 
 std::string JsonNumbers(const std::vector<double>& v)
 {
