@@ -1156,8 +1156,6 @@ bool RenderWithVTK(const Options& o, vtkUnstructuredGrid* grid, const ScalarFiel
 // ---------------------------------------------------------------------------------------------
 // Statistics
 
-
-
 std::string JsonNumbers(const std::vector<double>& v)
 {
   std::string s = "[";

@@ -5,6 +5,7 @@
 #   so that libFuzzer's coverage instrumentation sees them; scripts/run-sanitizers.sh runs it.
 add_executable(TetSpanFuzzReplay TetSpanFuzzRenderer.cxx TetSpanFuzzReplay.cxx)
 target_link_libraries(TetSpanFuzzReplay PRIVATE TetSpanCore)
+target_include_directories(TetSpanFuzzReplay PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/../Core")
 add_test(NAME Fuzz.replay_corpus
   COMMAND TetSpanFuzzReplay "${CMAKE_CURRENT_SOURCE_DIR}/corpus")
 add_test(NAME Fuzz.random_inputs COMMAND TetSpanFuzzReplay --random 300)
@@ -39,7 +40,8 @@ if (CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     endif ()
   endforeach ()
   add_executable(TetSpanFuzzRenderer TetSpanFuzzRenderer.cxx ${tetspan_fuzz_core_sources})
-  target_include_directories(TetSpanFuzzRenderer PRIVATE "${tetspan_core_dir}")
+  target_include_directories(TetSpanFuzzRenderer PRIVATE "${tetspan_core_dir}"
+    "${CMAKE_CURRENT_SOURCE_DIR}/../Core")
   find_package(Threads REQUIRED)
   target_link_libraries(TetSpanFuzzRenderer PRIVATE Threads::Threads)
   target_compile_options(TetSpanFuzzRenderer PRIVATE -fsanitize=fuzzer,address,undefined -g)

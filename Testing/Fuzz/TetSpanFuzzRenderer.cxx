@@ -13,6 +13,7 @@
 // which replays the corpus and a deterministic batch of random inputs under ctest.
 #include "TetSpanRenderer.h"
 #include "TetSpanScene.h"
+#include "TetSpanCoreMeshes.h"
 
 #include <algorithm>
 #include <cmath>
@@ -70,8 +71,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
   // and the object-space Melting Cells cannot agree with the ray casters on one.
   const double jitter = in.Real(0.0, 0.12);
   const int px = nx + 1, py = ny + 1, pz = nz + 1;
-  std::vector<double> points;
-  points.reserve(3 * px * py * pz);
+  // The jitter of every point is read first (the decoding order of the corpus), then the flags.
+  std::vector<double> offsets;
+  offsets.reserve(3 * px * py * pz);
   for (int k = 0; k < pz; ++k)
     for (int j = 0; j < py; ++j)
       for (int i = 0; i < px; ++i)
@@ -80,37 +82,24 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
         for (int c = 0; c < 3; ++c)
         {
           const bool interior = idx[c] > 0 && idx[c] < n[c];
-          points.push_back(idx[c] + (interior ? in.Real(-jitter, jitter) : 0.0));
+          offsets.push_back(interior ? in.Real(-jitter, jitter) : 0.0);
         }
       }
   const uint8_t flags = in.U8();
   const uint16_t removeMask = in.U16(); // bit c: remove cell c (of the first 16)
-  std::vector<int64_t> tets;
-  auto id = [&](int i, int j, int k) { return int64_t(i) + px * (int64_t(j) + py * int64_t(k)); };
-  const int perms[6][3] = { { 0, 1, 2 }, { 0, 2, 1 }, { 1, 0, 2 }, { 1, 2, 0 }, { 2, 0, 1 },
-    { 2, 1, 0 } };
-  int cell = 0;
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i, ++cell)
-      {
-        if ((flags & 1) && cell < 16 && ((removeMask >> cell) & 1))
-        {
-          continue;
-        }
-        for (const auto& p : perms)
-        {
-          int c[3] = { 0, 0, 0 };
-          int64_t v[4];
-          v[0] = id(i, j, k);
-          c[p[0]] = 1;
-          v[1] = id(i + c[0], j + c[1], k + c[2]);
-          c[p[1]] = 1;
-          v[2] = id(i + c[0], j + c[1], k + c[2]);
-          v[3] = id(i + 1, j + 1, k + 1);
-          tets.insert(tets.end(), v, v + 4);
-        }
-      }
+  // The core tests' Kuhn-split grid with integer vertex coordinates, then the jitter.
+  const double lo[3] = { 0, 0, 0 }, hi[3] = { double(nx), double(ny), double(nz) };
+  tetspan_test::RawMesh grid = tetspan_test::MakeBoxGrid(lo, hi, nx, ny, nz,
+    [&](int i, int j, int k) {
+      const int cell = i + nx * (j + ny * k);
+      return !((flags & 1) && cell < 16 && ((removeMask >> cell) & 1));
+    });
+  std::vector<double>& points = grid.Points;
+  for (size_t q = 0; q < points.size(); ++q)
+  {
+    points[q] += offsets[q];
+  }
+  std::vector<int64_t>& tets = grid.Tets;
   if (tets.empty())
   {
     return 0;
