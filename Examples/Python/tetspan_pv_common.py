@@ -9,8 +9,9 @@ import glob
 import json
 import os
 
-from paraview.simple import (GetColorTransferFunction, GetOpacityTransferFunction, LoadPlugin,
-                             PLOT3DReader, Show, ColorBy)
+from paraview.simple import (ColorBy, CreateView, GetActiveCamera, GetColorTransferFunction,
+                             GetOpacityTransferFunction, LoadPlugin, PLOT3DReader, Render,
+                             SaveScreenshot, Show)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
@@ -96,3 +97,29 @@ def statistics(disp):
     """The TetSpan mapper's statistics of the last frame (works in client/server too)."""
     disp.SMProxy.UpdatePropertyInformation()
     return json.loads(disp.SMProxy.GetProperty("TetSpanLastStatistics").GetElement(0))
+
+
+def render_dataset(description, name, default_out, opacity_knee, ns):
+    """The per-dataset example: PLOT3DReader -> Structured To Tetrahedra -> "TetSpan Volume"
+    with the dataset's array and opacity knee, a three-quarter view, a screenshot and the mapper's
+    statistics printed as JSON. ns is the calling script's globals (the plugin's proxies go there)."""
+    args = argument_parser(description, default_out).parse_args()
+    load_plugin(args.plugin, ns)
+    reader = read_plot3d(args.data, name)
+    tets = ns["StructuredToTetrahedra"](Input=reader)
+    view = CreateView("RenderView")
+    view.ViewSize = args.size
+    view.OrientationAxesVisibility = 1
+    disp = show_tetspan(tets, view, array_of(name), opacity_knee=opacity_knee)
+    disp.TetSpanAlgorithm = args.algorithm
+    disp.TetSpanSamplingMode = args.sampling
+    disp.SetScalarBarVisibility(view, True)
+    view.ResetCamera()
+    camera = GetActiveCamera()
+    camera.Azimuth(-35.0)
+    camera.Elevation(25.0)
+    view.ResetCamera()
+    Render(view)
+    SaveScreenshot(args.out, view, ImageResolution=args.size)
+    print(json.dumps(statistics(disp)))
+    print("wrote", args.out)
