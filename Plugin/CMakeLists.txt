@@ -14,4 +14,12 @@ paraview_add_plugin(TetSpan
     "${CMAKE_CURRENT_SOURCE_DIR}/Representations/vtk.module"
   SERVER_MANAGER_XML
     TetSpanFilters.xml
-    TetSpanRepresentations.xml)
+    TetSpanRepresentations.xml
+  # Colours "TetSpan Volume" by a point array like ParaView's own Volume type.
+  SOURCES
+    vtkTetSpanColorArrayPicker.cxx
+    vtkTetSpanColorArrayPicker.h
+  EXTRA_INCLUDES
+    vtkTetSpanColorArrayPicker.h
+  INITIALIZERS
+    vtkTetSpanColorArrayPicker::Install)

@@ -7,7 +7,8 @@ set(TETSPAN_PLUGIN_FILE
 set(pv_tests
   TestPVStructuredToTetrahedra
   TestPVPluginLoad
-  TestPVTetSpanRepresentation)
+  TestPVTetSpanRepresentation
+  TestPVAutoColorArray)
 foreach (t IN LISTS pv_tests)
   add_test(NAME ${t}
     COMMAND "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
