@@ -67,4 +67,17 @@ if (PARAVIEW_EXECUTABLE)
             "--script=${CMAKE_CURRENT_SOURCE_DIR}/TestGUITetSpanRepresentation.py")
   set_tests_properties(TestGUITetSpanRepresentation PROPERTIES LABELS "python;gui" TIMEOUT 180
     ENVIRONMENT "TETSPAN_PLUGIN=${TETSPAN_PLUGIN_FILE};TETSPAN_DATA=${TETSPAN_DATA_DIR};TETSPAN_BASELINE=${TETSPAN_BASELINE_DIR}/TestGUITetSpanRepresentation.png;TETSPAN_TEMP=${TETSPAN_TEST_OUTPUT_DIR}")
+
+  # The same as an XML-playback test (pqXMLEventSource, like paraview_add_client_tests): the
+  # plugin comes from PV_PLUGIN_PATH, --script opens the Plot3D files, the events apply the filter
+  # and the representation, and paraview compares the view with the baseline and exits.
+  add_test(NAME TestGUIXMLTetSpanVolume
+    COMMAND "${PARAVIEW_EXECUTABLE}" --dr
+            "--script=${CMAKE_CURRENT_SOURCE_DIR}/TestGUIXMLTetSpanVolume.py"
+            "--test-script=${CMAKE_CURRENT_SOURCE_DIR}/TestGUIXMLTetSpanVolume.xml"
+            "--test-baseline=${TETSPAN_BASELINE_DIR}/TestGUIXMLTetSpanVolume.png"
+            "--test-directory=${TETSPAN_TEST_OUTPUT_DIR}"
+            --exit)
+  set_tests_properties(TestGUIXMLTetSpanVolume PROPERTIES LABELS "gui" TIMEOUT 180
+    ENVIRONMENT "PV_PLUGIN_PATH=${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/${PARAVIEW_PLUGIN_SUBDIR}/TetSpan;TETSPAN_DATA=${TETSPAN_DATA_DIR}")
 endif ()
