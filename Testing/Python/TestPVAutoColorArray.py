@@ -6,7 +6,8 @@
   by the same point array that the built-in "Volume" picks on a second display of the same data
   (Density), the colour map spans the array's range, and the render really draws the volume;
 - assigning disp.Representation = "TetSpan Volume" does the same;
-- an array the user chose is kept, and other representation types are left alone;
+- an array the user chose is kept, other representation types are left alone, and a state file
+  is loaded as it was saved;
 - the same in a fresh pvpython that loads the plugin through PV_PLUGIN_PATH (the initializer
   also runs when the plugin is loaded at start-up).
 """
@@ -103,6 +104,18 @@ disp = solid_display()
 disp.SetRepresentationType("Wireframe")
 check(disp.ColorArrayName[1] == "", "Wireframe stays Solid Color")
 Hide(tets, view)
+
+# A state file is loaded as saved: a TetSpan Volume display the user set to Solid Color stays so.
+disp = Show(tets, view)
+disp.SetRepresentationType("TetSpan Volume")
+disp.ColorArrayName = ["POINTS", ""]
+state = os.path.join(args.temp, "TestPVAutoColorArray%s.pvsm" % ("_child" if args.child else ""))
+SaveState(state)
+ResetSession()
+LoadState(state)
+loaded = [p for p in GetRepresentations().values() if p.Representation == "TetSpan Volume"]
+check(len(loaded) == 1 and loaded[0].ColorArrayName[1] == "",
+      "a loaded state keeps its Solid Color TetSpan Volume display")
 
 if not args.child:
     env = dict(os.environ, PV_PLUGIN_PATH=os.path.dirname(os.path.abspath(args.plugin)))
