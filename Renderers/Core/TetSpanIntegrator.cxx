@@ -43,7 +43,7 @@ double SegmentIntegrator::GaussianIntegral(double a, double b)
     {
       return 1.0 - a / 2.0 + a * a / 6.0;
     }
-    return -std::expm1(-a) / a;
+    return OneMinusExpNeg(a) / a;
   }
   // Integrate only where the optical depth is below MaxOpticalDepth.
   double uEnd = 1.0;
@@ -65,7 +65,7 @@ double SegmentIntegrator::GaussianIntegral(double a, double b)
     for (int k = 0; k < 3; ++k)
     {
       const double u = n3[k] * uEnd;
-      sum += w3[k] * std::exp(-(a * u + b * u * u));
+      sum += w3[k] * ExpNeg(a * u + b * u * u);
     }
     return sum * uEnd;
   }
@@ -79,7 +79,7 @@ double SegmentIntegrator::GaussianIntegral(double a, double b)
     for (int k = 0; k < 5; ++k)
     {
       const double u = u0 + GLNodes[k] * h;
-      part += GLWeights[k] * std::exp(-(a * u + b * u * u));
+      part += GLWeights[k] * ExpNeg(a * u + b * u * u);
     }
     sum += part * h;
   }
@@ -100,7 +100,7 @@ void SegmentIntegrator::IntegrateLinearPiece(const double c0[3], const double c1
     transmittance = 1.0;
     return;
   }
-  transmittance = std::exp(-depth);
+  transmittance = ExpNeg(depth);
   const double j = GaussianIntegral(a, b);
   for (int i = 0; i < 3; ++i)
   {
@@ -187,7 +187,7 @@ int SegmentIntegrator::IntegrateEquidistant(
     ++count;
     if (v[3] > 0.0)
     {
-      const double alpha = -std::expm1(-v[3] * dt);
+      const double alpha = OneMinusExpNeg(v[3] * dt);
       const double c[3] = { v[0] * alpha, v[1] * alpha, v[2] * alpha };
       Composite(acc, c, 1.0 - alpha);
     }

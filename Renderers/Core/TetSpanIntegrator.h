@@ -25,6 +25,7 @@
 #ifndef TetSpanIntegrator_h
 #define TetSpanIntegrator_h
 
+#include "TetSpanExp.h"
 #include "TetSpanTransferFunction.h"
 
 #include <cmath>
@@ -70,7 +71,7 @@ public:
       this->TF.Evaluate(0.5 * (s0 + s1), v);
       if (v[3] > 0.0)
       {
-        const double alpha = -std::expm1(-v[3] * length);
+        const double alpha = OneMinusExpNeg(v[3] * length);
         const double w = acc.T * alpha;
         acc.R += w * v[0];
         acc.G += w * v[1];

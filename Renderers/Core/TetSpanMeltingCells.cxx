@@ -268,7 +268,8 @@ private:
     const int32_t* tv = this->Cells[face >> 2].Vertex;
     const int* fv = TetFaceVertices[face & 3];
     double z, s;
-    if (!InterpolateOnFace(this->Ctx.F, tv[fv[0]], tv[fv[1]], tv[fv[2]], i + 0.5, j + 0.5, z, s))
+    if (!InterpolateOnFace(this->Ctx.F, tv[fv[0]], tv[fv[1]], tv[fv[2]], PixelCenterFixed(i),
+        PixelCenterFixed(j), z, s))
     {
       z = this->Img.Frags[k].Depth;
       s = 0.0; // cannot happen: the Screen drops such fragments
@@ -479,7 +480,8 @@ void TileMelter::Force(int32_t cell, int32_t e)
         return;
       }
       double zf, sf;
-      if (InterpolateOnFace(this->Ctx.F, tv[fv[0]], tv[fv[1]], tv[fv[2]], i + 0.5, j + 0.5, zf,
+      if (InterpolateOnFace(this->Ctx.F, tv[fv[0]], tv[fv[1]], tv[fv[2]], PixelCenterFixed(i),
+        PixelCenterFixed(j), zf,
             sf) &&
         P.Z > zf)
       {

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 
 namespace tetspan
@@ -513,6 +514,7 @@ bool Frame::Project(
   std::vector<int64_t> outside(numChunks, 0);
   std::vector<double> dmin(numChunks, std::numeric_limits<double>::max());
   std::vector<double> dmax(numChunks, -std::numeric_limits<double>::max());
+  std::vector<int64_t> extent(numChunks, 0);
   const double guard = GuardBandPixels;
   pool.ParallelFor(numChunks, [&](int64_t c, int) {
     const int64_t end = std::min(n, (c + 1) * chunk);
@@ -564,10 +566,12 @@ bool Frame::Project(
       {
         dmin[c] = std::min(dmin[c], depth);
         dmax[c] = std::max(dmax[c], depth);
+        extent[c] = std::max({ extent[c], std::abs(pv.FX), std::abs(pv.FY) });
       }
     }
   });
   this->VerticesOutsideGuardBand = 0;
+  int64_t maxExtent = static_cast<int64_t>(std::max(camera.Width, camera.Height)) * SubPixel;
   this->DepthRange[0] = std::numeric_limits<double>::max();
   this->DepthRange[1] = -std::numeric_limits<double>::max();
   for (int64_t c = 0; c < numChunks; ++c)
@@ -575,7 +579,9 @@ bool Frame::Project(
     this->VerticesOutsideGuardBand += outside[c];
     this->DepthRange[0] = std::min(this->DepthRange[0], dmin[c]);
     this->DepthRange[1] = std::max(this->DepthRange[1], dmax[c]);
+    maxExtent = std::max(maxExtent, extent[c]);
   }
+  this->Narrow = maxExtent < NarrowLimit;
   return this->VerticesOutsideGuardBand == 0;
 }
 

@@ -122,11 +122,19 @@ struct Frame
   /// functions (products of two differences) in 128-bit integers.
   static constexpr double GuardBandPixels = double(int64_t(1) << (60 - SubPixelBits));
 
+  /// Below this magnitude (4096 pixels) differences of fixed-point coordinates fit in 31 bits and
+  /// edge functions in int64_t.
+  static constexpr int64_t NarrowLimit = int64_t(1) << 30;
+
   std::vector<ProjectedVertex> Vertices;
   /// Eye coordinates of every vertex (3 per vertex), kept for the camera-inside walk whose rays
   /// start at the eye and meet vertices behind it.
   std::vector<double> Eye;
   bool Perspective = false;
+  /// Every projectable vertex and every pixel centre lies within NarrowLimit of the origin, so
+  /// the walks may use the int64_t edge functions (the usual case: off-screen vertices more than
+  /// a few thousand pixels away make a frame wide).
+  bool Narrow = false;
   int64_t VerticesOutsideGuardBand = 0; ///< used vertices behind the eye or too far off screen
   double DepthRange[2] = { 0, 0 };
 

@@ -18,53 +18,120 @@
 namespace tetspan
 {
 
-/**
- * Exit face of a ray that entered tet `cell` through face `fin` at the pixel centre (px, py):
- * the one other face that is back-facing and contains the pixel. Only the three edges from the
- * apex (the vertex opposite fin) to the entry face's vertices are tested, with the exact signs of
- * TetSpanRaster.h; the entry face's own edges are known to have the front sign. With
- * (a, b, c) = vertices fin+1, fin+2, fin+3 (mod 4) and t_x = s * sign(apex -> x), s = +1 for even
- * fin (the cyclic order is the outward order) and -1 for odd fin, the exit face is
- *   opposite c if t_a > 0 and t_b < 0,  opposite a if t_b > 0 and t_c < 0,
- *   opposite b if t_c > 0 and t_a < 0.
- * Returns -1 when no face qualifies (a projected edge of zero length). edgeTests counts signs.
- */
 /// Exact twice-signed projected area of face f of the cell (negative: back-facing).
-inline WideInt FaceArea2(const CellRecord& cell, int f, const ProjectedVertex* pv)
+template <typename Int = WideInt>
+inline Int FaceArea2(const CellRecord& cell, int f, const ProjectedVertex* pv)
 {
   const int* fv = TetFaceVertices[f];
   const ProjectedVertex& u = pv[cell.Vertex[fv[0]]];
   const ProjectedVertex& v = pv[cell.Vertex[fv[1]]];
   const ProjectedVertex& w = pv[cell.Vertex[fv[2]]];
-  return WideInt(v.FX - u.FX) * (w.FY - u.FY) - WideInt(v.FY - u.FY) * (w.FX - u.FX);
+  return Int(v.FX - u.FX) * Int(w.FY - u.FY) - Int(v.FY - u.FY) * Int(w.FX - u.FX);
 }
 
-inline int FindExitFace(const CellRecord& cell, int fin, const ProjectedVertex* pv, int64_t px,
-  int64_t py, int64_t& edgeTests)
+/**
+ * Where a ray leaves a cell: the exit face and, for interpolating there, its triangle (U, V, W)
+ * with the exact barycentric numerators of the pixel (see InterpolateWeighted).
+ */
+template <typename Int>
+struct ExitCrossing
+{
+  int Face = -1;
+  int32_t U, V, W;
+  Int WU, WV, WW;
+};
+
+/**
+ * Exit of a ray that entered tet `cell` through face `fin` at the pixel centre (px, py): the one
+ * other face that is back-facing and contains the pixel. Only the three edges from the apex (the
+ * vertex opposite fin) to the entry face's vertices are tested, with the exact signs of
+ * TetSpanRaster.h; the entry face's own edges are known to have the front sign. With
+ * (a, b, c) = vertices fin+1, fin+2, fin+3 (mod 4), E_x = E(apex -> x) at the pixel and
+ * t_x = s * sign(E_x), s = +1 for even fin (the cyclic order is the outward order) and -1 for odd
+ * fin, the exit face is
+ *   opposite c if t_a > 0 and t_b < 0,  opposite a if t_b > 0 and t_c < 0,
+ *   opposite b if t_c > 0 and t_a < 0
+ * (on average 2.67 signs). The exit face (apex, x, y), (x, y) = (a, b), (b, c) or (c, a), has the
+ * twice-signed area A = E(apex -> x) at y, which is -s times its outward area, so it is
+ * back-facing when s A > 0, and the pixel's barycentric numerators are E_x for y, -E_y for x and
+ * A + E_y - E_x for the apex: the interpolation reuses the signs' products. Face = -1 when no
+ * face qualifies (a projected edge of zero length, a face seen exactly edge-on). edgeTests counts
+ * signs.
+ */
+template <typename Int = WideInt>
+inline ExitCrossing<Int> FindExitCrossing(const CellRecord& cell, int fin,
+  const ProjectedVertex* pv, int64_t px, int64_t py, int64_t& edgeTests)
 {
   const int la = (fin + 1) & 3, lb = (fin + 2) & 3, lc = (fin + 3) & 3;
   const int32_t apex = cell.Vertex[fin];
-  const int s = (fin & 1) ? -1 : 1;
-  const int ta = s * EdgeSign(pv, apex, cell.Vertex[la], px, py);
-  const int tb = s * EdgeSign(pv, apex, cell.Vertex[lb], px, py);
+  const int32_t a = cell.Vertex[la], b = cell.Vertex[lb], c = cell.Vertex[lc];
+  // s = -1 is applied by reversing the edges (E(x -> apex) = -E(apex -> x) exactly, ties
+  // included) with selects: the parity of fin is random and a branch on it mispredicts.
+  const bool odd = fin & 1;
+  auto edge = [&](int32_t x, int& t) {
+    const int32_t from = odd ? x : apex, to = odd ? apex : x;
+    const Int e = EdgeFunction<Int>(pv, from, to, px, py);
+    t = EdgeSignOf(e, pv, from, to);
+    return e;
+  };
+  // s times twice the signed area of (apex, x, y).
+  auto area = [&](int32_t x, int32_t y) {
+    const ProjectedVertex& o = pv[apex];
+    const ProjectedVertex& p = pv[odd ? y : x];
+    const ProjectedVertex& q = pv[odd ? x : y];
+    return Int(p.FX - o.FX) * Int(q.FY - o.FY) - Int(p.FY - o.FY) * Int(q.FX - o.FX);
+  };
+  // Weights scaled by s like the edge values: InterpolateWeighted normalizes by their sum.
+  ExitCrossing<Int> r;
+  auto exit = [&](int face, int32_t x, int32_t y, Int ex, Int ey, Int sA) {
+    r.Face = face;
+    r.U = apex;
+    r.V = x;
+    r.W = y;
+    r.WU = sA + ey - ex;
+    r.WV = -ey;
+    r.WW = ex;
+    return r;
+  };
+  int ta, tb, tc;
+  const Int ea = edge(a, ta);
+  const Int eb = edge(b, tb);
   edgeTests += 2;
-  // The sign pattern alone assumes a proper projection; a face seen exactly edge-on (zero
-  // projected area) is never an exit, which is also how SBRC classifies back faces.
-  if (ta > 0 && tb < 0 && FaceArea2(cell, lc, pv) < 0)
+  if (ta > 0 && tb < 0)
   {
-    return lc;
+    const Int sA = area(a, b);
+    if (sA > 0)
+    {
+      return exit(lc, a, b, ea, eb, sA);
+    }
   }
-  const int tc = s * EdgeSign(pv, apex, cell.Vertex[lc], px, py);
+  const Int ec = edge(c, tc);
   ++edgeTests;
-  if (tb > 0 && tc < 0 && FaceArea2(cell, la, pv) < 0)
+  if (tb > 0 && tc < 0)
   {
-    return la;
+    const Int sA = area(b, c);
+    if (sA > 0)
+    {
+      return exit(la, b, c, eb, ec, sA);
+    }
   }
-  if (tc > 0 && ta < 0 && FaceArea2(cell, lb, pv) < 0)
+  if (tc > 0 && ta < 0)
   {
-    return lb;
+    const Int sA = area(c, a);
+    if (sA > 0)
+    {
+      return exit(lb, c, a, ec, ea, sA);
+    }
   }
-  return -1;
+  return r;
+}
+
+/// FindExitCrossing's face only.
+template <typename Int = WideInt>
+inline int FindExitFace(const CellRecord& cell, int fin, const ProjectedVertex* pv, int64_t px,
+  int64_t py, int64_t& edgeTests)
+{
+  return FindExitCrossing<Int>(cell, fin, pv, px, py, edgeTests).Face;
 }
 
 /**
@@ -153,7 +220,7 @@ inline StepEnd IntegrateCellStep(const BandContext& ctx, const PixelRay& ray, co
 {
   const int* fv = TetFaceVertices[exitFace];
   double zExit, sExit;
-  if (!InterpolateOnFace(ctx.F, c.Vertex[fv[0]], c.Vertex[fv[1]], c.Vertex[fv[2]], ray.X, ray.Y,
+  if (!InterpolateOnFace(ctx.F, c.Vertex[fv[0]], c.Vertex[fv[1]], c.Vertex[fv[2]], ray.FX, ray.FY,
         zExit, sExit))
   {
     zExit = z0;
