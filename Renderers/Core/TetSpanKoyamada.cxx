@@ -4,8 +4,8 @@
 // of the pixel centre against the projected faces; here the test is done on the three edges that
 // join the entry face to the opposite vertex, with the exact edge signs of TetSpanRaster.h, so
 // that on average 2.67 edge signs (rather than two 2x2 solves) decide the exit, and a ray through
-// a shared edge or vertex can neither leak nor count a cell twice. The same integer products give
-// the exit point's barycentric weights, in int64 arithmetic whenever the frame is narrow.
+// a shared edge or vertex can neither leak nor count a cell twice; in int64 arithmetic whenever the
+// frame is narrow.
 #include "TetSpanWalk.h"
 
 namespace tetspan
@@ -22,18 +22,16 @@ void RenderBand(const BandContext& ctx, const BandScreen& screen, WalkCounters& 
   auto step = [&](const PixelRay& ray, int32_t cell, int fin, double z0, double s0,
                 int& exitFace, double& z1, double& s1, RayAccumulator& acc) {
     const uint64_t t0 = ctx.Dissect ? TETSPAN_TICKS() : 0;
-    const ExitCrossing<Int> x =
-      FindExitCrossing<Int>(cells[cell], fin, pv, ray.FX, ray.FY, cnt.EdgeTests);
-    exitFace = x.Face;
+    const CellRecord& c = cells[cell];
+    exitFace = FindExitFace<Int>(c, fin, pv, ray.FX, ray.FY, cnt.EdgeTests);
     if (exitFace < 0)
     {
       return StepEnd::Continue;
     }
     const uint64_t t1 = ctx.Dissect ? TETSPAN_TICKS() : 0;
-    double zExit, sExit;
-    InterpolateWeighted(ctx.F, x.U, x.V, x.W, x.WU, x.WV, x.WW, zExit, sExit);
-    const StepEnd end =
-      IntegrateToExit(ctx, ray, cell, z0, s0, zExit, sExit, z1, s1, acc, cnt);
+    // The face's vertices in TetFaceVertices order, as every algorithm interpolates them: the
+    // same arguments give bit-identical exits.
+    const StepEnd end = IntegrateCellStep(ctx, ray, c, cell, exitFace, z0, s0, z1, s1, acc, cnt);
     if (ctx.Dissect)
     {
       const uint64_t t2 = TETSPAN_TICKS();

@@ -268,8 +268,7 @@ private:
     const int32_t* tv = this->Cells[face >> 2].Vertex;
     const int* fv = TetFaceVertices[face & 3];
     double z, s;
-    if (!InterpolateOnFace(this->Ctx.F, tv[fv[0]], tv[fv[1]], tv[fv[2]], PixelCenterFixed(i),
-        PixelCenterFixed(j), z, s))
+    if (!InterpolateOnFace(this->Ctx.F, tv[fv[0]], tv[fv[1]], tv[fv[2]], i + 0.5, j + 0.5, z, s))
     {
       z = this->Img.Frags[k].Depth;
       s = 0.0; // cannot happen: the Screen drops such fragments
@@ -480,8 +479,7 @@ void TileMelter::Force(int32_t cell, int32_t e)
         return;
       }
       double zf, sf;
-      if (InterpolateOnFace(this->Ctx.F, tv[fv[0]], tv[fv[1]], tv[fv[2]], PixelCenterFixed(i),
-        PixelCenterFixed(j), zf,
+      if (InterpolateOnFace(this->Ctx.F, tv[fv[0]], tv[fv[1]], tv[fv[2]], i + 0.5, j + 0.5, zf,
             sf) &&
         P.Z > zf)
       {

@@ -68,62 +68,48 @@ inline int EdgeSign(const ProjectedVertex* pv, int32_t u, int32_t v, int64_t px,
   return EdgeSignOf(EdgeFunction<Int>(pv, u, v, px, py), pv, u, v);
 }
 
-/// An exact integer as a double (the int64 conversion when it fits, as it almost always does).
-inline double ToDouble(int64_t v)
+/// Edge function of u->v at the double pixel centre (px, py), for interpolation weights. The
+/// unsnapped coordinates keep faces of one plane (cracks, re-entries) at one depth.
+inline double EdgeValue(const ProjectedVertex* pv, int32_t u, int32_t v, double px, double py)
 {
-  return static_cast<double>(v);
-}
-inline double ToDouble(WideInt v)
-{
-  const int64_t narrow = static_cast<int64_t>(v);
-  return WideInt(narrow) == v ? static_cast<double>(narrow) : static_cast<double>(v);
+  const ProjectedVertex& a = pv[u];
+  const ProjectedVertex& b = pv[v];
+  return (b.X - a.X) * (py - a.Y) - (b.Y - a.Y) * (px - a.X);
 }
 
-/**
- * Depth and scalar (the vertices' Scalar) at a pixel of triangle (u, v, w) from the exact
- * barycentric numerators wu = E(v->w), wv = E(w->u), ww = E(u->v) at the pixel (their sum is
- * twice the triangle's signed area, which must not be zero), perspective-correct when the frame
- * is perspective. Exact weights keep the point inside the triangle whenever the fill rule says
- * the pixel is.
- */
-template <typename Int>
-inline void InterpolateWeighted(const Frame& frame, int32_t u, int32_t v, int32_t w, Int wu,
-  Int wv, Int ww, double& depth, double& scalar)
+/// Depth and scalar (the vertices' Scalar) where the ray of pixel (px, py) crosses the plane of
+/// triangle (u, v, w), perspective-correct when the frame is perspective. Returns false for a
+/// degenerate triangle.
+inline bool InterpolateOnFace(const Frame& frame, int32_t u, int32_t v, int32_t w, double px,
+  double py, double& depth, double& scalar)
 {
   const ProjectedVertex* pv = frame.Vertices.data();
-  const ProjectedVertex &a = pv[u], &b = pv[v], &c = pv[w];
-  double eu = ToDouble(wu), ev = ToDouble(wv), ew = ToDouble(ww);
+  double eu = EdgeValue(pv, v, w, px, py);
+  double ev = EdgeValue(pv, w, u, px, py);
+  double ew = EdgeValue(pv, u, v, px, py);
   const double sum = eu + ev + ew;
+  if (sum == 0.0)
+  {
+    return false;
+  }
+  const ProjectedVertex &a = pv[u], &b = pv[v], &c = pv[w];
   if (frame.Perspective)
   {
     eu *= a.InvDepth;
     ev *= b.InvDepth;
     ew *= c.InvDepth;
-    const double inv = 1.0 / (eu + ev + ew);
-    depth = sum * inv;
-    scalar = (eu * a.Scalar + ev * b.Scalar + ew * c.Scalar) * inv;
-    return;
+    const double q = eu + ev + ew;
+    if (q == 0.0)
+    {
+      return false;
+    }
+    depth = sum / q;
+    scalar = (eu * a.Scalar + ev * b.Scalar + ew * c.Scalar) / q;
+    return true;
   }
   const double inv = 1.0 / sum;
   depth = (eu * a.Depth + ev * b.Depth + ew * c.Depth) * inv;
   scalar = (eu * a.Scalar + ev * b.Scalar + ew * c.Scalar) * inv;
-}
-
-/// Depth and scalar where the ray of the fixed-point pixel centre (px, py) crosses the plane of
-/// triangle (u, v, w) (see InterpolateWeighted). Returns false for a triangle of zero projected
-/// area.
-inline bool InterpolateOnFace(const Frame& frame, int32_t u, int32_t v, int32_t w, int64_t px,
-  int64_t py, double& depth, double& scalar)
-{
-  const ProjectedVertex* pv = frame.Vertices.data();
-  const WideInt wu = EdgeFunction(pv, v, w, px, py);
-  const WideInt wv = EdgeFunction(pv, w, u, px, py);
-  const WideInt ww = EdgeFunction(pv, u, v, px, py);
-  if (wu + wv + ww == 0)
-  {
-    return false;
-  }
-  InterpolateWeighted(frame, u, v, w, wu, wv, ww, depth, scalar);
   return true;
 }
 

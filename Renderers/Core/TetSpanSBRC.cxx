@@ -602,7 +602,7 @@ private:
     {
       span[x - lo].Face = -1; // gaps only where intervals do not meet (never for a valid cell)
     }
-    const int64_t yd = PixelCenterFixed(this->Row);
+    const double yd = this->Row + 0.5;
     const Frame& frame = this->Ctx.F;
     for (int k = 0; k < n; ++k)
     {
@@ -623,15 +623,15 @@ private:
         for (int32_t x = x0; x < x1; ++x)
         {
           SpanPixel& p = span[x - lo];
-          p.Face = InterpolateOnFace(frame, u, v, w, PixelCenterFixed(x), yd, p.Depth, p.Scalar) ? face : -1;
+          p.Face = InterpolateOnFace(frame, u, v, w, x + 0.5, yd, p.Depth, p.Scalar) ? face : -1;
         }
         continue;
       }
       // Parallel: depth and scalar are affine along the row, so one plane evaluation at each
       // end and a step per pixel (rounding differences to Koyamada's per-pixel values ~1e-15).
       double z0, s0, z1, s1;
-      if (!InterpolateOnFace(frame, u, v, w, PixelCenterFixed(x0), yd, z0, s0) ||
-        !InterpolateOnFace(frame, u, v, w, PixelCenterFixed(x0 + 1), yd, z1, s1))
+      if (!InterpolateOnFace(frame, u, v, w, x0 + 0.5, yd, z0, s0) ||
+        !InterpolateOnFace(frame, u, v, w, x0 + 1.5, yd, z1, s1))
       {
         continue; // gap: rays there take Koyamada's test (counted as a failure)
       }

@@ -103,8 +103,7 @@ void BandScreen::Build(
         Fragment f;
         f.Face = face;
         f.Pixel = (j - this->Y0) * this->Width + i;
-        if (!InterpolateOnFace(frame, v[0], v[1], v[2], PixelCenterFixed(i), PixelCenterFixed(j), f.Depth,
-              f.Scalar))
+        if (!InterpolateOnFace(frame, v[0], v[1], v[2], i + 0.5, j + 0.5, f.Depth, f.Scalar))
         {
           return;
         }

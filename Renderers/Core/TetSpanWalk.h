@@ -18,31 +18,8 @@
 namespace tetspan
 {
 
-/// Exact twice-signed projected area of face f of the cell (negative: back-facing).
-template <typename Int = WideInt>
-inline Int FaceArea2(const CellRecord& cell, int f, const ProjectedVertex* pv)
-{
-  const int* fv = TetFaceVertices[f];
-  const ProjectedVertex& u = pv[cell.Vertex[fv[0]]];
-  const ProjectedVertex& v = pv[cell.Vertex[fv[1]]];
-  const ProjectedVertex& w = pv[cell.Vertex[fv[2]]];
-  return Int(v.FX - u.FX) * Int(w.FY - u.FY) - Int(v.FY - u.FY) * Int(w.FX - u.FX);
-}
-
 /**
- * Where a ray leaves a cell: the exit face and, for interpolating there, its triangle (U, V, W)
- * with the exact barycentric numerators of the pixel (see InterpolateWeighted).
- */
-template <typename Int>
-struct ExitCrossing
-{
-  int Face = -1;
-  int32_t U, V, W;
-  Int WU, WV, WW;
-};
-
-/**
- * Exit of a ray that entered tet `cell` through face `fin` at the pixel centre (px, py): the one
+ * Exit face of a ray that entered tet `cell` through face `fin` at the pixel centre (px, py): the one
  * other face that is back-facing and contains the pixel. Only the three edges from the apex (the
  * vertex opposite fin) to the entry face's vertices are tested, with the exact signs of
  * TetSpanRaster.h; the entry face's own edges are known to have the front sign. With
@@ -53,14 +30,12 @@ struct ExitCrossing
  *   opposite b if t_c > 0 and t_a < 0
  * (on average 2.67 signs). The exit face (apex, x, y), (x, y) = (a, b), (b, c) or (c, a), has the
  * twice-signed area A = E(apex -> x) at y, which is -s times its outward area, so it is
- * back-facing when s A > 0, and the pixel's barycentric numerators are E_x for y, -E_y for x and
- * A + E_y - E_x for the apex: the interpolation reuses the signs' products. Face = -1 when no
- * face qualifies (a projected edge of zero length, a face seen exactly edge-on). edgeTests counts
- * signs.
+ * back-facing when s A > 0. Returns -1 when no face qualifies (a projected edge of zero length, a
+ * face seen exactly edge-on). Int: see EdgeFunction. edgeTests counts signs.
  */
 template <typename Int = WideInt>
-inline ExitCrossing<Int> FindExitCrossing(const CellRecord& cell, int fin,
-  const ProjectedVertex* pv, int64_t px, int64_t py, int64_t& edgeTests)
+inline int FindExitFace(const CellRecord& cell, int fin, const ProjectedVertex* pv, int64_t px,
+  int64_t py, int64_t& edgeTests)
 {
   const int la = (fin + 1) & 3, lb = (fin + 2) & 3, lc = (fin + 3) & 3;
   const int32_t apex = cell.Vertex[fin];
@@ -68,70 +43,35 @@ inline ExitCrossing<Int> FindExitCrossing(const CellRecord& cell, int fin,
   // s = -1 is applied by reversing the edges (E(x -> apex) = -E(apex -> x) exactly, ties
   // included) with selects: the parity of fin is random and a branch on it mispredicts.
   const bool odd = fin & 1;
-  auto edge = [&](int32_t x, int& t) {
+  auto edge = [&](int32_t x) {
     const int32_t from = odd ? x : apex, to = odd ? apex : x;
-    const Int e = EdgeFunction<Int>(pv, from, to, px, py);
-    t = EdgeSignOf(e, pv, from, to);
-    return e;
+    return EdgeSign<Int>(pv, from, to, px, py);
   };
-  // s times twice the signed area of (apex, x, y).
+  // s A, by the same swap; a face seen exactly edge-on is never the exit.
   auto area = [&](int32_t x, int32_t y) {
     const ProjectedVertex& o = pv[apex];
     const ProjectedVertex& p = pv[odd ? y : x];
     const ProjectedVertex& q = pv[odd ? x : y];
     return Int(p.FX - o.FX) * Int(q.FY - o.FY) - Int(p.FY - o.FY) * Int(q.FX - o.FX);
   };
-  // Weights scaled by s like the edge values: InterpolateWeighted normalizes by their sum.
-  ExitCrossing<Int> r;
-  auto exit = [&](int face, int32_t x, int32_t y, Int ex, Int ey, Int sA) {
-    r.Face = face;
-    r.U = apex;
-    r.V = x;
-    r.W = y;
-    r.WU = sA + ey - ex;
-    r.WV = -ey;
-    r.WW = ex;
-    return r;
-  };
-  int ta, tb, tc;
-  const Int ea = edge(a, ta);
-  const Int eb = edge(b, tb);
+  const int ta = edge(a);
+  const int tb = edge(b);
   edgeTests += 2;
-  if (ta > 0 && tb < 0)
+  if (ta > 0 && tb < 0 && area(a, b) > 0)
   {
-    const Int sA = area(a, b);
-    if (sA > 0)
-    {
-      return exit(lc, a, b, ea, eb, sA);
-    }
+    return lc;
   }
-  const Int ec = edge(c, tc);
+  const int tc = edge(c);
   ++edgeTests;
-  if (tb > 0 && tc < 0)
+  if (tb > 0 && tc < 0 && area(b, c) > 0)
   {
-    const Int sA = area(b, c);
-    if (sA > 0)
-    {
-      return exit(la, b, c, eb, ec, sA);
-    }
+    return la;
   }
-  if (tc > 0 && ta < 0)
+  if (tc > 0 && ta < 0 && area(c, a) > 0)
   {
-    const Int sA = area(c, a);
-    if (sA > 0)
-    {
-      return exit(lb, c, a, ec, ea, sA);
-    }
+    return lb;
   }
-  return r;
-}
-
-/// FindExitCrossing's face only.
-template <typename Int = WideInt>
-inline int FindExitFace(const CellRecord& cell, int fin, const ProjectedVertex* pv, int64_t px,
-  int64_t py, int64_t& edgeTests)
-{
-  return FindExitCrossing<Int>(cell, fin, pv, px, py, edgeTests).Face;
+  return -1;
 }
 
 /**
@@ -220,7 +160,7 @@ inline StepEnd IntegrateCellStep(const BandContext& ctx, const PixelRay& ray, co
 {
   const int* fv = TetFaceVertices[exitFace];
   double zExit, sExit;
-  if (!InterpolateOnFace(ctx.F, c.Vertex[fv[0]], c.Vertex[fv[1]], c.Vertex[fv[2]], ray.FX, ray.FY,
+  if (!InterpolateOnFace(ctx.F, c.Vertex[fv[0]], c.Vertex[fv[1]], c.Vertex[fv[2]], ray.X, ray.Y,
         zExit, sExit))
   {
     zExit = z0;
