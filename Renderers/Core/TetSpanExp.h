@@ -3,11 +3,12 @@
  * @file TetSpanExp.h
  * @brief exp(-x) and 1 - exp(-x) for optical depths x (>= 0 up to rounding), inlined.
  *
- * Every ray-cell step evaluates one of them; glibc's expm1 alone was a third of a MidPoint
- * render. Per-cell optical depths are almost always small, so below 1/4 a Taylor polynomial
- * (evaluated in Estrin form for a short dependency chain) gives 1 - exp(-x) to a relative error
- * below 1e-16 without cancellation; above it the library's exp is used (at most 4 ulp lost to
- * the subtraction there). NaN stays NaN; +inf gives 1 and 0.
+ * Every ray-cell step evaluates one of them, and per-cell optical depths are almost always
+ * small: there Taylor polynomials (in Estrin form, for short dependency chains) replace calls to
+ * glibc's expm1/exp, which were a third of a MidPoint render. 1 - exp(-x) below 1/4 has a
+ * relative error below 1e-16 without cancellation, above it the library's exp is used (at most
+ * 4 ulp lost to the subtraction); exp(-x) below 0.1 has a relative error below 3e-15. NaN stays
+ * NaN; +inf gives 1 and 0.
  */
 #ifndef TetSpanExp_h
 #define TetSpanExp_h
@@ -34,16 +35,26 @@ inline double OneMinusExpNegSeries(double x)
   return x * ((p0 + p1 * x4) + p2 * x8);
 }
 
+/// exp(-x) for |x| <= 0.1 (the Exact integrator's quadrature nodes): Taylor to x^8, relative
+/// error below 0.1^9 / 9! = 3e-15.
+inline double ExpNegSmall(double x)
+{
+  constexpr double a2 = 1.0 / 2, a3 = -1.0 / 6, a4 = 1.0 / 24, a5 = -1.0 / 120, a6 = 1.0 / 720,
+                   a7 = -1.0 / 5040, a8 = 1.0 / 40320;
+  const double x2 = x * x, x4 = x2 * x2;
+  return ((1.0 - x) + (a2 + a3 * x) * x2) + ((a4 + a5 * x) + (a6 + a7 * x) * x2 + a8 * x4) * x4;
+}
+
 /// 1 - exp(-x) (the opacity of optical depth x).
 inline double OneMinusExpNeg(double x)
 {
   return std::fabs(x) <= ExpSeriesLimit ? OneMinusExpNegSeries(x) : 1.0 - std::exp(-x);
 }
 
-/// exp(-x) (the transmittance of optical depth x).
+/// exp(-x) (the transmittance of optical depth x); no cancellation to avoid here, only the call.
 inline double ExpNeg(double x)
 {
-  return std::fabs(x) <= ExpSeriesLimit ? 1.0 - OneMinusExpNegSeries(x) : std::exp(-x);
+  return std::fabs(x) <= 0.1 ? ExpNegSmall(x) : std::exp(-x);
 }
 
 } // namespace tetspan

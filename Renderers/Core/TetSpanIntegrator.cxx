@@ -65,7 +65,7 @@ double SegmentIntegrator::GaussianIntegral(double a, double b)
     for (int k = 0; k < 3; ++k)
     {
       const double u = n3[k] * uEnd;
-      sum += w3[k] * ExpNeg(a * u + b * u * u);
+      sum += w3[k] * ExpNegSmall(a * u + b * u * u); // optical depth <= 0.1 here
     }
     return sum * uEnd;
   }
@@ -115,9 +115,10 @@ int SegmentIntegrator::IntegrateExact(
   const auto& nodes = this->TF.GetNodes();
   const double sLo = std::min(s0, s1);
   const double sHi = std::max(s0, s1);
-  // Node scalars strictly inside (sLo, sHi) split the segment.
   const int n = static_cast<int>(nodes.size());
-  int first = this->TF.FindInterval(sLo) + 1;
+  const int below = this->TF.FindInterval(sLo);
+  // Node scalars strictly inside (sLo, sHi) split the segment.
+  const int first = below + 1;
   int last = first;
   while (last < n && nodes[last].S < sHi)
   {
@@ -125,6 +126,21 @@ int SegmentIntegrator::IntegrateExact(
   }
   const double ds = s1 - s0;
   int pieces = 0;
+  auto integratePiece = [&](int interval, double sa, double sb, double pieceLength) {
+    double v0[4], v1[4];
+    this->TF.EvaluateInInterval(interval, sa, v0);
+    this->TF.EvaluateInInterval(interval, sb, v1);
+    double c[3], trans;
+    IntegrateLinearPiece(v0, v1, v0[3], v1[3], pieceLength, c, trans);
+    Composite(acc, c, trans);
+    ++pieces;
+  };
+  if (ds == 0.0 || last == first)
+  {
+    // The usual case: no node inside, the whole segment lies in sLo's interval.
+    integratePiece(below, s0, s1, length);
+    return pieces;
+  }
   auto piece = [&](double u0, double u1) {
     if (u1 <= u0)
     {
@@ -133,20 +149,8 @@ int SegmentIntegrator::IntegrateExact(
     const double sa = s0 + ds * u0, sb = s0 + ds * u1;
     // The piece lies inside one transfer-function interval: find it from the midpoint and
     // evaluate both ends on that linear piece, so a jump is never smeared.
-    const int interval = this->TF.FindInterval(0.5 * (sa + sb));
-    double v0[4], v1[4];
-    this->TF.EvaluateInInterval(interval, sa, v0);
-    this->TF.EvaluateInInterval(interval, sb, v1);
-    double c[3], trans;
-    IntegrateLinearPiece(v0, v1, v0[3], v1[3], length * (u1 - u0), c, trans);
-    Composite(acc, c, trans);
-    ++pieces;
+    integratePiece(this->TF.FindInterval(0.5 * (sa + sb)), sa, sb, length * (u1 - u0));
   };
-  if (ds == 0.0 || last == first)
-  {
-    piece(0.0, 1.0);
-    return pieces;
-  }
   // Walk the breakpoints in ray order.
   double uPrev = 0.0;
   if (ds > 0.0)
