@@ -81,7 +81,8 @@ constexpr double DefaultOpacityGain = 40.0;
 void Usage(FILE* f)
 {
   std::fprintf(f,
-    "usage: tetspan-render (--input FILE | --xyz FILE --q FILE [--iblanking]) [options]\n"
+    "usage: tetspan-render (--input FILE | --xyz FILE --q FILE [--iblanking] | --synthetic N)\n"
+    "                      [options]\n"
     "\n"
     "Input:\n"
     "  --input FILE          .vtu (XML) or .vtk (legacy) unstructured grid; non-tetrahedral cells\n"
@@ -93,7 +94,11 @@ void Usage(FILE* f)
     "  --refine R            refine the Plot3D grid R times per axis (trilinear in index space:\n"
     "                        points and point data) before splitting; 2 turns the Blunt Fin's\n"
     "                        187k tets into 1.5M (the thesis's Delta Wing scale)\n"
-    "  --tetrahedra five|six hexahedron split for Plot3D input (default five)\n"
+    "  --synthetic N         generate an N x N x N-point curvilinear grid on the unit cube\n"
+    "                        (smoothly warped, point field 'Synthetic' = analytic function in\n"
+    "                        [0.2, 1]) and split it like Plot3D input: 5 (N-1)^3 tets, e.g.\n"
+    "                        170 -> 24.1M tets (about 6.5 GB peak while building the mesh)\n"
+    "  --tetrahedra five|six hexahedron split for Plot3D or synthetic input (default five)\n"
     "  --scalar NAME         point (else cell) array; default: Density for Plot3D (other Plot3D\n"
     "                        function names such as Pressure, Temperature, VelocityMagnitude,\n"
     "                        StagnationEnergy, Entropy are computed on request), the active\n"
@@ -123,6 +128,9 @@ void Usage(FILE* f)
     "                        mappers do (Cx, Cy + 0.5) instead of at the pixel centre i + 0.5\n"
     "  --repeat N            render N times (the per-frame work is redone each time); the\n"
     "                        median, min and max are reported (default 1)\n"
+    "  --dissect             TetSpan core only: after the timed renders, render once more with\n"
+    "                        the thesis's time dissection on (T_I, T_S, T_I', T_CA, T_SC; it\n"
+    "                        slows that frame) and write its statistics as \"dissection\"\n"
     "\n"
     "Transfer function:\n"
     "  --tf FILE             ParaView colormap preset JSON (an array of presets, the first one\n"
@@ -143,7 +151,10 @@ void Usage(FILE* f)
     "Output:\n"
     "  --out IMAGE           .png (8-bit) or other 8-bit format: premultiplied RGB (= composited\n"
     "                        over black) plus alpha; .exr: raw premultiplied float RGBA\n"
-    "  --stats FILE.json     statistics, mesh sizes, options and times per repeat\n"
+    "  --stats FILE.json     statistics, mesh sizes, options, times per repeat and memory:\n"
+    "                        resident set size after loading, before and after the renders,\n"
+    "                        the peak during loading and during the renders (Linux: VmHWM,\n"
+    "                        reset before the first render with /proc/self/clear_refs)\n"
     "  --version             print the VTK, ParaView, OpenImageIO and compiler versions\n"
     "\n"
     "The vtk-* algorithms open an offscreen OpenGL window; Debian's VTK uses GLX, so they need an\n"
@@ -161,6 +172,8 @@ struct Options
   bool TfAbsolute = false;
   int Tetrahedra = 5;
   int Refine = 1; // --refine R: structured grid refined R times per axis before splitting
+  int Synthetic = 0; // --synthetic N: generated N^3-point curvilinear grid
+  bool Dissect = false;
   std::string Algorithm = "koyamada";
   int Width = 600, Height = 600;
   double View[3] = { 0, 0, 0 };
@@ -264,6 +277,17 @@ int ParseArguments(int argc, char* argv[], Options& o)
     else if (arg == "--vtk-pixel-convention")
     {
       o.VTKPixelConvention = true;
+    }
+    else if (arg == "--dissect")
+    {
+      o.Dissect = true;
+    }
+    else if (arg == "--synthetic")
+    {
+      if (!next(v) || !ParseInt(v, o.Synthetic) || o.Synthetic < 2 || o.Synthetic > 256)
+      {
+        return bad("--synthetic must be an integer in 2..256 (points per axis)");
+      }
     }
     else if (arg == "--input" || arg == "--xyz" || arg == "--q" || arg == "--scalar" ||
       arg == "--tf" || arg == "--out" || arg == "--stats" || arg == "--cost" ||
@@ -396,9 +420,10 @@ int ParseArguments(int argc, char* argv[], Options& o)
     }
   }
   const bool plot3d = !o.Xyz.empty() || !o.Q.empty();
-  if (o.Input.empty() == !plot3d)
+  const int inputs = (o.Input.empty() ? 0 : 1) + (plot3d ? 1 : 0) + (o.Synthetic > 0 ? 1 : 0);
+  if (inputs != 1)
   {
-    return bad("give either --input FILE or --xyz FILE --q FILE");
+    return bad("give one of --input FILE, --xyz FILE --q FILE or --synthetic N");
   }
   if (plot3d && (o.Xyz.empty() || o.Q.empty()))
   {
@@ -407,6 +432,14 @@ int ParseArguments(int argc, char* argv[], Options& o)
   if (o.VTKPixelConvention && o.IsVTK())
   {
     return bad("--vtk-pixel-convention applies to the TetSpan core only");
+  }
+  if (o.Dissect && o.IsVTK())
+  {
+    return bad("--dissect applies to the TetSpan core only");
+  }
+  if (o.Refine > 1 && !o.Input.empty())
+  {
+    return bad("--refine applies to Plot3D or synthetic input");
   }
   return 0;
 }
@@ -449,6 +482,7 @@ int Plot3DFunctionNumber(const std::string& name)
 
 /// Defined below, next to the other scene helpers.
 vtkSmartPointer<vtkStructuredGrid> RefineStructuredGrid(vtkStructuredGrid* in, int r);
+vtkSmartPointer<vtkStructuredGrid> MakeSyntheticGrid(int n);
 
 vtkSmartPointer<vtkUnstructuredGrid> LoadGrid(Options& o, std::string* error)
 {
@@ -457,43 +491,51 @@ vtkSmartPointer<vtkUnstructuredGrid> LoadGrid(Options& o, std::string* error)
     return vtkSmartPointer<vtkUnstructuredGrid>();
   };
   vtkSmartPointer<vtkUnstructuredGrid> grid;
-  if (!o.Xyz.empty())
+  if (!o.Xyz.empty() || o.Synthetic > 0)
   {
-    // The settings of /work/shared/data/README.md: binary, big-endian, one grid, no records.
-    vtkNew<vtkMultiBlockPLOT3DReader> reader;
-    reader->SetXYZFileName(o.Xyz.c_str());
-    reader->SetQFileName(o.Q.c_str());
-    reader->SetBinaryFile(1);
-    reader->SetMultiGrid(0);
-    reader->SetHasByteCount(0);
-    reader->SetByteOrderToBigEndian();
-    reader->SetIBlanking(o.IBlanking ? 1 : 0);
-    reader->SetTwoDimensionalGeometry(0);
-    reader->SetForceRead(1);
-    reader->SetScalarFunctionNumber(100);
-    reader->SetVectorFunctionNumber(202);
-    if (o.Scalar.empty())
+    vtkSmartPointer<vtkDataObject> structured;
+    if (o.Synthetic > 0)
     {
-      o.Scalar = "Density";
+      structured = MakeSyntheticGrid(o.Synthetic);
     }
-    const int fn = Plot3DFunctionNumber(o.Scalar);
-    if (fn > 0 && fn != 100)
+    else
     {
-      reader->AddFunction(fn);
+      // The settings of /work/shared/data/README.md: binary, big-endian, one grid, no records.
+      vtkNew<vtkMultiBlockPLOT3DReader> reader;
+      reader->SetXYZFileName(o.Xyz.c_str());
+      reader->SetQFileName(o.Q.c_str());
+      reader->SetBinaryFile(1);
+      reader->SetMultiGrid(0);
+      reader->SetHasByteCount(0);
+      reader->SetByteOrderToBigEndian();
+      reader->SetIBlanking(o.IBlanking ? 1 : 0);
+      reader->SetTwoDimensionalGeometry(0);
+      reader->SetForceRead(1);
+      reader->SetScalarFunctionNumber(100);
+      reader->SetVectorFunctionNumber(202);
+      if (o.Scalar.empty())
+      {
+        o.Scalar = "Density";
+      }
+      const int fn = Plot3DFunctionNumber(o.Scalar);
+      if (fn > 0 && fn != 100)
+      {
+        reader->AddFunction(fn);
+      }
+      reader->Update();
+      vtkMultiBlockDataSet* blocks = reader->GetOutput();
+      if (!blocks || blocks->GetNumberOfBlocks() == 0 || !blocks->GetBlock(0))
+      {
+        return fail("cannot read the Plot3D files " + o.Xyz + " and " + o.Q);
+      }
+      structured = blocks->GetBlock(0);
     }
-    reader->Update();
-    vtkMultiBlockDataSet* blocks = reader->GetOutput();
-    if (!blocks || blocks->GetNumberOfBlocks() == 0 || !blocks->GetBlock(0))
-    {
-      return fail("cannot read the Plot3D files " + o.Xyz + " and " + o.Q);
-    }
-    vtkSmartPointer<vtkDataObject> structured = blocks->GetBlock(0);
     if (o.Refine > 1)
     {
-      auto* sg = vtkStructuredGrid::SafeDownCast(blocks->GetBlock(0));
+      auto* sg = vtkStructuredGrid::SafeDownCast(structured);
       if (!sg)
       {
-        return fail("--refine needs a structured Plot3D grid");
+        return fail("--refine needs a structured grid");
       }
       structured = RefineStructuredGrid(sg, o.Refine);
     }
@@ -812,15 +854,63 @@ bool BuildTransferFunctions(const Options& o, const double range[2], double diag
 // ---------------------------------------------------------------------------------------------
 // Rendering
 
+/// Resident set size and its high-water mark in bytes (Linux /proc/self/status), -1 if unknown.
+struct MemorySample
+{
+  int64_t Rss = -1;
+  int64_t Peak = -1;
+};
+
+MemorySample ReadMemory()
+{
+  MemorySample m;
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line))
+  {
+    long long kb = 0;
+    if (std::sscanf(line.c_str(), "VmRSS: %lld kB", &kb) == 1)
+    {
+      m.Rss = 1024LL * kb;
+    }
+    else if (std::sscanf(line.c_str(), "VmHWM: %lld kB", &kb) == 1)
+    {
+      m.Peak = 1024LL * kb;
+    }
+  }
+  return m;
+}
+
+/// Resets the high-water mark to the current resident set size (Linux >= 4.0).
+bool ResetPeakMemory()
+{
+  std::ofstream f("/proc/self/clear_refs");
+  f << "5";
+  f.close();
+  return static_cast<bool>(f);
+}
+
 struct RunResult
 {
   std::vector<double> Times;
   std::vector<float> RGBA; // bottom row first, premultiplied
   tetspan::RenderStatistics Stats;
   bool HaveStats = false;
+  tetspan::RenderStatistics DissectStats; // --dissect: one more frame with Dissect on
+  bool HaveDissect = false;
   int64_t CoveredPixels = 0;
   std::string AlgorithmUsed;
+  MemorySample BeforeRender; // just before the first timed render, peak reset
+  MemorySample AfterRender;  // after the timed renders (Peak: their high-water mark)
+  bool PeakReset = false;
 };
+
+/// Starts the render-phase memory measurement: the peak so far is the loading peak.
+void StartMemory(RunResult& r)
+{
+  r.PeakReset = ResetPeakMemory();
+  r.BeforeRender = ReadMemory();
+}
 
 /// The grid refined r times per axis: points and point data trilinear in index space (a
 /// curvilinear grid stays curvilinear), blanking dropped.
@@ -922,6 +1012,48 @@ vtkSmartPointer<vtkStructuredGrid> RefineStructuredGrid(vtkStructuredGrid* in, i
   return out;
 }
 
+/// --synthetic: an n x n x n-point curvilinear grid on the unit cube, each coordinate warped by
+/// 0.04 sin(2 pi a) sin(2 pi b) of the other two (the Jacobian stays above 0.6, so every hexahedron
+/// splits into positive tets), with the point field
+///   Synthetic = 0.6 + 0.2 sin(3 pi u) sin(2 pi v) cos(2 pi w) + 0.2 exp(-12 r^2) - 0.2 [r > 0.45]
+/// (smooth but for one spherical jump; r = |p - c|, c the centre), in [0.2, 1].
+vtkSmartPointer<vtkStructuredGrid> MakeSyntheticGrid(int n)
+{
+  auto out = vtkSmartPointer<vtkStructuredGrid>::New();
+  out->SetDimensions(n, n, n);
+  const vtkIdType count = vtkIdType(n) * n * n;
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(count);
+  vtkNew<vtkDoubleArray> field;
+  field->SetName("Synthetic");
+  field->SetNumberOfTuples(count);
+  auto* xyz = static_cast<double*>(points->GetVoidPointer(0));
+  double* f = field->GetPointer(0);
+  const double pi = 3.14159265358979323846;
+  const double h = 1.0 / (n - 1);
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+      {
+        const double u = i * h, v = j * h, w = k * h;
+        const double su = std::sin(2 * pi * u), sv = std::sin(2 * pi * v),
+                     sw = std::sin(2 * pi * w);
+        const vtkIdType id = i + vtkIdType(n) * (j + vtkIdType(n) * k);
+        const double x = u + 0.04 * sv * sw, y = v + 0.04 * sw * su, z = w + 0.04 * su * sv;
+        xyz[3 * id] = x;
+        xyz[3 * id + 1] = y;
+        xyz[3 * id + 2] = z;
+        const double r2 = (x - 0.5) * (x - 0.5) + (y - 0.5) * (y - 0.5) + (z - 0.5) * (z - 0.5);
+        f[id] = 0.6 + 0.2 * std::sin(3 * pi * u) * std::sin(2 * pi * v) * std::cos(2 * pi * w) +
+          0.2 * std::exp(-12.0 * r2) - (r2 > 0.45 * 0.45 ? 0.2 : 0.0);
+      }
+  out->SetPoints(points);
+  out->GetPointData()->AddArray(field);
+  out->GetPointData()->SetActiveScalars("Synthetic");
+  return out;
+}
+
 bool ParseCoreAlgorithm(const std::string& name, tetspan::Algorithm& a)
 {
   static const std::map<std::string, tetspan::Algorithm> names = {
@@ -975,6 +1107,7 @@ bool RenderWithCore(const Options& o, std::shared_ptr<tetspan::Mesh> mesh,
     options.Cost = cost;
   }
   tetspan::Image image;
+  StartMemory(result);
   for (int r = 0; r < o.Repeat; ++r)
   {
     const auto t0 = Clock::now();
@@ -983,6 +1116,18 @@ bool RenderWithCore(const Options& o, std::shared_ptr<tetspan::Mesh> mesh,
       return false;
     }
     result.Times.push_back(Seconds(t0, Clock::now()));
+  }
+  result.AfterRender = ReadMemory();
+  if (o.Dissect)
+  {
+    tetspan::RenderOptions dissect = options;
+    dissect.Dissect = true;
+    tetspan::Image scratch;
+    if (!renderer.Render(camera, tf, dissect, scratch, result.DissectStats, error))
+    {
+      return false;
+    }
+    result.HaveDissect = true;
   }
   result.HaveStats = true;
   result.AlgorithmUsed = result.Stats.AlgorithmUsed;
@@ -1104,6 +1249,7 @@ bool RenderWithVTK(const Options& o, vtkUnstructuredGrid* grid, const ScalarFiel
   win->SetSize(o.Width, o.Height);
   win->AddRenderer(ren);
 
+  StartMemory(result);
   for (int r = 0; r < o.Repeat; ++r)
   {
     const auto t0 = Clock::now();
@@ -1121,6 +1267,7 @@ bool RenderWithVTK(const Options& o, vtkUnstructuredGrid* grid, const ScalarFiel
     }
   }
 
+  result.AfterRender = ReadMemory();
   vtkNew<vtkWindowToImageFilter> grab;
   grab->SetInput(win);
   grab->SetInputBufferTypeToRGBA();
@@ -1186,10 +1333,56 @@ Summary Summarize(std::vector<double> t)
   return s;
 }
 
+/// One RenderStatistics as a JSON object body (the fields of tetspan::RenderStatistics).
+void WriteStatistics(std::ostringstream& j, const tetspan::RenderStatistics& st,
+  const std::string& indent)
+{
+  j << indent << "  \"AlgorithmUsed\": " << JsonString(st.AlgorithmUsed) << ",\n";
+  j << indent << "  \"TimeTotal\": " << JsonNumber(st.TimeTotal) << ",\n";
+  j << indent << "  \"TimeProjection\": " << JsonNumber(st.TimeProjection) << ",\n";
+  j << indent << "  \"TimeRayGeneration\": " << JsonNumber(st.TimeRayGeneration) << ",\n";
+  j << indent << "  \"TimeWalk\": " << JsonNumber(st.TimeWalk) << ",\n";
+  j << indent << "  \"TimeIntersection\": " << JsonNumber(st.TimeIntersection) << ",\n";
+  j << indent << "  \"TimeSampling\": " << JsonNumber(st.TimeSampling) << ",\n";
+  j << indent << "  \"Pixels\": " << st.Pixels << ",\n";
+  j << indent << "  \"RaySegments\": " << st.RaySegments << ",\n";
+  j << indent << "  \"Intersections\": " << st.Intersections << ",\n";
+  j << indent << "  \"EdgeTests\": " << st.EdgeTests << ",\n";
+  j << indent << "  \"Samples\": " << st.Samples << ",\n";
+  j << indent << "  \"CellsTouched\": " << st.CellsTouched << ",\n";
+  j << indent << "  \"TerminatedRays\": " << st.TerminatedRays << ",\n";
+  j << indent << "  \"DepthClippedRays\": " << st.DepthClippedRays << ",\n";
+  j << indent << "  \"SkippedOverlaps\": " << st.SkippedOverlaps << ",\n";
+  j << indent << "  \"WalkFailures\": " << st.WalkFailures << ",\n";
+  j << indent << "  \"FrontBoundaryFaces\": " << st.FrontBoundaryFaces << ",\n";
+  j << indent << "  \"TimeSpanLookup\": " << JsonNumber(st.TimeSpanLookup) << ",\n";
+  j << indent << "  \"TimeCellActivation\": " << JsonNumber(st.TimeCellActivation) << ",\n";
+  j << indent << "  \"TimeSpanCreation\": " << JsonNumber(st.TimeSpanCreation) << ",\n";
+  j << indent << "  \"CellsActivated\": " << st.CellsActivated << ",\n";
+  j << indent << "  \"SpansCreated\": " << st.SpansCreated << ",\n";
+  j << indent << "  \"SpanLookups\": " << st.SpanLookups << ",\n";
+  j << indent << "  \"EdgesInserted\": " << st.EdgesInserted << ",\n";
+  j << indent << "  \"EdgeLookups\": " << st.EdgeLookups << ",\n";
+  j << indent << "  \"KoyamadaCells\": " << st.KoyamadaCells << ",\n";
+  j << indent << "  \"SpanCells\": " << st.SpanCells << ",\n";
+  j << indent << "  \"PeakHashEntries\": " << st.PeakHashEntries << ",\n";
+  j << indent << "  \"PeakMainBuffer\": " << st.PeakMainBuffer << ",\n";
+  j << indent << "  \"PeakActiveCells\": " << st.PeakActiveCells << ",\n";
+  j << indent << "  \"TimePreprocessing\": " << JsonNumber(st.TimePreprocessing) << ",\n";
+  j << indent << "  \"CellsInCycles\": " << st.CellsInCycles << ",\n";
+  j << indent << "  \"SkippedOpaqueSamples\": " << st.SkippedOpaqueSamples << ",\n";
+  j << indent << "  \"PeakQueue\": " << st.PeakQueue << ",\n";
+  j << indent << "  \"CoreBytes\": " << st.CoreBytes << ",\n";
+  j << indent << "  \"FrameBytes\": " << st.FrameBytes << ",\n";
+  j << indent << "  \"ScreenBytes\": " << st.ScreenBytes << ",\n";
+  j << indent << "  \"Threads\": " << st.Threads << ",\n";
+  j << indent << "  \"Aborted\": " << (st.Aborted ? "true" : "false") << "\n";
+}
+
 bool WriteStats(const std::string& path, const Options& o, const ScalarField& scalars,
   const tetspan::Mesh& mesh, const double worldBounds[6], const std::string& tfDescription,
   const tetspan::TransferFunction& tf, double loadSeconds, double meshSeconds,
-  const RunResult& r, std::string* error)
+  const MemorySample& loaded, const RunResult& r, std::string* error)
 {
   const Summary s = Summarize(r.Times);
   const tetspan::RenderStatistics& st = r.Stats;
@@ -1210,10 +1403,15 @@ bool WriteStats(const std::string& path, const Options& o, const ScalarField& sc
   {
     j << "\"file\": " << JsonString(o.Input);
   }
+  else if (o.Synthetic > 0)
+  {
+    j << "\"synthetic\": " << o.Synthetic << ", \"refine\": " << o.Refine
+      << ", \"tetrahedra\": " << o.Tetrahedra;
+  }
   else
   {
     j << "\"xyz\": " << JsonString(o.Xyz) << ", \"q\": " << JsonString(o.Q)
-      << ", \"iblanking\": " << (o.IBlanking ? "true" : "false")
+      << ", \"iblanking\": " << (o.IBlanking ? "true" : "false") << ", \"refine\": " << o.Refine
       << ", \"tetrahedra\": " << o.Tetrahedra;
   }
   j << "},\n";
@@ -1253,52 +1451,28 @@ bool WriteStats(const std::string& path, const Options& o, const ScalarField& sc
   if (r.HaveStats)
   {
     j << "  \"statistics\": {\n";
-    j << "    \"AlgorithmUsed\": " << JsonString(st.AlgorithmUsed) << ",\n";
-    j << "    \"TimeTotal\": " << JsonNumber(st.TimeTotal) << ",\n";
-    j << "    \"TimeProjection\": " << JsonNumber(st.TimeProjection) << ",\n";
-    j << "    \"TimeRayGeneration\": " << JsonNumber(st.TimeRayGeneration) << ",\n";
-    j << "    \"TimeWalk\": " << JsonNumber(st.TimeWalk) << ",\n";
-    j << "    \"TimeIntersection\": " << JsonNumber(st.TimeIntersection) << ",\n";
-    j << "    \"TimeSampling\": " << JsonNumber(st.TimeSampling) << ",\n";
-    j << "    \"Pixels\": " << st.Pixels << ",\n";
-    j << "    \"RaySegments\": " << st.RaySegments << ",\n";
-    j << "    \"Intersections\": " << st.Intersections << ",\n";
-    j << "    \"EdgeTests\": " << st.EdgeTests << ",\n";
-    j << "    \"Samples\": " << st.Samples << ",\n";
-    j << "    \"CellsTouched\": " << st.CellsTouched << ",\n";
-    j << "    \"TerminatedRays\": " << st.TerminatedRays << ",\n";
-    j << "    \"DepthClippedRays\": " << st.DepthClippedRays << ",\n";
-    j << "    \"SkippedOverlaps\": " << st.SkippedOverlaps << ",\n";
-    j << "    \"WalkFailures\": " << st.WalkFailures << ",\n";
-    j << "    \"FrontBoundaryFaces\": " << st.FrontBoundaryFaces << ",\n";
-    j << "    \"TimeSpanLookup\": " << JsonNumber(st.TimeSpanLookup) << ",\n";
-    j << "    \"TimeCellActivation\": " << JsonNumber(st.TimeCellActivation) << ",\n";
-    j << "    \"TimeSpanCreation\": " << JsonNumber(st.TimeSpanCreation) << ",\n";
-    j << "    \"CellsActivated\": " << st.CellsActivated << ",\n";
-    j << "    \"SpansCreated\": " << st.SpansCreated << ",\n";
-    j << "    \"SpanLookups\": " << st.SpanLookups << ",\n";
-    j << "    \"EdgesInserted\": " << st.EdgesInserted << ",\n";
-    j << "    \"EdgeLookups\": " << st.EdgeLookups << ",\n";
-    j << "    \"KoyamadaCells\": " << st.KoyamadaCells << ",\n";
-    j << "    \"SpanCells\": " << st.SpanCells << ",\n";
-    j << "    \"PeakHashEntries\": " << st.PeakHashEntries << ",\n";
-    j << "    \"PeakMainBuffer\": " << st.PeakMainBuffer << ",\n";
-    j << "    \"PeakActiveCells\": " << st.PeakActiveCells << ",\n";
-    j << "    \"TimePreprocessing\": " << JsonNumber(st.TimePreprocessing) << ",\n";
-    j << "    \"CellsInCycles\": " << st.CellsInCycles << ",\n";
-    j << "    \"SkippedOpaqueSamples\": " << st.SkippedOpaqueSamples << ",\n";
-    j << "    \"PeakQueue\": " << st.PeakQueue << ",\n";
-    j << "    \"CoreBytes\": " << st.CoreBytes << ",\n";
-    j << "    \"FrameBytes\": " << st.FrameBytes << ",\n";
-    j << "    \"ScreenBytes\": " << st.ScreenBytes << ",\n";
-    j << "    \"Threads\": " << st.Threads << ",\n";
-    j << "    \"Aborted\": " << (st.Aborted ? "true" : "false") << "\n";
-    j << "  }\n";
+    WriteStatistics(j, st, "  ");
+    j << "  },\n";
   }
   else
   {
-    j << "  \"statistics\": null\n";
+    j << "  \"statistics\": null,\n";
   }
+  if (r.HaveDissect)
+  {
+    j << "  \"dissection\": {\n";
+    WriteStatistics(j, r.DissectStats, "  ");
+    j << "  },\n";
+  }
+  // Bytes; -1 where /proc/self/status is not available. render_peak_rss is the high-water mark
+  // of the timed renders (reset before the first: render_peak_reset), load_peak_rss the one of
+  // reading, tetrahedralizing and building the mesh.
+  j << "  \"memory\": {\"rss_after_load\": " << loaded.Rss << ", \"load_peak_rss\": " << loaded.Peak
+    << ", \"rss_before_render\": " << r.BeforeRender.Rss
+    << ", \"rss_after_render\": " << r.AfterRender.Rss
+    << ", \"render_peak_rss\": " << (r.PeakReset ? r.AfterRender.Peak : -1)
+    << ", \"render_peak_reset\": " << (r.PeakReset ? "true" : "false")
+    << ", \"peak_rss\": " << std::max(loaded.Peak, r.AfterRender.Peak) << "}\n";
   j << "}\n";
   std::ofstream out(path);
   out << j.str();
@@ -1344,6 +1518,7 @@ int main(int argc, char* argv[])
     return die(error);
   }
   const auto tReady = Clock::now();
+  const MemorySample loaded = ReadMemory();
 
   double worldBounds[6];
   for (int k = 0; k < 3; ++k)
@@ -1416,7 +1591,7 @@ int main(int argc, char* argv[])
   }
   if (!o.Stats.empty() &&
     !WriteStats(o.Stats, o, scalars, *mesh, worldBounds, tfDescription, tf,
-      Seconds(tLoad, tMesh), Seconds(tMesh, tReady), result, &error))
+      Seconds(tLoad, tMesh), Seconds(tMesh, tReady), loaded, result, &error))
   {
     return die(error);
   }
