@@ -15,6 +15,7 @@ constexpr double GLNodes[5] = { 0.04691007703066800, 0.23076534494715845, 0.5,
 constexpr double GLWeights[5] = { 0.11846344252809454, 0.23931433524968324, 0.28444444444444444,
   0.23931433524968324, 0.11846344252809454 };
 constexpr double MaxOpticalDepth = 60.0;
+constexpr double MaxPieceGrowth = 0.5;
 
 inline void Composite(RayAccumulator& acc, const double c[3], double transmittance)
 {
@@ -55,21 +56,27 @@ double SegmentIntegrator::GaussianIntegral(double a, double b)
     uEnd = std::min(1.0, std::max(root, 0.0));
   }
   // The slope of the optical depth is at most max(tau0, tau1) * l = max(a, a + 2b).
-  const double maxSlope = std::max(a, a + 2.0 * b);
-  if (maxSlope * uEnd <= 0.1)
+  const double growth = std::max(a, a + 2.0 * b) * uEnd;
+  if (growth <= 0.1)
   {
-    // 3-point Gauss-Legendre: the error term f^(6)/2016000 is below 1e-12 here.
-    constexpr double n3[3] = { 0.11270166537925831, 0.5, 0.88729833462074169 };
-    constexpr double w3[3] = { 0.27777777777777778, 0.44444444444444444, 0.27777777777777778 };
+    // The usual case (a thin cell): 4-point Gauss-Legendre, error 5.6e-10 f^(8) with
+    // |f^(8)| <= 1680 B^4 <= 0.011 here, so below 6e-12.
+    constexpr double n4[4] = { 0.06943184420297371, 0.33000947820757187, 0.66999052179242813,
+      0.93056815579702629 };
+    constexpr double w4[4] = { 0.17392742256872693, 0.32607257743127307, 0.32607257743127307,
+      0.17392742256872693 };
     double sum = 0.0;
-    for (int k = 0; k < 3; ++k)
+    for (int k = 0; k < 4; ++k)
     {
-      const double u = n3[k] * uEnd;
-      sum += w3[k] * ExpNegSmall(a * u + b * u * u); // optical depth <= 0.1 here
+      const double u = n4[k] * uEnd;
+      sum += w4[k] * ExpNegSmall(a * u + b * u * u);
     }
     return sum * uEnd;
   }
-  const int pieces = std::max(1, std::min(4096, static_cast<int>(std::ceil(maxSlope * uEnd))));
+  // 5-point Gauss-Legendre (exact to degree 9) on pieces over which the optical depth grows by
+  // at most MaxPieceGrowth keeps the error near 1e-12.
+  const int pieces =
+    std::max(1, std::min(4096, static_cast<int>(std::ceil(growth / MaxPieceGrowth))));
   const double h = uEnd / pieces;
   double sum = 0.0;
   for (int p = 0; p < pieces; ++p)

@@ -18,9 +18,9 @@
  *   the segment is split at transfer-function nodes and each piece has linear tau and c. By parts,
  *   C = c0 - c1 exp(-T) + (c1 - c0) J with J = int_0^1 exp(-(A u + B u^2)) du, A = tau0 l,
  *   B = (tau1 - tau0) l / 2, T = A + B. J is closed form when tau is constant and otherwise
- *   Gauss-Legendre on sub-intervals over which the optical depth grows by at most 1 (5 points;
- *   3 points when it grows by at most 0.1 over the whole piece), relative error below 1e-12;
- *   the integrand beyond optical depth 60 is dropped (< 1e-26).
+ *   Gauss-Legendre: 4 points when the optical depth grows by at most 0.1 over the piece (the usual
+ *   case), else 5 points on sub-intervals over which it grows by at most 0.5; absolute error
+ *   below 1e-11 (TestCoreIntegrator); the integrand beyond optical depth 60 is dropped (< 1e-26).
  */
 #ifndef TetSpanIntegrator_h
 #define TetSpanIntegrator_h

@@ -4,7 +4,8 @@ set(core_tests
   TestCoreKoyamadaOracle
   TestCoreRendererCases
   TestCoreMeltingCells
-  TestCoreSBRC)
+  TestCoreSBRC
+  TestCoreIntegrator)
 
 foreach (test IN LISTS core_tests)
   add_executable(${test} ${test}.cxx)

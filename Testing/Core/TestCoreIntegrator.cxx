@@ -1,0 +1,138 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The integrators against independent references: the inlined exp / 1 - exp series against libm
+// over the whole range of optical depths, the Gaussian integral J(A, B) against fine Simpson
+// quadrature, a constant-colour piece against c (1 - e^-T), and a whole Exact segment that
+// crosses transfer-function nodes and a jump against fine Equidistant sampling.
+#include "TetSpanCoreTest.h"
+#include "TetSpanIntegrator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+using namespace tetspan;
+
+namespace
+{
+double RelativeError(double value, double reference)
+{
+  if (value == reference)
+  {
+    return 0.0;
+  }
+  return std::fabs(value - reference) / std::max(std::fabs(reference), 1e-300);
+}
+
+void TestExp()
+{
+  double worstOneMinus = 0.0, worstExp = 0.0;
+  // Dense around the series limits, logarithmic down to denormals, up to full opacity.
+  for (int k = 0; k <= 200000; ++k)
+  {
+    const double x = k < 100000 ? 0.6 * k / 100000.0 : std::pow(10.0, -300.0 + (k - 100000) * 3.02e-3);
+    worstOneMinus = std::max(worstOneMinus, RelativeError(OneMinusExpNeg(x), -std::expm1(-x)));
+    worstExp = std::max(worstExp, RelativeError(ExpNeg(x), std::exp(-x)));
+  }
+  std::printf("1 - exp(-x): max relative error %.3g; exp(-x): %.3g\n", worstOneMinus, worstExp);
+  TS_CHECK(worstOneMinus <= 1e-15);
+  TS_CHECK(worstExp <= 5e-15);
+  // Small negative arguments (rounding in the quadrature) take the series as well.
+  TS_CHECK(RelativeError(ExpNeg(-1e-3), std::exp(1e-3)) <= 5e-15);
+  TS_CHECK(OneMinusExpNeg(0.0) == 0.0);
+  TS_CHECK(ExpNeg(0.0) == 1.0);
+  TS_CHECK(OneMinusExpNeg(HUGE_VAL) == 1.0);
+  TS_CHECK(ExpNeg(HUGE_VAL) == 0.0);
+  TS_CHECK(std::isnan(OneMinusExpNeg(std::numeric_limits<double>::quiet_NaN())));
+  TS_CHECK(std::isnan(ExpNeg(std::numeric_limits<double>::quiet_NaN())));
+}
+
+/// J(A, B) = int_0^1 exp(-(A u + B u^2)) du by composite Simpson on 20000 intervals.
+double SimpsonJ(double a, double b)
+{
+  const int n = 20000;
+  long double sum = 0.0L; // the reference's own rounding stays far below the tolerance
+  for (int k = 0; k <= n; ++k)
+  {
+    const double u = static_cast<double>(k) / n;
+    const double w = (k == 0 || k == n) ? 1.0 : (k % 2 ? 4.0 : 2.0);
+    sum += w * std::exp(-(a * u + b * u * u));
+  }
+  return static_cast<double>(sum / (3.0L * n));
+}
+
+void TestGaussianIntegral()
+{
+  const double as[] = { 0.0, 1e-9, 1e-4, 0.01, 0.05, 0.3, 1.0, 3.0, 12.0, 80.0 };
+  double worst = 0.0;
+  for (double a : as)
+  {
+    // B from -A/2 (tau falls to zero at the end) to large growth.
+    const double bs[] = { -0.5 * a, -0.25 * a, 0.0, 1e-7, 0.02, 0.05, 0.5, 2.0, 20.0 };
+    for (double b : bs)
+    {
+      const double e = std::fabs(SegmentIntegrator::GaussianIntegral(a, b) - SimpsonJ(a, b));
+      if (e > 1e-11)
+      {
+        std::fprintf(stderr, "J(%g, %g): error %.3g\n", a, b, e);
+      }
+      worst = std::max(worst, e);
+    }
+  }
+  std::printf("J(A, B): max abs error %.3g against Simpson\n", worst);
+  TS_CHECK(worst <= 1e-11);
+}
+
+void TestConstantColourPiece()
+{
+  const double c[3] = { 0.2, 0.5, 0.9 };
+  const double taus[][2] = { { 0.0, 0.0 }, { 0.5, 0.5 }, { 0.01, 2.0 }, { 3.0, 0.0 }, { 40, 90 } };
+  for (const auto& t : taus)
+  {
+    double color[3], transmittance;
+    SegmentIntegrator::IntegrateLinearPiece(c, c, t[0], t[1], 0.7, color, transmittance);
+    const double expected = std::exp(-0.5 * (t[0] + t[1]) * 0.7);
+    TS_CHECK_NEAR(transmittance, expected, 1e-15);
+    for (int i = 0; i < 3; ++i)
+    {
+      TS_CHECK_NEAR(color[i], c[i] * (1.0 - expected), 1e-14);
+    }
+  }
+}
+
+void TestExactAgainstFineSampling()
+{
+  // Nodes inside the segment's range, a jump at s = 0.6, and a clamped end.
+  TransferFunction tf;
+  tf.AddNode(0.0, 0.0, 0.0, 1.0, 0.0);
+  tf.AddNode(0.3, 0.2, 0.9, 0.1, 2.5);
+  tf.AddNode(0.6, 1.0, 1.0, 1.0, 0.4);
+  tf.AddNode(0.6, 1.0, 0.1, 0.0, 3.0);
+  tf.AddNode(0.9, 0.5, 0.0, 0.0, 1.0);
+  tf.Finalize();
+  const SegmentIntegrator exact(tf, SamplingMode::Exact, 0.0);
+  const SegmentIntegrator fine(tf, SamplingMode::Equidistant, 2e-6);
+  const double segments[][4] = { { -0.1, 1.2, 0.0, 1.3 }, { 0.95, 0.05, 2.0, 2.8 },
+    { 0.4, 0.45, 0.0, 0.25 }, { 0.6, 0.6, 0.0, 0.5 } };
+  for (const auto& sg : segments)
+  {
+    RayAccumulator a, b;
+    exact.Integrate(sg[0], sg[1], sg[2], sg[3], a);
+    fine.Integrate(sg[0], sg[1], sg[2], sg[3], b);
+    const double e = std::max({ std::fabs(a.R - b.R), std::fabs(a.G - b.G), std::fabs(a.B - b.B),
+      std::fabs(a.T - b.T) });
+    std::printf("segment s %g -> %g: |Exact - fine Equidistant| = %.3g\n", sg[0], sg[1], e);
+    // Midpoint-rule sampling converges as dt^2, but a node between samples costs O(dt).
+    TS_CHECK(e <= 2e-5);
+  }
+}
+}
+
+int main()
+{
+  TestExp();
+  TestGaussianIntegral();
+  TestConstantColourPiece();
+  TestExactAgainstFineSampling();
+  return TS_TEST_RESULT();
+}
