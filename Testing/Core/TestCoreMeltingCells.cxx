@@ -6,7 +6,8 @@
 // - non-convex unions (U shape, ring) and an SPX-like jittered non-convex mesh with holes under
 //   random views (several ray segments per pixel: external dependencies);
 // - meshes with real visibility cycles: three interlocking tets (a cyclic overlap of three
-//   separate components) and a twisted curvilinear grid seen across its axis, where the
+//   separate components), a twisted curvilinear grid seen across its axis, a grid swept around
+//   an oblique axis that has cycles at the thesis's V2 and V3 (the Delta Wing's case), where the
 //   statistics must report cells in cycles;
 // - 1, 2 and 3 threads, forced tilings and a LIFO queue: identical images;
 // - caching: a transfer-function change reuses the whole visibility preprocessing, an image-size
@@ -221,6 +222,29 @@ RawMesh MakeTwistedGrid(int n, int nz, double twist, double h)
     const double a = twist * z / h;
     m.Points[i] = std::cos(a) * x - std::sin(a) * y;
     m.Points[i + 1] = std::sin(a) * x + std::cos(a) * y;
+  }
+  return m;
+}
+
+/// The Delta Wing's situation: a curvilinear grid swept around an axis that is oblique to the
+/// thesis's views V2 and V3. An n x n x nl slab along x (length h) whose x-slices are rotated
+/// about x by twist radians over the length, then the whole grid rotated about z by tilt
+/// degrees; Kuhn-split into tets (the twist inverts none).
+RawMesh MakeTiltedTwistedGrid(int n, int nl, double twist, double h, double tilt)
+{
+  const double lo[3] = { 0, -1, -1 }, hi[3] = { h, 1, 1 };
+  RawMesh m = MakeBox(lo, hi, nl, n, n);
+  const double t = tilt * 3.14159265358979323846 / 180.0;
+  for (size_t i = 0; i < m.Points.size(); i += 3)
+  {
+    double* p = &m.Points[i];
+    const double a = twist * p[0] / h;
+    const double y = std::cos(a) * p[1] - std::sin(a) * p[2];
+    const double z = std::sin(a) * p[1] + std::cos(a) * p[2];
+    const double x = p[0];
+    p[0] = std::cos(t) * x - std::sin(t) * y;
+    p[1] = std::sin(t) * x + std::cos(t) * y;
+    p[2] = z;
   }
   return m;
 }
@@ -444,6 +468,35 @@ int main()
       }
     }
     TS_CHECK(cycles > 0);
+
+    // Swept around an oblique axis, the grid has cycles exactly at V2 = (0,90,0) and
+    // V3 = (90,0,0), the views at which the thesis could not render the Delta Wing.
+    const RawMesh swept = MakeTiltedTwistedGrid(4, 6, 6.0, 1.5, 30.0);
+    const Scene ss = MakeScene(swept, 0);
+    const Scene unswept = MakeScene(MakeTiltedTwistedGrid(4, 6, 0.0, 1.5, 30.0), 0);
+    TS_CHECK(ss.M->FlippedTets == unswept.M->FlippedTets); // no tet inverted by the twist
+    double sb[6];
+    Bounds(swept, sb);
+    for (const auto& v : { std::array<double, 3>{ 0, 90, 0 }, std::array<double, 3>{ 90, 0, 0 } })
+    {
+      int64_t viewCycles = 0;
+      for (SamplingMode mode : AllModes)
+      {
+        const Camera cam = Camera::Orbit(sb, v[0], v[1], v[2], 80, 80, 0.0, 0.03);
+        for (int threads : { 1, 2 })
+        {
+          const Comparison c = Compare(ss, cam, tf, Options(mode, 1.0, threads));
+          CheckEqual("swept grid", c, true);
+          viewCycles += c.MC.CellsInCycles;
+          if (mode == SamplingMode::Exact && threads == 1)
+          {
+            std::printf("swept grid view (%g,%g,%g): %lld cells in cycles, max diff %.3g\n", v[0],
+              v[1], v[2], static_cast<long long>(c.MC.CellsInCycles), c.MaxDiff);
+          }
+        }
+      }
+      TS_CHECK(viewCycles > 0);
+    }
   }
 
   // Threads, tilings and queue disciplines: identical images.
