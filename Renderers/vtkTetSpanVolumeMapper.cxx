@@ -217,6 +217,7 @@ void vtkTetSpanVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   options.SampleDistance = sampleDistance > 0.0 ? sampleDistance : 1.0;
   options.EarlyRayTermination = this->EarlyRayTerminationOpacity;
   options.NumberOfThreads = threads;
+  options.ScanlineScreen = this->ScanlineScreen != 0;
   {
     const char* env = std::getenv("TETSPAN_HYBRID_COST");
     const std::string costFile =
@@ -404,6 +405,7 @@ void vtkTetSpanVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "EarlyRayTerminationOpacity: " << this->EarlyRayTerminationOpacity << "\n";
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
   os << indent << "ImageSampleDistance: " << this->ImageSampleDistance << "\n";
+  os << indent << "ScanlineScreen: " << (this->ScanlineScreen ? "On" : "Off") << "\n";
   os << indent << "IntermixIntersectingGeometry: " << this->IntermixIntersectingGeometry << "\n";
   os << indent << "VTKPixelConvention: " << this->VTKPixelConvention << "\n";
   os << indent << "HybridCostFile: " << (this->HybridCostFile ? this->HybridCostFile : "(none)")

@@ -130,6 +130,18 @@ public:
   ///@}
 
   ///@{
+  /**
+   * Build the Screen of ray segments one scanline at a time from an active list of front
+   * boundary faces (thesis section 3.6.1) instead of a band of rows at a time: the same image
+   * with a one-row Screen, for meshes whose boundary is strongly non-convex at high
+   * resolutions. Used by Koyamada, SBRC and H-SBRC. Default off.
+   */
+  vtkSetClampMacro(ScanlineScreen, vtkTypeBool, 0, 1);
+  vtkGetMacro(ScanlineScreen, vtkTypeBool);
+  vtkBooleanMacro(ScanlineScreen, vtkTypeBool);
+  ///@}
+
+  ///@{
   /// Stop rays at opaque geometry already rendered (z-buffer), default on.
   vtkSetClampMacro(IntermixIntersectingGeometry, vtkTypeBool, 0, 1);
   vtkGetMacro(IntermixIntersectingGeometry, vtkTypeBool);
@@ -177,6 +189,7 @@ protected:
   double EarlyRayTerminationOpacity = 0.99;
   int NumberOfThreads = 0;
   float ImageSampleDistance = 1.0f;
+  vtkTypeBool ScanlineScreen = 0;
   vtkTypeBool IntermixIntersectingGeometry = 1;
   vtkTypeBool VTKPixelConvention = 1;
   int ImageInUseSize[2] = { 0, 0 };

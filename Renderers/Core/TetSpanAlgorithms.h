@@ -101,7 +101,9 @@ struct FrameContext
   const BandContext& Band;
   ThreadPool& Pool;
   const FaceBins& Bins;
-  std::vector<BandScreen>& Screens;   ///< one per thread
+  std::vector<BandScreen>& Screens;   ///< one per thread (Melting Cells)
+  std::vector<BandRays>& Rays;        ///< one per thread (the ray casters)
+  bool ScanlineScreen;                ///< BandRays per scanline (thesis 3.6.1)
   std::vector<WalkCounters>& Counters; ///< one per thread
   std::vector<double>& RayGenSeconds; ///< per thread: building Screens (T_R)
   std::vector<double>& WalkSeconds;   ///< per thread: everything else
@@ -111,13 +113,13 @@ struct FrameContext
   std::shared_ptr<void>* Cache = nullptr;
 };
 
-/// Builds each band's Screen and calls walk(screen, counters, thread) on it, bands in parallel,
-/// with progress reported on the calling thread and abort honoured between bands.
-void ForEachBand(FrameContext& frame,
-  const std::function<void(const BandScreen&, WalkCounters&, int)>& walk);
+/// Prepares each band's ray segments and calls walk(rays, counters, thread) on them, bands in
+/// parallel, with progress reported on the calling thread and abort honoured between bands.
+void ForEachBand(
+  FrameContext& frame, const std::function<void(BandRays&, WalkCounters&, int)>& walk);
 
-/// Koyamada's ray caster over one band of the Screen.
-void RenderBandKoyamada(const BandContext& ctx, const BandScreen& screen, WalkCounters& counters);
+/// Koyamada's ray caster over one band, rows top-down.
+void RenderBandKoyamada(const BandContext& ctx, BandRays& rays, WalkCounters& counters);
 
 /// The algorithms' frame entry points.
 void RenderFrameKoyamada(FrameContext& frame);

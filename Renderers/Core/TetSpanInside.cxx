@@ -163,7 +163,7 @@ bool LocateEye(const Mesh& mesh, const Frame& frame, const double eyeLocal[3], I
   return out.Cell >= 0;
 }
 
-void RenderBandKoyamadaInside(const BandContext& ctx, const BandScreen& screen,
+void RenderBandKoyamadaInside(const BandContext& ctx, BandRays& rays,
   const InsideStart& start, WalkCounters& counters)
 {
   const CellRecord* cells = ctx.M.Cells.data();
@@ -188,9 +188,10 @@ void RenderBandKoyamadaInside(const BandContext& ctx, const BandScreen& screen,
     }
     return IntegrateToExit(ctx, ray, cell, z0, s0, zExit, sExit, z1, s1, acc, cnt);
   };
-  for (int j = screen.Y0; j < screen.Y1; ++j)
+  for (int j = rays.Y1 - 1; j >= rays.Y0; --j)
   {
-    for (int i = 0; i < screen.Width; ++i)
+    const BandScreen& screen = rays.Row(j);
+    for (int i = 0; i < rays.Width; ++i)
     {
       d[0] = (i + 0.5 - ctx.C.Cx) / ctx.C.Fx;
       d[1] = (j + 0.5 - ctx.C.Cy) / ctx.C.Fy;

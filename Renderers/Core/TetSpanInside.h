@@ -23,7 +23,7 @@ struct InsideStart
 bool LocateEye(const Mesh& mesh, const Frame& frame, const double eyeLocal[3], InsideStart& out);
 
 /// The walk of one band: from the eye, then through the Screen's re-entries, in 3D.
-void RenderBandKoyamadaInside(const BandContext& ctx, const BandScreen& screen,
+void RenderBandKoyamadaInside(const BandContext& ctx, BandRays& rays,
   const InsideStart& start, WalkCounters& counters);
 
 } // namespace tetspan

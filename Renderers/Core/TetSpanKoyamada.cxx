@@ -14,7 +14,7 @@ namespace tetspan
 namespace
 {
 template <typename Int>
-void RenderBand(const BandContext& ctx, const BandScreen& screen, WalkCounters& counters)
+void RenderBand(const BandContext& ctx, BandRays& rays, WalkCounters& counters)
 {
   const CellRecord* cells = ctx.M.Cells.data();
   const ProjectedVertex* pv = ctx.F.Vertices.data();
@@ -40,9 +40,10 @@ void RenderBand(const BandContext& ctx, const BandScreen& screen, WalkCounters& 
     }
     return end;
   };
-  for (int j = screen.Y0; j < screen.Y1; ++j)
+  for (int j = rays.Y1 - 1; j >= rays.Y0; --j)
   {
-    for (int i = 0; i < screen.Width; ++i)
+    const BandScreen& screen = rays.Row(j);
+    for (int i = 0; i < rays.Width; ++i)
     {
       WalkPixel(ctx, screen, i, j, nullptr, cnt, step);
     }
@@ -51,15 +52,15 @@ void RenderBand(const BandContext& ctx, const BandScreen& screen, WalkCounters& 
 }
 }
 
-void RenderBandKoyamada(const BandContext& ctx, const BandScreen& screen, WalkCounters& counters)
+void RenderBandKoyamada(const BandContext& ctx, BandRays& rays, WalkCounters& counters)
 {
   if (ctx.F.Narrow)
   {
-    RenderBand<int64_t>(ctx, screen, counters);
+    RenderBand<int64_t>(ctx, rays, counters);
   }
   else
   {
-    RenderBand<WideInt>(ctx, screen, counters);
+    RenderBand<WideInt>(ctx, rays, counters);
   }
 }
 

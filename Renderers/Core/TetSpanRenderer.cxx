@@ -118,7 +118,8 @@ double TickPairOverhead()
 struct Renderer::Scratch
 {
   FaceBins Bins;
-  std::vector<BandScreen> Screens; // one per thread
+  std::vector<BandScreen> Screens; // one per thread (Melting Cells)
+  std::vector<BandRays> Rays;      // one per thread (the ray casters)
   std::vector<WalkCounters> Counters;
   std::vector<uint8_t> Touched;
   std::shared_ptr<void> AlgorithmCache[8]; // per-algorithm state kept between frames
@@ -278,6 +279,7 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
   work.Bins.Build(*mesh, frame, camera, bandHeight);
   stats.FrontBoundaryFaces = work.Bins.FrontFaces;
   work.Screens.resize(numThreads);
+  work.Rays.resize(numThreads);
   work.Counters.assign(numThreads, WalkCounters());
   if (options.CountTouchedCells)
   {
@@ -294,8 +296,8 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
     1e-9 * (std::fabs(frame.DepthRange[0]) + std::fabs(frame.DepthRange[1])) };
 
   std::atomic<bool> abort(false);
-  FrameContext fc{ ctx, *this->Pool, work.Bins, work.Screens, work.Counters, rayGenSeconds,
-    walkSeconds, options.Progress, abort };
+  FrameContext fc{ ctx, *this->Pool, work.Bins, work.Screens, work.Rays, options.ScanlineScreen,
+    work.Counters, rayGenSeconds, walkSeconds, options.Progress, abort };
   fc.Cache = work.AlgorithmCache;
   switch (method)
   {
@@ -312,8 +314,8 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
     default:
       if (inside)
       {
-        ForEachBand(fc, [&](const BandScreen& screen, WalkCounters& counters, int) {
-          RenderBandKoyamadaInside(fc.Band, screen, insideStart, counters);
+        ForEachBand(fc, [&](BandRays& rays, WalkCounters& counters, int) {
+          RenderBandKoyamadaInside(fc.Band, rays, insideStart, counters);
         });
       }
       else
@@ -334,7 +336,7 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
     // Times are per-thread CPU sums divided by the threads: the wall-clock share of each phase.
     stats.TimeRayGeneration += rayGenSeconds[t] / numThreads;
     stats.TimeWalk += walkSeconds[t] / numThreads;
-    stats.ScreenBytes += work.Screens[t].Bytes();
+    stats.ScreenBytes += work.Screens[t].Bytes() + work.Rays[t].Bytes();
   }
   stats.ScreenBytes += work.Bins.Bytes();
   stats.Pixels = total.Pixels;
@@ -496,7 +498,7 @@ HybridCost CalibrateHybridCost(Renderer& renderer, const Camera& camera,
 }
 
 void ForEachBand(
-  FrameContext& fc, const std::function<void(const BandScreen&, WalkCounters&, int)>& walk)
+  FrameContext& fc, const std::function<void(BandRays&, WalkCounters&, int)>& walk)
 {
   const BandContext& ctx = fc.Band;
   std::atomic<int64_t> bandsDone(0);
@@ -506,14 +508,14 @@ void ForEachBand(
     {
       return;
     }
-    BandScreen& screen = fc.Screens[thread];
+    BandRays& rays = fc.Rays[thread];
     const auto a = Clock::now();
-    screen.Build(ctx.M, ctx.F, ctx.C, fc.Bins, static_cast<int>(band));
+    rays.Begin(ctx.M, ctx.F, ctx.C, fc.Bins, static_cast<int>(band), fc.ScanlineScreen);
     const auto b = Clock::now();
-    walk(screen, fc.Counters[thread], thread);
+    walk(rays, fc.Counters[thread], thread);
     const auto c = Clock::now();
-    fc.RayGenSeconds[thread] += Seconds(a, b);
-    fc.WalkSeconds[thread] += Seconds(b, c);
+    fc.RayGenSeconds[thread] += Seconds(a, b) + rays.RowBuildSeconds;
+    fc.WalkSeconds[thread] += Seconds(b, c) - rays.RowBuildSeconds;
     const int64_t done = bandsDone.fetch_add(1, std::memory_order_relaxed) + 1;
     if (thread == 0 && fc.Progress && fc.Progress(double(done) / numBands))
     {
@@ -524,8 +526,8 @@ void ForEachBand(
 
 void RenderFrameKoyamada(FrameContext& fc)
 {
-  ForEachBand(fc, [&](const BandScreen& screen, WalkCounters& counters, int) {
-    RenderBandKoyamada(fc.Band, screen, counters);
+  ForEachBand(fc, [&](BandRays& rays, WalkCounters& counters, int) {
+    RenderBandKoyamada(fc.Band, rays, counters);
   });
 }
 

@@ -71,6 +71,9 @@ struct RenderOptions
   bool CountTouchedCells = false;        ///< distinct cells touched (costs a byte per cell)
   bool Dissect = false;                  ///< split the walk time into T_I and T_S (slower)
   int BandHeight = 8;                    ///< rows per work item
+  /// Ray casters: build the Screen one scanline at a time from an active list of front boundary
+  /// faces (thesis 3.6.1) instead of a band at a time; same image, a one-row Screen.
+  bool ScanlineScreen = false;
   HybridCost Cost;                       ///< H-SBRC's schema choice
   /// Called on the calling thread with the fraction done; return true to abort the frame.
   std::function<bool(double)> Progress;

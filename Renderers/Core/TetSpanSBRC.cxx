@@ -343,10 +343,10 @@ void CellFootprint(
 class SBRCBand
 {
 public:
-  SBRCBand(const BandContext& ctx, const BandScreen& screen, SBRCThreadState& state,
+  SBRCBand(const BandContext& ctx, BandRays& rays, SBRCThreadState& state,
     SBRCVariant variant, const HybridCost& cost, WalkCounters& cnt)
     : Ctx(ctx)
-    , Screen(screen)
+    , Rays(rays)
     , State(state)
     , Variant(variant)
     , Cost(cost)
@@ -358,14 +358,15 @@ public:
 
   void Run()
   {
-    this->State.StartBand(this->Ctx.M.NumTets, this->Screen.Y1 - this->Screen.Y0);
+    this->State.StartBand(this->Ctx.M.NumTets, this->Rays.Y1 - this->Rays.Y0);
     // Scanline order: top row first.
-    for (int j = this->Screen.Y1 - 1; j >= this->Screen.Y0; --j)
+    for (int j = this->Rays.Y1 - 1; j >= this->Rays.Y0; --j)
     {
       this->Row = j;
       this->RowPy = PixelCenterFixed(j);
+      this->RowScreen = &this->Rays.Row(j);
       this->State.MainUsed = 0;
-      for (int i = 0; i < this->Screen.Width; ++i)
+      for (int i = 0; i < this->Rays.Width; ++i)
       {
         this->RenderPixel(i, j);
       }
@@ -428,7 +429,7 @@ private:
       }
       return end;
     };
-    WalkPixel(this->Ctx, this->Screen, i, j, nullptr, cnt, step);
+    WalkPixel(this->Ctx, *this->RowScreen, i, j, nullptr, cnt, step);
   }
 
   /// The cell's schema: UseKoyamada, or the index of its ActiveCell (activating it first).
@@ -488,7 +489,7 @@ private:
       }
     }
     // Freed after the row of the projection's bottom (or the band's last row).
-    a.BottomRow = std::max(LowestRow(minY), this->Screen.Y0);
+    a.BottomRow = std::max(LowestRow(minY), this->Rays.Y0);
     int32_t slot;
     if (!st.FreeCells.empty())
     {
@@ -501,7 +502,7 @@ private:
       slot = static_cast<int32_t>(st.Cells.size());
       st.Cells.push_back(a);
     }
-    st.YBucket[std::min(a.BottomRow, this->Screen.Y1 - 1) - this->Screen.Y0].push_back(slot);
+    st.YBucket[std::min(a.BottomRow, this->Rays.Y1 - 1) - this->Rays.Y0].push_back(slot);
     ++st.LiveCells;
     ++this->Cnt.CellsActivated;
     this->Cnt.PeakActiveCells = std::max(this->Cnt.PeakActiveCells, st.LiveCells);
@@ -574,7 +575,7 @@ private:
         continue;
       }
       Interval in{ std::max<int32_t>(0, std::min(cols[0], cols[1])),
-        std::min<int32_t>(this->Screen.Width, std::max(cols[0], cols[1])), f };
+        std::min<int32_t>(this->Rays.Width, std::max(cols[0], cols[1])), f };
       if (in.Lo < in.Hi)
       {
         iv[n++] = in;
@@ -658,7 +659,7 @@ private:
     SBRCThreadState& st = this->State;
     st.Edges.EndRow(j);
     // Y-bucket: cells whose projection ends on this row are freed.
-    auto& bucket = st.YBucket[j - this->Screen.Y0];
+    auto& bucket = st.YBucket[j - this->Rays.Y0];
     for (const int32_t slot : bucket)
     {
       st.FreeCells.push_back(slot);
@@ -670,7 +671,8 @@ private:
   }
 
   const BandContext& Ctx;
-  const BandScreen& Screen;
+  BandRays& Rays;
+  const BandScreen* RowScreen = nullptr; ///< the current row's ray segments
   SBRCThreadState& State;
   SBRCVariant Variant;
   const HybridCost& Cost;
@@ -691,8 +693,8 @@ void RenderFrameSBRC(FrameContext& fc, SBRCVariant variant, const HybridCost& co
   }
   SBRCCache& cache = *static_cast<SBRCCache*>(slot.get());
   cache.Threads.resize(fc.Pool.GetNumberOfThreads());
-  ForEachBand(fc, [&](const BandScreen& screen, WalkCounters& counters, int thread) {
-    SBRCBand band(fc.Band, screen, cache.Threads[thread], variant, cost, counters);
+  ForEachBand(fc, [&](BandRays& rays, WalkCounters& counters, int thread) {
+    SBRCBand band(fc.Band, rays, cache.Threads[thread], variant, cost, counters);
     band.Run();
   });
 }

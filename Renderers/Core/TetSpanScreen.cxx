@@ -5,6 +5,7 @@
 #include "TetSpanTopology.h"
 
 #include <algorithm>
+#include <chrono>
 
 namespace tetspan
 {
@@ -18,6 +19,18 @@ inline void FaceVertices(const Mesh& mesh, int32_t face, int32_t out[3])
   out[0] = tv[fv[0]];
   out[1] = tv[fv[1]];
   out[2] = tv[fv[2]];
+}
+
+/// The rows [j0, j1] whose pixel centres a projected triangle's y-extent covers (clipped to the
+/// image; empty when j0 > j1).
+inline void TriangleRows(const ProjectedVertex* pv, const int32_t v[3], int height, int64_t& j0,
+  int64_t& j1)
+{
+  const int64_t S = Frame::SubPixel;
+  const int64_t lo = std::min({ pv[v[0]].FY, pv[v[1]].FY, pv[v[2]].FY }) - S / 2;
+  const int64_t hi = std::max({ pv[v[0]].FY, pv[v[1]].FY, pv[v[2]].FY }) - S / 2;
+  j0 = lo >= 0 ? (lo + S - 1) / S : 0;
+  j1 = std::min<int64_t>(hi >= 0 ? hi / S : -1, height - 1);
 }
 }
 
@@ -48,11 +61,8 @@ void FaceBins::Build(const Mesh& mesh, const Frame& frame, const Camera& camera,
     {
       continue;
     }
-    const int64_t lo = std::min({ uy, vy, wy }) - S / 2;
-    const int64_t hi = std::max({ uy, vy, wy }) - S / 2;
-    int64_t j0 = lo >= 0 ? (lo + S - 1) / S : 0;
-    int64_t j1 = hi >= 0 ? hi / S : -1;
-    j1 = std::min<int64_t>(j1, camera.Height - 1);
+    int64_t j0, j1;
+    TriangleRows(pv, v, camera.Height, j0, j1);
     const int64_t xmin = std::min({ ux, vx, wx }), xmax = std::max({ ux, vx, wx });
     if (j0 > j1 || xmax < S / 2 || xmin > camera.Width * S)
     {
@@ -87,15 +97,25 @@ void FaceBins::Build(const Mesh& mesh, const Frame& frame, const Camera& camera,
 void BandScreen::Build(
   const Mesh& mesh, const Frame& frame, const Camera& camera, const FaceBins& bins, int band)
 {
+  const int y0 = band * bins.BandHeight;
+  const int32_t first = bins.BandStart[band];
+  this->Build(mesh, frame, camera, bins.BandFaces.data() + first,
+    static_cast<size_t>(bins.BandStart[band + 1] - first), y0,
+    std::min(camera.Height, y0 + bins.BandHeight));
+}
+
+void BandScreen::Build(const Mesh& mesh, const Frame& frame, const Camera& camera,
+  const int32_t* faces, size_t numFaces, int y0, int y1)
+{
   this->Width = camera.Width;
-  this->Y0 = band * bins.BandHeight;
-  this->Y1 = std::min(camera.Height, this->Y0 + bins.BandHeight);
+  this->Y0 = y0;
+  this->Y1 = y1;
   const int numPixels = this->Width * (this->Y1 - this->Y0);
   this->Unsorted.clear();
   const ProjectedVertex* pv = frame.Vertices.data();
-  for (int32_t k = bins.BandStart[band]; k < bins.BandStart[band + 1]; ++k)
+  for (size_t k = 0; k < numFaces; ++k)
   {
-    const int32_t face = bins.BandFaces[k];
+    const int32_t face = faces[k];
     int32_t v[3];
     FaceVertices(mesh, face, v);
     ScanConvertFrontTriangle(pv, v[0], v[1], v[2], this->Width, this->Y0, this->Y1,
@@ -142,6 +162,83 @@ void BandScreen::Build(
         });
     }
   }
+}
+
+void BandRays::Begin(const Mesh& mesh, const Frame& frame, const Camera& camera,
+  const FaceBins& bins, int band, bool perScanline)
+{
+  this->Width = camera.Width;
+  this->Y0 = band * bins.BandHeight;
+  this->Y1 = std::min(camera.Height, this->Y0 + bins.BandHeight);
+  this->PerScanline = perScanline;
+  this->RowBuildSeconds = 0.0;
+  if (!perScanline)
+  {
+    this->Screen.Build(mesh, frame, camera, bins, band);
+    return;
+  }
+  this->M = &mesh;
+  this->F = &frame;
+  this->C = &camera;
+  // The y-bucket: the band's faces by the top row they cover.
+  this->Pending.clear();
+  this->Active.clear();
+  this->NextPending = 0;
+  const ProjectedVertex* pv = frame.Vertices.data();
+  for (int32_t k = bins.BandStart[band]; k < bins.BandStart[band + 1]; ++k)
+  {
+    const int32_t face = bins.BandFaces[k];
+    int32_t v[3];
+    FaceVertices(mesh, face, v);
+    int64_t j0, j1;
+    TriangleRows(pv, v, camera.Height, j0, j1);
+    const int32_t top = static_cast<int32_t>(std::min<int64_t>(j1, this->Y1 - 1));
+    const int32_t bottom = static_cast<int32_t>(std::max<int64_t>(j0, this->Y0));
+    if (bottom <= top)
+    {
+      this->Pending.push_back({ top, bottom, face });
+    }
+  }
+  std::stable_sort(this->Pending.begin(), this->Pending.end(),
+    [](const PendingFace& a, const PendingFace& b) { return a.Top > b.Top; });
+}
+
+const BandScreen& BandRays::Row(int j)
+{
+  if (!this->PerScanline)
+  {
+    return this->Screen;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  // Faces whose top row is reached join the active list; faces whose bottom row is passed leave.
+  while (this->NextPending < this->Pending.size() && this->Pending[this->NextPending].Top >= j)
+  {
+    this->Active.push_back(this->Pending[this->NextPending++]);
+  }
+  this->RowFaces.clear();
+  size_t kept = 0;
+  for (const PendingFace& f : this->Active)
+  {
+    if (f.Bottom <= j)
+    {
+      this->RowFaces.push_back(f.Face);
+      this->Active[kept++] = f;
+    }
+  }
+  this->Active.resize(kept);
+  this->Screen.Build(*this->M, *this->F, *this->C, this->RowFaces.data(), this->RowFaces.size(),
+    j, j + 1);
+  this->RowBuildSeconds +=
+    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return this->Screen;
+}
+
+int64_t BandRays::Bytes() const
+{
+  return this->Screen.Bytes() +
+    static_cast<int64_t>((this->Pending.capacity() + this->Active.capacity()) *
+        sizeof(PendingFace) +
+      this->RowFaces.capacity() * sizeof(int32_t));
 }
 
 } // namespace tetspan

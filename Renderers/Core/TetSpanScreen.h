@@ -52,6 +52,9 @@ public:
   /// Scan-converts the band's faces.
   void Build(
     const Mesh& mesh, const Frame& frame, const Camera& camera, const FaceBins& bins, int band);
+  /// Scan-converts the given front boundary faces over rows [y0, y1).
+  void Build(const Mesh& mesh, const Frame& frame, const Camera& camera, const int32_t* faces,
+    size_t numFaces, int y0, int y1);
 
   int Y0 = 0, Y1 = 0, Width = 0;
   /// Fragments of pixel p (inside the band): Sorted[Start[p] .. Start[p+1]).
@@ -66,6 +69,44 @@ public:
 private:
   std::vector<Fragment> Unsorted;
   std::vector<int32_t> Cursor;
+};
+
+/**
+ * The ray segments of one band, handed to its walker row by row from the top: either the band's
+ * whole Screen built at once (thesis 3.1.4), or, per scanline, one row at a time from an active
+ * list of the band's front boundary faces (the y-bucketed faces of thesis 3.6.1, after
+ * Challinger): then the Screen never holds more than one row, whatever the band height, at the
+ * price of one triangle setup per face and row. Both give the same lists.
+ */
+class BandRays
+{
+public:
+  void Begin(const Mesh& mesh, const Frame& frame, const Camera& camera, const FaceBins& bins,
+    int band, bool perScanline);
+  /// Row j's lists (a Screen whose rows include j). Per scanline, rows must come top-down.
+  const BandScreen& Row(int j);
+
+  int Y0 = 0, Y1 = 0, Width = 0;
+  /// Seconds spent building row Screens in Row() since Begin (ray generation, T_R).
+  double RowBuildSeconds = 0.0;
+  int64_t Bytes() const;
+  /// The Screen of the whole band (after Begin without perScanline), for Melting Cells.
+  const BandScreen& Whole() const { return this->Screen; }
+
+private:
+  struct PendingFace
+  {
+    int32_t Top, Bottom, Face;
+  };
+  BandScreen Screen;
+  bool PerScanline = false;
+  const Mesh* M = nullptr;
+  const Frame* F = nullptr;
+  const Camera* C = nullptr;
+  std::vector<PendingFace> Pending; // by top row, highest first
+  size_t NextPending = 0;
+  std::vector<PendingFace> Active;
+  std::vector<int32_t> RowFaces;
 };
 
 /// Calls emit(i, j) for every pixel centre inside the front-facing (counter-clockwise) triangle

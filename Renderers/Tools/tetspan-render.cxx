@@ -116,6 +116,9 @@ void Usage(FILE* f)
     "  --ert A               early ray termination opacity (default 0.99; >= 1 disables;\n"
     "                        TetSpan only: VTK's ray caster stops at 0.99 itself)\n"
     "  --threads N           worker threads, 0 = all (default 0)\n"
+    "  --scanline-screen     build the Screen of ray segments one scanline at a time from an\n"
+    "                        active list of front boundary faces (thesis 3.6.1): same image,\n"
+    "                        a one-row Screen (TetSpan's ray casters)\n"
     "  --size WxH            image size (default 600x600)\n"
     "  --view T,P,O          thesis view model, degrees: rotate the volume about x by T, then y\n"
     "                        by P, then z by O, view along -z (tetspan::Camera::Orbit, bounding\n"
@@ -184,6 +187,7 @@ struct Options
   double OpacityScale = 1.0;
   double Ert = 0.99;
   int Threads = 0;
+  bool ScanlineScreen = false;
   int Repeat = 1;
   bool VTKPixelConvention = false;
   std::string CostFile;      // H-SBRC cost model to use (--cost)
@@ -399,6 +403,10 @@ int ParseArguments(int argc, char* argv[], Options& o)
       {
         return bad("--ert must be a number > 0");
       }
+    }
+    else if (arg == "--scanline-screen")
+    {
+      o.ScanlineScreen = true;
     }
     else if (arg == "--threads")
     {
@@ -1087,6 +1095,7 @@ bool RenderWithCore(const Options& o, std::shared_ptr<tetspan::Mesh> mesh,
   options.SampleDistance = o.SampleDistance;
   options.EarlyRayTermination = o.Ert;
   options.NumberOfThreads = o.Threads;
+  options.ScanlineScreen = o.ScanlineScreen;
   if (!o.CostFile.empty() && !options.Cost.Load(o.CostFile))
   {
     *error = "cannot read the H-SBRC cost model " + o.CostFile;
@@ -1397,6 +1406,7 @@ bool WriteStats(const std::string& path, const Options& o, const ScalarField& sc
   j << "  \"ert\": " << JsonNumber(o.Ert) << ",\n";
   j << "  \"opacity_scale\": " << JsonNumber(o.OpacityScale) << ",\n";
   j << "  \"threads_requested\": " << o.Threads << ",\n";
+  j << "  \"scanline_screen\": " << (o.ScanlineScreen ? "true" : "false") << ",\n";
   j << "  \"vtk_pixel_convention\": " << (o.VTKPixelConvention ? "true" : "false") << ",\n";
   j << "  \"input\": {";
   if (!o.Input.empty())

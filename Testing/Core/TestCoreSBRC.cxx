@@ -2,7 +2,8 @@
 // SBRC and H-SBRC (EA, BBA) give Koyamada's image (max abs difference <= 1e-6 per float channel)
 // for every sampling mode, on convex and non-convex meshes, random parallel and perspective
 // views, with early termination on and off and 1 or 3 threads; and the statistics show the
-// spans at work (cells activated, spans created, H-SBRC's split between the schemas).
+// spans at work (cells activated, spans created, H-SBRC's split between the schemas). The
+// per-scanline Screen (thesis 3.6.1) gives bit-identical images with a smaller Screen.
 #include "TetSpanCoreMeshes.h"
 #include "TetSpanCoreTest.h"
 #include "TetSpanRenderer.h"
@@ -46,6 +47,7 @@ int main()
   const Algorithm variants[3] = { Algorithm::SBRC, Algorithm::HSBRC_EA, Algorithm::HSBRC_BBA };
   double worst = 0.0;
   int64_t activated = 0, spans = 0, koyamadaCells = 0, spanCells = 0;
+  int64_t scanlineBytes = 0, bandBytes = 0;
   for (int m = 0; m < 2; ++m)
   {
     auto mesh = BuildMesh(meshes[m]);
@@ -55,10 +57,12 @@ int main()
       const double* p = &meshes[m].Points[3 * i];
       s[i] = std::sin(2.0 * p[0]) * p[1] + 0.5 * p[2];
     }
-    Renderer renderer;
+    Renderer renderer, lineRenderer; // the second one only ever builds scanline Screens
     renderer.SetMesh(mesh);
+    lineRenderer.SetMesh(mesh);
     std::string error;
     TS_CHECK(renderer.SetScalars(s.data(), mesh->NumPoints, false, &error));
+    TS_CHECK(lineRenderer.SetScalars(s.data(), mesh->NumPoints, false, &error));
     for (int view = 0; view < 6; ++view)
     {
       const double th = angle(rng), ph = angle(rng), om = angle(rng);
@@ -99,8 +103,22 @@ int main()
           spans += st.SpansCreated;
           koyamadaCells += st.KoyamadaCells;
           spanCells += st.SpanCells;
+          // The per-scanline Screen (thesis 3.6.1) hands the walks the same segments.
+          opt.ScanlineScreen = true;
+          Image line;
+          RenderStatistics ls;
+          TS_CHECK(lineRenderer.Render(cam, tf, opt, line, ls, &error));
+          TS_CHECK(MaxDiff(img, line) == 0.0);
+          TS_CHECK(ls.Intersections == st.Intersections);
+          scanlineBytes = std::max(scanlineBytes, ls.ScreenBytes);
+          bandBytes = std::max(bandBytes, st.ScreenBytes);
+          opt.ScanlineScreen = false;
         }
         opt.Method = Algorithm::Koyamada;
+        opt.ScanlineScreen = true;
+        TS_CHECK(lineRenderer.Render(cam, tf, opt, img, st, &error));
+        TS_CHECK(MaxDiff(ref, img) == 0.0);
+        opt.ScanlineScreen = false;
       }
     }
   }
@@ -110,5 +128,8 @@ int main()
     static_cast<long long>(koyamadaCells), static_cast<long long>(spanCells));
   TS_CHECK(activated > 0 && spans > activated);
   TS_CHECK(koyamadaCells > 0 && spanCells > 0);
+  std::printf("peak Screen bytes: %lld per band, %lld per scanline\n",
+    static_cast<long long>(bandBytes), static_cast<long long>(scanlineBytes));
+  TS_CHECK(scanlineBytes < bandBytes);
   return TS_TEST_RESULT();
 }
