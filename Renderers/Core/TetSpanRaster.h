@@ -9,8 +9,9 @@
  *   E(p) = (xb - xa) (py - ya) - (yb - ya) (px - xa),
  * positive when p is left of a->b. It is evaluated exactly in integers, so both faces sharing an
  * edge see the same value up to the sign. A zero is resolved as if p were moved by
- * (eps, eps^2): sign(ya - yb) if the edge is not horizontal, otherwise sign(xb - xa). A pixel is inside a counter-clockwise (front-facing) triangle when all
- * three directed signs are +1, inside a clockwise (back-facing) one when all are -1.
+ * (eps, eps^2): sign(ya - yb) if the edge is not horizontal, otherwise sign(xb - xa). A pixel is
+ * inside a counter-clockwise (front-facing) triangle when all three directed signs are +1, inside
+ * a clockwise (back-facing) one when all are -1.
  */
 #ifndef TetSpanRaster_h
 #define TetSpanRaster_h

@@ -19,9 +19,9 @@ namespace tetspan
 {
 
 /**
- * Exit face of a ray that entered tet `cell` through face `fin` at the pixel centre (px, py): the one
- * other face that is back-facing and contains the pixel. Only the three edges from the apex (the
- * vertex opposite fin) to the entry face's vertices are tested, with the exact signs of
+ * Exit face of a ray that entered tet `cell` through face `fin` at the pixel centre (px, py): the
+ * one other face that is back-facing and contains the pixel. Only the three edges from the apex
+ * (the vertex opposite fin) to the entry face's vertices are tested, with the exact signs of
  * TetSpanRaster.h; the entry face's own edges are known to have the front sign. With
  * (a, b, c) = vertices fin+1, fin+2, fin+3 (mod 4), E_x = E(apex -> x) at the pixel and
  * t_x = s * sign(E_x), s = +1 for even fin (the cyclic order is the outward order) and -1 for odd

@@ -30,7 +30,8 @@ void TestExp()
   // Dense around the series limits, logarithmic down to denormals, up to full opacity.
   for (int k = 0; k <= 200000; ++k)
   {
-    const double x = k < 100000 ? 0.6 * k / 100000.0 : std::pow(10.0, -300.0 + (k - 100000) * 3.02e-3);
+    const double x =
+      k < 100000 ? 0.6 * k / 100000.0 : std::pow(10.0, -300.0 + (k - 100000) * 3.02e-3);
     worstOneMinus = std::max(worstOneMinus, RelativeError(OneMinusExpNeg(x), -std::expm1(-x)));
     worstExp = std::max(worstExp, RelativeError(ExpNeg(x), std::exp(-x)));
   }
