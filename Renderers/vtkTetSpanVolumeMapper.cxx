@@ -216,6 +216,7 @@ void vtkTetSpanVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
   options.SampleDistance = sampleDistance > 0.0 ? sampleDistance : 1.0;
   options.EarlyRayTermination = this->EarlyRayTerminationOpacity;
+  options.MeltingCellsSortedExternalCells = this->MeltingCellsSortedExternalCells != 0;
   options.NumberOfThreads = threads;
   {
     const char* env = std::getenv("TETSPAN_HYBRID_COST");
@@ -402,6 +403,8 @@ void vtkTetSpanVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "SamplingMode: " << this->GetSamplingModeAsString() << "\n";
   os << indent << "SampleDistance: " << this->SampleDistance << "\n";
   os << indent << "EarlyRayTerminationOpacity: " << this->EarlyRayTerminationOpacity << "\n";
+  os << indent << "MeltingCellsSortedExternalCells: " << this->MeltingCellsSortedExternalCells
+     << "\n";
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
   os << indent << "ImageSampleDistance: " << this->ImageSampleDistance << "\n";
   os << indent << "IntermixIntersectingGeometry: " << this->IntermixIntersectingGeometry << "\n";

@@ -110,6 +110,16 @@ public:
   ///@}
 
   ///@{
+  /// Melting Cells only: use the memory variant of thesis 3.6.2 (default off). It keeps one
+  /// (depth, scalar, colour) entry per pixel instead of per-pixel ray-segment lists and feeds the
+  /// front external cells in per-pixel depth order; the image is the same, and meshes whose
+  /// re-entries it cannot order (visibility cycles among boundary cells) fall back to the lists.
+  vtkSetMacro(MeltingCellsSortedExternalCells, vtkTypeBool);
+  vtkGetMacro(MeltingCellsSortedExternalCells, vtkTypeBool);
+  vtkBooleanMacro(MeltingCellsSortedExternalCells, vtkTypeBool);
+  ///@}
+
+  ///@{
   /// H-SBRC cost model file (see class documentation); empty (default): TETSPAN_HYBRID_COST or
   /// the built-in coefficients.
   vtkSetStringMacro(HybridCostFile);
@@ -175,6 +185,7 @@ protected:
   int SamplingMode = EXACT;
   double SampleDistance = 0.0;
   double EarlyRayTerminationOpacity = 0.99;
+  vtkTypeBool MeltingCellsSortedExternalCells = 0;
   int NumberOfThreads = 0;
   float ImageSampleDistance = 1.0f;
   vtkTypeBool IntermixIntersectingGeometry = 1;

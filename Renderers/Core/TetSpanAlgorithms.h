@@ -44,6 +44,8 @@ struct WalkCounters
   uint64_t TicksActivation = 0, TicksSpanCreation = 0, TicksSpanLookup = 0;
   // Melting Cells (thesis 3.5).
   int64_t CellsInCycles = 0, SkippedOpaqueSamples = 0, PeakQueue = 0;
+  int64_t SecPasses = 0, SecRecomputes = 0, SecFallbacks = 0;
+  int64_t MeltingScreenBytes = 0, MeltingBytes = 0; // maxima, not sums
   uint64_t TicksPreprocessing = 0;
 
   void Add(const WalkCounters& o)
@@ -64,6 +66,11 @@ struct WalkCounters
     CellsInCycles += o.CellsInCycles;
     SkippedOpaqueSamples += o.SkippedOpaqueSamples;
     PeakQueue = std::max(PeakQueue, o.PeakQueue);
+    SecPasses += o.SecPasses;
+    SecRecomputes += o.SecRecomputes;
+    SecFallbacks += o.SecFallbacks;
+    MeltingScreenBytes = std::max(MeltingScreenBytes, o.MeltingScreenBytes);
+    MeltingBytes = std::max(MeltingBytes, o.MeltingBytes);
     TicksPreprocessing += o.TicksPreprocessing;
     Pixels += o.Pixels;
     RaySegments += o.RaySegments;
@@ -109,6 +116,8 @@ struct FrameContext
   std::atomic<bool>& Abort;
   /// Per-algorithm caches that live as long as the renderer (Renderer::Scratch), or null.
   std::shared_ptr<void>* Cache = nullptr;
+  /// Melting Cells: RenderOptions::MeltingCellsSortedExternalCells.
+  bool MeltingCellsSortedExternalCells = false;
 };
 
 /// Builds each band's Screen and calls walk(screen, counters, thread) on it, bands in parallel,

@@ -16,6 +16,10 @@
 // only advances the pixels that are in it, and the Koyamada walk of the fallback advances pixels
 // exactly like Koyamada does, so whatever order the cells come in, every pixel's integration is
 // Koyamada's; any pixel left active when all cells are done is walked to its end.
+//
+// The memory variant of thesis 3.6.2 (RenderOptions::MeltingCellsSortedExternalCells) keeps that
+// invariant with one entry per pixel and no ray lists; see Admit for the order it needs and how a
+// mesh that defeats it is detected.
 #include "TetSpanMeltingCells.h"
 
 #include "TetSpanAlgorithms.h"
@@ -87,8 +91,14 @@ struct alignas(64) PixelState
   int32_t Code;          // 4 * cell + entry face, or PixelDone / PixelOpaque
   int32_t Frag;          // index (into Frags) of the current segment's fragment
 };
-constexpr int32_t PixelDone = -1;
-constexpr int32_t PixelOpaque = -2;
+constexpr int32_t PixelDone = -1;    // between segments (3.6.2: Z is the last exit depth)
+constexpr int32_t PixelOpaque = -2;  // early ray termination: later cells skip it
+constexpr int32_t PixelStopped = -3; // opaque geometry or a failed walk: nothing more to add
+constexpr int32_t PixelEmpty = -4;   // 3.6.2 only: no segment has entered yet
+inline bool Finished(int32_t code)
+{
+  return code == PixelOpaque || code == PixelStopped;
+}
 
 /// Tiles [T0, T1] whose rows meet the cell's pixel bounding box; its entries start at Base.
 struct CellTiles
@@ -153,6 +163,9 @@ struct ViewCache
   /// Per cell: zero volume (relative to the mesh size, as OrientTetsPositive counts it). Its
   /// faces' orientations say nothing reliable, so each pixel is checked with the exit test.
   std::vector<uint8_t> Degenerate;
+  /// Per cell: bit f = face f is a front boundary face the Screen would scan (3.6.2's front
+  /// external cells are the cells with a bit set).
+  std::vector<uint8_t> FrontBoundary;
 };
 
 struct ImageCache
@@ -168,6 +181,19 @@ struct ImageCache
   std::vector<int32_t> TileStart; // NumTiles + 1
   std::vector<int32_t> TileCells; // cells of each tile, in cell order
   std::vector<int32_t> InitDeg;   // per entry: internal + external in-degree in that tile
+  bool Sec = false;       // built for the 3.6.2 variant: no Screen, internal in-degrees only
+  bool SecFailed = false; // 3.6.2 was asked for but fell back to the ray lists for this image
+  int64_t Bytes() const
+  {
+    return static_cast<int64_t>(this->Tiles.capacity() * sizeof(CellTiles) +
+      (this->TileStart.capacity() + this->TileCells.capacity() + this->InitDeg.capacity()) *
+        sizeof(int32_t));
+  }
+  int64_t ScreenBytes() const
+  {
+    return static_cast<int64_t>(
+      this->FragStart.capacity() * sizeof(int32_t) + this->Frags.capacity() * sizeof(Frag));
+  }
 };
 
 struct ThreadScratch
@@ -175,10 +201,16 @@ struct ThreadScratch
   std::vector<PixelState> Pixels;
   std::vector<int32_t> Queue;
   std::vector<int32_t> CycleCells;
+  std::vector<int32_t> Sec; // 3.6.2: the tile's SortedExternalCells still waiting
   // Strongly connected components.
   std::vector<int32_t> NodeCell, EdgeSrc, EdgeDst, AdjStart, Adj, Index, Low, Comp, Stack,
     CallNode, CallEdge, ForceOrder;
   std::vector<uint8_t> OnStack;
+  int64_t Bytes() const
+  {
+    return static_cast<int64_t>(this->Pixels.capacity() * sizeof(PixelState) +
+      (this->Queue.capacity() + this->Sec.capacity()) * sizeof(int32_t));
+  }
 };
 
 struct MeltingCellsCache
@@ -200,7 +232,7 @@ class TileMelter
 public:
   TileMelter(const BandContext& ctx, const ViewCache& view, const ImageCache& image,
     MeltingCellsCache& cache, ThreadScratch& ts, WalkCounters& cnt, int tile, bool lifo,
-    FrameContext& fc, int thread, int64_t tilesDone)
+    FrameContext& fc, int thread, int64_t tilesDone, bool sec)
     : Ctx(ctx)
     , Cells(ctx.M.Cells.data())
     , PV(ctx.F.Vertices.data())
@@ -217,13 +249,16 @@ public:
     , FC(fc)
     , Thread(thread)
     , TilesDone(tilesDone)
+    , Sec(sec)
+    , FrontBoundary(view.FrontBoundary.data())
   {
     this->W = image.Width;
     this->Y0 = tile * image.TileRows;
     this->Y1 = std::min(image.Height, this->Y0 + image.TileRows);
   }
 
-  void Run();
+  /// Returns false if the 3.6.2 variant gave up on this tile (nothing was stored).
+  bool Run();
 
 private:
   int32_t Entry(int32_t cell) const
@@ -251,11 +286,22 @@ private:
     const int32_t e = this->Entry(cell);
     if (e >= 0 && this->State[e] == Waiting && --this->Deg[e] <= 0)
     {
-      this->Push(cell, e);
+      if (this->Sec && this->FrontBoundary[cell])
+      {
+        this->Admit(cell, e); // else it waits for a pass over the SortedExternalCells
+      }
+      else
+      {
+        this->Push(cell, e);
+      }
     }
   }
   void ReleaseFrom(size_t p, int32_t k)
   {
+    if (this->Sec)
+    {
+      return; // no external dependencies
+    }
     const int32_t end = this->Img.FragStart[p + 1];
     for (; k < end; ++k)
     {
@@ -283,6 +329,13 @@ private:
   /// overlap and depth-limit rules), releasing the cells of the fragments passed.
   void Advance(PixelState& P, int i, int j, double lastExit)
   {
+    if (this->Sec)
+    {
+      // The next segment, if any, starts when its front external cell is admitted.
+      P.Code = PixelDone;
+      P.Z = lastExit;
+      return;
+    }
     const size_t p = this->ImagePixel(i, j);
     const int32_t end = this->Img.FragStart[p + 1];
     const double maxDepth = this->MaxDepthAt(p);
@@ -299,7 +352,7 @@ private:
       {
         ++this->Cnt.DepthClipped;
         this->ReleaseFrom(p, k + 1);
-        P.Code = PixelDone;
+        P.Code = PixelStopped;
         return;
       }
       this->StartSegment(P, i, j, k);
@@ -314,6 +367,26 @@ private:
   void Process(int32_t cell, int32_t e);
   void Force(int32_t cell, int32_t e);
   void ComputeComponents();
+  bool Admit(int32_t cell, int32_t e);
+  void RecomputeNextEntries();
+  bool SecPass(bool& blocked);
+  bool IsSecCell(int32_t cell) const { return this->Sec && this->FrontBoundary[cell] != 0; }
+  template <typename Emit>
+  void ForEachFrontBoundaryPixel(int32_t cell, Emit emit)
+  {
+    const int32_t* tv = this->Cells[cell].Vertex;
+    for (int f = 0; f < 4; ++f)
+    {
+      if (this->FrontBoundary[cell] & (1u << f))
+      {
+        const int* fv = TetFaceVertices[f];
+        // The Screen's vertex order: the same pixels, depths and scalars as its fragments.
+        const int32_t a = tv[fv[0]], b = tv[fv[1]], c = tv[fv[2]];
+        ScanConvertFrontTriangle(this->PV, a, b, c, this->W, this->Y0, this->Y1,
+          [&](int i, int j) { emit(i, j, 4 * cell + f, a, b, c); });
+      }
+    }
+  }
   template <typename Emit>
   void ForEachBackFacePixel(int32_t cell, int face, Emit emit)
   {
@@ -340,6 +413,9 @@ private:
   FrameContext& FC;
   int Thread;
   int64_t TilesDone;
+  bool Sec;
+  const uint8_t* FrontBoundary;
+  bool StalePixels = false; // 3.6.2: some pixel's next entry must be recomputed
   int W = 0, Y0 = 0, Y1 = 0;
   int64_t Head = 0, Tail = 0;
   int64_t ProcessedCells = 0, TileCount = 0;
@@ -371,7 +447,7 @@ void TileMelter::Step(PixelState& P, int i, int j, int32_t cell, int face)
     // Early ray termination or opaque geometry: the pixel stops, later cells skip it, and the
     // cells of its later segments are released.
     this->ReleaseFrom(this->ImagePixel(i, j), P.Frag + 1);
-    P.Code = end == StepEnd::Terminated ? PixelOpaque : PixelDone;
+    P.Code = end == StepEnd::Terminated ? PixelOpaque : PixelStopped;
     return;
   }
   const int32_t next = this->Cells[cell].Next[face];
@@ -397,7 +473,7 @@ void TileMelter::Walk(PixelState& P, int i, int j, int32_t target)
     {
       ++this->Cnt.Failures;
       this->ReleaseFrom(this->ImagePixel(i, j), P.Frag + 1);
-      P.Code = PixelDone;
+      P.Code = PixelStopped;
       break;
     }
     const int32_t cell = P.Code >> 2;
@@ -541,8 +617,9 @@ void TileMelter::ComputeComponents()
   }
   // External: along each active pixel, the current cell before the cells of the later segments
   // (the current cell reaches its segment's exit cell through internal edges, so these edges
-  // give the same components as the exit cell -> next entry cell pairs).
-  for (int j = this->Y0; j < this->Y1; ++j)
+  // give the same components as the exit cell -> next entry cell pairs). The 3.6.2 variant has
+  // no ray lists and forces only cells without front boundary faces, so internal edges suffice.
+  for (int j = this->Y0; j < this->Y1 && !this->Sec; ++j)
   {
     for (int i = 0; i < this->W; ++i)
     {
@@ -682,7 +759,153 @@ void TileMelter::ComputeComponents()
   }
 }
 
-void TileMelter::Run()
+// ---- The memory variant of thesis 3.6.2 ----
+//
+// With one entry per pixel a segment may only start at a pixel that no segment is inside, and the
+// segments must start in the order of the Screen's sorted list (depth, then face id) or the ray
+// would composite a farther segment before a nearer one. The thesis takes the order from a 3D
+// sort of the front external cells, which does not give it per pixel: on a non-convex mesh the
+// far part's front external cells have in-degree 0 from the start. Here every pixel keeps, while
+// it is not inside a segment, the first of the front boundary faces still waiting over it
+// (PixelState::Frag, computed like a z-buffer with PixelState::S as the depth, the scalar being
+// unused between segments). A front external cell whose in-degree is 0 is admitted only when
+// each pixel of its front boundary faces is finished, or is outside the mesh and has this face
+// as its next one; admission starts the segments (front faces before back faces, as in the
+// thesis) and marks those pixels stale. Stale entries are recomputed over the waiting cells when
+// the CellQueue runs dry and a pass over the SortedExternalCells admits nothing, so a mesh costs
+// one recomputation per layer of front boundary faces (none for a convex mesh). The per-pixel
+// sequence of segments is then exactly the Screen's, and Koyamada's overlap and depth rules apply
+// to it unchanged. A cell that can never be admitted (front boundary faces that obstruct one
+// another cyclically, or a pixel held by a cycle) makes the tile give up; the frame is then
+// rendered with the ray lists (SecFallbacks), so the image is always Koyamada's.
+
+bool TileMelter::Admit(int32_t cell, int32_t e)
+{
+  bool ready = true;
+  this->ForEachFrontBoundaryPixel(
+    cell, [&](int i, int j, int32_t face, int32_t a, int32_t b, int32_t c) {
+      const PixelState& P = this->Pixel(i, j);
+      if (!ready || Finished(P.Code) || (P.Code < 0 && P.Frag == face))
+      {
+        return;
+      }
+      double z, sv;
+      // Where the face gives no fragment (no interpolation) it does not hold the pixel up.
+      ready = !InterpolateOnFace(this->Ctx.F, a, b, c, i + 0.5, j + 0.5, z, sv);
+    });
+  if (!ready)
+  {
+    return false;
+  }
+  this->ForEachFrontBoundaryPixel(
+    cell, [&](int i, int j, int32_t face, int32_t a, int32_t b, int32_t c) {
+      PixelState& P = this->Pixel(i, j);
+      if (Finished(P.Code) || P.Frag != face)
+      {
+        return;
+      }
+      P.Frag = -1;
+      this->StalePixels = true;
+      double z, sv;
+      if (!InterpolateOnFace(this->Ctx.F, a, b, c, i + 0.5, j + 0.5, z, sv))
+      {
+        return;
+      }
+      if (P.Code == PixelEmpty)
+      {
+        ++this->Cnt.Pixels;
+        P.LengthPerDepth = this->Ctx.C.LengthPerDepth(i + 0.5, j + 0.5);
+        P.Code = PixelDone;
+      }
+      // Koyamada's rules for the next fragment of the list (P.Z is the last exit).
+      if (EntryBehindExit(z, P.Z, this->Ctx.OverlapTolerance))
+      {
+        ++this->Cnt.Overlaps;
+        return;
+      }
+      if (z >= this->MaxDepthAt(this->ImagePixel(i, j)))
+      {
+        ++this->Cnt.DepthClipped;
+        P.Code = PixelStopped;
+        return;
+      }
+      ++this->Cnt.RaySegments;
+      P.Code = face;
+      P.Z = z;
+      P.S = sv;
+    });
+  this->Push(cell, e);
+  return true;
+}
+
+void TileMelter::RecomputeNextEntries()
+{
+  ++this->Cnt.SecRecomputes;
+  const double inf = std::numeric_limits<double>::infinity();
+  for (PixelState& P : this->TS.Pixels)
+  {
+    if (P.Code == PixelDone || P.Code == PixelEmpty)
+    {
+      P.S = inf;
+      P.Frag = -1;
+    }
+  }
+  for (const int32_t cell : this->TS.Sec)
+  {
+    if (this->State[this->Entry(cell)] != Waiting)
+    {
+      continue;
+    }
+    this->ForEachFrontBoundaryPixel(
+      cell, [&](int i, int j, int32_t face, int32_t a, int32_t b, int32_t c) {
+        PixelState& P = this->Pixel(i, j);
+        if (P.Code != PixelDone && P.Code != PixelEmpty)
+        {
+          return; // inside a segment (stays stale) or finished
+        }
+        double z, sv;
+        if (InterpolateOnFace(this->Ctx.F, a, b, c, i + 0.5, j + 0.5, z, sv) &&
+          (z < P.S || (z == P.S && face < P.Frag)))
+        {
+          P.S = z; // the Screen's order: depth, then face id
+          P.Frag = face;
+        }
+      });
+  }
+  this->StalePixels = false;
+}
+
+bool TileMelter::SecPass(bool& blocked)
+{
+  ++this->Cnt.SecPasses;
+  bool admitted = false;
+  blocked = false;
+  std::vector<int32_t>& sec = this->TS.Sec;
+  size_t kept = 0;
+  for (size_t k = 0; k < sec.size(); ++k)
+  {
+    const int32_t cell = sec[k];
+    const int32_t e = this->Entry(cell);
+    if (this->State[e] != Waiting)
+    {
+      continue; // admitted earlier: leaves the list
+    }
+    if (this->Deg[e] <= 0)
+    {
+      if (this->Admit(cell, e))
+      {
+        admitted = true;
+        continue;
+      }
+      blocked = true;
+    }
+    sec[kept++] = cell;
+  }
+  sec.resize(kept);
+  return admitted;
+}
+
+bool TileMelter::Run()
 {
   const ImageCache& img = this->Img;
   const BandContext& ctx = this->Ctx;
@@ -699,9 +922,28 @@ void TileMelter::Run()
   ts.ForceOrder.clear();
   this->Head = this->Tail = 0;
 
-  // The first ray segment of every pixel (its Sample is the pixel's accumulator).
   ts.Pixels.resize(static_cast<size_t>(this->Y1 - this->Y0) * this->W);
-  for (int j = this->Y0; j < this->Y1; ++j)
+  if (this->Sec)
+  {
+    // One entry per pixel, empty; the front external cells of the tile, in cell order.
+    for (PixelState& P : ts.Pixels)
+    {
+      P.Acc = RayAccumulator();
+      P.Code = PixelEmpty;
+      P.Z = -std::numeric_limits<double>::infinity();
+    }
+    ts.Sec.clear();
+    for (int32_t k = cb; k < ce; ++k)
+    {
+      if (this->FrontBoundary[img.TileCells[k]])
+      {
+        ts.Sec.push_back(img.TileCells[k]);
+      }
+    }
+    this->RecomputeNextEntries();
+  }
+  // The first ray segment of every pixel (its Sample is the pixel's accumulator).
+  for (int j = this->Y0; j < this->Y1 && !this->Sec; ++j)
   {
     for (int i = 0; i < this->W; ++i)
     {
@@ -726,15 +968,21 @@ void TileMelter::Run()
       this->StartSegment(P, i, j, first);
     }
   }
-  // Seed the CellQueue with the unobstructed cells.
+  // Seed the CellQueue with the unobstructed cells (3.6.2: the front external ones through the
+  // SortedExternalCells).
   for (int32_t k = cb; k < ce; ++k)
   {
     const int32_t cell = img.TileCells[k];
     const int32_t e = this->Entry(cell);
-    if (this->State[e] == Waiting && this->Deg[e] <= 0)
+    if (this->State[e] == Waiting && this->Deg[e] <= 0 && !this->IsSecCell(cell))
     {
       this->Push(cell, e);
     }
+  }
+  bool blocked = false;
+  if (this->Sec)
+  {
+    this->SecPass(blocked);
   }
 
   bool aborted = false;
@@ -772,6 +1020,22 @@ void TileMelter::Run()
     {
       break;
     }
+    if (this->Sec)
+    {
+      // The thesis's repeated passes, with the stale next entries recomputed when needed.
+      if (this->SecPass(blocked))
+      {
+        continue;
+      }
+      if (blocked && this->StalePixels)
+      {
+        this->RecomputeNextEntries();
+        if (this->SecPass(blocked))
+        {
+          continue;
+        }
+      }
+    }
     // The queue ran dry with cells left: a visibility cycle (or cells behind one).
     gStalls.fetch_add(1, std::memory_order_relaxed);
     if (!this->ComponentsDone)
@@ -780,11 +1044,13 @@ void TileMelter::Run()
       this->ComponentsDone = true;
       this->ForcePos = 0;
     }
+    // A front external cell is never forced in the 3.6.2 variant: its segments could start out
+    // of order.
     int32_t forced = -1;
     while (this->ForcePos < ts.ForceOrder.size())
     {
       const int32_t cell = ts.ForceOrder[this->ForcePos++];
-      if (this->State[this->Entry(cell)] == Waiting)
+      if (this->State[this->Entry(cell)] == Waiting && !this->IsSecCell(cell))
       {
         forced = cell;
         break;
@@ -794,14 +1060,19 @@ void TileMelter::Run()
     {
       for (int32_t k = cb; k < ce && forced < 0; ++k)
       {
-        if (this->State[this->Entry(img.TileCells[k])] == Waiting)
+        const int32_t cell = img.TileCells[k];
+        if (this->State[this->Entry(cell)] == Waiting && !this->IsSecCell(cell))
         {
-          forced = img.TileCells[k];
+          forced = cell;
         }
       }
     }
     if (forced < 0)
     {
+      if (this->Sec)
+      {
+        return false; // only front external cells left, none admissible
+      }
       break;
     }
     this->Force(forced, this->Entry(forced));
@@ -826,13 +1097,15 @@ void TileMelter::Run()
   {
     for (int i = 0; i < this->W; ++i)
     {
+      const PixelState& P = this->Pixel(i, j);
       const size_t p = this->ImagePixel(i, j);
-      if (img.FragStart[p] != img.FragStart[p + 1])
+      if (this->Sec ? P.Code != PixelEmpty : img.FragStart[p] != img.FragStart[p + 1])
       {
-        StorePixel(ctx.Out, i, j, this->Pixel(i, j).Acc);
+        StorePixel(ctx.Out, i, j, P.Acc);
       }
     }
   }
+  return true;
 }
 
 std::vector<double> ViewKey(const Camera& c)
@@ -896,6 +1169,19 @@ void BuildView(const Mesh& mesh, const Frame& frame, ThreadPool& pool, ViewCache
       view.Degenerate[c] = !(std::fabs(vol) > threshold);
     }
   });
+  // The faces FaceBins gives the Screen: boundary, counter-clockwise, wholly in front of the eye.
+  view.FrontBoundary.assign(mesh.NumTets, 0);
+  for (const int32_t face : mesh.BoundaryFaces)
+  {
+    const int32_t cell = face >> 2, f = face & 3;
+    const int32_t* tv = mesh.Cells[cell].Vertex;
+    const int* fv = TetFaceVertices[f];
+    if ((view.Mask[cell] & (1u << f)) && pv[tv[fv[0]]].Projectable &&
+      pv[tv[fv[1]]].Projectable && pv[tv[fv[2]]].Projectable)
+    {
+      view.FrontBoundary[cell] |= uint8_t(1u << f);
+    }
+  }
 }
 
 /// The Screen of the whole image (flattened BandScreens). Returns false if it is too large for
@@ -950,7 +1236,8 @@ bool BuildScreen(FrameContext& fc, ImageCache& img)
   return true;
 }
 
-/// Tiles of each cell (pixel bounding box) and the per-tile in-degrees.
+/// Tiles of each cell (pixel bounding box) and the per-tile in-degrees; the external ones only
+/// when the image has a Screen (not in the 3.6.2 variant).
 void BuildDependencies(FrameContext& fc, const ViewCache& view, ImageCache& img)
 {
   const BandContext& ctx = fc.Band;
@@ -1042,7 +1329,7 @@ void BuildDependencies(FrameContext& fc, const ViewCache& view, ImageCache& img)
     }
     // External: one per ray segment that is not the first of its pixel.
     const int y0 = T * R, y1 = std::min(H, y0 + R);
-    for (size_t p = static_cast<size_t>(y0) * W; p < static_cast<size_t>(y1) * W; ++p)
+    for (size_t p = static_cast<size_t>(y0) * W; p < static_cast<size_t>(y1) * W && !img.Sec; ++p)
     {
       for (int32_t k = img.FragStart[p] + 1; k < img.FragStart[p + 1]; ++k)
       {
@@ -1128,23 +1415,33 @@ void RenderFrameMeltingCells(FrameContext& fc)
     gViewBuilds.fetch_add(1, std::memory_order_relaxed);
   }
 
-  // Step 2: the Screen, the tiles and the external dependencies. Independent of the transfer
-  // function.
+  // Step 2: the Screen, the tiles and the external dependencies (3.6.2: the tiles and the
+  // internal in-degrees only). Independent of the transfer function.
   ImageCache& img = cache->Image;
-  const std::vector<double> imageKey = ImageKey(ctx.C, tileRows, fc.Bins.BandHeight);
-  if (!(img.Valid && img.Mesh_ == meshKey && img.ViewGeneration == view.Generation &&
-        SameKey(img.Key, imageKey)))
-  {
+  const bool secWanted = fc.MeltingCellsSortedExternalCells;
+  std::vector<double> imageKey = ImageKey(ctx.C, tileRows, fc.Bins.BandHeight);
+  imageKey.push_back(secWanted ? 1.0 : 0.0);
+  auto buildImage = [&](bool sec) {
     img.Valid = false;
     img.Width = W;
     img.Height = H;
     img.TileRows = tileRows;
     img.NumTiles = numTiles;
-    if (!BuildScreen(fc, img))
+    img.Sec = sec;
+    img.SecFailed = secWanted && !sec;
+    if (sec)
     {
-      // More ray segments than 32-bit indices: render with Koyamada's walk (same image).
-      RenderFrameKoyamada(fc);
-      return;
+      // No ray lists at all: neither the flattened Screen nor the band Screens it is built from.
+      std::vector<int32_t>().swap(img.FragStart);
+      std::vector<Frag>().swap(img.Frags);
+      for (BandScreen& screen : fc.Screens)
+      {
+        screen = BandScreen();
+      }
+    }
+    else if (!BuildScreen(fc, img))
+    {
+      return false;
     }
     const uint64_t t0 = TETSPAN_MC_TICKS();
     BuildDependencies(fc, view, img);
@@ -1154,36 +1451,80 @@ void RenderFrameMeltingCells(FrameContext& fc)
     img.Key = imageKey;
     img.ViewGeneration = view.Generation;
     gImageBuilds.fetch_add(1, std::memory_order_relaxed);
+    return true;
+  };
+  if (!(img.Valid && img.Mesh_ == meshKey && img.ViewGeneration == view.Generation &&
+        SameKey(img.Key, imageKey)) &&
+    !buildImage(secWanted))
+  {
+    // More ray segments than 32-bit indices: render with Koyamada's walk (same image).
+    RenderFrameKoyamada(fc);
+    return;
+  }
+
+  // Rendering: each tile melts its cells with its own queue; the in-degrees are copied.
+  cache->Threads.resize(numThreads);
+  auto melt = [&]() {
+    cache->Deg.resize(img.InitDeg.size());
+    cache->State.resize(img.InitDeg.size());
+    cache->NodeOf.resize(img.InitDeg.size());
+    for (ThreadScratch& ts : cache->Threads)
+    {
+      ts.CycleCells.clear();
+    }
+    std::atomic<int64_t> tilesDone(0);
+    std::atomic<bool> gaveUp(false);
+    fc.Pool.ParallelFor(numTiles, [&](int64_t tile, int thread) {
+      if (fc.Abort.load(std::memory_order_relaxed) || gaveUp.load(std::memory_order_relaxed))
+      {
+        return;
+      }
+      const auto a = Clock::now();
+      TileMelter melter(ctx, view, img, *cache, cache->Threads[thread], fc.Counters[thread],
+        static_cast<int>(tile), settings.Lifo, fc, thread, tilesDone.load(), img.Sec);
+      if (!melter.Run())
+      {
+        gaveUp.store(true);
+      }
+      fc.WalkSeconds[thread] += Seconds(a, Clock::now());
+      const int64_t done = tilesDone.fetch_add(1) + 1;
+      if (thread == 0 && fc.Progress && fc.Progress(double(done) / numTiles))
+      {
+        fc.Abort.store(true);
+      }
+    });
+    return !gaveUp.load();
+  };
+  const std::vector<WalkCounters> countersBefore = fc.Counters;
+  if (!melt())
+  {
+    // The 3.6.2 variant cannot order this mesh's segments with one entry per pixel: the frame
+    // (and, while the view and size stay, the next ones) use the ray lists. The counters of the
+    // attempt are dropped; its time stays in the frame's.
+    fc.Counters = countersBefore;
+    if (!buildImage(false))
+    {
+      RenderFrameKoyamada(fc);
+      return;
+    }
+    melt();
+  }
+  if (img.SecFailed)
+  {
+    ++fc.Counters[0].SecFallbacks;
   }
   // Wall-clock ticks; the renderer divides the sum over threads by the thread count.
   fc.Counters[0].TicksPreprocessing += prepTicks * static_cast<uint64_t>(numThreads);
-
-  // Rendering: each tile melts its cells with its own queue; the in-degrees are copied.
-  cache->Deg.resize(img.InitDeg.size());
-  cache->State.resize(img.InitDeg.size());
-  cache->NodeOf.resize(img.InitDeg.size());
-  cache->Threads.resize(numThreads);
-  for (ThreadScratch& ts : cache->Threads)
+  int64_t bytes = img.Bytes() +
+    static_cast<int64_t>(cache->Deg.capacity() * sizeof(int32_t) + cache->State.capacity() +
+      cache->NodeOf.capacity() * sizeof(int32_t) + view.Mask.capacity() +
+      view.Degenerate.capacity() + view.FrontBoundary.capacity());
+  for (const ThreadScratch& ts : cache->Threads)
   {
-    ts.CycleCells.clear();
+    bytes += ts.Bytes();
   }
-  std::atomic<int64_t> tilesDone(0);
-  fc.Pool.ParallelFor(numTiles, [&](int64_t tile, int thread) {
-    if (fc.Abort.load(std::memory_order_relaxed))
-    {
-      return;
-    }
-    const auto a = Clock::now();
-    TileMelter melter(ctx, view, img, *cache, cache->Threads[thread], fc.Counters[thread],
-      static_cast<int>(tile), settings.Lifo, fc, thread, tilesDone.load());
-    melter.Run();
-    fc.WalkSeconds[thread] += Seconds(a, Clock::now());
-    const int64_t done = tilesDone.fetch_add(1) + 1;
-    if (thread == 0 && fc.Progress && fc.Progress(double(done) / numTiles))
-    {
-      fc.Abort.store(true);
-    }
-  });
+  fc.Counters[0].MeltingBytes = bytes;
+  fc.Counters[0].MeltingScreenBytes = img.ScreenBytes();
 
   // Distinct cells found in cycles (a cell can be in a cycle of several tiles).
   std::vector<int32_t> cycle;

@@ -25,7 +25,16 @@
  *   to it with Koyamada's exit test) and melting resumes; pixels left active at the end are walked
  *   to completion, so the image is always Koyamada's;
  * - tiles (row bands) are independent (own pixels, own in-degrees, own queue) and run in
- *   parallel; the image does not depend on the tiling or the number of threads.
+ *   parallel; the image does not depend on the tiling or the number of threads;
+ * - RenderOptions::MeltingCellsSortedExternalCells selects the memory variant of thesis 3.6.2:
+ *   no Screen and no external dependencies; each pixel holds one entry (ZDepth, SValue, Sample)
+ *   and, between segments, the first front boundary face still waiting over it. A front external
+ *   cell of in-degree 0 is admitted from the tile's SortedExternalCells only where it is that
+ *   face on every pixel it covers (repeated passes, the entries recomputed once per layer of
+ *   boundary faces), its front faces start the segments, then it melts as usual. So every pixel
+ *   gets the Screen's segments in the Screen's order; where that order cannot be reached (cyclic
+ *   overlaps of boundary cells, pixels held by a cycle) the frame falls back to the ray lists
+ *   (RenderStatistics::SecFallbacks).
  */
 #ifndef TetSpanMeltingCells_h
 #define TetSpanMeltingCells_h

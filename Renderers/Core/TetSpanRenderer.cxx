@@ -297,6 +297,7 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
   FrameContext fc{ ctx, *this->Pool, work.Bins, work.Screens, work.Counters, rayGenSeconds,
     walkSeconds, options.Progress, abort };
   fc.Cache = work.AlgorithmCache;
+  fc.MeltingCellsSortedExternalCells = options.MeltingCellsSortedExternalCells;
   switch (method)
   {
     case Algorithm::SBRC:
@@ -336,7 +337,7 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
     stats.TimeWalk += walkSeconds[t] / numThreads;
     stats.ScreenBytes += work.Screens[t].Bytes();
   }
-  stats.ScreenBytes += work.Bins.Bytes();
+  stats.ScreenBytes += work.Bins.Bytes() + total.MeltingScreenBytes;
   stats.Pixels = total.Pixels;
   stats.RaySegments = total.RaySegments;
   stats.Intersections = total.Intersections;
@@ -359,6 +360,10 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
   stats.CellsInCycles = total.CellsInCycles;
   stats.SkippedOpaqueSamples = total.SkippedOpaqueSamples;
   stats.PeakQueue = total.PeakQueue;
+  stats.MeltingCellsBytes = total.MeltingBytes;
+  stats.SecPasses = total.SecPasses;
+  stats.SecRecomputes = total.SecRecomputes;
+  stats.SecFallbacks = total.SecFallbacks;
   if (options.Dissect || total.TicksPreprocessing)
   {
     // Only measured when used: the first call calibrates the counter for 20 ms.

@@ -71,6 +71,12 @@ struct RenderOptions
   bool CountTouchedCells = false;        ///< distinct cells touched (costs a byte per cell)
   bool Dissect = false;                  ///< split the walk time into T_I and T_S (slower)
   int BandHeight = 8;                    ///< rows per work item
+  /// Melting Cells only: the memory variant of thesis 3.6.2. No ray lists: one (ZDepth, SValue,
+  /// Sample) entry per pixel, front external cells fed to the CellQueue from the
+  /// SortedExternalCells list in per-pixel depth order, no external dependencies. Same image;
+  /// where one entry per pixel cannot follow the mesh's re-entries in order (see
+  /// TetSpanMeltingCells.h) the frame falls back to the ray lists (RenderStatistics::SecFallbacks).
+  bool MeltingCellsSortedExternalCells = false;
   HybridCost Cost;                       ///< H-SBRC's schema choice
   /// Called on the calling thread with the fraction done; return true to abort the frame.
   std::function<bool(double)> Progress;
@@ -116,9 +122,13 @@ struct RenderStatistics
   int64_t CellsInCycles = 0;
   int64_t SkippedOpaqueSamples = 0;
   int64_t PeakQueue = 0;
+  int64_t MeltingCellsBytes = 0; ///< MC's own arrays: pixel entries, in-degrees, tiles, queues
+  int64_t SecPasses = 0;         ///< 3.6.2 variant: passes over the SortedExternalCells list
+  int64_t SecRecomputes = 0;     ///< 3.6.2 variant: per-pixel next-entry recomputations
+  int64_t SecFallbacks = 0;      ///< 3.6.2 variant: frames rendered with ray lists instead
   int64_t CoreBytes = 0;       ///< mesh arrays
   int64_t FrameBytes = 0;      ///< projected vertices
-  int64_t ScreenBytes = 0;     ///< peak Screen (ray lists) over all threads
+  int64_t ScreenBytes = 0;     ///< peak Screen (ray lists, MC's flattened copy included)
   int Threads = 1;
   bool Aborted = false;
 };

@@ -3,6 +3,7 @@
 // core directly (no window, no X), or with VTK's own unstructured-grid volume mappers offscreen
 // for comparison, with the same mesh, scalars, transfer function and camera. See Usage() for the
 // options and the default transfer function.
+#include "TetSpanMeltingCells.h"
 #include "TetSpanRenderer.h"
 #include "TetSpanScene.h"
 #include "TetSpanToolsImage.h"
@@ -128,6 +129,11 @@ void Usage(FILE* f)
     "                        mappers do (Cx, Cy + 0.5) instead of at the pixel centre i + 0.5\n"
     "  --repeat N            render N times (the per-frame work is redone each time); the\n"
     "                        median, min and max are reported (default 1)\n"
+    "  --mc-sec              Melting Cells: the memory variant of thesis 3.6.2 (no ray lists,\n"
+    "                        one entry per pixel, SortedExternalCells; same image, falls back to\n"
+    "                        the ray lists where it cannot order a pixel's segments)\n"
+    "  --mc-no-cache         Melting Cells: redo the visibility preprocessing every frame (with\n"
+    "                        --repeat: full frames instead of cached re-renders)\n"
     "  --dissect             TetSpan core only: after the timed renders, render once more with\n"
     "                        the thesis's time dissection on (T_I, T_S, T_I', T_CA, T_SC; it\n"
     "                        slows that frame) and write its statistics as \"dissection\"\n"
@@ -174,6 +180,8 @@ struct Options
   int Refine = 1; // --refine R: structured grid refined R times per axis before splitting
   int Synthetic = 0; // --synthetic N: generated N^3-point curvilinear grid
   bool Dissect = false;
+  bool MeltingCellsSec = false;
+  bool MeltingCellsNoCache = false;
   std::string Algorithm = "koyamada";
   int Width = 600, Height = 600;
   double View[3] = { 0, 0, 0 };
@@ -281,6 +289,14 @@ int ParseArguments(int argc, char* argv[], Options& o)
     else if (arg == "--dissect")
     {
       o.Dissect = true;
+    }
+    else if (arg == "--mc-sec")
+    {
+      o.MeltingCellsSec = true;
+    }
+    else if (arg == "--mc-no-cache")
+    {
+      o.MeltingCellsNoCache = true;
     }
     else if (arg == "--synthetic")
     {
@@ -436,6 +452,10 @@ int ParseArguments(int argc, char* argv[], Options& o)
   if (o.Dissect && o.IsVTK())
   {
     return bad("--dissect applies to the TetSpan core only");
+  }
+  if ((o.MeltingCellsSec || o.MeltingCellsNoCache) && o.Algorithm != "mc")
+  {
+    return bad("--mc-sec and --mc-no-cache apply to --algorithm mc only");
   }
   if (o.Refine > 1 && !o.Input.empty())
   {
@@ -1087,6 +1107,8 @@ bool RenderWithCore(const Options& o, std::shared_ptr<tetspan::Mesh> mesh,
   options.SampleDistance = o.SampleDistance;
   options.EarlyRayTermination = o.Ert;
   options.NumberOfThreads = o.Threads;
+  options.MeltingCellsSortedExternalCells = o.MeltingCellsSec;
+  tetspan::GetMeltingCellsSettings().Cache = !o.MeltingCellsNoCache;
   if (!o.CostFile.empty() && !options.Cost.Load(o.CostFile))
   {
     *error = "cannot read the H-SBRC cost model " + o.CostFile;
@@ -1372,6 +1394,10 @@ void WriteStatistics(std::ostringstream& j, const tetspan::RenderStatistics& st,
   j << indent << "  \"CellsInCycles\": " << st.CellsInCycles << ",\n";
   j << indent << "  \"SkippedOpaqueSamples\": " << st.SkippedOpaqueSamples << ",\n";
   j << indent << "  \"PeakQueue\": " << st.PeakQueue << ",\n";
+  j << indent << "  \"MeltingCellsBytes\": " << st.MeltingCellsBytes << ",\n";
+  j << indent << "  \"SecPasses\": " << st.SecPasses << ",\n";
+  j << indent << "  \"SecRecomputes\": " << st.SecRecomputes << ",\n";
+  j << indent << "  \"SecFallbacks\": " << st.SecFallbacks << ",\n";
   j << indent << "  \"CoreBytes\": " << st.CoreBytes << ",\n";
   j << indent << "  \"FrameBytes\": " << st.FrameBytes << ",\n";
   j << indent << "  \"ScreenBytes\": " << st.ScreenBytes << ",\n";
@@ -1398,6 +1424,8 @@ bool WriteStats(const std::string& path, const Options& o, const ScalarField& sc
   j << "  \"opacity_scale\": " << JsonNumber(o.OpacityScale) << ",\n";
   j << "  \"threads_requested\": " << o.Threads << ",\n";
   j << "  \"vtk_pixel_convention\": " << (o.VTKPixelConvention ? "true" : "false") << ",\n";
+  j << "  \"mc_sec\": " << (o.MeltingCellsSec ? "true" : "false") << ",\n";
+  j << "  \"mc_no_cache\": " << (o.MeltingCellsNoCache ? "true" : "false") << ",\n";
   j << "  \"input\": {";
   if (!o.Input.empty())
   {
@@ -1582,6 +1610,14 @@ int main(int argc, char* argv[])
       s.Median, s.Min, s.Max, o.Repeat, st.Threads, static_cast<long long>(st.Pixels),
       static_cast<long long>(st.RaySegments), static_cast<long long>(st.Intersections),
       static_cast<long long>(mesh->NumPoints), static_cast<long long>(mesh->NumTets));
+    if (st.AlgorithmUsed == "MeltingCells")
+    {
+      std::printf("  MC memory: Screen %.2f MB, MC arrays %.2f MB; 3.6.2: %lld passes, %lld "
+                  "next-entry passes, %lld fallbacks\n",
+        st.ScreenBytes / 1048576.0, st.MeltingCellsBytes / 1048576.0,
+        static_cast<long long>(st.SecPasses), static_cast<long long>(st.SecRecomputes),
+        static_cast<long long>(st.SecFallbacks));
+    }
   }
 
   if (!o.Out.empty() &&

@@ -11,7 +11,11 @@
 //   statistics must report cells in cycles;
 // - 1, 2 and 3 threads, forced tilings and a LIFO queue: identical images;
 // - caching: a transfer-function change reuses the whole visibility preprocessing, an image-size
-//   change rebuilds only the image-dependent part, a view change rebuilds both.
+//   change rebuilds only the image-dependent part, a view change rebuilds both;
+// - the memory variant of thesis 3.6.2 (MeltingCellsSortedExternalCells): every comparison above
+//   is also made with it (same image, same counters), it runs without falling back on convex
+//   meshes and on the U shape and the ring, falls back (counted) on the interlocking tets, needs
+//   no ray lists, and gives identical images for 1, 2 and 3 threads and every tiling.
 // Also prints MC and Koyamada timings on a 40^3 box grid at 600x600 (TETSPAN_MC_BENCH=1).
 #include "TetSpanCoreMeshes.h"
 #include "TetSpanCoreTest.h"
@@ -104,15 +108,19 @@ struct Comparison
   double MaxDiff = 0;
   int64_t Differing = 0;
   RenderStatistics Koy, MC;
+  double SecMaxDiff = 0; ///< the 3.6.2 variant against Koyamada
+  int64_t SecDiffering = 0;
+  RenderStatistics Sec;
 };
 
-/// Renders with Koyamada and Melting Cells on separate renderers and compares.
+/// Renders with Koyamada, Melting Cells and MC's 3.6.2 variant on separate renderers and
+/// compares.
 Comparison Compare(const Scene& scene, const Camera& cam, const TransferFunction& tf,
   RenderOptions opt)
 {
-  Renderer rk, rm;
+  Renderer rk, rm, rs;
   std::string error;
-  for (Renderer* r : { &rk, &rm })
+  for (Renderer* r : { &rk, &rm, &rs })
   {
     r->SetMesh(scene.M);
     TS_CHECK(r->SetScalars(scene.Scalars.data(), static_cast<int64_t>(scene.Scalars.size()),
@@ -125,6 +133,11 @@ Comparison Compare(const Scene& scene, const Camera& cam, const TransferFunction
   const Image b = Render(rm, cam, tf, opt, &c.MC);
   TS_CHECK(c.MC.AlgorithmUsed == "MeltingCells");
   c.MaxDiff = MaxDiff(a, b, &c.Differing);
+  TS_CHECK(c.MC.SecPasses == 0 && c.MC.SecFallbacks == 0);
+  opt.MeltingCellsSortedExternalCells = true;
+  const Image d = Render(rs, cam, tf, opt, &c.Sec);
+  TS_CHECK(c.Sec.AlgorithmUsed == "MeltingCells");
+  c.SecMaxDiff = MaxDiff(a, d, &c.SecDiffering);
   return c;
 }
 
@@ -138,11 +151,29 @@ void CheckEqual(const char* what, const Comparison& c, bool sameCounters)
   }
   TS_CHECK(c.MaxDiff <= 1e-6);
   TS_CHECK(c.MC.Pixels == c.Koy.Pixels);
+  if (!(c.SecMaxDiff <= 1e-6))
+  {
+    std::fprintf(stderr, "%s: max |MC 3.6.2 - Koyamada| = %g (%lld values differ, %lld "
+                         "fallbacks)\n",
+      what, c.SecMaxDiff, static_cast<long long>(c.SecDiffering),
+      static_cast<long long>(c.Sec.SecFallbacks));
+  }
+  TS_CHECK(c.SecMaxDiff <= 1e-6);
+  TS_CHECK(c.Sec.Pixels == c.Koy.Pixels);
+  TS_CHECK(c.Sec.SecPasses > 0 || c.Sec.SecFallbacks > 0 || c.Koy.Pixels == 0);
+  if (c.Sec.SecFallbacks == 0)
+  {
+    TS_CHECK(c.Sec.ScreenBytes < c.MC.ScreenBytes); // no ray lists
+  }
   if (sameCounters)
   {
     TS_CHECK(c.MC.RaySegments == c.Koy.RaySegments);
     TS_CHECK(c.MC.Intersections == c.Koy.Intersections);
     TS_CHECK(c.MC.Samples == c.Koy.Samples);
+    TS_CHECK(c.Sec.RaySegments == c.Koy.RaySegments);
+    TS_CHECK(c.Sec.Intersections == c.Koy.Intersections);
+    TS_CHECK(c.Sec.Samples == c.Koy.Samples);
+    TS_CHECK(c.Sec.SkippedOverlaps == c.Koy.SkippedOverlaps);
   }
 }
 
@@ -297,6 +328,7 @@ int main()
           const Comparison c = Compare(scene, cam, tf, Options(mode));
           CheckEqual("box", c, true);
           TS_CHECK(c.MC.CellsInCycles == 0);
+          TS_CHECK(c.Sec.SecFallbacks == 0 && c.Sec.SecRecomputes == 1); // convex: one pass
           worst = std::max(worst, c.MaxDiff);
           differing += c.Differing;
         }
@@ -316,6 +348,7 @@ int main()
       {
         const Comparison c = Compare(grid, cam, tf, Options(mode));
         CheckEqual("axis-aligned grid", c, true);
+        TS_CHECK(c.Sec.SecFallbacks == 0);
         worst = std::max(worst, c.MaxDiff);
         differing += c.Differing;
       }
@@ -398,7 +431,7 @@ int main()
       double b[6];
       Bounds(shapes[s], b);
       double worst = 0;
-      int64_t extra = 0;
+      int64_t extra = 0, fallbacks = 0, recomputes = 0;
       for (int view = 0; view < 8; ++view)
       {
         const double th = view < 2 ? 0.0 : angle(rng);
@@ -407,12 +440,20 @@ int main()
         const Camera cam = Camera::Orbit(b, th, ph, om, 47, 43, view % 3 == 2 ? 30.0 : 0.0, 0.03);
         const Comparison c = Compare(scene, cam, tf, Options(AllModes[view % 3]));
         CheckEqual(names[s], c, true);
-        worst = std::max(worst, c.MaxDiff);
+        worst = std::max(worst, std::max(c.MaxDiff, c.SecMaxDiff));
         extra += c.MC.RaySegments - c.MC.Pixels;
+        fallbacks += c.Sec.SecFallbacks;
+        recomputes += c.Sec.SecRecomputes;
       }
-      std::printf("%s: max |MC - Koyamada| = %.3g, %lld extra ray segments\n", names[s], worst,
-        static_cast<long long>(extra));
+      std::printf("%s: max |MC - Koyamada| = %.3g (both variants), %lld extra ray segments; "
+                  "3.6.2: %lld next-entry passes, %lld of 8 frames fell back\n",
+        names[s], worst, static_cast<long long>(extra), static_cast<long long>(recomputes),
+        static_cast<long long>(fallbacks));
       TS_CHECK(extra > 0);
+      if (s < 2)
+      {
+        TS_CHECK(fallbacks == 0); // unions of boxes: re-entries ordered by the recomputations
+      }
     }
   }
 
@@ -431,6 +472,7 @@ int main()
       const Comparison c = Compare(scene, cam, tf, Options(mode));
       CheckEqual("interlocking tets", c, true);
       TS_CHECK(c.MC.CellsInCycles == 3);
+      TS_CHECK(c.Sec.SecFallbacks == 1); // the three front faces overlap cyclically
       if (mode == SamplingMode::Exact)
       {
         std::printf("interlocking tets: %lld cells in cycles, %lld ray segments over %lld pixels\n",
@@ -460,8 +502,11 @@ int main()
           CheckEqual("twisted grid", c, true);
           if (mode == SamplingMode::Exact && threads == 1)
           {
-            std::printf("twisted grid view (%g,%g,%g): %lld cells in cycles, max diff %.3g\n",
-              v[0], v[1], v[2], static_cast<long long>(c.MC.CellsInCycles), c.MaxDiff);
+            std::printf("twisted grid view (%g,%g,%g): %lld cells in cycles, max diff %.3g; "
+                        "3.6.2: %lld cells in cycles, %lld fallbacks\n",
+              v[0], v[1], v[2], static_cast<long long>(c.MC.CellsInCycles), c.MaxDiff,
+              static_cast<long long>(c.Sec.CellsInCycles),
+              static_cast<long long>(c.Sec.SecFallbacks));
           }
           cycles += c.MC.CellsInCycles;
         }
@@ -490,8 +535,10 @@ int main()
           viewCycles += c.MC.CellsInCycles;
           if (mode == SamplingMode::Exact && threads == 1)
           {
-            std::printf("swept grid view (%g,%g,%g): %lld cells in cycles, max diff %.3g\n", v[0],
-              v[1], v[2], static_cast<long long>(c.MC.CellsInCycles), c.MaxDiff);
+            std::printf("swept grid view (%g,%g,%g): %lld cells in cycles, max diff %.3g; "
+                        "3.6.2: %lld fallbacks\n",
+              v[0], v[1], v[2], static_cast<long long>(c.MC.CellsInCycles), c.MaxDiff,
+              static_cast<long long>(c.Sec.SecFallbacks));
           }
         }
       }
@@ -518,25 +565,29 @@ int main()
     opt.Method = Algorithm::MeltingCells;
     MeltingCellsSettings& settings = GetMeltingCellsSettings();
     const MeltingCellsSettings saved = settings;
-    for (int lifo = 0; lifo < 2; ++lifo)
+    for (int sec = 0; sec < 2; ++sec)
     {
-      for (int rows : { 0, 1, 5, 16 })
+      for (int lifo = 0; lifo < 2; ++lifo)
       {
-        for (int threads : { 1, 2, 3 })
+        for (int rows : { 0, 1, 5, 16 })
         {
-          settings.Lifo = lifo != 0;
-          settings.TileRows = rows;
-          opt.NumberOfThreads = threads;
-          RenderStatistics st;
-          const Image img = Render(r, cam, tf, opt, &st);
-          const double d = MaxDiff(ref, img);
-          if (d != 0.0)
+          for (int threads : { 1, 2, 3 })
           {
-            std::fprintf(stderr, "threads %d, tile rows %d, %s: max diff %g\n", threads, rows,
-              lifo ? "LIFO" : "FIFO", d);
+            settings.Lifo = lifo != 0;
+            settings.TileRows = rows;
+            opt.NumberOfThreads = threads;
+            opt.MeltingCellsSortedExternalCells = sec != 0;
+            RenderStatistics st;
+            const Image img = Render(r, cam, tf, opt, &st);
+            const double d = MaxDiff(ref, img);
+            if (d != 0.0)
+            {
+              std::fprintf(stderr, "threads %d, tile rows %d, %s%s: max diff %g\n", threads,
+                rows, lifo ? "LIFO" : "FIFO", sec ? ", 3.6.2" : "", d);
+            }
+            TS_CHECK(d <= 1e-6);
+            TS_CHECK(st.PeakQueue > 0);
           }
-          TS_CHECK(d <= 1e-6);
-          TS_CHECK(st.PeakQueue > 0);
         }
       }
     }
