@@ -30,7 +30,10 @@ add_subdirectory(Renderers/Core)
 
 if (NOT TETSPAN_CORE_ONLY)
   find_package(ParaView 5.11 REQUIRED
-    COMPONENTS RemotingCore RemotingServerManager RemotingViews VTKExtensionsCore)
+    COMPONENTS RemotingCore RemotingServerManager RemotingViews VTKExtensionsCore
+    # The GUI auto-start in Plugin/ links pqComponents; asking for it here also finds the
+    # third-party packages its dependencies link (their targets are scoped to this directory).
+    OPTIONAL_COMPONENTS pqComponents pqCore RemotingApplication)
   find_package(Threads REQUIRED)
   # A static plugin archive cannot be loaded by LoadPlugin.
   set(BUILD_SHARED_LIBS ON)

@@ -1,3 +1,20 @@
+# In the GUI (ParaView built with Qt) an auto-start shows the colour legend when "TetSpan Volume"
+# picks its colouring array, as the representation combo box does for Volume. pqComponents links
+# VTK's GUISupportQt, whose imported target needs Qt5::OpenGL (libqt5opengl5-dev on Debian).
+set(tetspan_ui_interfaces)
+set(tetspan_ui_sources)
+if (PARAVIEW_USE_QT AND TARGET ParaView::pqComponents AND TARGET Qt5::OpenGL)
+  paraview_plugin_add_auto_start(
+    CLASS_NAME vtkTetSpanScalarBarAutoStart
+    INTERFACES tetspan_ui_interfaces
+    SOURCES tetspan_ui_sources)
+  list(APPEND tetspan_ui_sources
+    vtkTetSpanScalarBarAutoStart.cxx
+    vtkTetSpanScalarBarAutoStart.h)
+elseif (PARAVIEW_USE_QT)
+  message(STATUS "TetSpan: no pqComponents/Qt5::OpenGL, the GUI legend auto-start is left out")
+endif ()
+
 # The TetSpan ParaView plugin: the filters (Filters menu, category "TetSpan") and the
 # "TetSpan Volume" representation of unstructured grids.
 paraview_add_plugin(TetSpan
@@ -19,6 +36,9 @@ paraview_add_plugin(TetSpan
   SOURCES
     vtkTetSpanColorArrayPicker.cxx
     vtkTetSpanColorArrayPicker.h
+    ${tetspan_ui_sources}
+  UI_INTERFACES
+    ${tetspan_ui_interfaces}
   EXTRA_INCLUDES
     vtkTetSpanColorArrayPicker.h
   INITIALIZERS

@@ -19,6 +19,8 @@ namespace
 {
 constexpr const char* TetSpanVolumeType = "TetSpan Volume";
 
+vtkTetSpanColorArrayPicker::PickCallback PickedCallback = nullptr;
+
 void OnPropertyModified(vtkObject*, unsigned long, void*, void* callData)
 {
   auto* info = static_cast<vtkSMProxyManager::ModifiedPropertyInformation*>(callData);
@@ -32,7 +34,10 @@ void OnPropertyModified(vtkObject*, unsigned long, void*, void* callData)
   {
     return;
   }
-  vtkTetSpanColorArrayPicker::PickColorArray(repr);
+  if (vtkTetSpanColorArrayPicker::PickColorArray(repr) && PickedCallback)
+  {
+    PickedCallback(repr);
+  }
 }
 }
 
@@ -54,6 +59,11 @@ void vtkTetSpanColorArrayPicker::Install()
   vtkNew<vtkCallbackCommand> command;
   command->SetCallback(&OnPropertyModified);
   pm->AddObserver(vtkCommand::PropertyModifiedEvent, command);
+}
+
+void vtkTetSpanColorArrayPicker::SetPickCallback(PickCallback callback)
+{
+  PickedCallback = callback;
 }
 
 bool vtkTetSpanColorArrayPicker::PickColorArray(vtkSMProxy* proxy)

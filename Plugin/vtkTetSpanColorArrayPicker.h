@@ -13,6 +13,10 @@
  * array), then the transfer functions rescaled to the data range. This covers pvpython
  * (SetRepresentationType or assigning Representation) and the GUI's representation combo box
  * alike. Loading a state file is left alone: the state carries its own colouring.
+ *
+ * After such a pick the observer calls the callback set with SetPickCallback(), if any: the GUI's
+ * vtkTetSpanScalarBarAutoStart uses it to show the colour legend as ParaView's representation
+ * combo box does for Volume. pvpython sets none, so there the pick is all that happens.
  */
 #ifndef vtkTetSpanColorArrayPicker_h
 #define vtkTetSpanColorArrayPicker_h
@@ -29,6 +33,12 @@ public:
   /// Colours `repr` by its first point array (ParaView's Volume rule) if it shows
   /// "TetSpan Volume" without scalar colouring. Returns true when it set a colouring.
   static bool PickColorArray(vtkSMProxy* repr);
+
+  /// Called with the representation after the observer picked its colouring array.
+  using PickCallback = void (*)(vtkSMProxy* repr);
+
+  /// Sets (or, with nullptr, clears) the callback run after each automatic pick.
+  static void SetPickCallback(PickCallback callback);
 
 private:
   vtkTetSpanColorArrayPicker() = delete;

@@ -4,7 +4,8 @@
 
 - Blunt Fin tets shown with Solid Color, then SetRepresentationType("TetSpan Volume"): coloured
   by the same point array that the built-in "Volume" picks on a second display of the same data
-  (Density), the colour map spans the array's range, and the render really draws the volume;
+  (Density), the colour map spans the array's range, no colour legend is shown (as for Volume in
+  pvpython; the GUI's combo box shows one) and the render really draws the volume;
 - assigning disp.Representation = "TetSpan Volume" does the same;
 - an array the user chose is kept, other representation types are left alone, and a state file
   is loaded as it was saved;
@@ -69,6 +70,9 @@ disp = solid_display()
 disp.SetRepresentationType("TetSpan Volume")
 check(list(disp.ColorArrayName) == expected,
       "TetSpan Volume picks %s like Volume" % list(disp.ColorArrayName))
+# The legend is the GUI's business (vtkTetSpanScalarBarAutoStart); pvpython shows none, as for
+# Volume.
+check(not disp.SMProxy.IsScalarBarVisible(view.SMProxy), "pvpython shows no colour legend")
 lut = disp.LookupTable
 check(lut is not None, "a colour map is attached")
 drange = tets.PointData["Density"].GetRange()
