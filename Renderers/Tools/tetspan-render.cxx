@@ -49,6 +49,10 @@
 
 #include <OpenImageIO/oiioversion.h>
 
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
+
 #include <algorithm>
 #include <cctype>
 #include <chrono>
@@ -905,9 +909,14 @@ struct RunResult
   bool PeakReset = false;
 };
 
-/// Starts the render-phase memory measurement: the peak so far is the loading peak.
+/// Starts the render-phase memory measurement: the peak so far is the loading peak. The heap
+/// pages that loading freed go back to the system first, or the renders would reuse them
+/// without growing the resident set.
 void StartMemory(RunResult& r)
 {
+#ifdef __GLIBC__
+  malloc_trim(0);
+#endif
   r.PeakReset = ResetPeakMemory();
   r.BeforeRender = ReadMemory();
 }

@@ -56,6 +56,9 @@ SAMPLINGS = ["midpoint"] + ["eq%d" % d for d in EQ_DIVISORS] + ["exact"]
 SAMPLING_LABEL = dict([("midpoint", "MidPoint"), ("exact", "Exact")] +
                       [("eq%d" % d, "Equidistant D/%d" % d) for d in EQ_DIVISORS])
 WIDE = (1920, 1080)
+# Cell scaling: synthetic grids (points per axis) and Blunt Fin refinements.
+SYNTHETIC_FULL, SYNTHETIC_QUICK = [34, 60, 100, 170], [12, 20, 34]
+REFINE_FULL = ["bf", "bf2", "bf3"]
 
 
 def d(name):
@@ -78,7 +81,8 @@ def dataset(key):
         label, col, args, cells, t600 = fixed[key]
     elif key.startswith("bf") and key[2:].isdigit():
         r = int(key[2:])
-        label, col, args = ("Blunt Fin x%d (%.1fM tets)" % (r, 187395 * r ** 3 / 1e6),
+        label, col, args = ("Blunt Fin x%d (%.1fM tets%s)" % (r, 187395 * r ** 3 / 1e6,
+                                                              ", for DW" if r == 2 else ""),
                             "DW" if r == 2 else None, bf + ["--refine", str(r)])
         cells, t600 = 187395 * r ** 3, 0.15 * r ** 0.9
     elif key.startswith("syn") and key[3:].isdigit():
@@ -244,9 +248,10 @@ def build_plan(opts, cores):
     cfg.update(thread_ds=thread_ds, thread_counts=thread_counts)
 
     # Cells: the synthetic grid at several sizes, the Blunt Fin refined (full mode).
-    syn = [34, 60, 100, 170] if full else [12, 20, 34]
+    syn = [int(n) for n in opts.synthetic.split(",")] if opts.synthetic else (
+        SYNTHETIC_FULL if full else SYNTHETIC_QUICK)
     syn_ds = ["syn%d" % n for n in syn]
-    refine_ds = ["bf", "bf2", "bf3"] if full else []
+    refine_ds = REFINE_FULL if full else []
     for ds in syn_ds + refine_ds:
         for alg in ALGS:
             plan.add(Job(ds, plot_size, "V1", alg, repeat=rep,
@@ -620,8 +625,11 @@ def write_report(R, cfg, info, opts, elapsed, loads, out_dir, results_path, keep
     L.append("")
     L.append("Core: TetSpan's mesh arrays (double points, 32-byte packed cells with neighbours, "
              "boundary faces) against 28N + 33C (the thesis's float layout). Screen: the ray "
-             "lists (Koyamada's run). Overhead: how much more the resident set grew over the "
-             "timed renders than Koyamada's (VmHWM, reset before the first render; Koyamada "
+             "lists of Koyamada's run (TetSpan keeps them per thread for the band of rows it "
+             "renders, plus the boundary-face bins; the thesis kept the whole image's). "
+             "Overhead: how much more the resident set grew over the timed renders than "
+             "Koyamada's (VmHWM, reset before the first render after the "
+             "heap pages freed by loading went back to the system with malloc_trim; Koyamada "
              "= 0 by definition as in the thesis; page-granular, so +-0.1 MB is noise). Koyamada "
              "growth: the frame's own buffers (Screen, projected vertices, the float RGBA "
              "image, thread stacks). Peak RSS: the whole tetspan-render process (VTK's grid, the "
@@ -677,7 +685,7 @@ def write_report(R, cfg, info, opts, elapsed, loads, out_dir, results_path, keep
     L.append("")
     methods = [("koyamada", s) for s in SAMPLINGS] + [(m, "midpoint") for m in bl.VTK_METHODS]
     rows, erows = [], []
-    vtk_ratios = {}
+    vtk_ratios, vtk_worse = {}, []
     for ds in cfg["sampling_ds"]:
         for size in sizes:
             koy = R.t(ds, size, "V1", "koyamada")
@@ -695,6 +703,9 @@ def write_report(R, cfg, info, opts, elapsed, loads, out_dir, results_path, keep
                 if t is not None and m.startswith("vtk"):
                     base = kex if m == "vtk-bunyk-linear" else koy
                     vtk_ratios.setdefault(m, []).append(t["median"] / base["median"])
+                    cm = R.error(ds, size, "koyamada")
+                    if c is not None and cm is not None:
+                        vtk_worse.append(c["rmse"] > cm["rmse"])
             rows.append(row)
             erows.append(erow)
     head = ["dataset", "image"] + ["Koy " + SAMPLING_LABEL[s] if m == "koyamada" else LABELS[m]
@@ -719,7 +730,7 @@ def write_report(R, cfg, info, opts, elapsed, loads, out_dir, results_path, keep
         L.append("")
         L += table(["VTK mapper", "over", "min", "geometric mean", "max", "scenes"], rows)
         L.append("")
-    notes["vtk"] = vtk_ratios
+    notes["vtk"], notes["vtk_worse"] = vtk_ratios, vtk_worse
 
     # Every algorithm x sampling on the plot scenes, and identical images.
     ps = cfg["plot_size"]
@@ -870,26 +881,46 @@ def summary(R, cfg, norm_rows, notes):
     # Wins by image size and mesh size.
     wins = {}
     ratio = {a: [] for a in ALGS}
-    big_ratio = {a: [] for a in ALGS}
     for (ds, size, view), row in norm_rows.items():
         best = min(ALGS[:-1], key=lambda a: row[a]["median"])
         wins.setdefault(best, 0)
         wins[best] += 1
         for a in ALGS:
             ratio[a].append(row[a]["median"] / row["koyamada"]["median"])
-            if size[0] * size[1] >= 810000:
-                big_ratio[a].append(row[a]["median"] / row["koyamada"]["median"])
     n = len(norm_rows)
     if n:
         order = sorted(wins, key=lambda a: -wins[a])
         out.append("- **Fastest TetSpan algorithm** over the %d dataset x image x view rows of "
                    "Tables 4.3-4.8: %s. Time relative to Koyamada, geometric mean over the rows: "
-                   "%s%s." % (n, ", ".join("%s %d" % (LABELS[a], wins[a]) for a in order),
-                              ", ".join("%s %.2f" % (SHORT[a], geomean(ratio[a]))
-                                        for a in ALGS[1:]),
-                              "" if not big_ratio["koyamada"] else
-                              "; at 900x900: " + ", ".join("%s %.2f" % (SHORT[a], geomean(
-                                  big_ratio[a])) for a in ALGS[1:])))
+                   "%s." % (n, ", ".join("%s %d" % (LABELS[a], wins[a]) for a in order),
+                            ", ".join("%s %.2f" % (SHORT[a], geomean(ratio[a]))
+                                      for a in ALGS[1:])))
+        for size in cfg["sizes"]:
+            sel = [row for (ds, sz, v), row in norm_rows.items() if sz == size]
+            if not sel:
+                continue
+            g = {a: geomean([r[a]["median"] / r["koyamada"]["median"] for r in sel])
+                 for a in ALGS[:-1]}
+            best = min(g, key=g.get)
+            out.append("  - at %s (%d rows): fastest on average %s; %s." % (
+                bl.size_label(size), len(sel), LABELS[best], ", ".join(
+                    "%s %.2f" % (SHORT[a], g[a]) for a in ALGS[1:-1])))
+        big = [(k, row) for k, row in norm_rows.items() if dataset(k[0])["cells"] > 1e6]
+        if big:
+            g = {a: geomean([r[a]["median"] / r["koyamada"]["median"] for _, r in big])
+                 for a in ALGS[:-1]}
+            out.append("  - meshes over 1M cells (%d rows): %s." % (len(big), ", ".join(
+                "%s %.2f" % (SHORT[a], g[a]) for a in ALGS[1:-1])))
+        koy = []
+        for col, (tds, tsize) in enumerate(thesis.TABLE_4_9_SCENES):
+            ds = {"BF": "bf", "CC": "cc", "OP": "op", "DW": "bf2"}[tds]
+            t = R.t(ds, bl.parse_size(tsize), "V1", "koyamada")
+            if t:
+                koy.append(thesis.TABLE_4_9["koyamada"][col] / t["median"])
+        if koy:
+            out.append("- Against the thesis's machine: our Koyamada is x%.0f faster than its "
+                       "(geometric mean over Table 4.9's scenes), so its ratios, not its "
+                       "seconds, are what compares." % geomean(koy))
     # Large meshes and wide images.
     for ds in (cfg["syn_ds"][-1:] + [x for x in cfg["refine_ds"] if x != "bf"]):
         row = {a: R.t(ds, cfg["plot_size"], "V1", a) for a in ALGS}
@@ -925,11 +956,15 @@ def summary(R, cfg, norm_rows, notes):
                 dataset(ds)["label"], bl.size_label(ps), "; ".join(parts)))
     v = notes["vtk"]
     if v:
+        fastest = min(v, key=lambda m: geomean(v[m]))
         out.append("- **VTK's mappers** take (geometric mean over the scenes) %s the time of "
                    "TetSpan's Koyamada (the linear ray caster against Koyamada Exact, the others "
-                   "against MidPoint) at a larger error (tables below); projected tetrahedra is "
-                   "the fastest VTK mapper here but approximate." % ", ".join(
-                       "%s x%.1f" % (SHORT[m], geomean(x)) for m, x in v.items()))
+                   "against MidPoint); their RMSE is above Koyamada MidPoint's in %d of %d "
+                   "VTK images (tables below); the closest to TetSpan is %s%s." % (
+                       ", ".join("%s x%.1f" % (SHORT[m], geomean(x)) for m, x in v.items()),
+                       sum(notes["vtk_worse"]), len(notes["vtk_worse"]), LABELS[fastest],
+                                      " (approximate: it sorts and blends tetrahedra in GL)"
+                                      if fastest == "vtk-pt" else ""))
     if notes["threads"]:
         out.append("- Threads: %s speed-up on all %d cores." % (", ".join(
             "%s x%.2f" % (SHORT[a], x) for a, x in notes["threads"].items()),
@@ -940,10 +975,23 @@ def summary(R, cfg, norm_rows, notes):
                    "%s MB and %s MB on these scenes (Table 4.2 below)." % (
                        max((r[8].split(" ")[0] for r in mem), key=float),
                        max((r[11].split(" ")[0] for r in mem), key=float)))
-    out.append("- In short: pick the fastest row above for your mesh size and image; Auto "
-               "follows it where the check says ok. Use Exact sampling where accuracy matters "
-               "(its cost is the factor above), MidPoint for interaction; VTK's mappers only for "
-               "comparison.")
+    if n:
+        g_all = {a: geomean(ratio[a]) for a in ALGS[:-1]}
+        best = min(g_all, key=g_all.get)
+        out.append("- **In short**: on this machine %s is the fastest on average (%s); %s "
+                   "Auto %s. Exact sampling costs the factor above over MidPoint and is the "
+                   "accurate choice%s." % (
+                       LABELS[best], "the geometric mean of every row" if best == "koyamada" else
+                       "%.2f of Koyamada's time" % g_all[best],
+                       "the span and object-order algorithms pay off only where the rows above "
+                       "say so (long spans: large images of coarse meshes);" if best == "koyamada"
+                       else "Koyamada remains the choice for small images and fine meshes where "
+                       "the rows above say so;",
+                       "is within 10%% of the fastest on %d of %d rows" % (n_ok, total),
+                       "" if not notes["vtk"] else
+                       "; VTK's mappers take x%.1f to x%.1f of TetSpan's time on the same scene"
+                       % (min(min(x) for x in notes["vtk"].values()),
+                          max(max(x) for x in notes["vtk"].values()))))
     return out
 
 
@@ -1082,6 +1130,9 @@ def main():
                                         "(default 300,600,900 and 1920x1080; quick 300,600)")
     parser.add_argument("--views", help="comma-separated subset of V1,V2,V3,V4 for Tables "
                                         "4.3-4.8 (default all four)")
+    parser.add_argument("--synthetic", help="points per axis of the synthetic grids for the cell "
+                                            "scaling, e.g. 34,60,100,170 (the default; quick: "
+                                            "12,20,34)")
     parser.add_argument("--repeats", type=int, default=None,
                         help="timed renders after the warm-up (default 5; quick 3)")
     parser.add_argument("--no-vtk", action="store_true",
@@ -1104,6 +1155,9 @@ def main():
         opts.repeats = 3 if opts.quick else 5
     if opts.repeats < 1:
         parser.error("--repeats must be >= 1")
+    if opts.synthetic and not all(x.isdigit() and 2 <= int(x) <= 256
+                                  for x in opts.synthetic.split(",")):
+        parser.error("--synthetic takes integers in 2..256")
     if opts.views and any(v not in VIEW for v in opts.views.split(",")):
         parser.error("--views takes V1,V2,V3,V4")
     if opts.datasets:

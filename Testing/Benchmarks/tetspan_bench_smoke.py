@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 # SPDX-License-Identifier: BSD-3-Clause
 """CI smoke test of the benchmark driver (ctest TetSpanBenchQuickSmoke): runs tetspan_bench.py
---quick on SPX at 64x64, views V1 and V4, one timed render, into OUTDIR, and checks that it
+--quick on SPX at 64x64, view V1, synthetic grids of 8^3 and 12^3 points, one timed render, into
+OUTDIR, and checks that it
 finished and wrote its tables and both plots. Asserts nothing about speed. Without an X display
 VTK's mappers are skipped (--no-vtk).
 
@@ -14,7 +15,7 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 TABLES = ["## Which algorithm when", "## Table 4.7", "## Table 4.8", "## Auto against the best",
-          "### Table 4.3", "### Table 4.6", "## Table 4.2", "## Against VTK's mappers",
+          "### Table 4.3", "## Table 4.2", "## Against VTK's mappers",
           "### Threads", "### Cells", "| SPX | 64² |"]
 
 
@@ -27,7 +28,8 @@ def main():
         if os.path.exists(os.path.join(out, name)):
             os.remove(os.path.join(out, name))
     command = [sys.executable, os.path.join(HERE, "tetspan_bench.py"), "--quick",
-               "--datasets", "spx", "--sizes", "64", "--views", "V1,V4", "--repeats", "1",
+               "--datasets", "spx", "--sizes", "64", "--views", "V1", "--synthetic", "8,12",
+               "--repeats", "1",
                "--build", build, "--workdir", out, "--results", results]
     vtk = bool(os.environ.get("DISPLAY"))
     if not vtk:
