@@ -34,6 +34,8 @@ of the same invocation of this script):
     the growth of the resident set over the renders beyond Koyamada's, peak RSS.
   - Scaling: threads 1, 2, all; pixels 300x300 -> 1920x1080; cells 0.2M -> 24M (the synthetic
     grid at several sizes, the Blunt Fin refined 1-3x), with fitted exponents.
+  - The memory variants of thesis 3.6 (per-scanline Screen, MC without ray lists) beside the
+    base algorithms: time, Screen and MC memory.
 Asserts nothing about speed. --resume reuses the runs of an interrupted invocation (same
 commands) from the work directory.
 """
@@ -59,6 +61,9 @@ WIDE = (1920, 1080)
 # Cell scaling: synthetic grids (points per axis) and Blunt Fin refinements.
 SYNTHETIC_FULL, SYNTHETIC_QUICK = [34, 60, 100, 170], [12, 20, 34]
 REFINE_FULL = ["bf", "bf2", "bf3"]
+# The memory variants of thesis 3.6, each after its base run.
+VARIANTS = [("koyamada", ()), ("koyamada", ("--scanline-screen",)), ("sbrc", ()),
+            ("sbrc", ("--scanline-screen",)), ("mc", ()), ("mc", ("--mc-sec",))]
 
 
 def d(name):
@@ -102,14 +107,16 @@ class Job:
     """One tetspan-render run."""
 
     def __init__(self, ds, size, view, method, sampling="midpoint", threads=0, repeat=6,
-                 dissect=False, image=None, ert=None, corner=False, kind="time"):
+                 dissect=False, image=None, ert=None, corner=False, kind="time", extra=()):
+        self.extra = tuple(extra)  # further tetspan-render options (the memory variants)
         self.ds, self.size, self.view, self.method = ds, size, view, method
         self.sampling, self.threads, self.repeat = sampling, threads, repeat
         self.dissect, self.image, self.ert, self.corner, self.kind = (
             dissect, image, ert, corner, kind)
         self.tag = "_".join([ds, bl.size_text(size), view, method, sampling, "t%d" % threads] +
                             (["ert%g" % ert] if ert is not None else []) +
-                            (["corner"] if corner else []))
+                            (["corner"] if corner else []) +
+                            [x.lstrip("-") for x in self.extra])
 
     def args(self, diag):
         info = dataset(self.ds)
@@ -128,7 +135,7 @@ class Job:
             a += ["--vtk-pixel-convention"]
         if self.dissect:
             a += ["--dissect"]
-        return a
+        return a + list(self.extra)
 
     def estimate(self, cores):
         """Rough seconds on the 2-core development machine (for the printed plan)."""
@@ -260,6 +267,14 @@ def build_plan(opts, cores):
     if full:
         plan.add(Job(syn_ds[-1], plot_size, "V1", "koyamada", threads=1, repeat=rep))
     cfg.update(syn_ds=syn_ds, refine_ds=refine_ds)
+
+    # The memory variants of thesis 3.6 against the base algorithms (V1).
+    variant_scenes = [(ds, sz) for ds in ("bf", "spx") if ds in selected
+                      for sz in ([plot_size, WIDE] if full and not opts.sizes else [plot_size])]
+    for ds, size in variant_scenes:
+        for alg, extra in VARIANTS:
+            plan.add(Job(ds, size, "V1", alg, repeat=rep, extra=extra))
+    cfg["variant_scenes"] = variant_scenes
     return plan, cfg
 
 
@@ -667,6 +682,42 @@ def write_report(R, cfg, info, opts, elapsed, loads, out_dir, results_path, keep
                ["%s overhead" % SHORT[a] for a in ALGS[1:]] + ["peak RSS"], rows)
     L.append("")
     notes["memory"] = rows
+
+    # ---- The memory variants of thesis 3.6.
+    L.append("## Memory variants (thesis 3.6): time and memory at V1")
+    L.append("")
+    L.append("Section 3.6.1 (`--scanline-screen`): the ray casters' Screen built one scanline at a "
+             "time from an active list of the front boundary faces instead of a band of rows. "
+             "Section 3.6.2 (`--mc-sec`): Melting Cells without ray lists (one ZDepth/SValue/"
+             "Sample entry per pixel, front external cells fed from SortedExternalCells). Both "
+             "give the base algorithm's image. Screen: the ray-list structures (MB); MC: Melting "
+             "Cells' own arrays; growth: resident-set growth over the timed renders.")
+    L.append("")
+    vrows = []
+    for ds, size in cfg.get("variant_scenes", []):
+        base_t = {}
+        for alg, extra in VARIANTS:
+            s = R.get(ds, size, "V1", alg, extra=extra)
+            if s is None:
+                continue
+            t = bl.timing(s, 1)
+            st = s["statistics"]
+            key = alg
+            if not extra:
+                base_t[key] = t["median"]
+            ratio = t["median"] / base_t[key] if extra and base_t.get(key) else None
+            vrows.append([dataset(ds)["label"], bl.size_label(size),
+                          "%s%s" % (SHORT.get(alg, alg), " " + " ".join(extra) if extra else ""),
+                          "%s (%s-%s)" % (ms(t["median"]), ms(t["min"]), ms(t["max"])),
+                          fmt_ratio(ratio),
+                          "%.2f" % bl.mb(st.get("ScreenBytes", 0)),
+                          "%.2f" % bl.mb(st.get("MeltingCellsBytes", 0)),
+                          "%.1f" % bl.mb(s["memory"]["render_peak_rss"] -
+                                         s["memory"]["rss_before_render"])])
+    L += table(["dataset", "image", "run", "time (ms)", "vs base", "Screen", "MC", "growth"],
+               vrows)
+    L.append("")
+    notes["variants"] = vrows
 
     # ---- VTK's mappers and sampling: times and errors.
     L.append("## Against VTK's mappers, and sampling modes: time and error at V1")
