@@ -33,7 +33,9 @@
           Ray traversal algorithm. Koyamada: walk from cell to cell through face adjacency,
           entering at the boundary faces. SBRC: scanline-based ray casting. H-SBRC EA / BBA:
           hierarchical SBRC with exact-area or bounding-box-area cost estimates. Melting
-          Cells: front-to-back cell sweep. Auto: chosen from the mesh and the view. All give
+          Cells: front-to-back cell sweep. Auto: the first frames of a scene (mesh, image
+          size, sampling) try Koyamada, H-SBRC BBA and Melting Cells, later frames use the
+          fastest. All give
           the same exact image; only the speed and memory differ. Algorithms that are not
           available yet fall back to Koyamada with a warning.
         </Documentation>

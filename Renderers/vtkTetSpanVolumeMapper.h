@@ -20,11 +20,12 @@
  *   functions, splitting at every transfer-function node.
  *
  * Algorithm chooses the traversal: Koyamada's ray caster, Span-Buffer Ray Casting (SBRC), Hybrid
- * SBRC with the Exact Area or Bounding Box Area heuristic, Melting Cells, or Auto (currently
- * Koyamada, the fastest on the benchmarked machine: Testing/Benchmarks/RESULTS-algorithms.md). All give the same image; an algorithm the
- * core does not provide falls back to Koyamada with a warning. H-SBRC's cost model is read from
- * HybridCostFile (written by `tetspan-render --calibrate FILE`), or from the file named by the
- * environment variable TETSPAN_HYBRID_COST, else built-in defaults are used.
+ * SBRC with the Exact Area or Bounding Box Area heuristic, Melting Cells, or Auto (the first
+ * frames of a scene, i.e. mesh, image size and sampling, try Koyamada, H-SBRC BBA and Melting
+ * Cells; later frames use the fastest: Testing/Benchmarks/RESULTS.md). All give the same image;
+ * an algorithm the core does not provide falls back to Koyamada with a warning. H-SBRC's cost
+ * model is read from HybridCostFile (written by `tetspan-render --calibrate FILE`), or from the
+ * file named by the environment variable TETSPAN_HYBRID_COST, else built-in defaults are used.
  *
  * Point scalars are interpolated linearly in each tetrahedron; cell scalars are constant per
  * cell. Scalar selection follows vtkAbstractMapper (SetScalarMode, SelectScalarArray). NaN

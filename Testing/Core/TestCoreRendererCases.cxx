@@ -7,7 +7,10 @@
 //   is the sum of the chords through the kept cells;
 // - 1, 2 and 3 threads give bit-identical images;
 // - a mesh translated by 1e7 gives the image of the untranslated one;
-// - fully transparent transfer function: no work at all.
+// - fully transparent transfer function: no work at all;
+// - Auto tries Koyamada, H-SBRC BBA, Melting Cells and Koyamada again on a scene's first frames,
+//   then renders with the fastest of them, and starts again for a new image size; same image
+//   every frame.
 #include "TetSpanCoreMeshes.h"
 #include "TetSpanCoreTest.h"
 #include "TetSpanRenderer.h"
@@ -297,6 +300,58 @@ int main()
         shape == 0 ? "U shape" : "ring", worst, static_cast<long long>(multiSegment));
       TS_CHECK(worst < 1e-5);
       TS_CHECK(multiSegment > 0);
+    }
+  }
+  // Auto: exploration, then the measured fastest; a new image size is a new scene.
+  {
+    RawMesh raw = MakeBox(lo, hi, 6, 6, 6);
+    std::vector<double> s(raw.Points.size() / 3);
+    for (size_t i = 0; i < s.size(); ++i)
+    {
+      s[i] = raw.Points[3 * i + 1];
+    }
+    TransferFunction tf;
+    tf.AddNode(-1.0, 0.2, 0.4, 0.9, 0.5);
+    tf.AddNode(1.0, 0.9, 0.3, 0.1, 2.0);
+    tf.Finalize();
+    Renderer renderer;
+    renderer.SetMesh(BuildMesh(raw));
+    std::string error;
+    TS_CHECK(renderer.SetScalars(s.data(), static_cast<int64_t>(s.size()), false, &error));
+    RenderOptions opt;
+    opt.Method = Algorithm::Auto;
+    for (int size : { 40, 50 })
+    {
+      const Camera cam = Camera::Orbit(bounds, 20, 30, 0, size, size);
+      const char* expected[4] = { "Koyamada", "HSBRC_BBA", "MeltingCells", "Koyamada" };
+      double times[3];
+      Image first;
+      for (int frame = 0; frame < 6; ++frame)
+      {
+        Image img;
+        RenderStatistics st;
+        TS_CHECK(renderer.Render(cam, tf, opt, img, st, &error));
+        if (frame < 4)
+        {
+          TS_CHECK(st.AlgorithmUsed == expected[frame]);
+          times[frame % 3] = frame == 3 ? std::min(times[0], st.TimeTotal) : st.TimeTotal;
+        }
+        else
+        {
+          const int fastest = static_cast<int>(std::min_element(times, times + 3) - times);
+          TS_CHECK(st.AlgorithmUsed == expected[fastest]);
+        }
+        if (frame == 0)
+        {
+          first = img;
+        }
+        double diff = 0.0;
+        for (size_t k = 0; k < img.RGBA.size(); ++k)
+        {
+          diff = std::max(diff, static_cast<double>(std::fabs(img.RGBA[k] - first.RGBA[k])));
+        }
+        TS_CHECK(diff <= 1e-6);
+      }
     }
   }
   return TS_TEST_RESULT();
