@@ -19,6 +19,7 @@ import subprocess
 import sys
 
 from paraview.simple import *  # noqa: F401,F403
+from tetspan_checks import check, finish  # noqa: E402
 
 parser = argparse.ArgumentParser()
 parser.add_argument("--plugin", required=True)
@@ -28,13 +29,6 @@ parser.add_argument("--baseline", default="")
 parser.add_argument("--child", action="store_true", help="internal: the PV_PLUGIN_PATH run")
 args, _ = parser.parse_known_args()
 
-failures = []
-
-
-def check(cond, what):
-    print(("ok   " if cond else "FAIL ") + what)
-    if not cond:
-        failures.append(what)
 
 
 if not args.child:
@@ -131,7 +125,4 @@ if not args.child:
     print("--- PV_PLUGIN_PATH run ---\n" + child.stdout.strip() + "\n---")
     check(child.returncode == 0, "the same checks pass with the plugin loaded by PV_PLUGIN_PATH")
 
-if failures:
-    print("%d failure(s)" % len(failures))
-    sys.exit(1)
-print("all checks passed")
+finish("TestPVAutoColorArray")

@@ -12,6 +12,7 @@ import subprocess
 import sys
 
 from paraview.simple import *  # noqa: F401,F403
+from tetspan_checks import check, finish  # noqa: E402
 from paraview import servermanager
 
 parser = argparse.ArgumentParser()
@@ -21,13 +22,6 @@ parser.add_argument("--temp", default=".")
 parser.add_argument("--baseline", default="")
 args, _ = parser.parse_known_args()
 
-failures = []
-
-
-def check(cond, what):
-    print(("ok   " if cond else "FAIL ") + what)
-    if not cond:
-        failures.append(what)
 
 
 def load_error(path):
@@ -79,7 +73,4 @@ run = subprocess.run([exe, "-c", code], env=env, capture_output=True, text=True,
 check("PLUGIN_AUTOLOADED" in run.stdout, "PV_PLUGIN_PATH loads the plugin (%s)"
       % run.stdout.strip().splitlines()[-1:] if run.stdout.strip() else run.stderr[-300:])
 
-if failures:
-    print("TestPVPluginLoad: %d failure(s)" % len(failures), file=sys.stderr)
-    sys.exit(1)
-print("TestPVPluginLoad: all checks passed")
+finish("TestPVPluginLoad")

@@ -7,9 +7,9 @@ the counts and the arrays. Exits non-zero on any failure.
 """
 import argparse
 import os
-import sys
 
 from paraview.simple import *  # noqa: F401,F403
+from tetspan_checks import check as quiet_check, finish  # noqa: E402
 from paraview import servermanager
 
 parser = argparse.ArgumentParser()
@@ -19,13 +19,9 @@ parser.add_argument("--temp", default=".")
 parser.add_argument("--baseline", default="")
 args, _ = parser.parse_known_args()
 
-failures = []
-
 
 def check(cond, what):
-    if not cond:
-        failures.append(what)
-        print("CHECK failed: " + what, file=sys.stderr)
+    quiet_check(cond, what, quiet=True)  # many checks: print the failures only
 
 
 LoadPlugin(args.plugin, ns=globals())
@@ -81,7 +77,4 @@ if fd.GetArray("TetSpanBoundaryFaces") is not None:
     check(int(fd.GetArray("TetSpanNonManifoldFaces").GetValue(0)) == 0, "no non-manifold face")
     check(int(fd.GetArray("TetSpanFlippedTets").GetValue(0)) == 0, "no flipped tet")
 
-if failures:
-    print("TestPVStructuredToTetrahedra: %d failure(s)" % len(failures), file=sys.stderr)
-    sys.exit(1)
-print("TestPVStructuredToTetrahedra: all checks passed")
+finish("TestPVStructuredToTetrahedra")

@@ -19,6 +19,7 @@ import shutil
 import sys
 
 from paraview.simple import *  # noqa: F401,F403
+from tetspan_checks import check, finish  # noqa: E402
 
 parser = argparse.ArgumentParser()
 parser.add_argument("--plugin", required=True)
@@ -46,18 +47,11 @@ from vtkmodules.vtkCommonCore import vtkCommand  # noqa: E402
 from vtkmodules.vtkImagingCore import vtkImageDifference  # noqa: E402
 from vtkmodules.vtkIOImage import vtkPNGReader  # noqa: E402
 
-failures = []
 THRESHOLD = 10.0  # vtkTesting's image metric (VTK 9.2), as in VTK's own regression tests
 SIZE = [300, 300]
 ALGORITHMS = ["Koyamada", "SBRC", "H-SBRC EA", "H-SBRC BBA", "Melting Cells", "Auto"]
 # Names in the mapper's statistics (GetLastAlgorithmUsed).
 CORE_NAMES = ["Koyamada", "SBRC", "HSBRC_EA", "HSBRC_BBA", "MeltingCells", "Auto"]
-
-
-def check(cond, what):
-    print(("ok   " if cond else "FAIL ") + what)
-    if not cond:
-        failures.append(what)
 
 
 def compare(png, stem):
@@ -242,7 +236,4 @@ check(stats()["Aborted"], "AbortRender during the frame aborts the mapper")
 Render(view)
 check(not stats()["Aborted"], "next frame completes")
 
-if failures:
-    print("%s: %d failure(s)" % (args.name, len(failures)), file=sys.stderr)
-    sys.exit(1)
-print("%s: all checks passed" % args.name)
+finish(args.name)
