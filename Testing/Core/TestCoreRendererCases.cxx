@@ -120,27 +120,9 @@ int main()
           double o[3], d[3];
           cam.PixelRay(i + 0.5, j + 0.5, o, d);
           // Entry/exit along the ray through the box.
-          double t0 = -1e300, t1 = 1e300;
-          for (int k = 0; k < 3; ++k)
-          {
-            if (d[k] == 0.0)
-            {
-              if (o[k] < lo[k] || o[k] > hi[k])
-              {
-                t0 = 1e300;
-              }
-              continue;
-            }
-            double a = (lo[k] - o[k]) / d[k], b = (hi[k] - o[k]) / d[k];
-            if (a > b)
-            {
-              std::swap(a, b);
-            }
-            t0 = std::max(t0, a);
-            t1 = std::min(t1, b);
-          }
+          double t0, t1;
           double ref[4] = { 0, 0, 0, 0 };
-          if (t1 > t0)
+          if (BoxInterval(lo, hi, o, d, t0, t1))
           {
             Quadrature(tf, o[0] + t0 * d[0], o[0] + t1 * d[0], t0, t1, ref);
           }

@@ -82,18 +82,20 @@ inline std::shared_ptr<tetspan::Mesh> BuildMesh(const RawMesh& raw)
   return mesh;
 }
 
-/// Chord length of the ray (o, d) through the closed box [lo, hi] (slab method).
-inline double BoxChord(const double lo[3], const double hi[3], const double o[3], const double d[3])
+/// Parameters [t0, t1] where the line o + t d is inside the closed box [lo, hi] (slab method);
+/// false when it misses the box.
+inline bool BoxInterval(const double lo[3], const double hi[3], const double o[3],
+  const double d[3], double& t0, double& t1)
 {
-  double t0 = -std::numeric_limits<double>::infinity();
-  double t1 = std::numeric_limits<double>::infinity();
+  t0 = -std::numeric_limits<double>::infinity();
+  t1 = std::numeric_limits<double>::infinity();
   for (int k = 0; k < 3; ++k)
   {
     if (d[k] == 0.0)
     {
       if (o[k] < lo[k] || o[k] > hi[k])
       {
-        return 0.0;
+        return false;
       }
       continue;
     }
@@ -104,6 +106,17 @@ inline double BoxChord(const double lo[3], const double hi[3], const double o[3]
     }
     t0 = std::max(t0, a);
     t1 = std::min(t1, b);
+  }
+  return t1 > t0;
+}
+
+/// Chord length of the ray (o, d), t >= 0, through the closed box [lo, hi].
+inline double BoxChord(const double lo[3], const double hi[3], const double o[3], const double d[3])
+{
+  double t0, t1;
+  if (!BoxInterval(lo, hi, o, d, t0, t1))
+  {
+    return 0.0;
   }
   t0 = std::max(t0, 0.0);
   return t1 > t0 ? t1 - t0 : 0.0;

@@ -896,32 +896,6 @@ void Quadrature(const TransferFunction& tf, double s0, double s1, double t0, dou
   rgba[3] = -std::expm1(-depth);
 }
 
-bool BoxInterval(const double lo[3], const double hi[3], const double o[3], const double d[3],
-  double& t0, double& t1)
-{
-  t0 = -Inf;
-  t1 = Inf;
-  for (int k = 0; k < 3; ++k)
-  {
-    if (d[k] == 0.0)
-    {
-      if (o[k] < lo[k] || o[k] > hi[k])
-      {
-        return false;
-      }
-      continue;
-    }
-    double a = (lo[k] - o[k]) / d[k], b = (hi[k] - o[k]) / d[k];
-    if (a > b)
-    {
-      std::swap(a, b);
-    }
-    t0 = std::max(t0, a);
-    t1 = std::min(t1, b);
-  }
-  return t1 > t0;
-}
-
 void CaseSpikeTF()
 {
   // s = x on [-1, 1]^3 with 2 cells per axis (cells of width 1 in s); a tau spike of width 0.02.
@@ -947,7 +921,7 @@ void CaseSpikeTF()
       {
         double o[3], d[3], tmin, t0, t1;
         OracleRay(cam, i, j, o, d, &tmin);
-        if (BoxInterval(lo, hi, o, d, t0, t1))
+        if (tetspan_test::BoxInterval(lo, hi, o, d, t0, t1))
         {
           double v[4];
           Quadrature(tf, o[0] + t0 * d[0], o[0] + t1 * d[0], t0, t1, v);
