@@ -69,12 +69,6 @@ inline int64_t LastPixel(int64_t hi)
   return n >= 0 ? n / S : -((-n + S - 1) / S);
 }
 
-inline WideInt Area2(const ProjectedVertex* pv, int32_t u, int32_t v, int32_t w)
-{
-  const int64_t ux = pv[u].FX, uy = pv[u].FY;
-  return WideInt(pv[v].FX - ux) * (pv[w].FY - uy) - WideInt(pv[v].FY - uy) * (pv[w].FX - ux);
-}
-
 // ---- Data ----
 struct Frag
 {
@@ -1160,7 +1154,7 @@ void BuildView(const Mesh& mesh, const Frame& frame, ThreadPool& pool, ViewCache
       for (int f = 0; f < 4; ++f)
       {
         const int* fv = TetFaceVertices[f];
-        const WideInt a = Area2(pv, tv[fv[0]], tv[fv[1]], tv[fv[2]]);
+        const WideInt a = TriangleArea2(pv, tv[fv[0]], tv[fv[1]], tv[fv[2]]);
         m |= a > 0 ? uint8_t(1u << f) : (a < 0 ? uint8_t(0x10u << f) : uint8_t(0));
       }
       view.Mask[c] = m;

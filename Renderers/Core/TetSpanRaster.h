@@ -39,6 +39,14 @@ inline Int EdgeFunction(const ProjectedVertex* pv, int32_t u, int32_t v, int64_t
   return Int(b.FX - a.FX) * Int(py - a.FY) - Int(b.FY - a.FY) * Int(px - a.FX);
 }
 
+/// Twice the signed area of the projected triangle (u, v, w), exact: the edge function of u->v at
+/// w (> 0: counter-clockwise, i.e. front-facing; 0: seen edge-on).
+template <typename Int = WideInt>
+inline Int TriangleArea2(const ProjectedVertex* pv, int32_t u, int32_t v, int32_t w)
+{
+  return EdgeFunction<Int>(pv, u, v, pv[w].FX, pv[w].FY);
+}
+
 /// Sign given to a zero edge function of u->v (a pixel centre on the edge's line): the sign the
 /// function takes at the centre moved by (eps, eps^2), sign(ya - yb), or sign(xb - xa) for a
 /// horizontal edge; 0 for an edge of zero length. Antisymmetric like the edge function itself.
@@ -52,21 +60,14 @@ inline int TieSign(const ProjectedVertex* pv, int32_t u, int32_t v)
   return (dx > 0) - (dx < 0);
 }
 
-/// Sign (+1 / -1, or 0 for a projected edge of zero length) of an edge function value e of the
-/// directed edge u->v, the tie-break applied.
-template <typename Int>
-inline int EdgeSignOf(Int e, const ProjectedVertex* pv, int32_t u, int32_t v)
-{
-  const int s = (e > 0) - (e < 0);
-  return s != 0 ? s : TieSign(pv, u, v);
-}
-
 /// Sign (+1 / -1, or 0 for a projected edge of zero length) of the directed edge u->v at the
-/// fixed-point pixel centre (px, py).
+/// fixed-point pixel centre (px, py), the tie-break applied.
 template <typename Int = WideInt>
 inline int EdgeSign(const ProjectedVertex* pv, int32_t u, int32_t v, int64_t px, int64_t py)
 {
-  return EdgeSignOf(EdgeFunction<Int>(pv, u, v, px, py), pv, u, v);
+  const Int e = EdgeFunction<Int>(pv, u, v, px, py);
+  const int s = (e > 0) - (e < 0);
+  return s != 0 ? s : TieSign(pv, u, v);
 }
 
 /// Edge function of u->v at the double pixel centre (px, py), for interpolation weights. The

@@ -479,12 +479,9 @@ private:
     for (int f = 0; f < 4; ++f)
     {
       const int* fv = TetFaceVertices[f];
-      const ProjectedVertex& u = this->PV[c.Vertex[fv[0]]];
-      const ProjectedVertex& v = this->PV[c.Vertex[fv[1]]];
-      const ProjectedVertex& w = this->PV[c.Vertex[fv[2]]];
-      const WideInt area2 = WideInt(v.FX - u.FX) * (w.FY - u.FY) - WideInt(v.FY - u.FY) * (w.FX - u.FX);
-      if (area2 < 0) // clockwise: a back face
+      if (TriangleArea2(this->PV, c.Vertex[fv[0]], c.Vertex[fv[1]], c.Vertex[fv[2]]) < 0)
       {
+        // clockwise: a back face
         a.BackFaces[a.NumBackFaces++] = static_cast<uint8_t>(f);
       }
     }

@@ -54,16 +54,14 @@ void FaceBins::Build(const Mesh& mesh, const Frame& frame, const Camera& camera,
     {
       continue; // partly behind the eye: only the camera-inside walk can see it
     }
-    const int64_t ux = pv[v[0]].FX, uy = pv[v[0]].FY;
-    const int64_t vx = pv[v[1]].FX, vy = pv[v[1]].FY;
-    const int64_t wx = pv[v[2]].FX, wy = pv[v[2]].FY;
-    if (WideInt(vx - ux) * (wy - uy) - WideInt(vy - uy) * (wx - ux) <= 0)
+    if (TriangleArea2(pv, v[0], v[1], v[2]) <= 0)
     {
       continue;
     }
     int64_t j0, j1;
     TriangleRows(pv, v, camera.Height, j0, j1);
-    const int64_t xmin = std::min({ ux, vx, wx }), xmax = std::max({ ux, vx, wx });
+    const int64_t xmin = std::min({ pv[v[0]].FX, pv[v[1]].FX, pv[v[2]].FX });
+    const int64_t xmax = std::max({ pv[v[0]].FX, pv[v[1]].FX, pv[v[2]].FX });
     if (j0 > j1 || xmax < S / 2 || xmin > camera.Width * S)
     {
       continue;

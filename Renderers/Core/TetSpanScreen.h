@@ -90,8 +90,6 @@ public:
   /// Seconds spent building row Screens in Row() since Begin (ray generation, T_R).
   double RowBuildSeconds = 0.0;
   int64_t Bytes() const;
-  /// The Screen of the whole band (after Begin without perScanline), for Melting Cells.
-  const BandScreen& Whole() const { return this->Screen; }
 
 private:
   struct PendingFace

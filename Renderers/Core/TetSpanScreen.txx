@@ -20,17 +20,10 @@ struct DirectedEdge
 
   void Setup(const ProjectedVertex* pv, int32_t u, int32_t v, int64_t px, int64_t py)
   {
-    const bool flip = u > v;
-    const ProjectedVertex& a = pv[flip ? v : u];
-    const ProjectedVertex& b = pv[flip ? u : v];
-    const int64_t xa = a.FX, ya = a.FY;
-    const int64_t dx = b.FX - xa, dy = b.FY - ya;
-    const int64_t sgn = flip ? -1 : 1;
-    this->E = sgn * (WideInt(dx) * (py - ya) - WideInt(dy) * (px - xa));
-    this->StepX = -sgn * WideInt(dy) * Frame::SubPixel;
-    this->StepY = sgn * WideInt(dx) * Frame::SubPixel;
-    int tie = dy != 0 ? (dy < 0 ? 1 : -1) : (dx > 0 ? 1 : (dx < 0 ? -1 : 0));
-    this->TieInside = sgn * tie > 0;
+    this->E = EdgeFunction(pv, u, v, px, py);
+    this->StepX = -WideInt(pv[v].FY - pv[u].FY) * Frame::SubPixel;
+    this->StepY = WideInt(pv[v].FX - pv[u].FX) * Frame::SubPixel;
+    this->TieInside = TieSign(pv, u, v) > 0;
   }
   bool Inside(WideInt e) const { return e > 0 || (e == 0 && this->TieInside); }
 };
@@ -43,8 +36,7 @@ void ScanConvertFrontTriangle(
   const int64_t ux = pv[u].FX, uy = pv[u].FY;
   const int64_t vx = pv[v].FX, vy = pv[v].FY;
   const int64_t wx = pv[w].FX, wy = pv[w].FY;
-  const WideInt area2 = WideInt(vx - ux) * (wy - uy) - WideInt(vy - uy) * (wx - ux);
-  if (area2 <= 0)
+  if (TriangleArea2(pv, u, v, w) <= 0)
   {
     return;
   }

@@ -49,10 +49,7 @@ inline int FindExitFace(const CellRecord& cell, int fin, const ProjectedVertex* 
   };
   // s A, by the same swap; a face seen exactly edge-on is never the exit.
   auto area = [&](int32_t x, int32_t y) {
-    const ProjectedVertex& o = pv[apex];
-    const ProjectedVertex& p = pv[odd ? y : x];
-    const ProjectedVertex& q = pv[odd ? x : y];
-    return Int(p.FX - o.FX) * Int(q.FY - o.FY) - Int(p.FY - o.FY) * Int(q.FX - o.FX);
+    return TriangleArea2<Int>(pv, apex, odd ? y : x, odd ? x : y);
   };
   const int ta = edge(a);
   const int tb = edge(b);
