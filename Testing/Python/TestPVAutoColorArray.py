@@ -19,7 +19,7 @@ import subprocess
 import sys
 
 from paraview.simple import *  # noqa: F401,F403
-from tetspan_checks import check, finish  # noqa: E402
+from tetspan_pvtest import bluntfin_reader, check, finish  # noqa: E402
 
 parser = argparse.ArgumentParser()
 parser.add_argument("--plugin", required=True)
@@ -33,10 +33,7 @@ args, _ = parser.parse_known_args()
 
 if not args.child:
     LoadPlugin(args.plugin, ns=globals())
-reader = PLOT3DReader(FileName=os.path.join(args.data, "bluntfinxyz.bin"),
-                      QFileName=[os.path.join(args.data, "bluntfinq.bin")], AutoDetectFormat=0,
-                      BinaryFile=1, MultiGrid=0, HasByteCount=0, ByteOrder="BigEndian",
-                      IBlanking=0, ForceRead=1)
+reader = bluntfin_reader(args.data)
 tets = servermanager.filters.StructuredToTetrahedra(Input=reader)
 view = CreateView("RenderView")
 view.ViewSize = [200, 150]

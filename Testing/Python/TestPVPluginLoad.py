@@ -12,7 +12,7 @@ import subprocess
 import sys
 
 from paraview.simple import *  # noqa: F401,F403
-from tetspan_checks import check, finish  # noqa: E402
+from tetspan_pvtest import check, finish  # noqa: E402
 from paraview import servermanager
 
 parser = argparse.ArgumentParser()

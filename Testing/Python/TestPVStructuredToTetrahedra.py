@@ -6,10 +6,9 @@ applies "Structured To Tetrahedra" in both modes, then "Tetrahedral Connectivity
 the counts and the arrays. Exits non-zero on any failure.
 """
 import argparse
-import os
 
 from paraview.simple import *  # noqa: F401,F403
-from tetspan_checks import check as quiet_check, finish  # noqa: E402
+from tetspan_pvtest import bluntfin_reader, check as quiet_check, finish  # noqa: E402
 from paraview import servermanager
 
 parser = argparse.ArgumentParser()
@@ -28,20 +27,7 @@ LoadPlugin(args.plugin, ns=globals())
 check("StructuredToTetrahedra" in globals(), "StructuredToTetrahedra defined by the plugin")
 check("TetrahedralConnectivity" in globals(), "TetrahedralConnectivity defined by the plugin")
 
-xyz = os.path.join(args.data, "bluntfinxyz.bin")
-q = os.path.join(args.data, "bluntfinq.bin")
-reader = PLOT3DReader(FileName=xyz, QFileName=[q])
-reader.AutoDetectFormat = 0
-reader.BinaryFile = 1
-reader.MultiGrid = 0
-reader.HasByteCount = 0
-reader.ByteOrder = "BigEndian"
-reader.IBlanking = 0
-reader.TwoDimensionalGeometry = 0
-reader.ForceRead = 1
-# Density is always read from the Q file (ParaView lists only derived functions); no derived
-# function is needed here.
-reader.Functions = []
+reader = bluntfin_reader(args.data)
 reader.UpdatePipeline()
 
 tets = StructuredToTetrahedra(Input=reader)

@@ -19,7 +19,7 @@ import shutil
 import sys
 
 from paraview.simple import *  # noqa: F401,F403
-from tetspan_checks import check, finish  # noqa: E402
+from tetspan_pvtest import bluntfin_reader, check, finish  # noqa: E402
 
 parser = argparse.ArgumentParser()
 parser.add_argument("--plugin", required=True)
@@ -77,18 +77,7 @@ def image_error(png_a, png_b):
 
 LoadPlugin(args.plugin, ns=globals())
 
-xyz = os.path.join(args.data, "bluntfinxyz.bin")
-q = os.path.join(args.data, "bluntfinq.bin")
-reader = PLOT3DReader(FileName=xyz, QFileName=[q])
-reader.AutoDetectFormat = 0
-reader.BinaryFile = 1
-reader.MultiGrid = 0
-reader.HasByteCount = 0
-reader.ByteOrder = "BigEndian"
-reader.IBlanking = 0
-reader.TwoDimensionalGeometry = 0
-reader.ForceRead = 1
-reader.Functions = []
+reader = bluntfin_reader(args.data)
 tets = StructuredToTetrahedra(Input=reader)
 
 view = CreateView("RenderView")
