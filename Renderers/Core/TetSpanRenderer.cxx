@@ -580,6 +580,13 @@ void ForEachBand(
   const BandContext& ctx = fc.Band;
   std::atomic<int64_t> bandsDone(0);
   const int numBands = fc.Bins.NumBands;
+  // Progress (and with it the abort check) runs on the calling thread only, after its bands; on a
+  // short frame the other threads may take every band, so check once before the first as well.
+  if (fc.Progress && fc.Progress(0.0))
+  {
+    fc.Abort.store(true);
+    return;
+  }
   fc.Pool.ParallelFor(numBands, [&](int64_t band, int thread) {
     if (fc.Abort.load(std::memory_order_relaxed))
     {
