@@ -4,10 +4,10 @@
  * @brief exp(-x) and 1 - exp(-x) for optical depths x (>= 0 up to rounding), inlined.
  *
  * Every ray-cell step evaluates one of them, and per-cell optical depths are almost always
- * small: there Taylor polynomials (in Estrin form, for short dependency chains) replace calls to
- * glibc's expm1/exp, which were a third of a MidPoint render. 1 - exp(-x) below 1/4 has a
- * relative error below 1e-16 without cancellation, above it the library's exp is used (at most
- * 4 ulp lost to the subtraction); exp(-x) below 0.1 has a relative error below 3e-15. NaN stays
+ * small: there Taylor polynomials (8 terms below 1/32, 12 below 1/4, in Estrin form for short
+ * dependency chains) replace calls to glibc's expm1/exp, which were a third of a MidPoint
+ * render. 1 - exp(-x) below 1/4 has a relative error below 1e-16 without cancellation, above it
+ * the library's exp is used (at most 4 ulp lost to the subtraction); exp(-x) below 0.1 has a relative error below 3e-15. NaN stays
  * NaN; +inf gives 1 and 0.
  */
 #ifndef TetSpanExp_h
@@ -35,6 +35,21 @@ inline double OneMinusExpNegSeries(double x)
   return x * ((p0 + p1 * x4) + p2 * x8);
 }
 
+/// Below this optical depth (most cells) eight terms of the series suffice.
+constexpr double ExpShortSeriesLimit = 1.0 / 32;
+
+/// 1 - exp(-x) for |x| <= ExpShortSeriesLimit: x * sum_{k=0}^{7} (-1)^k x^k / (k+1)! (the
+/// truncation is below x^9 / 9! = 3e-18 x there).
+inline double OneMinusExpNegShortSeries(double x)
+{
+  constexpr double a0 = 1.0, a1 = -1.0 / 2, a2 = 1.0 / 6, a3 = -1.0 / 24, a4 = 1.0 / 120,
+                   a5 = -1.0 / 720, a6 = 1.0 / 5040, a7 = -1.0 / 40320;
+  const double x2 = x * x, x4 = x2 * x2;
+  const double p0 = (a0 + a1 * x) + (a2 + a3 * x) * x2;
+  const double p1 = (a4 + a5 * x) + (a6 + a7 * x) * x2;
+  return x * (p0 + p1 * x4);
+}
+
 /// exp(-x) for |x| <= 0.1 (the Exact integrator's quadrature nodes): Taylor to x^8, relative
 /// error below 0.1^9 / 9! = 3e-15.
 inline double ExpNegSmall(double x)
@@ -48,7 +63,12 @@ inline double ExpNegSmall(double x)
 /// 1 - exp(-x) (the opacity of optical depth x).
 inline double OneMinusExpNeg(double x)
 {
-  return std::fabs(x) <= ExpSeriesLimit ? OneMinusExpNegSeries(x) : 1.0 - std::exp(-x);
+  const double ax = std::fabs(x);
+  if (ax <= ExpShortSeriesLimit)
+  {
+    return OneMinusExpNegShortSeries(x);
+  }
+  return ax <= ExpSeriesLimit ? OneMinusExpNegSeries(x) : 1.0 - std::exp(-x);
 }
 
 /// exp(-x) (the transmittance of optical depth x); no cancellation to avoid here, only the call.

@@ -13,7 +13,7 @@ namespace tetspan
 
 namespace
 {
-template <typename Int>
+template <typename Int, bool Dissect>
 void RenderBand(const BandContext& ctx, BandRays& rays, WalkCounters& counters)
 {
   const CellRecord* cells = ctx.M.Cells.data();
@@ -21,18 +21,18 @@ void RenderBand(const BandContext& ctx, BandRays& rays, WalkCounters& counters)
   WalkCounters cnt;
   auto step = [&](const PixelRay& ray, int32_t cell, int fin, double z0, double s0,
                 int& exitFace, double& z1, double& s1, RayAccumulator& acc) {
-    const uint64_t t0 = ctx.Dissect ? TETSPAN_TICKS() : 0;
+    const uint64_t t0 = Dissect ? TETSPAN_TICKS() : 0;
     const CellRecord& c = cells[cell];
     exitFace = FindExitFace<Int>(c, fin, pv, ray.FX, ray.FY, cnt.EdgeTests);
     if (exitFace < 0)
     {
       return StepEnd::Continue;
     }
-    const uint64_t t1 = ctx.Dissect ? TETSPAN_TICKS() : 0;
+    const uint64_t t1 = Dissect ? TETSPAN_TICKS() : 0;
     // The face's vertices in TetFaceVertices order, as every algorithm interpolates them: the
     // same arguments give bit-identical exits.
     const StepEnd end = IntegrateCellStep(ctx, ray, c, cell, exitFace, z0, s0, z1, s1, acc, cnt);
-    if (ctx.Dissect)
+    if constexpr (Dissect)
     {
       const uint64_t t2 = TETSPAN_TICKS();
       cnt.TicksIntersection += t1 - t0;
@@ -54,13 +54,16 @@ void RenderBand(const BandContext& ctx, BandRays& rays, WalkCounters& counters)
 
 void RenderBandKoyamada(const BandContext& ctx, BandRays& rays, WalkCounters& counters)
 {
+  // The dissection timers are compiled out of the usual frame (three tests a step).
   if (ctx.F.Narrow)
   {
-    RenderBand<int64_t>(ctx, rays, counters);
+    ctx.Dissect ? RenderBand<int64_t, true>(ctx, rays, counters)
+                : RenderBand<int64_t, false>(ctx, rays, counters);
   }
   else
   {
-    RenderBand<WideInt>(ctx, rays, counters);
+    ctx.Dissect ? RenderBand<WideInt, true>(ctx, rays, counters)
+                : RenderBand<WideInt, false>(ctx, rays, counters);
   }
 }
 

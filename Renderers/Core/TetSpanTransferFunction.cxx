@@ -11,6 +11,9 @@ void TransferFunction::Clear()
 {
   this->Nodes.clear();
   this->Buckets.clear();
+  this->BucketScale = 0.0;
+  this->NumNodes = 0;
+  this->FirstS = this->LastS = HUGE_VAL;
   this->MaxTau = 0.0;
   ++this->Version;
 }
@@ -81,8 +84,12 @@ void TransferFunction::Finalize()
         }
         this->Buckets[b] = static_cast<int>(interval);
       }
+      this->LastBucket = numBuckets;
     }
   }
+  this->NumNodes = static_cast<int>(n);
+  this->FirstS = n ? this->Nodes.front().S : HUGE_VAL;
+  this->LastS = n ? this->Nodes.back().S : HUGE_VAL;
   ++this->Version;
 }
 

@@ -12,6 +12,7 @@
 #define TetSpanTransferFunction_h
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -49,58 +50,40 @@ public:
   /// Index i of the interval [S_i, S_i+1) holding s: -1 below the first node, n-1 above the last.
   int FindInterval(double s) const
   {
-    const Node* nodes = this->Nodes.data();
-    const int n = static_cast<int>(this->Nodes.size());
-    if (n == 0 || !(s >= nodes[0].S))
+    if (!(s >= this->FirstS))
     {
       return -1;
     }
-    if (s >= nodes[n - 1].S)
-    {
-      return n - 1;
-    }
-    int i = 0;
-    if (!this->Buckets.empty())
-    {
-      const size_t b = static_cast<size_t>((s - nodes[0].S) * this->BucketScale);
-      i = this->Buckets[std::min(b, this->Buckets.size() - 1)];
-    }
-    while (i + 1 < n - 1 && nodes[i + 1].S <= s)
-    {
-      ++i;
-    }
-    return i;
+    return s >= this->LastS ? this->NumNodes - 1 : this->FindInside(s);
   }
 
-  /// Evaluates all channels at s (rgbTau[0..3]); NaN gives zero (transparent).
+  /// Evaluates all channels at s (rgbTau[0..3]); NaN gives zero (transparent). The same values
+  /// as EvaluateInInterval(FindInterval(s), s) with fewer tests: every ray-cell step calls it.
   void Evaluate(double s, double rgbTau[4]) const
   {
-    if (s != s)
+    if (!(s >= this->FirstS) || s >= this->LastS)
     {
-      rgbTau[0] = rgbTau[1] = rgbTau[2] = rgbTau[3] = 0.0;
+      if (s != s)
+      {
+        rgbTau[0] = rgbTau[1] = rgbTau[2] = rgbTau[3] = 0.0;
+        return;
+      }
+      this->EvaluateOutside(s >= this->LastS ? this->NumNodes - 1 : -1, rgbTau);
       return;
     }
-    this->EvaluateInInterval(this->FindInterval(s), s, rgbTau);
+    this->EvaluatePiece(this->FindInside(s), s, rgbTau);
   }
 
   /// Evaluates the linear piece of interval i (as returned by FindInterval) at s; used by the
   /// Exact integrator so that a piece never picks up the value across a jump.
   void EvaluateInInterval(int i, double s, double rgbTau[4]) const
   {
-    const int n = static_cast<int>(this->Nodes.size());
-    if (i < 0 || i >= n - 1)
+    if (i < 0 || i >= this->NumNodes - 1)
     {
       this->EvaluateOutside(i, rgbTau);
       return;
     }
-    const Node& a = this->Nodes[i];
-    const Slope& d = this->Slopes[i];
-    // Clamped to the interval so that rounding never extrapolates past a node.
-    const double ds = std::min(std::max(s - a.S, 0.0), this->Nodes[i + 1].S - a.S);
-    rgbTau[0] = a.R + ds * d.R;
-    rgbTau[1] = a.G + ds * d.G;
-    rgbTau[2] = a.B + ds * d.B;
-    rgbTau[3] = a.Tau + ds * d.Tau;
+    this->EvaluatePiece(i, s, rgbTau);
   }
 
   /// Attenuation only (cheaper; used to skip fully transparent cells).
@@ -112,6 +95,37 @@ public:
 private:
   void EvaluateOutside(int i, double rgbTau[4]) const;
 
+  /// FindInterval for FirstS <= s < LastS (so at least two nodes): the bucket, then a scan that
+  /// stops before the last node.
+  int FindInside(double s) const
+  {
+    const Node* nodes = this->Nodes.data();
+    int i = 0;
+    if (this->BucketScale > 0.0)
+    {
+      const size_t b = static_cast<size_t>((s - this->FirstS) * this->BucketScale);
+      i = this->Buckets.data()[std::min(b, this->LastBucket)];
+    }
+    while (nodes[i + 1].S <= s)
+    {
+      ++i;
+    }
+    return i;
+  }
+
+  /// The linear piece of interval i, 0 <= i < NumNodes - 1.
+  void EvaluatePiece(int i, double s, double rgbTau[4]) const
+  {
+    const Node& a = this->Nodes.data()[i];
+    const Slope& d = this->Slopes.data()[i];
+    // Clamped to the interval so that rounding never extrapolates past a node.
+    const double ds = std::min(std::max(s - a.S, 0.0), this->Nodes.data()[i + 1].S - a.S);
+    rgbTau[0] = a.R + ds * d.R;
+    rgbTau[1] = a.G + ds * d.G;
+    rgbTau[2] = a.B + ds * d.B;
+    rgbTau[3] = a.Tau + ds * d.Tau;
+  }
+
   std::vector<Node> Nodes;
   std::vector<Slope> Slopes;
   bool Clamping = true;
@@ -121,6 +135,10 @@ private:
   // dense (resampled) function is searched in O(1) on average.
   std::vector<int> Buckets;
   double BucketScale = 0.0;
+  size_t LastBucket = 0;
+  // Copies of the node range for Evaluate (set by Finalize; Clear empties the range).
+  int NumNodes = 0;
+  double FirstS = HUGE_VAL, LastS = HUGE_VAL;
 };
 
 } // namespace tetspan

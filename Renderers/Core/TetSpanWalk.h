@@ -15,6 +15,14 @@
 
 #include <cmath>
 
+#if defined(__GNUC__)
+/// For the per-step helpers below: GCC otherwise keeps them out of line in the larger walks
+/// (SBRC's), at about 40 instructions a call.
+#define TETSPAN_STEP_INLINE inline __attribute__((always_inline))
+#else
+#define TETSPAN_STEP_INLINE inline
+#endif
+
 namespace tetspan
 {
 
@@ -40,17 +48,13 @@ inline int FindExitFace(const CellRecord& cell, int fin, const ProjectedVertex* 
   const int la = (fin + 1) & 3, lb = (fin + 2) & 3, lc = (fin + 3) & 3;
   const int32_t apex = cell.Vertex[fin];
   const int32_t a = cell.Vertex[la], b = cell.Vertex[lb], c = cell.Vertex[lc];
-  // s = -1 is applied by reversing the edges (E(x -> apex) = -E(apex -> x) exactly, ties
-  // included) with selects: the parity of fin is random and a branch on it mispredicts.
-  const bool odd = fin & 1;
-  auto edge = [&](int32_t x) {
-    const int32_t from = odd ? x : apex, to = odd ? apex : x;
-    return EdgeSign<Int>(pv, from, to, px, py);
-  };
-  // s A, by the same swap; a face seen exactly edge-on is never the exit.
-  auto area = [&](int32_t x, int32_t y) {
-    return TriangleArea2<Int>(pv, apex, odd ? y : x, odd ? x : y);
-  };
+  // s = -1 multiplies the signs: E(x -> apex) = -E(apex -> x) and A(apex, y, x) = -A(apex, x, y)
+  // exactly, ties included, and every edge keeps the apex as its origin (shared differences).
+  // The parity of fin is random: a branch on it mispredicts.
+  const int s = 1 - 2 * (fin & 1);
+  auto edge = [&](int32_t x) { return s * EdgeSign<Int>(pv, apex, x, px, py); };
+  // s A; a face seen exactly edge-on is never the exit.
+  auto area = [&](int32_t x, int32_t y) { return TriangleArea2<Int>(pv, apex, x, y) * s; };
   const int ta = edge(a);
   const int tb = edge(b);
   edgeTests += 2;
@@ -113,7 +117,7 @@ enum class StepEnd
  * exit actually reached in z1, s1: never in front of the entry (slivers), clipped at the pixel's
  * MaxDepth; NaN scalars are transparent and cell scalars replace the interpolated ones.
  */
-inline StepEnd IntegrateToExit(const BandContext& ctx, const PixelRay& ray, int32_t cellId,
+TETSPAN_STEP_INLINE StepEnd IntegrateToExit(const BandContext& ctx, const PixelRay& ray, int32_t cellId,
   double z0, double s0, double zExit, double sExit, double& z1, double& s1, RayAccumulator& acc,
   WalkCounters& cnt)
 {
@@ -151,7 +155,7 @@ inline StepEnd IntegrateToExit(const BandContext& ctx, const PixelRay& ray, int3
 }
 
 /// IntegrateToExit with the exit point interpolated on face `exitFace` of the cell.
-inline StepEnd IntegrateCellStep(const BandContext& ctx, const PixelRay& ray, const CellRecord& c,
+TETSPAN_STEP_INLINE StepEnd IntegrateCellStep(const BandContext& ctx, const PixelRay& ray, const CellRecord& c,
   int32_t cellId, int exitFace, double z0, double s0, double& z1, double& s1,
   RayAccumulator& acc, WalkCounters& cnt)
 {
