@@ -219,6 +219,7 @@ void vtkTetSpanVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   options.MeltingCellsSortedExternalCells = this->MeltingCellsSortedExternalCells != 0;
   options.NumberOfThreads = threads;
   options.ScanlineScreen = this->ScanlineScreen != 0;
+  options.CrossingCacheBytes = static_cast<int64_t>(this->TransferFunctionCacheSize) << 20;
   {
     const char* env = std::getenv("TETSPAN_HYBRID_COST");
     const std::string costFile =
@@ -409,6 +410,7 @@ void vtkTetSpanVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
   os << indent << "ImageSampleDistance: " << this->ImageSampleDistance << "\n";
   os << indent << "ScanlineScreen: " << (this->ScanlineScreen ? "On" : "Off") << "\n";
+  os << indent << "TransferFunctionCacheSize: " << this->TransferFunctionCacheSize << " MB\n";
   os << indent << "IntermixIntersectingGeometry: " << this->IntermixIntersectingGeometry << "\n";
   os << indent << "VTKPixelConvention: " << this->VTKPixelConvention << "\n";
   os << indent << "HybridCostFile: " << (this->HybridCostFile ? this->HybridCostFile : "(none)")

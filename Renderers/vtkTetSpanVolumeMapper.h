@@ -153,6 +153,18 @@ public:
   ///@}
 
   ///@{
+  /**
+   * Memory in MB the crossing cache may take (0 disables it; default 512). After a
+   * transfer-function change on an unchanged view, every ray's crossings of the cells are
+   * recorded once; later frames of that view (dragging a transfer-function node) only integrate
+   * them, whatever the Algorithm, with the same image. About 16 bytes per ray-cell
+   * intersection; a view that needs more is rendered as usual.
+   */
+  vtkSetClampMacro(TransferFunctionCacheSize, int, 0, 1 << 20);
+  vtkGetMacro(TransferFunctionCacheSize, int);
+  ///@}
+
+  ///@{
   /// Stop rays at opaque geometry already rendered (z-buffer), default on.
   vtkSetClampMacro(IntermixIntersectingGeometry, vtkTypeBool, 0, 1);
   vtkGetMacro(IntermixIntersectingGeometry, vtkTypeBool);
@@ -202,6 +214,7 @@ protected:
   int NumberOfThreads = 0;
   float ImageSampleDistance = 1.0f;
   vtkTypeBool ScanlineScreen = 0;
+  int TransferFunctionCacheSize = 512;
   vtkTypeBool IntermixIntersectingGeometry = 1;
   vtkTypeBool VTKPixelConvention = 1;
   int ImageInUseSize[2] = { 0, 0 };

@@ -8,6 +8,7 @@ add_library(TetSpanCore STATIC
   TetSpanScreen.cxx
   TetSpanRenderer.cxx
   TetSpanKoyamada.cxx
+  TetSpanCrossingCache.cxx
   TetSpanInside.cxx
   TetSpanSBRC.cxx
   TetSpanMeltingCells.cxx

@@ -130,6 +130,11 @@ void ForEachBand(
 /// Koyamada's ray caster over one band, rows top-down.
 void RenderBandKoyamada(const BandContext& ctx, BandRays& rays, WalkCounters& counters);
 
+class CrossingCache;
+/// Records every ray's crossings of the frame into the cache (TetSpanCrossingCache.h) with
+/// Koyamada's walk; the image is not written. Returns false when aborted.
+bool RecordFrameKoyamada(FrameContext& frame, CrossingCache& cache);
+
 /// The algorithms' frame entry points.
 void RenderFrameKoyamada(FrameContext& frame);
 void RenderFrameMeltingCells(FrameContext& frame);

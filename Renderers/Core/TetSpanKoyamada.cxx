@@ -6,6 +6,7 @@
 // that on average 2.67 edge signs (rather than two 2x2 solves) decide the exit, and a ray through
 // a shared edge or vertex can neither leak nor count a cell twice; in int64 arithmetic whenever the
 // frame is narrow.
+#include "TetSpanCrossingCache.h"
 #include "TetSpanWalk.h"
 
 namespace tetspan
@@ -29,8 +30,6 @@ void RenderBand(const BandContext& ctx, BandRays& rays, WalkCounters& counters)
       return StepEnd::Continue;
     }
     const uint64_t t1 = Dissect ? TETSPAN_TICKS() : 0;
-    // The face's vertices in TetFaceVertices order, as every algorithm interpolates them: the
-    // same arguments give bit-identical exits.
     const StepEnd end = IntegrateCellStep(ctx, ray, c, cell, exitFace, z0, s0, z1, s1, acc, cnt);
     if constexpr (Dissect)
     {
@@ -50,6 +49,70 @@ void RenderBand(const BandContext& ctx, BandRays& rays, WalkCounters& counters)
   }
   counters.Add(cnt);
 }
+
+/// Koyamada's walk without integration and without early termination, recording each pixel's
+/// crossings into the cache's rows (the arguments IntegrateToExit would integrate).
+template <typename Int>
+void RecordBand(
+  const BandContext& ctx, BandRays& rays, CrossingCache& cache, WalkCounters& counters)
+{
+  const CellRecord* cells = ctx.M.Cells.data();
+  const ProjectedVertex* pv = ctx.F.Vertices.data();
+  WalkCounters cnt;
+  CrossingRow* row = nullptr;
+  auto step = [&](const PixelRay& ray, int32_t cell, int fin, double z0, double s0,
+                int& exitFace, double& z1, double& s1, RayAccumulator&) {
+    const CellRecord& c = cells[cell];
+    exitFace = FindExitFace<Int>(c, fin, pv, ray.FX, ray.FY, cnt.EdgeTests);
+    if (exitFace < 0)
+    {
+      return StepEnd::Continue;
+    }
+    double zExit, sExit;
+    ExitOnFace(ctx, ray, c, exitFace, z0, s0, zExit, sExit);
+    const bool clipped = ClampExit(ray, z0, s0, zExit, sExit, z1, s1);
+    row->Step(z1 * ray.LengthPerDepth, ctx.CellScalars ? ctx.CellScalars[cell] : s1);
+    return clipped ? StepEnd::Clipped : StepEnd::Continue;
+  };
+  auto onSegment = [&](const PixelRay& ray, double z0, double s0) {
+    row->BeginSegment(z0 * ray.LengthPerDepth, s0);
+  };
+  size_t previous = 0; // crossings of the row above: neighbouring rows are alike
+  for (int j = rays.Y1 - 1; j >= rays.Y0; --j)
+  {
+    row = cache.RowToRecord(j);
+    if (!row)
+    {
+      break; // over the memory limit: the recording is dropped
+    }
+    row->Crossings.reserve(previous + previous / 8 + 16);
+    const BandScreen& screen = rays.Row(j);
+    for (int i = 0; i < rays.Width; ++i)
+    {
+      row->BeginPixel(i);
+      WalkPixel(ctx, screen, i, j, nullptr, cnt, step, onSegment);
+    }
+    row->EndRow(rays.Width);
+    previous = row->Crossings.size();
+    cache.FinishRow(j);
+  }
+  counters.Add(cnt);
+}
+}
+
+bool RecordFrameKoyamada(FrameContext& fc, CrossingCache& cache)
+{
+  ForEachBand(fc, [&](BandRays& rays, WalkCounters& counters, int) {
+    if (fc.Band.F.Narrow)
+    {
+      RecordBand<int64_t>(fc.Band, rays, cache, counters);
+    }
+    else
+    {
+      RecordBand<WideInt>(fc.Band, rays, cache, counters);
+    }
+  });
+  return !fc.Abort.load();
 }
 
 void RenderBandKoyamada(const BandContext& ctx, BandRays& rays, WalkCounters& counters)

@@ -2,6 +2,7 @@
 #include "TetSpanRenderer.h"
 
 #include "TetSpanAlgorithms.h"
+#include "TetSpanCrossingCache.h"
 #include "TetSpanInside.h"
 #include "TetSpanSBRC.h"
 #include "TetSpanScreen.h"
@@ -11,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #if defined(__x86_64__) || defined(_M_X64)
@@ -190,7 +192,24 @@ struct Renderer::Scratch
   std::vector<WalkCounters> Counters;
   std::vector<uint8_t> Touched;
   std::shared_ptr<void> AlgorithmCache[8]; // per-algorithm state kept between frames
+  // The crossing cache, and what the previous frame showed (a transfer-function change is a
+  // frame of the previous frame's view with other transfer-function nodes).
+  CrossingCache Crossings;
+  CrossingCache::Key LastView;
+  std::vector<TransferFunction::Node> LastNodes;
+  bool LastClamping = true;
 };
+
+namespace
+{
+bool SameTransferFunction(
+  const TransferFunction& tf, const std::vector<TransferFunction::Node>& nodes, bool clamping)
+{
+  const auto& n = tf.GetNodes();
+  return tf.GetClamping() == clamping && n.size() == nodes.size() &&
+    (n.empty() || std::memcmp(n.data(), nodes.data(), n.size() * sizeof(n[0])) == 0);
+}
+}
 
 Renderer::Renderer()
   : Pool(new ThreadPool(1))
@@ -205,6 +224,7 @@ void Renderer::SetMesh(std::shared_ptr<const Mesh> mesh)
   this->MeshPtr = std::move(mesh);
   this->Scalars.clear();
   this->Work->Auto = AutoChooser(); // a new mesh is a new scene, even at a reused address
+  ++this->SceneGeneration;
 }
 
 bool Renderer::SetScalars(const double* values, int64_t count, bool cellScalars, std::string* error)
@@ -235,6 +255,7 @@ bool Renderer::SetScalars(const double* values, int64_t count, bool cellScalars,
     this->Scalars[i] = std::isfinite(values[i]) ? values[i] : std::nan("");
   }
   this->CellScalars = cellScalars;
+  ++this->SceneGeneration;
   return true;
 }
 
@@ -298,6 +319,64 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
     return true;
   }
 
+  Scratch& work = *this->Work;
+  const SegmentIntegrator integrator(tf, options.Sampling, options.SampleDistance);
+  const double ert = options.EarlyRayTermination;
+  const double terminationAlpha = (ert >= 1.0 || !(ert > 0.0)) ? 2.0 : ert;
+  const double* cellScalars = this->CellScalars ? this->Scalars.data() : nullptr;
+  // Integrates the crossing cache into the image; the walk's counters of the frame are replaced
+  // by the replay's (edge tests stay those of the recording, if any).
+  auto replayCrossings = [&](const BandContext& ctx) {
+    const auto a = Clock::now();
+    work.Counters.assign(numThreads, WalkCounters());
+    stats.Aborted = !work.Crossings.Replay(ctx, *this->Pool, work.Counters, options.Progress);
+    WalkCounters total;
+    for (const WalkCounters& c : work.Counters)
+    {
+      total.Add(c);
+    }
+    stats.TimeWalk += Seconds(a, Clock::now());
+    stats.Pixels = total.Pixels;
+    stats.RaySegments = total.RaySegments;
+    stats.Intersections = total.Intersections;
+    stats.Samples = total.Samples;
+    stats.TerminatedRays = total.Terminated;
+    stats.CrossingCacheBytes = work.Crossings.Bytes();
+    stats.TimeTotal = Seconds(tStart, Clock::now());
+  };
+  CrossingCache::Key view;
+  bool recordCrossings = false;
+  if (options.CrossingCacheBytes > 0 && !options.Dissect && !options.CountTouchedCells)
+  {
+    view.MeshPtr = mesh;
+    view.SceneGeneration = this->SceneGeneration;
+    view.View = camera;
+    if (options.MaxDepth)
+    {
+      view.MaxDepth.assign(options.MaxDepth, options.MaxDepth + image.RGBA.size() / 4);
+    }
+    if (work.Crossings.Holds(view))
+    {
+      // A frame of the recorded view: integration only.
+      const BandContext ctx{ *mesh, this->CurrentFrame, camera, cellScalars, integrator,
+        terminationAlpha, options.MaxDepth, nullptr, false, image, 0.0 };
+      stats.CrossingCache = "replayed";
+      replayCrossings(ctx);
+      return true;
+    }
+    work.Crossings.Clear(); // another view: give the memory back
+    recordCrossings = view == work.LastView &&
+      !SameTransferFunction(tf, work.LastNodes, work.LastClamping);
+    work.LastView = view;
+    work.LastNodes = tf.GetNodes();
+    work.LastClamping = tf.GetClamping();
+  }
+  else
+  {
+    work.Crossings.Clear();
+    work.LastView = CrossingCache::Key();
+  }
+
   // View-dependent work: vertex projection.
   auto t0 = Clock::now();
   Frame& frame = this->CurrentFrame;
@@ -336,7 +415,6 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
   stats.TimeProjection = Seconds(t0, t1);
   stats.FrameBytes = static_cast<int64_t>(frame.Vertices.size() * sizeof(ProjectedVertex));
 
-  Scratch& work = *this->Work;
   // SBRC's spans and activations pay off over many rows of a cell: taller bands (still several
   // per thread for load balance); Koyamada's rays are independent, so short bands balance best.
   const bool spans = method == Algorithm::SBRC || method == Algorithm::HSBRC_EA ||
@@ -355,19 +433,47 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
   }
   std::vector<double> rayGenSeconds(numThreads, 0.0), walkSeconds(numThreads, 0.0);
 
-  const SegmentIntegrator integrator(tf, options.Sampling, options.SampleDistance);
-  const double ert = options.EarlyRayTermination;
-  const BandContext ctx{ *mesh, frame, camera,
-    this->CellScalars ? this->Scalars.data() : nullptr, integrator,
-    (ert >= 1.0 || !(ert > 0.0)) ? 2.0 : ert, options.MaxDepth,
-    options.CountTouchedCells ? work.Touched.data() : nullptr, options.Dissect, image,
-    1e-9 * (std::fabs(frame.DepthRange[0]) + std::fabs(frame.DepthRange[1])) };
+  const BandContext ctx{ *mesh, frame, camera, cellScalars, integrator, terminationAlpha,
+    options.MaxDepth, options.CountTouchedCells ? work.Touched.data() : nullptr, options.Dissect,
+    image, 1e-9 * (std::fabs(frame.DepthRange[0]) + std::fabs(frame.DepthRange[1])) };
 
   std::atomic<bool> abort(false);
   FrameContext fc{ ctx, *this->Pool, work.Bins, work.Screens, work.Rays, options.ScanlineScreen,
     work.Counters, rayGenSeconds, walkSeconds, options.Progress, abort };
   fc.Cache = work.AlgorithmCache;
   fc.MeltingCellsSortedExternalCells = options.MeltingCellsSortedExternalCells;
+  if (recordCrossings && !inside)
+  {
+    // The first frame after a transfer-function change: record the view's crossings with a
+    // geometry-only walk, then integrate them; later frames of the view only integrate. Over the
+    // memory limit the recording is dropped and the frame rendered as usual.
+    work.Crossings.BeginRecording(view, options.CrossingCacheBytes);
+    const bool walked = RecordFrameKoyamada(fc, work.Crossings);
+    if (work.Crossings.EndRecording(!walked))
+    {
+      int64_t edgeTests = 0;
+      for (int t = 0; t < numThreads; ++t)
+      {
+        edgeTests += work.Counters[t].EdgeTests;
+        stats.TimeRayGeneration += rayGenSeconds[t] / numThreads;
+        stats.TimeWalk += walkSeconds[t] / numThreads;
+        stats.ScreenBytes += work.Screens[t].Bytes() + work.Rays[t].Bytes();
+      }
+      stats.CrossingCache = "recorded";
+      replayCrossings(ctx);
+      stats.EdgeTests = edgeTests;
+      return true;
+    }
+    work.Counters.assign(numThreads, WalkCounters());
+    if (!walked)
+    {
+      stats.Aborted = true;
+      stats.TimeTotal = Seconds(tStart, Clock::now());
+      return true;
+    }
+    std::fill(rayGenSeconds.begin(), rayGenSeconds.end(), 0.0);
+    std::fill(walkSeconds.begin(), walkSeconds.end(), 0.0);
+  }
   switch (method)
   {
     case Algorithm::SBRC:

@@ -81,6 +81,10 @@ struct RenderOptions
   /// TetSpanMeltingCells.h) the frame falls back to the ray lists (RenderStatistics::SecFallbacks).
   bool MeltingCellsSortedExternalCells = false;
   HybridCost Cost;                       ///< H-SBRC's schema choice
+  /// Memory the crossing cache may take (TetSpanCrossingCache.h): after a transfer-function
+  /// change on an unchanged view every ray's crossings are recorded once, and later frames of
+  /// that view only integrate them (same image). 0 disables it.
+  int64_t CrossingCacheBytes = int64_t(512) << 20;
   /// Called on the calling thread with the fraction done; return true to abort the frame.
   std::function<bool(double)> Progress;
 };
@@ -129,6 +133,10 @@ struct RenderStatistics
   int64_t SecPasses = 0;         ///< 3.6.2 variant: passes over the SortedExternalCells list
   int64_t SecRecomputes = 0;     ///< 3.6.2 variant: per-pixel next-entry recomputations
   int64_t SecFallbacks = 0;      ///< 3.6.2 variant: frames rendered with ray lists instead
+  /// "recorded" (crossings recorded by a geometry-only walk, then integrated), "replayed"
+  /// (integrated from the crossing cache: no projection, no walk), or empty (a full frame).
+  std::string CrossingCache;
+  int64_t CrossingCacheBytes = 0; ///< held by the crossing cache after the frame
   int64_t CoreBytes = 0;       ///< mesh arrays
   int64_t FrameBytes = 0;      ///< projected vertices
   int64_t ScreenBytes = 0;     ///< peak Screen (ray lists, MC's flattened copy included)
@@ -168,6 +176,7 @@ private:
   std::shared_ptr<const Mesh> MeshPtr;
   std::vector<double> Scalars;
   bool CellScalars = false;
+  uint64_t SceneGeneration = 0; ///< bumped by SetMesh and SetScalars (the crossing cache's key)
   std::unique_ptr<ThreadPool> Pool;
   Frame CurrentFrame;
   struct Scratch;

@@ -113,24 +113,35 @@ enum class StepEnd
 };
 
 /**
- * Integrates the ray from (z0, s0) to the exit (zExit, sExit) of cell `cellId`, returning the
- * exit actually reached in z1, s1: never in front of the entry (slivers), clipped at the pixel's
- * MaxDepth; NaN scalars are transparent and cell scalars replace the interpolated ones.
+ * The exit a step actually reaches from (z0, s0) towards (zExit, sExit), in z1, s1: never in front
+ * of the entry (slivers), clipped at the pixel's MaxDepth. Returns true when clipped. The
+ * geometry of IntegrateToExit, shared with the crossing recorder.
  */
-TETSPAN_STEP_INLINE StepEnd IntegrateToExit(const BandContext& ctx, const PixelRay& ray, int32_t cellId,
-  double z0, double s0, double zExit, double sExit, double& z1, double& s1, RayAccumulator& acc,
-  WalkCounters& cnt)
+TETSPAN_STEP_INLINE bool ClampExit(const PixelRay& ray, double z0, double s0, double zExit,
+  double sExit, double& z1, double& s1)
 {
   z1 = zExit < z0 ? z0 : zExit;
   s1 = sExit;
-  bool clipped = false;
   if (z1 > ray.MaxDepth)
   {
     const double w = z1 > z0 ? (ray.MaxDepth - z0) / (z1 - z0) : 0.0;
     s1 = s0 + (s1 - s0) * w;
     z1 = ray.MaxDepth;
-    clipped = true;
+    return true;
   }
+  return false;
+}
+
+/**
+ * Integrates the ray from (z0, s0) to the exit (zExit, sExit) of cell `cellId`, returning the
+ * exit actually reached in z1, s1 (ClampExit); NaN scalars are transparent and cell scalars
+ * replace the interpolated ones.
+ */
+TETSPAN_STEP_INLINE StepEnd IntegrateToExit(const BandContext& ctx, const PixelRay& ray,
+  int32_t cellId, double z0, double s0, double zExit, double sExit, double& z1, double& s1,
+  RayAccumulator& acc, WalkCounters& cnt)
+{
+  const bool clipped = ClampExit(ray, z0, s0, zExit, sExit, z1, s1);
   double sa = s0, sb = s1;
   if (ctx.CellScalars)
   {
@@ -154,19 +165,28 @@ TETSPAN_STEP_INLINE StepEnd IntegrateToExit(const BandContext& ctx, const PixelR
   return StepEnd::Continue;
 }
 
-/// IntegrateToExit with the exit point interpolated on face `exitFace` of the cell.
-TETSPAN_STEP_INLINE StepEnd IntegrateCellStep(const BandContext& ctx, const PixelRay& ray, const CellRecord& c,
-  int32_t cellId, int exitFace, double z0, double s0, double& z1, double& s1,
-  RayAccumulator& acc, WalkCounters& cnt)
+/// Where the ray of `ray` meets face `exitFace` of cell c (z0, s0 when the projected face is
+/// degenerate). The face's vertices in TetFaceVertices order, as every algorithm interpolates
+/// them: the same arguments give bit-identical exits.
+TETSPAN_STEP_INLINE void ExitOnFace(const BandContext& ctx, const PixelRay& ray,
+  const CellRecord& c, int exitFace, double z0, double s0, double& zExit, double& sExit)
 {
   const int* fv = TetFaceVertices[exitFace];
-  double zExit, sExit;
   if (!InterpolateOnFace(ctx.F, c.Vertex[fv[0]], c.Vertex[fv[1]], c.Vertex[fv[2]], ray.X, ray.Y,
         zExit, sExit))
   {
     zExit = z0;
     sExit = s0;
   }
+}
+
+/// IntegrateToExit with the exit point interpolated on face `exitFace` of the cell.
+TETSPAN_STEP_INLINE StepEnd IntegrateCellStep(const BandContext& ctx, const PixelRay& ray,
+  const CellRecord& c, int32_t cellId, int exitFace, double z0, double s0, double& z1, double& s1,
+  RayAccumulator& acc, WalkCounters& cnt)
+{
+  double zExit, sExit;
+  ExitOnFace(ctx, ray, c, exitFace, z0, s0, zExit, sExit);
   return IntegrateToExit(ctx, ray, cellId, z0, s0, zExit, sExit, z1, s1, acc, cnt);
 }
 
@@ -180,16 +200,23 @@ struct SegmentStart
   double Scalar;
 };
 
+/// WalkPixel's default: nothing to do at a segment's start.
+struct NoSegmentHook
+{
+  void operator()(const PixelRay&, double, double) const {}
+};
+
 /**
  * The per-pixel walk every ray caster shares: the pixel's segments from the Screen in depth order
  * (overlaps skipped, opaque geometry respected, an optional first segment from the eye), each
  * followed cell to cell through face neighbours, bounded by the number of cells. What differs
  * between the algorithms is how one cell's exit is found: `step(cell, fin, z0, s0, exitFace, z1,
  * s1, acc)` finds it (exitFace < 0: walk failure), integrates to it and returns how the step ended.
+ * `onSegment(ray, z0, s0)` sees where each followed segment starts (the crossing recorder).
  */
-template <typename Step>
+template <typename Step, typename OnSegment = NoSegmentHook>
 inline void WalkPixel(const BandContext& ctx, const BandScreen& screen, int i, int j,
-  const SegmentStart* eyeStart, WalkCounters& cnt, Step&& step)
+  const SegmentStart* eyeStart, WalkCounters& cnt, Step&& step, OnSegment onSegment = {})
 {
   const int local = (j - screen.Y0) * screen.Width + i;
   const int32_t first = screen.Start[local], last = screen.Start[local + 1];
@@ -226,6 +253,7 @@ inline void WalkPixel(const BandContext& ctx, const BandScreen& screen, int i, i
       s = SegmentStart{ frag.Face >> 2, frag.Face & 3, frag.Depth, frag.Scalar };
     }
     ++cnt.RaySegments;
+    onSegment(ray, s.Depth, s.Scalar);
     int32_t cell = s.Cell;
     int fin = s.Face;
     double z0 = s.Depth, s0 = s.Scalar;

@@ -139,6 +139,11 @@ void Usage(FILE* f)
     "  --mc-sec              Melting Cells: the memory variant of thesis 3.6.2 (no ray lists,\n"
     "                        one entry per pixel, SortedExternalCells; same image, falls back to\n"
     "                        the ray lists where it cannot order a pixel's segments)\n"
+    "  --tf-edits N          TetSpan core only: after the timed renders, render N frames of the\n"
+    "                        same view, each with another transfer function (opacity about\n"
+    "                        x1.25, x0.8, x1.25, ...), as when editing it, and time them (the\n"
+    "                        first records the crossing cache, the others replay it)\n"
+    "  --crossing-cache MB   memory the crossing cache may take (default 512; 0 disables it)\n"
     "  --mc-no-cache         Melting Cells: redo the visibility preprocessing every frame (with\n"
     "                        --repeat: full frames instead of cached re-renders)\n"
     "  --dissect             TetSpan core only: after the timed renders, render once more with\n"
@@ -201,6 +206,8 @@ struct Options
   int Threads = 0;
   bool ScanlineScreen = false;
   int Repeat = 1;
+  int TfEdits = 0;                // --tf-edits
+  double CrossingCacheMB = 512.0; // --crossing-cache
   bool VTKPixelConvention = false;
   std::string CostFile;      // H-SBRC cost model to use (--cost)
   std::string CalibrateFile; // fit the cost model here and write it (--calibrate)
@@ -435,6 +442,20 @@ int ParseArguments(int argc, char* argv[], Options& o)
         return bad("--threads must be an integer >= 0");
       }
     }
+    else if (arg == "--tf-edits")
+    {
+      if (!next(v) || !ParseInt(v, o.TfEdits) || o.TfEdits < 0)
+      {
+        return bad("--tf-edits must be an integer >= 0");
+      }
+    }
+    else if (arg == "--crossing-cache")
+    {
+      if (!next(v) || !ParseDouble(v, o.CrossingCacheMB) || o.CrossingCacheMB < 0)
+      {
+        return bad("--crossing-cache must be a number of megabytes >= 0");
+      }
+    }
     else if (arg == "--repeat")
     {
       if (!next(v) || !ParseInt(v, o.Repeat) || o.Repeat < 1)
@@ -464,6 +485,10 @@ int ParseArguments(int argc, char* argv[], Options& o)
   if (o.Dissect && o.IsVTK())
   {
     return bad("--dissect applies to the TetSpan core only");
+  }
+  if (o.TfEdits > 0 && o.IsVTK())
+  {
+    return bad("--tf-edits applies to the TetSpan core only");
   }
   if ((o.MeltingCellsSec || o.MeltingCellsNoCache) && o.Algorithm != "mc")
   {
@@ -935,6 +960,9 @@ struct RunResult
   MemorySample BeforeRender; // just before the first timed render, peak reset
   MemorySample AfterRender;  // after the timed renders (Peak: their high-water mark)
   bool PeakReset = false;
+  std::vector<double> TfEditTimes;      // --tf-edits
+  std::vector<std::string> TfEditModes; // full, recorded, replayed
+  int64_t CrossingCacheBytes = 0;
 };
 
 /// Starts the render-phase memory measurement: the peak so far is the loading peak. The heap
@@ -1126,6 +1154,7 @@ bool RenderWithCore(const Options& o, std::shared_ptr<tetspan::Mesh> mesh,
   options.NumberOfThreads = o.Threads;
   options.ScanlineScreen = o.ScanlineScreen;
   options.MeltingCellsSortedExternalCells = o.MeltingCellsSec;
+  options.CrossingCacheBytes = static_cast<int64_t>(o.CrossingCacheMB * 1048576.0);
   tetspan::GetMeltingCellsSettings().Cache = !o.MeltingCellsNoCache;
   if (!o.CostFile.empty() && !options.Cost.Load(o.CostFile))
   {
@@ -1168,6 +1197,29 @@ bool RenderWithCore(const Options& o, std::shared_ptr<tetspan::Mesh> mesh,
       return false;
     }
     result.HaveDissect = true;
+  }
+  for (int k = 1; k <= o.TfEdits; ++k)
+  {
+    // A transfer-function edit: the same nodes with the opacity scaled, alternately up and down
+    // (rays end earlier or later than in the timed frames) and never twice the same.
+    const double factor = (k % 2 ? 1.25 : 0.8) * (1.0 + 0.01 * k);
+    tetspan::TransferFunction edited;
+    for (const auto& n : tf.GetNodes())
+    {
+      edited.AddNode(n.S, n.R, n.G, n.B, n.Tau * factor);
+    }
+    edited.SetClamping(tf.GetClamping());
+    edited.Finalize();
+    tetspan::Image scratch;
+    tetspan::RenderStatistics st;
+    const auto t0 = Clock::now();
+    if (!renderer.Render(camera, edited, options, scratch, st, error))
+    {
+      return false;
+    }
+    result.TfEditTimes.push_back(Seconds(t0, Clock::now()));
+    result.TfEditModes.push_back(st.CrossingCache.empty() ? "full" : st.CrossingCache);
+    result.CrossingCacheBytes = st.CrossingCacheBytes;
   }
   result.HaveStats = true;
   result.AlgorithmUsed = result.Stats.AlgorithmUsed;
@@ -1505,6 +1557,21 @@ bool WriteStats(const std::string& path, const Options& o, const ScalarField& sc
   {
     j << "  \"statistics\": null,\n";
   }
+  if (!r.TfEditTimes.empty())
+  {
+    // --tf-edits: seconds and how each frame was made (recorded / replayed / full).
+    j << "  \"tf_edits\": {\"times\": [";
+    for (size_t k = 0; k < r.TfEditTimes.size(); ++k)
+    {
+      j << (k ? ", " : "") << JsonNumber(r.TfEditTimes[k]);
+    }
+    j << "], \"crossing_cache\": [";
+    for (size_t k = 0; k < r.TfEditModes.size(); ++k)
+    {
+      j << (k ? ", " : "") << "\"" << r.TfEditModes[k] << "\"";
+    }
+    j << "], \"crossing_cache_bytes\": " << r.CrossingCacheBytes << "},\n";
+  }
   if (r.HaveDissect)
   {
     j << "  \"dissection\": {\n";
@@ -1629,6 +1696,19 @@ int main(int argc, char* argv[])
       s.Median, s.Min, s.Max, o.Repeat, st.Threads, static_cast<long long>(st.Pixels),
       static_cast<long long>(st.RaySegments), static_cast<long long>(st.Intersections),
       static_cast<long long>(mesh->NumPoints), static_cast<long long>(mesh->NumTets));
+    if (!result.TfEditTimes.empty())
+    {
+      std::vector<double> later(result.TfEditTimes.begin() + 1, result.TfEditTimes.end());
+      const double rest = later.empty() ? 0.0 : Summarize(later).Median;
+      std::printf("  tf edits: %zu frames after transfer-function changes: first %.4f s (%s)",
+        result.TfEditTimes.size(), result.TfEditTimes[0], result.TfEditModes[0].c_str());
+      if (!later.empty())
+      {
+        std::printf(", then median %.4f s (%s): %.2fx faster than a full frame", rest,
+          result.TfEditModes.back().c_str(), s.Median / rest);
+      }
+      std::printf("; crossing cache %.1f MB\n", result.CrossingCacheBytes / 1048576.0);
+    }
     if (st.AlgorithmUsed == "MeltingCells")
     {
       std::printf("  MC memory: Screen %.2f MB, MC arrays %.2f MB; 3.6.2: %lld passes, %lld "

@@ -5,7 +5,8 @@ set(core_tests
   TestCoreRendererCases
   TestCoreMeltingCells
   TestCoreSBRC
-  TestCoreIntegrator)
+  TestCoreIntegrator
+  TestCoreCrossingCache)
 
 foreach (test IN LISTS core_tests)
   add_executable(${test} ${test}.cxx)

@@ -33,27 +33,6 @@ using namespace tetspan_test;
 
 namespace
 {
-double MaxDiff(const Image& a, const Image& b, int64_t* differing = nullptr)
-{
-  if (a.RGBA.size() != b.RGBA.size())
-  {
-    return 1e9;
-  }
-  double m = 0;
-  int64_t n = 0;
-  for (size_t i = 0; i < a.RGBA.size(); ++i)
-  {
-    const double d = std::fabs(static_cast<double>(a.RGBA[i]) - b.RGBA[i]);
-    n += d != 0.0;
-    m = std::max(m, d);
-  }
-  if (differing)
-  {
-    *differing = n;
-  }
-  return m;
-}
-
 struct Scene
 {
   std::shared_ptr<Mesh> M;
@@ -608,6 +587,7 @@ int main()
       &error));
     RenderOptions opt = Options(SamplingMode::Exact);
     opt.Method = Algorithm::MeltingCells;
+    opt.CrossingCacheBytes = 0; // MC's own caches: the crossing cache would take the TF change
     const Camera cam = Camera::Orbit(b, 20, 30, 40, 64, 48);
     RenderStatistics s1, s2, s3, s4;
     const MeltingCellsCounters c0 = GetMeltingCellsCounters();
@@ -681,6 +661,7 @@ int main()
         {
           RenderOptions opt = Options(mode, 1.0, threads);
           opt.Method = a;
+          opt.CrossingCacheBytes = 0; // MC's own caches
           RenderStatistics st;
           Render(r, cam, tf, opt, &st); // warm-up, fills the MC caches
           double best = 1e9, bestTf = 1e9;

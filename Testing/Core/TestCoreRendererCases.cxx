@@ -45,16 +45,6 @@ Image RenderWith(const RawMesh& raw, const std::vector<double>& scalars, const C
   return img;
 }
 
-double MaxDiff(const Image& a, const Image& b)
-{
-  double m = 0;
-  for (size_t i = 0; i < a.RGBA.size() && i < b.RGBA.size(); ++i)
-  {
-    m = std::max(m, static_cast<double>(std::fabs(a.RGBA[i] - b.RGBA[i])));
-  }
-  return a.RGBA.size() == b.RGBA.size() ? m : 1e9;
-}
-
 /// Emission-absorption integral along t in [t0, t1] with s(t) linear, by composite Simpson.
 void Quadrature(const TransferFunction& tf, double s0, double s1, double t0, double t1,
   double rgba[4])

@@ -13,23 +13,6 @@
 using namespace tetspan;
 using namespace tetspan_test;
 
-namespace
-{
-double MaxDiff(const Image& a, const Image& b)
-{
-  if (a.RGBA.size() != b.RGBA.size())
-  {
-    return 1e9;
-  }
-  double m = 0;
-  for (size_t i = 0; i < a.RGBA.size(); ++i)
-  {
-    m = std::max(m, static_cast<double>(std::fabs(a.RGBA[i] - b.RGBA[i])));
-  }
-  return m;
-}
-}
-
 int main()
 {
   const double lo[3] = { -1, -0.7, -0.9 }, hi[3] = { 1.3, 0.8, 0.6 };

@@ -132,6 +132,33 @@ inline tetspan::TransferFunction ConstantTF(double tau, double r = 1, double g =
   return tf;
 }
 
+/// Largest per-channel difference of two images (infinite for different sizes or a NaN);
+/// `differing` counts the values that differ at all.
+inline double MaxDiff(
+  const tetspan::Image& a, const tetspan::Image& b, int64_t* differing = nullptr)
+{
+  if (a.RGBA.size() != b.RGBA.size())
+  {
+    return std::numeric_limits<double>::infinity();
+  }
+  double m = 0;
+  int64_t n = 0;
+  for (size_t i = 0; i < a.RGBA.size(); ++i)
+  {
+    const double d = std::fabs(double(a.RGBA[i]) - double(b.RGBA[i]));
+    n += d != 0.0;
+    if (!(d <= m))
+    {
+      m = std::isnan(d) ? std::numeric_limits<double>::infinity() : d;
+    }
+  }
+  if (differing)
+  {
+    *differing = n;
+  }
+  return m;
+}
+
 } // namespace tetspan_test
 
 #endif

@@ -34,6 +34,7 @@ namespace hardcases
 {
 using namespace tetspan;
 using tetspan_test::RawMesh;
+using tetspan_test::MaxDiff;
 
 const Algorithm AllAlgorithms[] = { Algorithm::Koyamada, Algorithm::SBRC, Algorithm::HSBRC_EA,
   Algorithm::HSBRC_BBA, Algorithm::MeltingCells, Algorithm::Auto };
@@ -437,24 +438,6 @@ inline std::string& CurrentCase()
 {
   static std::string name;
   return name;
-}
-
-inline double MaxDiff(const Image& a, const Image& b)
-{
-  if (a.RGBA.size() != b.RGBA.size())
-  {
-    return std::numeric_limits<double>::infinity();
-  }
-  double m = 0;
-  for (size_t i = 0; i < a.RGBA.size(); ++i)
-  {
-    const double d = std::fabs(double(a.RGBA[i]) - double(b.RGBA[i]));
-    if (!(d <= m))
-    {
-      m = std::isnan(d) ? std::numeric_limits<double>::infinity() : d;
-    }
-  }
-  return m;
 }
 
 /// Invariants of any image: finite, alpha in [0, 1], colour >= 0. Returns the number of bad

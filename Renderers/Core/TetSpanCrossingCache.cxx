@@ -1,0 +1,172 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "TetSpanCrossingCache.h"
+
+#include "TetSpanAlgorithms.h"
+
+#include <cmath>
+#include <cstring>
+
+namespace tetspan
+{
+
+namespace
+{
+bool SameCamera(const Camera& a, const Camera& b)
+{
+  return a.Width == b.Width && a.Height == b.Height && a.Perspective == b.Perspective &&
+    std::memcmp(a.EyeFromWorld, b.EyeFromWorld, sizeof(a.EyeFromWorld)) == 0 && a.Fx == b.Fx &&
+    a.Fy == b.Fy && a.Cx == b.Cx && a.Cy == b.Cy && a.NearDepth == b.NearDepth;
+}
+}
+
+bool CrossingCache::Key::operator==(const Key& o) const
+{
+  return this->MeshPtr == o.MeshPtr && this->SceneGeneration == o.SceneGeneration &&
+    SameCamera(this->View, o.View) && this->MaxDepth.size() == o.MaxDepth.size() &&
+    (this->MaxDepth.empty() ||
+      std::memcmp(this->MaxDepth.data(), o.MaxDepth.data(), this->MaxDepth.size() * sizeof(float)) ==
+        0);
+}
+
+void CrossingRow::Clear()
+{
+  // Release, not just empty: a dropped recording must give its memory back.
+  std::vector<Crossing>().swap(this->Crossings);
+  std::vector<uint32_t>().swap(this->SegmentSteps);
+  std::vector<uint32_t>().swap(this->PixelCrossing);
+  std::vector<uint32_t>().swap(this->PixelSegment);
+}
+
+int64_t CrossingRow::Bytes() const
+{
+  return static_cast<int64_t>(this->Crossings.capacity() * sizeof(Crossing) +
+    (this->SegmentSteps.capacity() + this->PixelCrossing.capacity() +
+      this->PixelSegment.capacity()) *
+      sizeof(uint32_t));
+}
+
+void CrossingCache::Clear()
+{
+  std::vector<CrossingRow>().swap(this->Rows);
+  this->ViewKey = Key();
+  this->TotalBytes = 0;
+  this->Ready = false;
+}
+
+void CrossingCache::BeginRecording(const Key& key, int64_t byteLimit)
+{
+  this->Clear();
+  this->ViewKey = key;
+  this->Limit = byteLimit;
+  this->RecordedBytes = 0;
+  this->OverLimit = false;
+  this->Rows.resize(key.View.Height);
+}
+
+CrossingRow* CrossingCache::RowToRecord(int j)
+{
+  if (this->OverLimit.load(std::memory_order_relaxed))
+  {
+    return nullptr;
+  }
+  CrossingRow& row = this->Rows[j];
+  row.Crossings.clear();
+  row.SegmentSteps.clear();
+  row.PixelCrossing.assign(this->ViewKey.View.Width + 1, 0);
+  row.PixelSegment.assign(this->ViewKey.View.Width + 1, 0);
+  return &row;
+}
+
+void CrossingCache::FinishRow(int j)
+{
+  CrossingRow& row = this->Rows[j];
+  // 2^32 crossings per row is far beyond any limit, but the offsets are 32-bit.
+  const bool tooMany = row.Crossings.size() >= (uint64_t(1) << 32);
+  const int64_t total = this->RecordedBytes.fetch_add(row.Bytes()) + row.Bytes();
+  if (total > this->Limit || tooMany)
+  {
+    this->OverLimit.store(true);
+  }
+}
+
+bool CrossingCache::EndRecording(bool aborted)
+{
+  if (aborted || this->OverLimit.load())
+  {
+    this->Clear();
+    return false;
+  }
+  this->TotalBytes = this->RecordedBytes.load();
+  this->Ready = true;
+  return true;
+}
+
+bool CrossingCache::Replay(const BandContext& ctx, ThreadPool& pool,
+  std::vector<WalkCounters>& counters, const std::function<bool(double)>& progress) const
+{
+  const int width = this->ViewKey.View.Width, height = this->ViewKey.View.Height;
+  const bool cellScalars = ctx.CellScalars != nullptr;
+  std::atomic<bool> abort(false);
+  std::atomic<int64_t> rowsDone(0);
+  if (progress && progress(0.0))
+  {
+    return false;
+  }
+  pool.ParallelFor(height, [&](int64_t row, int thread) {
+    if (abort.load(std::memory_order_relaxed))
+    {
+      return;
+    }
+    const int j = static_cast<int>(row);
+    const CrossingRow& r = this->Rows[j];
+    WalkCounters& cnt = counters[thread];
+    const Crossing* crossings = r.Crossings.data();
+    for (int i = 0; i < width; ++i)
+    {
+      uint32_t c = r.PixelCrossing[i];
+      const uint32_t segEnd = r.PixelSegment[i + 1];
+      uint32_t seg = r.PixelSegment[i];
+      if (seg == segEnd)
+      {
+        continue; // no segment: the pixel stays transparent black
+      }
+      ++cnt.Pixels;
+      RayAccumulator acc;
+      for (bool done = false; seg < segEnd && !done; ++seg)
+      {
+        ++cnt.RaySegments;
+        double t0 = crossings[c].T, s0 = crossings[c].S;
+        ++c;
+        const uint32_t steps = r.SegmentSteps[seg];
+        for (uint32_t k = 0; k < steps; ++k, ++c)
+        {
+          // IntegrateToExit's integration, on the walk's own arguments.
+          const double t1 = crossings[c].T, s1 = crossings[c].S;
+          const double sa = cellScalars ? s1 : s0;
+          ++cnt.Intersections;
+          if (!std::isnan(sa) && !std::isnan(s1))
+          {
+            cnt.Samples += ctx.Integrator.Integrate(sa, s1, t0, t1, acc);
+          }
+          if (acc.Alpha() >= ctx.TerminationAlpha)
+          {
+            ++cnt.Terminated;
+            done = true;
+            break;
+          }
+          t0 = t1;
+          s0 = s1;
+        }
+      }
+      StorePixel(ctx.Out, i, j, acc);
+    }
+    const int64_t finished = rowsDone.fetch_add(1, std::memory_order_relaxed) + 1;
+    if (thread == 0 && progress && progress(double(finished) / height))
+    {
+      abort.store(true);
+    }
+  });
+  return !abort.load();
+}
+
+} // namespace tetspan
