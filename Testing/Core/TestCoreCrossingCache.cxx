@@ -67,24 +67,6 @@ bool Setup(Renderer& r, const Scene& s)
     &error);
 }
 
-Image Render(Renderer& r, const Camera& cam, const TransferFunction& tf, const RenderOptions& opt,
-  RenderStatistics* statsOut = nullptr)
-{
-  Image img;
-  RenderStatistics stats;
-  std::string error;
-  if (!r.Render(cam, tf, opt, img, stats, &error))
-  {
-    std::fprintf(stderr, "render failed: %s\n", error.c_str());
-    ++tetspan_test::Failures();
-  }
-  if (statsOut)
-  {
-    *statsOut = stats;
-  }
-  return img;
-}
-
 /// A fresh renderer's Koyamada image: what every cached frame must equal bit for bit.
 Image Reference(const Scene& s, const Camera& cam, const TransferFunction& tf, RenderOptions opt)
 {

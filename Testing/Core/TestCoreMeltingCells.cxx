@@ -64,24 +64,6 @@ TransferFunction ThreeNodeTF(double scale = 1.0)
   return tf;
 }
 
-Image Render(Renderer& r, const Camera& cam, const TransferFunction& tf, const RenderOptions& opt,
-  RenderStatistics* statsOut = nullptr)
-{
-  Image img;
-  RenderStatistics stats;
-  std::string error;
-  if (!r.Render(cam, tf, opt, img, stats, &error))
-  {
-    std::fprintf(stderr, "render failed: %s\n", error.c_str());
-    ++tetspan_test::Failures();
-  }
-  if (statsOut)
-  {
-    *statsOut = stats;
-  }
-  return img;
-}
-
 struct Comparison
 {
   double MaxDiff = 0;

@@ -4,15 +4,18 @@
 #ifndef TetSpanCoreMeshes_h
 #define TetSpanCoreMeshes_h
 
+#include "TetSpanCoreTest.h"
 #include "TetSpanRenderer.h"
 #include "TetSpanScene.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <memory>
 #include <random>
+#include <string>
 #include <vector>
 
 namespace tetspan_test
@@ -157,6 +160,26 @@ inline double MaxDiff(
     *differing = n;
   }
   return m;
+}
+
+/// Renders one frame; a failed render is reported and counted as a test failure.
+inline tetspan::Image Render(tetspan::Renderer& r, const tetspan::Camera& cam,
+  const tetspan::TransferFunction& tf, const tetspan::RenderOptions& opt,
+  tetspan::RenderStatistics* statsOut = nullptr)
+{
+  tetspan::Image img;
+  tetspan::RenderStatistics stats;
+  std::string error;
+  if (!r.Render(cam, tf, opt, img, stats, &error))
+  {
+    std::fprintf(stderr, "render failed: %s\n", error.c_str());
+    ++tetspan_test::Failures();
+  }
+  if (statsOut)
+  {
+    *statsOut = stats;
+  }
+  return img;
 }
 
 } // namespace tetspan_test
