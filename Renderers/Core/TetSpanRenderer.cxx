@@ -198,6 +198,7 @@ struct Renderer::Scratch
   CrossingCache::Key LastView;
   std::vector<TransferFunction::Node> LastNodes;
   bool LastClamping = true;
+  bool LastViewOverLimit = false; // its recording did not fit: do not try again
 };
 
 namespace
@@ -365,7 +366,9 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
       return true;
     }
     work.Crossings.Clear(); // another view: give the memory back
-    recordCrossings = view == work.LastView &&
+    const bool sameView = view == work.LastView;
+    work.LastViewOverLimit = sameView && work.LastViewOverLimit;
+    recordCrossings = sameView && !work.LastViewOverLimit &&
       !SameTransferFunction(tf, work.LastNodes, work.LastClamping);
     work.LastView = view;
     work.LastNodes = tf.GetNodes();
@@ -465,6 +468,7 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
       return true;
     }
     work.Counters.assign(numThreads, WalkCounters());
+    work.LastViewOverLimit = walked;
     if (!walked)
     {
       stats.Aborted = true;

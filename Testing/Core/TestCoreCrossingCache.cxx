@@ -223,6 +223,10 @@ int main()
       TS_CHECK(st.CrossingCache.empty() && st.CrossingCacheBytes == 0);
       TS_CHECK(st.Intersections > 0);
       TS_CHECK(MaxDiff(img, Reference(scene, parallel, edits[1], opt)) == 0.0);
+      // The next edit of that view is still a right full frame.
+      const Image again = Render(r, parallel, edits[2], small, &st);
+      TS_CHECK(st.CrossingCache.empty() && st.Intersections > 0);
+      TS_CHECK(MaxDiff(again, Reference(scene, parallel, edits[2], opt)) == 0.0);
     }
   }
   // Abort while recording or replaying: the frame reports it, nothing half-recorded is replayed.
