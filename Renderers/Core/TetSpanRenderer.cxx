@@ -210,6 +210,36 @@ bool SameTransferFunction(
   return tf.GetClamping() == clamping && n.size() == nodes.size() &&
     (n.empty() || std::memcmp(n.data(), nodes.data(), n.size() * sizeof(n[0])) == 0);
 }
+/// The per-frame counters, summed over the threads, into the statistics.
+void StoreWalkCounters(const WalkCounters& total, RenderStatistics& stats)
+{
+  stats.Pixels = total.Pixels;
+  stats.RaySegments = total.RaySegments;
+  stats.Intersections = total.Intersections;
+  stats.EdgeTests = total.EdgeTests;
+  stats.Samples = total.Samples;
+  stats.TerminatedRays = total.Terminated;
+  stats.DepthClippedRays = total.DepthClipped;
+  stats.SkippedOverlaps = total.Overlaps;
+  stats.WalkFailures = total.Failures;
+  stats.CellsActivated = total.CellsActivated;
+  stats.SpansCreated = total.SpansCreated;
+  stats.SpanLookups = total.SpanLookups;
+  stats.EdgesInserted = total.EdgesInserted;
+  stats.EdgeLookups = total.EdgeLookups;
+  stats.KoyamadaCells = total.KoyamadaCells;
+  stats.SpanCells = total.SpanCells;
+  stats.PeakHashEntries = total.PeakHashEntries;
+  stats.PeakMainBuffer = total.PeakMainBuffer;
+  stats.PeakActiveCells = total.PeakActiveCells;
+  stats.CellsInCycles = total.CellsInCycles;
+  stats.SkippedOpaqueSamples = total.SkippedOpaqueSamples;
+  stats.PeakQueue = total.PeakQueue;
+  stats.MeltingCellsBytes = total.MeltingBytes;
+  stats.SecPasses = total.SecPasses;
+  stats.SecRecomputes = total.SecRecomputes;
+  stats.SecFallbacks = total.SecFallbacks;
+}
 }
 
 Renderer::Renderer()
@@ -325,25 +355,13 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
   const double ert = options.EarlyRayTermination;
   const double terminationAlpha = (ert >= 1.0 || !(ert > 0.0)) ? 2.0 : ert;
   const double* cellScalars = this->CellScalars ? this->Scalars.data() : nullptr;
-  // Integrates the crossing cache into the image; the walk's counters of the frame are replaced
-  // by the replay's (edge tests stay those of the recording, if any).
+  // Integrates the crossing cache into the image; its counters replace the frame's.
   auto replayCrossings = [&](const BandContext& ctx) {
     const auto a = Clock::now();
     work.Counters.assign(numThreads, WalkCounters());
     stats.Aborted = !work.Crossings.Replay(ctx, *this->Pool, work.Counters, options.Progress);
-    WalkCounters total;
-    for (const WalkCounters& c : work.Counters)
-    {
-      total.Add(c);
-    }
     stats.TimeWalk += Seconds(a, Clock::now());
-    stats.Pixels = total.Pixels;
-    stats.RaySegments = total.RaySegments;
-    stats.Intersections = total.Intersections;
-    stats.Samples = total.Samples;
-    stats.TerminatedRays = total.Terminated;
     stats.CrossingCacheBytes = work.Crossings.Bytes();
-    stats.TimeTotal = Seconds(tStart, Clock::now());
   };
   CrossingCache::Key view;
   bool recordCrossings = false;
@@ -363,6 +381,13 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
         terminationAlpha, options.MaxDepth, nullptr, false, image, 0.0 };
       stats.CrossingCache = "replayed";
       replayCrossings(ctx);
+      WalkCounters total;
+      for (const WalkCounters& c : work.Counters)
+      {
+        total.Add(c);
+      }
+      StoreWalkCounters(total, stats);
+      stats.TimeTotal = Seconds(tStart, Clock::now());
       return true;
     }
     work.Crossings.Clear(); // another view: give the memory back
@@ -370,7 +395,7 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
     work.LastViewOverLimit = sameView && work.LastViewOverLimit;
     recordCrossings = sameView && !work.LastViewOverLimit &&
       !SameTransferFunction(tf, work.LastNodes, work.LastClamping);
-    work.LastView = view;
+    work.LastView = std::move(view);
     work.LastNodes = tf.GetNodes();
     work.LastClamping = tf.GetClamping();
   }
@@ -450,63 +475,66 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
     // The first frame after a transfer-function change: record the view's crossings with a
     // geometry-only walk, then integrate them; later frames of the view only integrate. Over the
     // memory limit the recording is dropped and the frame rendered as usual.
-    work.Crossings.BeginRecording(view, options.CrossingCacheBytes);
+    work.Crossings.BeginRecording(work.LastView, options.CrossingCacheBytes);
     const bool walked = RecordFrameKoyamada(fc, work.Crossings);
     if (work.Crossings.EndRecording(!walked))
     {
+      // The statistics below are the replay's, with the recording's edge tests and times.
       int64_t edgeTests = 0;
-      for (int t = 0; t < numThreads; ++t)
+      for (const WalkCounters& c : work.Counters)
       {
-        edgeTests += work.Counters[t].EdgeTests;
-        stats.TimeRayGeneration += rayGenSeconds[t] / numThreads;
-        stats.TimeWalk += walkSeconds[t] / numThreads;
-        stats.ScreenBytes += work.Screens[t].Bytes() + work.Rays[t].Bytes();
+        edgeTests += c.EdgeTests;
       }
       stats.CrossingCache = "recorded";
       replayCrossings(ctx);
-      stats.EdgeTests = edgeTests;
-      return true;
+      work.Counters[0].EdgeTests = edgeTests;
     }
-    work.Counters.assign(numThreads, WalkCounters());
-    work.LastViewOverLimit = walked;
-    if (!walked)
+    else
     {
-      stats.Aborted = true;
-      stats.TimeTotal = Seconds(tStart, Clock::now());
-      return true;
+      work.Counters.assign(numThreads, WalkCounters());
+      work.LastViewOverLimit = walked;
+      if (!walked)
+      {
+        stats.Aborted = true;
+        stats.TimeTotal = Seconds(tStart, Clock::now());
+        return true;
+      }
+      std::fill(rayGenSeconds.begin(), rayGenSeconds.end(), 0.0);
+      std::fill(walkSeconds.begin(), walkSeconds.end(), 0.0);
     }
-    std::fill(rayGenSeconds.begin(), rayGenSeconds.end(), 0.0);
-    std::fill(walkSeconds.begin(), walkSeconds.end(), 0.0);
   }
-  switch (method)
+  if (stats.CrossingCache.empty()) // not integrated from recorded crossings
   {
-    case Algorithm::SBRC:
-      RenderFrameSBRC(fc, SBRCVariant::SBRC, options.Cost);
-      break;
-    case Algorithm::HSBRC_EA:
-      RenderFrameSBRC(fc, SBRCVariant::HybridExactArea, options.Cost);
-      break;
-    case Algorithm::HSBRC_BBA:
-      RenderFrameSBRC(fc, SBRCVariant::HybridBoundingBoxArea, options.Cost);
-      break;
-    case Algorithm::Koyamada:
-    default:
-      if (inside)
-      {
-        ForEachBand(fc, [&](BandRays& rays, WalkCounters& counters, int) {
-          RenderBandKoyamadaInside(fc.Band, rays, insideStart, counters);
-        });
-      }
-      else
-      {
-        RenderFrameKoyamada(fc);
-      }
-      break;
-    case Algorithm::MeltingCells:
-      RenderFrameMeltingCells(fc);
-      break;
+    switch (method)
+    {
+      case Algorithm::SBRC:
+        RenderFrameSBRC(fc, SBRCVariant::SBRC, options.Cost);
+        break;
+      case Algorithm::HSBRC_EA:
+        RenderFrameSBRC(fc, SBRCVariant::HybridExactArea, options.Cost);
+        break;
+      case Algorithm::HSBRC_BBA:
+        RenderFrameSBRC(fc, SBRCVariant::HybridBoundingBoxArea, options.Cost);
+        break;
+      case Algorithm::Koyamada:
+      default:
+        if (inside)
+        {
+          ForEachBand(fc, [&](BandRays& rays, WalkCounters& counters, int) {
+            RenderBandKoyamadaInside(fc.Band, rays, insideStart, counters);
+          });
+        }
+        else
+        {
+          RenderFrameKoyamada(fc);
+        }
+        break;
+      case Algorithm::MeltingCells:
+        RenderFrameMeltingCells(fc);
+        break;
+    }
+    stats.Aborted = abort.load();
   }
-  stats.Aborted = abort.load();
 
   WalkCounters total;
   for (int t = 0; t < numThreads; ++t)
@@ -518,32 +546,7 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
     stats.ScreenBytes += work.Screens[t].Bytes() + work.Rays[t].Bytes();
   }
   stats.ScreenBytes += work.Bins.Bytes() + total.MeltingScreenBytes;
-  stats.Pixels = total.Pixels;
-  stats.RaySegments = total.RaySegments;
-  stats.Intersections = total.Intersections;
-  stats.EdgeTests = total.EdgeTests;
-  stats.Samples = total.Samples;
-  stats.TerminatedRays = total.Terminated;
-  stats.DepthClippedRays = total.DepthClipped;
-  stats.SkippedOverlaps = total.Overlaps;
-  stats.WalkFailures = total.Failures;
-  stats.CellsActivated = total.CellsActivated;
-  stats.SpansCreated = total.SpansCreated;
-  stats.SpanLookups = total.SpanLookups;
-  stats.EdgesInserted = total.EdgesInserted;
-  stats.EdgeLookups = total.EdgeLookups;
-  stats.KoyamadaCells = total.KoyamadaCells;
-  stats.SpanCells = total.SpanCells;
-  stats.PeakHashEntries = total.PeakHashEntries;
-  stats.PeakMainBuffer = total.PeakMainBuffer;
-  stats.PeakActiveCells = total.PeakActiveCells;
-  stats.CellsInCycles = total.CellsInCycles;
-  stats.SkippedOpaqueSamples = total.SkippedOpaqueSamples;
-  stats.PeakQueue = total.PeakQueue;
-  stats.MeltingCellsBytes = total.MeltingBytes;
-  stats.SecPasses = total.SecPasses;
-  stats.SecRecomputes = total.SecRecomputes;
-  stats.SecFallbacks = total.SecFallbacks;
+  StoreWalkCounters(total, stats);
   if (options.Dissect || total.TicksPreprocessing)
   {
     // Only measured when used: the first call calibrates the counter for 20 ms.
@@ -575,7 +578,7 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
     stats.CellsTouched = touched;
   }
   stats.TimeTotal = Seconds(tStart, Clock::now());
-  if (autoCandidate >= 0 && !stats.Aborted)
+  if (autoCandidate >= 0 && !stats.Aborted && stats.CrossingCache.empty())
   {
     work.Auto.Record(autoCandidate, stats.TimeTotal);
   }
