@@ -49,7 +49,7 @@ void CrossingCache::Clear()
 {
   std::vector<CrossingRow>().swap(this->Rows);
   this->ViewKey = Key();
-  this->TotalBytes = 0;
+  this->RecordedBytes = 0;
   this->Ready = false;
 }
 
@@ -58,7 +58,6 @@ void CrossingCache::BeginRecording(const Key& key, int64_t byteLimit)
   this->Clear();
   this->ViewKey = key;
   this->Limit = byteLimit;
-  this->RecordedBytes = 0;
   this->OverLimit = false;
   this->Rows.resize(key.View.Height);
 }
@@ -96,7 +95,6 @@ bool CrossingCache::EndRecording(bool aborted)
     this->Clear();
     return false;
   }
-  this->TotalBytes = this->RecordedBytes.load();
   this->Ready = true;
   return true;
 }

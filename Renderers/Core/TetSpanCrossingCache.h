@@ -88,7 +88,7 @@ public:
 
   void Clear();
   bool Holds(const Key& key) const { return this->Ready && this->ViewKey == key; }
-  int64_t Bytes() const { return this->TotalBytes; }
+  int64_t Bytes() const { return this->RecordedBytes.load(); }
 
   /// Prepares Height empty rows for a recording of `key`, under a memory limit.
   void BeginRecording(const Key& key, int64_t byteLimit);
@@ -113,7 +113,6 @@ private:
   std::atomic<int64_t> RecordedBytes{ 0 };
   std::atomic<bool> OverLimit{ false };
   int64_t Limit = 0;
-  int64_t TotalBytes = 0;
   bool Ready = false;
 };
 

@@ -147,11 +147,6 @@ int main()
   // Opaque geometry: a depth buffer halfway through the mesh, then another one.
   {
     std::vector<float> depth(static_cast<size_t>(parallel.Width) * parallel.Height);
-    Renderer probe;
-    TS_CHECK(Setup(probe, scene));
-    Image img;
-    RenderStatistics st;
-    probe.Render(parallel, edits[0], opt, img, st, nullptr);
     tetspan::Frame frame;
     ThreadPool pool(1);
     frame.Project(*scene.M, parallel, nullptr, pool);
