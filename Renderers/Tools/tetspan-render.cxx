@@ -1560,12 +1560,7 @@ bool WriteStats(const std::string& path, const Options& o, const ScalarField& sc
   if (!r.TfEditTimes.empty())
   {
     // --tf-edits: seconds and how each frame was made (recorded / replayed / full).
-    j << "  \"tf_edits\": {\"times\": [";
-    for (size_t k = 0; k < r.TfEditTimes.size(); ++k)
-    {
-      j << (k ? ", " : "") << JsonNumber(r.TfEditTimes[k]);
-    }
-    j << "], \"crossing_cache\": [";
+    j << "  \"tf_edits\": {\"times\": " << JsonNumbers(r.TfEditTimes) << ", \"crossing_cache\": [";
     for (size_t k = 0; k < r.TfEditModes.size(); ++k)
     {
       j << (k ? ", " : "") << "\"" << r.TfEditModes[k] << "\"";
