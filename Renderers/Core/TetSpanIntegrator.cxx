@@ -37,13 +37,17 @@ SegmentIntegrator::SegmentIntegrator(
 double SegmentIntegrator::GaussianIntegral(double a, double b)
 {
   a = std::max(a, 0.0);
-  const double total = a + b; // optical depth at u = 1
-  if (std::fabs(b) <= 1e-12 * std::max(1.0, a))
+  // The slope of the optical depth is at most max(tau0, tau1) * l = max(a, a + 2b).
+  const double slope = std::max(a, a + 2.0 * b);
+  if (slope <= ThinPieceSlope)
   {
-    if (a < 1e-6)
-    {
-      return 1.0 - a / 2.0 + a * a / 6.0;
-    }
+    double j, transmittance;
+    ThinPiece(a, b, j, transmittance);
+    return j;
+  }
+  const double total = a + b; // optical depth at u = 1
+  if (std::fabs(b) <= 1e-12 * a)
+  {
     return OneMinusExpNeg(a) / a;
   }
   // Integrate only where the optical depth is below MaxOpticalDepth.
@@ -55,24 +59,7 @@ double SegmentIntegrator::GaussianIntegral(double a, double b)
     const double root = 2.0 * MaxOpticalDepth / (a + std::sqrt(std::max(disc, 0.0)));
     uEnd = std::min(1.0, std::max(root, 0.0));
   }
-  // The slope of the optical depth is at most max(tau0, tau1) * l = max(a, a + 2b).
-  const double growth = std::max(a, a + 2.0 * b) * uEnd;
-  if (growth <= 0.1)
-  {
-    // The usual case (a thin cell): 4-point Gauss-Legendre, error 5.6e-10 f^(8) with
-    // |f^(8)| <= 1680 B^4 <= 0.011 here, so below 6e-12.
-    constexpr double n4[4] = { 0.06943184420297371, 0.33000947820757187, 0.66999052179242813,
-      0.93056815579702629 };
-    constexpr double w4[4] = { 0.17392742256872693, 0.32607257743127307, 0.32607257743127307,
-      0.17392742256872693 };
-    double sum = 0.0;
-    for (int k = 0; k < 4; ++k)
-    {
-      const double u = n4[k] * uEnd;
-      sum += w4[k] * ExpNegSmall(a * u + b * u * u);
-    }
-    return sum * uEnd;
-  }
+  const double growth = slope * uEnd;
   // 5-point Gauss-Legendre (exact to degree 9) on pieces over which the optical depth grows by
   // at most MaxPieceGrowth keeps the error near 1e-12.
   const int pieces =

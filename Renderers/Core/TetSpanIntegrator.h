@@ -17,10 +17,11 @@
  * - Exact: s is linear along the segment and the transfer function is piecewise linear in s, so
  *   the segment is split at transfer-function nodes and each piece has linear tau and c. By parts,
  *   C = c0 - c1 exp(-T) + (c1 - c0) J with J = int_0^1 exp(-(A u + B u^2)) du, A = tau0 l,
- *   B = (tau1 - tau0) l / 2, T = A + B. J is closed form when tau is constant and otherwise
- *   Gauss-Legendre: 4 points when the optical depth grows by at most 0.1 over the piece (the usual
- *   case), else 5 points on sub-intervals over which it grows by at most 0.5; absolute error
- *   below 1e-11 (TestCoreIntegrator); the integrand beyond optical depth 60 is dropped (< 1e-26).
+ *   B = (tau1 - tau0) l / 2, T = A + B. When the optical depth grows by at most 0.1 over the
+ *   piece (the usual case, a thin cell) J is a short series times one exponential; otherwise it is
+ *   closed form when tau is constant and else 5-point Gauss-Legendre on sub-intervals over which
+ *   the depth grows by at most 0.5; absolute error below 1e-11 (TestCoreIntegrator); the
+ *   integrand beyond optical depth 60 is dropped (< 1e-26).
  */
 #ifndef TetSpanIntegrator_h
 #define TetSpanIntegrator_h
@@ -28,7 +29,16 @@
 #include "TetSpanExp.h"
 #include "TetSpanTransferFunction.h"
 
+#include <algorithm>
 #include <cmath>
+
+#if defined(__GNUC__)
+/// For the per-step helpers (here and in TetSpanWalk.h): GCC otherwise keeps them out of line in
+/// the larger walks, at about 40 instructions a call.
+#define TETSPAN_STEP_INLINE inline __attribute__((always_inline))
+#else
+#define TETSPAN_STEP_INLINE inline
+#endif
 
 namespace tetspan
 {
@@ -48,6 +58,34 @@ struct RayAccumulator
   double Alpha() const { return 1.0 - this->T; }
 };
 
+/// A piece over which the optical depth grows by at most this much (a thin cell, the usual case)
+/// takes ThinPiece.
+constexpr double ThinPieceSlope = 0.1;
+
+/**
+ * J(A, B) = int_0^1 exp(-(A u + B u^2)) du and the transmittance exp(-T), T = A + B, of a piece
+ * with max(A, A + 2B) <= ThinPieceSlope, in closed form up to 1e-13. With u = 1/2 + v the
+ * exponent is T/2 + T v - B (1/4 - v^2); the odd part integrates to zero, and expanding
+ * cosh(T v) exp(B (1/4 - v^2)) term by term gives
+ *   J = exp(-T/2) sum_{a, m} x^a h^m (2a - 1)!! / ((2a)! (2a + 2m + 1)!!),  x = T^2 / 4, h = B / 2,
+ * (for B = 0, exp(-T/2) sinh(T/2) / (T/2) = (1 - exp(-T)) / T). Here x <= 0.0025 and |h| <= 0.025,
+ * so the terms kept (a + m <= 4, and h^5) leave out less than 1e-13. One exponential serves both
+ * results: exp(-T) = exp(-T/2)^2.
+ */
+inline void ThinPiece(double a, double b, double& j, double& transmittance)
+{
+  const double t = a + b;
+  const double x = 0.25 * t * t, h = 0.5 * b;
+  const double f0 =
+    1.0 + h * (1.0 / 3 + h * (1.0 / 15 + h * (1.0 / 105 + h * (1.0 / 945 + h * (1.0 / 10395)))));
+  const double f1 = 1.0 / 6 + h * (1.0 / 30 + h * (1.0 / 210 + h * (1.0 / 1890)));
+  const double f2 = 1.0 / 120 + h * (1.0 / 840 + h * (1.0 / 7560));
+  const double f3 = 1.0 / 5040 + h * (1.0 / 45360);
+  const double half = ExpNegSmall(0.5 * t);
+  transmittance = half * half;
+  j = half * (f0 + x * (f1 + x * (f2 + x * f3)));
+}
+
 class SegmentIntegrator
 {
 public:
@@ -58,7 +96,8 @@ public:
    * ray goes from t0 to t1 (world units, t1 >= t0). Returns the number of transfer-function
    * evaluations or pieces (a sampling-work counter for the statistics).
    */
-  int Integrate(double s0, double s1, double t0, double t1, RayAccumulator& acc) const
+  TETSPAN_STEP_INLINE int Integrate(
+    double s0, double s1, double t0, double t1, RayAccumulator& acc) const
   {
     const double length = t1 - t0;
     if (!(length > 0.0))
@@ -80,8 +119,33 @@ public:
       }
       return 1;
     }
-    return this->Mode == SamplingMode::Exact ? this->IntegrateExact(s0, s1, length, acc)
-                                             : this->IntegrateEquidistant(s0, s1, t0, t1, acc);
+    if (this->Mode == SamplingMode::Exact)
+    {
+      // The usual segment inline: inside one transfer-function interval and thin.
+      const int i = this->TF.FindPieceInterval(s0, s1);
+      if (i >= 0)
+      {
+        double v0[4], v1[4];
+        this->TF.EvaluateInPiece(i, s0, v0);
+        this->TF.EvaluateInPiece(i, s1, v1);
+        const double tau0 = std::max(v0[3], 0.0), tau1 = std::max(v1[3], 0.0);
+        const double a = tau0 * length, b = 0.5 * (tau1 - tau0) * length;
+        if (std::max(a, a + 2.0 * b) <= ThinPieceSlope)
+        {
+          // C = c0 (1 - J) + c1 (J - e^-T), composited (see the file's comment).
+          double j, transmittance;
+          ThinPiece(a, b, j, transmittance);
+          const double w0 = acc.T * (1.0 - j), w1 = acc.T * (j - transmittance);
+          acc.R += w0 * v0[0] + w1 * v1[0];
+          acc.G += w0 * v0[1] + w1 * v1[1];
+          acc.B += w0 * v0[2] + w1 * v1[2];
+          acc.T *= transmittance;
+          return 1;
+        }
+      }
+      return this->IntegrateExact(s0, s1, length, acc);
+    }
+    return this->IntegrateEquidistant(s0, s1, t0, t1, acc);
   }
 
   /// Exact contribution of a piece with linear colour/tau (exposed for the tests).

@@ -57,6 +57,20 @@ public:
     return s >= this->LastS ? this->NumNodes - 1 : this->FindInside(s);
   }
 
+  /// The interval that holds a segment's scalars s0..s1 (either order) with no node strictly
+  /// between them, as FindInterval(min(s0, s1)) gives it, when that is a linear piece
+  /// (0 <= i < n - 1); -1 otherwise (a node inside, or outside the node range).
+  int FindPieceInterval(double s0, double s1) const
+  {
+    const double lo = std::min(s0, s1), hi = std::max(s0, s1);
+    if (!(lo >= this->FirstS) || lo >= this->LastS)
+    {
+      return -1;
+    }
+    const int i = this->FindInside(lo);
+    return this->Nodes.data()[i + 1].S >= hi ? i : -1;
+  }
+
   /// Evaluates all channels at s (rgbTau[0..3]); NaN gives zero (transparent). The same values
   /// as EvaluateInInterval(FindInterval(s), s) with fewer tests: every ray-cell step calls it.
   void Evaluate(double s, double rgbTau[4]) const
@@ -84,6 +98,19 @@ public:
       return;
     }
     this->EvaluatePiece(i, s, rgbTau);
+  }
+
+  /// EvaluateInInterval for an interval from FindPieceInterval and an s of that segment, which
+  /// lies within the interval's nodes: no range checks or clamps are needed.
+  void EvaluateInPiece(int i, double s, double rgbTau[4]) const
+  {
+    const Node& a = this->Nodes.data()[i];
+    const Slope& d = this->Slopes.data()[i];
+    const double ds = s - a.S; // in [0, S_i+1 - S_i]: rounding is monotonic
+    rgbTau[0] = a.R + ds * d.R;
+    rgbTau[1] = a.G + ds * d.G;
+    rgbTau[2] = a.B + ds * d.B;
+    rgbTau[3] = a.Tau + ds * d.Tau;
   }
 
   /// Attenuation only (cheaper; used to skip fully transparent cells).

@@ -15,14 +15,6 @@
 
 #include <cmath>
 
-#if defined(__GNUC__)
-/// For the per-step helpers below: GCC otherwise keeps them out of line in the larger walks
-/// (SBRC's), at about 40 instructions a call.
-#define TETSPAN_STEP_INLINE inline __attribute__((always_inline))
-#else
-#define TETSPAN_STEP_INLINE inline
-#endif
-
 namespace tetspan
 {
 

@@ -80,6 +80,25 @@ void TestGaussianIntegral()
       worst = std::max(worst, e);
     }
   }
+  // The thin-piece series: a dense sweep of its whole domain max(A, A + 2B) <= 0.1, edges
+  // included (tau falling to zero, constant tau, tau rising from zero).
+  double worstThin = 0.0;
+  for (int i = 0; i <= 20; ++i)
+  {
+    const double a = 0.1 * i / 20;
+    for (int k = 0; k <= 20; ++k)
+    {
+      const double b = -0.5 * a + (0.05 - (-0.5 * a)) * k / 20; // up to A + 2B = 0.1 + A
+      if (std::max(a, a + 2.0 * b) > 0.1)
+      {
+        continue;
+      }
+      worstThin = std::max(
+        worstThin, std::fabs(SegmentIntegrator::GaussianIntegral(a, b) - SimpsonJ(a, b)));
+    }
+  }
+  std::printf("J(A, B), thin pieces: max abs error %.3g against Simpson\n", worstThin);
+  TS_CHECK(worstThin <= 1e-12);
   std::printf("J(A, B): max abs error %.3g against Simpson\n", worst);
   TS_CHECK(worst <= 1e-11);
 }
@@ -99,6 +118,34 @@ void TestConstantColourPiece()
       TS_CHECK_NEAR(color[i], c[i] * (1.0 - expected), 1e-14);
     }
   }
+}
+
+void TestThinSegmentsInline()
+{
+  // Segments inside one interval of a linear ramp, thin enough for Integrate's inline path,
+  // against IntegrateLinearPiece composited by hand.
+  TransferFunction tf;
+  tf.AddNode(0.0, 0.1, 0.9, 0.3, 0.0);
+  tf.AddNode(1.0, 0.8, 0.2, 0.6, 1.0);
+  tf.Finalize();
+  const SegmentIntegrator exact(tf, SamplingMode::Exact, 0.0);
+  double worst = 0.0;
+  for (int k = 0; k < 200; ++k)
+  {
+    const double s0 = 0.005 * k, s1 = 1.0 - 0.004 * k, length = 0.0005 * (k % 21);
+    RayAccumulator fast;
+    fast.T = 0.75;
+    exact.Integrate(s0, s1, 0.25, 0.25 + length, fast);
+    double v0[4], v1[4], c[3], transmittance;
+    tf.Evaluate(s0, v0);
+    tf.Evaluate(s1, v1);
+    SegmentIntegrator::IntegrateLinearPiece(v0, v1, v0[3], v1[3], length, c, transmittance);
+    const double ref[4] = { 0.75 * c[0], 0.75 * c[1], 0.75 * c[2], 0.75 * transmittance };
+    worst = std::max({ worst, std::fabs(fast.R - ref[0]), std::fabs(fast.G - ref[1]),
+      std::fabs(fast.B - ref[2]), std::fabs(fast.T - ref[3]) });
+  }
+  std::printf("thin segments: inline path against IntegrateLinearPiece %.3g\n", worst);
+  TS_CHECK(worst <= 1e-15);
 }
 
 void TestExactAgainstFineSampling()
@@ -133,6 +180,7 @@ int main()
 {
   TestExp();
   TestGaussianIntegral();
+  TestThinSegmentsInline();
   TestConstantColourPiece();
   TestExactAgainstFineSampling();
   return TS_TEST_RESULT();
