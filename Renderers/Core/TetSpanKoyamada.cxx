@@ -69,7 +69,7 @@ void RecordBand(
       return StepEnd::Continue;
     }
     double zExit, sExit;
-    ExitOnFace(ctx, ray, c, exitFace, z0, s0, zExit, sExit);
+    ExitOnFace(ctx, ray.X, ray.Y, c, exitFace, z0, s0, zExit, sExit);
     const bool clipped = ClampExit(ray, z0, s0, zExit, sExit, z1, s1);
     row->Step(z1 * ray.LengthPerDepth, ctx.CellScalars ? ctx.CellScalars[cell] : s1);
     return clipped ? StepEnd::Clipped : StepEnd::Continue;

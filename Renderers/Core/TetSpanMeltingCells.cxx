@@ -41,6 +41,13 @@
 #define TETSPAN_MC_TICKS() 0ull
 #endif
 
+#if defined(__GNUC__)
+// The per-pixel body of a back face, inlined into the scan conversion's loop.
+#define TETSPAN_PIXEL_INLINE __attribute__((always_inline))
+#else
+#define TETSPAN_PIXEL_INLINE
+#endif
+
 namespace tetspan
 {
 
@@ -354,8 +361,10 @@ private:
     }
     P.Code = PixelDone;
   }
-  /// The pixel's ray, in cell, leaves it through face: Koyamada's integration step.
-  void Step(PixelState& P, int i, int j, int32_t cell, int face);
+  /// The pixel's ray, in cell, leaves it through face at (zExit, sExit), interpolated there as
+  /// ExitOnFace does: Koyamada's integration step.
+  TETSPAN_STEP_INLINE void Step(
+    PixelState& P, int i, int j, int32_t cell, int face, double zExit, double sExit);
   /// Koyamada's walk from the pixel's state until it is in cell target (or done).
   void Walk(PixelState& P, int i, int j, int32_t target);
   void Process(int32_t cell, int32_t e);
@@ -387,8 +396,16 @@ private:
     const int32_t* tv = this->Cells[cell].Vertex;
     const int* fv = TetFaceVertices[face];
     // Reversed, the clockwise back face is counter-clockwise: same fill rule, same pixels.
-    ScanConvertFrontTriangle(this->PV, tv[fv[2]], tv[fv[1]], tv[fv[0]], this->W, this->Y0,
-      this->Y1, emit);
+    if (this->Ctx.F.Narrow)
+    {
+      ScanConvertFrontTriangle<int64_t>(this->PV, tv[fv[2]], tv[fv[1]], tv[fv[0]], this->W,
+        this->Y0, this->Y1, emit);
+    }
+    else
+    {
+      ScanConvertFrontTriangle(this->PV, tv[fv[2]], tv[fv[1]], tv[fv[0]], this->W, this->Y0,
+        this->Y1, emit);
+    }
   }
 
   const BandContext& Ctx;
@@ -417,7 +434,8 @@ private:
   size_t ForcePos = 0;
 };
 
-void TileMelter::Step(PixelState& P, int i, int j, int32_t cell, int face)
+TETSPAN_STEP_INLINE void TileMelter::Step(
+  PixelState& P, int i, int j, int32_t cell, int face, double zExit, double sExit)
 {
   const BandContext& ctx = this->Ctx;
   ++this->Cnt.Intersections;
@@ -427,11 +445,10 @@ void TileMelter::Step(PixelState& P, int i, int j, int32_t cell, int face)
   }
   const uint64_t t0 = ctx.Dissect ? TETSPAN_MC_TICKS() : 0;
   // The same integration step (clamps, depth limit, NaN and cell scalars) as Koyamada's walk.
-  PixelRay ray(ctx, i, j);
-  ray.LengthPerDepth = P.LengthPerDepth;
+  const StepRay ray(ctx, i, j, P.LengthPerDepth);
   double z1, s1;
   const StepEnd end =
-    IntegrateCellStep(ctx, ray, this->Cells[cell], cell, face, P.Z, P.S, z1, s1, P.Acc, this->Cnt);
+    IntegrateToExit(ctx, ray, cell, P.Z, P.S, zExit, sExit, z1, s1, P.Acc, this->Cnt);
   if (ctx.Dissect)
   {
     this->Cnt.TicksSampling += TETSPAN_MC_TICKS() - t0;
@@ -480,7 +497,9 @@ void TileMelter::Walk(PixelState& P, int i, int j, int32_t target)
       this->Advance(P, i, j, P.Z);
       continue;
     }
-    this->Step(P, i, j, cell, exitFace);
+    double zExit, sExit;
+    ExitOnFace(this->Ctx, i + 0.5, j + 0.5, this->Cells[cell], exitFace, P.Z, P.S, zExit, sExit);
+    this->Step(P, i, j, cell, exitFace, zExit, sExit);
   }
   this->Cnt.KoyamadaCells += steps;
   gWalkSteps.fetch_add(steps, std::memory_order_relaxed);
@@ -503,7 +522,10 @@ void TileMelter::Process(int32_t cell, int32_t e)
     {
       this->Release(rec.Next[f] >> 2); // the neighbour behind this internal back face
     }
-    this->ForEachBackFacePixel(cell, f, [&](int i, int j) {
+    const int* fv = TetFaceVertices[f];
+    const FaceInterpolator exitOnFace(
+      this->Ctx.F, rec.Vertex[fv[0]], rec.Vertex[fv[1]], rec.Vertex[fv[2]]);
+    this->ForEachBackFacePixel(cell, f, [&](int i, int j) TETSPAN_PIXEL_INLINE {
       PixelState& P = this->Pixel(i, j);
       if (P.Code < 0)
       {
@@ -524,7 +546,13 @@ void TileMelter::Process(int32_t cell, int32_t e)
       {
         return;
       }
-      this->Step(P, i, j, cell, f);
+      double zExit, sExit;
+      if (!exitOnFace(i + 0.5, j + 0.5, zExit, sExit))
+      {
+        zExit = P.Z;
+        sExit = P.S;
+      }
+      this->Step(P, i, j, cell, f, zExit, sExit);
     });
   }
 }

@@ -115,6 +115,74 @@ inline bool InterpolateOnFace(const Frame& frame, int32_t u, int32_t v, int32_t 
   return true;
 }
 
+/**
+ * InterpolateOnFace for the many pixels of one face (object-order scan conversion): the face's
+ * vertex data are loaded and its edge vectors formed once, and each pixel then performs exactly
+ * InterpolateOnFace's operations on the same operands, so the results are bit-identical to it.
+ */
+class FaceInterpolator
+{
+public:
+  FaceInterpolator(const Frame& frame, int32_t u, int32_t v, int32_t w)
+    : Perspective(frame.Perspective)
+  {
+    const ProjectedVertex* pv = frame.Vertices.data();
+    const ProjectedVertex* p[3] = { &pv[u], &pv[v], &pv[w] };
+    for (int k = 0; k < 3; ++k)
+    {
+      // Weight k is the edge value of the edge opposite vertex k, (k+1) -> (k+2), as in
+      // InterpolateOnFace.
+      const ProjectedVertex& a = *p[(k + 1) % 3];
+      const ProjectedVertex& b = *p[(k + 2) % 3];
+      this->OX[k] = a.X;
+      this->OY[k] = a.Y;
+      this->DX[k] = b.X - a.X;
+      this->DY[k] = b.Y - a.Y;
+      this->Depth[k] = p[k]->Depth;
+      this->Scalar[k] = p[k]->Scalar;
+      this->InvDepth[k] = p[k]->InvDepth;
+    }
+  }
+
+  /// Depth and scalar at the pixel centre (px, py); false for a degenerate face.
+  bool operator()(double px, double py, double& depth, double& scalar) const
+  {
+    double e[3];
+    for (int k = 0; k < 3; ++k)
+    {
+      e[k] = this->DX[k] * (py - this->OY[k]) - this->DY[k] * (px - this->OX[k]);
+    }
+    const double sum = e[0] + e[1] + e[2];
+    if (sum == 0.0)
+    {
+      return false;
+    }
+    if (this->Perspective)
+    {
+      e[0] *= this->InvDepth[0];
+      e[1] *= this->InvDepth[1];
+      e[2] *= this->InvDepth[2];
+      const double q = e[0] + e[1] + e[2];
+      if (q == 0.0)
+      {
+        return false;
+      }
+      depth = sum / q;
+      scalar = (e[0] * this->Scalar[0] + e[1] * this->Scalar[1] + e[2] * this->Scalar[2]) / q;
+      return true;
+    }
+    const double inv = 1.0 / sum;
+    depth = (e[0] * this->Depth[0] + e[1] * this->Depth[1] + e[2] * this->Depth[2]) * inv;
+    scalar = (e[0] * this->Scalar[0] + e[1] * this->Scalar[1] + e[2] * this->Scalar[2]) * inv;
+    return true;
+  }
+
+private:
+  bool Perspective;
+  double OX[3], OY[3], DX[3], DY[3];
+  double Depth[3], Scalar[3], InvDepth[3];
+};
+
 /// Fixed-point coordinate of the centre of pixel column/row i.
 inline int64_t PixelCenterFixed(int i)
 {

@@ -12,6 +12,7 @@
 #ifndef TetSpanScreen_h
 #define TetSpanScreen_h
 
+#include "TetSpanRaster.h"
 #include "TetSpanScene.h"
 
 #include <cstdint>
@@ -109,8 +110,8 @@ private:
 
 /// Calls emit(i, j) for every pixel centre inside the front-facing (counter-clockwise) triangle
 /// (u, v, w), rows restricted to [y0, y1) and columns to [0, width). Back-facing or degenerate
-/// triangles cover nothing.
-template <typename Emit>
+/// triangles cover nothing. Int: WideInt always, int64_t when the frame is narrow (EdgeFunction).
+template <typename Int = WideInt, typename Emit>
 void ScanConvertFrontTriangle(
   const ProjectedVertex* pv, int32_t u, int32_t v, int32_t w, int width, int y0, int y1, Emit emit);
 

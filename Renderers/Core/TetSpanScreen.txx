@@ -10,33 +10,35 @@ namespace tetspan
 namespace detail
 {
 /// Incremental form of EdgeSign for a directed edge: inside when E > 0, or E == 0 and the
-/// tie-break favours this side.
+/// tie-break favours this side. Int: see EdgeFunction (the values over a narrow frame's pixels
+/// stay below 2^62).
+template <typename Int>
 struct DirectedEdge
 {
-  WideInt E;     // edge function at the current pixel, in the face's direction
-  WideInt StepX; // change per pixel to the right
-  WideInt StepY; // change per pixel up
+  Int E;     // edge function at the current pixel, in the face's direction
+  Int StepX; // change per pixel to the right
+  Int StepY; // change per pixel up
   bool TieInside;
 
   void Setup(const ProjectedVertex* pv, int32_t u, int32_t v, int64_t px, int64_t py)
   {
-    this->E = EdgeFunction(pv, u, v, px, py);
-    this->StepX = -WideInt(pv[v].FY - pv[u].FY) * Frame::SubPixel;
-    this->StepY = WideInt(pv[v].FX - pv[u].FX) * Frame::SubPixel;
+    this->E = EdgeFunction<Int>(pv, u, v, px, py);
+    this->StepX = -Int(pv[v].FY - pv[u].FY) * Frame::SubPixel;
+    this->StepY = Int(pv[v].FX - pv[u].FX) * Frame::SubPixel;
     this->TieInside = TieSign(pv, u, v) > 0;
   }
-  bool Inside(WideInt e) const { return e > 0 || (e == 0 && this->TieInside); }
+  bool Inside(Int e) const { return e > 0 || (e == 0 && this->TieInside); }
 };
 }
 
-template <typename Emit>
+template <typename Int, typename Emit>
 void ScanConvertFrontTriangle(
   const ProjectedVertex* pv, int32_t u, int32_t v, int32_t w, int width, int y0, int y1, Emit emit)
 {
   const int64_t ux = pv[u].FX, uy = pv[u].FY;
   const int64_t vx = pv[v].FX, vy = pv[v].FY;
   const int64_t wx = pv[w].FX, wy = pv[w].FY;
-  if (TriangleArea2(pv, u, v, w) <= 0)
+  if (TriangleArea2<Int>(pv, u, v, w) <= 0)
   {
     return;
   }
@@ -60,21 +62,27 @@ void ScanConvertFrontTriangle(
   {
     return;
   }
-  detail::DirectedEdge e0, e1, e2;
+  detail::DirectedEdge<Int> e0, e1, e2;
   const int64_t px0 = PixelCenterFixed(static_cast<int>(i0));
   const int64_t py0 = PixelCenterFixed(static_cast<int>(j0));
   e0.Setup(pv, u, v, px0, py0);
   e1.Setup(pv, v, w, px0, py0);
   e2.Setup(pv, w, u, px0, py0);
-  WideInt r0 = e0.E, r1 = e1.E, r2 = e2.E;
+  Int r0 = e0.E, r1 = e1.E, r2 = e2.E;
   for (int64_t j = j0; j <= j1; ++j)
   {
-    WideInt a0 = r0, a1 = r1, a2 = r2;
+    Int a0 = r0, a1 = r1, a2 = r2;
+    bool entered = false;
     for (int64_t i = i0; i <= i1; ++i)
     {
       if (e0.Inside(a0) && e1.Inside(a1) && e2.Inside(a2))
       {
         emit(static_cast<int>(i), static_cast<int>(j));
+        entered = true;
+      }
+      else if (entered)
+      {
+        break; // a triangle's pixels on one row are contiguous
       }
       a0 += e0.StepX;
       a1 += e1.StepX;

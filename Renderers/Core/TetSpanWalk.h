@@ -77,22 +77,32 @@ inline bool EntryBehindExit(double entryDepth, double lastExit, double tolerance
   return entryDepth < lastExit - tolerance;
 }
 
-/// Per-ray constants of one pixel.
-struct PixelRay
+/// What one integration step needs of its pixel's ray.
+struct StepRay
 {
-  int64_t FX, FY;        ///< fixed-point pixel centre
-  double X, Y;           ///< pixel centre
   double LengthPerDepth; ///< world length per unit of depth along this ray
   double MaxDepth;       ///< opaque geometry (infinity when none)
 
+  StepRay(const BandContext& ctx, int i, int j, double lengthPerDepth)
+    : LengthPerDepth(lengthPerDepth)
+    , MaxDepth(ctx.MaxDepth ? static_cast<double>(ctx.MaxDepth[static_cast<size_t>(j) * ctx.C.Width + i])
+                            : HUGE_VAL)
+  {
+  }
+};
+
+/// Per-ray constants of one pixel.
+struct PixelRay : StepRay
+{
+  int64_t FX, FY; ///< fixed-point pixel centre
+  double X, Y;    ///< pixel centre
+
   PixelRay(const BandContext& ctx, int i, int j)
-    : FX(PixelCenterFixed(i))
+    : StepRay(ctx, i, j, ctx.C.LengthPerDepth(i + 0.5, j + 0.5))
+    , FX(PixelCenterFixed(i))
     , FY(PixelCenterFixed(j))
     , X(i + 0.5)
     , Y(j + 0.5)
-    , LengthPerDepth(ctx.C.LengthPerDepth(i + 0.5, j + 0.5))
-    , MaxDepth(ctx.MaxDepth ? static_cast<double>(ctx.MaxDepth[static_cast<size_t>(j) * ctx.C.Width + i])
-                            : HUGE_VAL)
   {
   }
 };
@@ -109,7 +119,7 @@ enum class StepEnd
  * of the entry (slivers), clipped at the pixel's MaxDepth. Returns true when clipped. The
  * geometry of IntegrateToExit, shared with the crossing recorder.
  */
-TETSPAN_STEP_INLINE bool ClampExit(const PixelRay& ray, double z0, double s0, double zExit,
+TETSPAN_STEP_INLINE bool ClampExit(const StepRay& ray, double z0, double s0, double zExit,
   double sExit, double& z1, double& s1)
 {
   z1 = zExit < z0 ? z0 : zExit;
@@ -129,7 +139,7 @@ TETSPAN_STEP_INLINE bool ClampExit(const PixelRay& ray, double z0, double s0, do
  * exit actually reached in z1, s1 (ClampExit); NaN scalars are transparent and cell scalars
  * replace the interpolated ones.
  */
-TETSPAN_STEP_INLINE StepEnd IntegrateToExit(const BandContext& ctx, const PixelRay& ray,
+TETSPAN_STEP_INLINE StepEnd IntegrateToExit(const BandContext& ctx, const StepRay& ray,
   int32_t cellId, double z0, double s0, double zExit, double sExit, double& z1, double& s1,
   RayAccumulator& acc, WalkCounters& cnt)
 {
@@ -157,15 +167,15 @@ TETSPAN_STEP_INLINE StepEnd IntegrateToExit(const BandContext& ctx, const PixelR
   return StepEnd::Continue;
 }
 
-/// Where the ray of `ray` meets face `exitFace` of cell c (z0, s0 when the projected face is
-/// degenerate). The face's vertices in TetFaceVertices order, as every algorithm interpolates
-/// them: the same arguments give bit-identical exits.
-TETSPAN_STEP_INLINE void ExitOnFace(const BandContext& ctx, const PixelRay& ray,
+/// Where the ray of pixel centre (x, y) meets face `exitFace` of cell c (z0, s0 when the projected
+/// face is degenerate). The face's vertices in TetFaceVertices order, as every algorithm
+/// interpolates them (FaceInterpolator included): the same arguments give bit-identical exits.
+TETSPAN_STEP_INLINE void ExitOnFace(const BandContext& ctx, double x, double y,
   const CellRecord& c, int exitFace, double z0, double s0, double& zExit, double& sExit)
 {
   const int* fv = TetFaceVertices[exitFace];
-  if (!InterpolateOnFace(ctx.F, c.Vertex[fv[0]], c.Vertex[fv[1]], c.Vertex[fv[2]], ray.X, ray.Y,
-        zExit, sExit))
+  if (!InterpolateOnFace(ctx.F, c.Vertex[fv[0]], c.Vertex[fv[1]], c.Vertex[fv[2]], x, y, zExit,
+        sExit))
   {
     zExit = z0;
     sExit = s0;
@@ -178,7 +188,7 @@ TETSPAN_STEP_INLINE StepEnd IntegrateCellStep(const BandContext& ctx, const Pixe
   RayAccumulator& acc, WalkCounters& cnt)
 {
   double zExit, sExit;
-  ExitOnFace(ctx, ray, c, exitFace, z0, s0, zExit, sExit);
+  ExitOnFace(ctx, ray.X, ray.Y, c, exitFace, z0, s0, zExit, sExit);
   return IntegrateToExit(ctx, ray, cellId, z0, s0, zExit, sExit, z1, s1, acc, cnt);
 }
 
