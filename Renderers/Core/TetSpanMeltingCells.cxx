@@ -523,8 +523,8 @@ void TileMelter::Process(int32_t cell, int32_t e)
       this->Release(rec.Next[f] >> 2); // the neighbour behind this internal back face
     }
     const int* fv = TetFaceVertices[f];
-    const FaceInterpolator exitOnFace(
-      this->Ctx.F, rec.Vertex[fv[0]], rec.Vertex[fv[1]], rec.Vertex[fv[2]]);
+    const FaceInterpolator exitOnFace(this->Ctx.F, rec.Vertex[fv[0]], rec.Vertex[fv[1]],
+      rec.Vertex[fv[2]], this->Ctx.Integrator.GetMode() != SamplingMode::Equidistant);
     this->ForEachBackFacePixel(cell, f, [&](int i, int j) TETSPAN_PIXEL_INLINE {
       PixelState& P = this->Pixel(i, j);
       if (P.Code < 0)

@@ -18,6 +18,7 @@
 
 #include "TetSpanScene.h"
 
+#include <cmath>
 #include <cstdint>
 
 namespace tetspan
@@ -116,14 +117,20 @@ inline bool InterpolateOnFace(const Frame& frame, int32_t u, int32_t v, int32_t 
 }
 
 /**
- * InterpolateOnFace for the many pixels of one face (object-order scan conversion): the face's
- * vertex data are loaded and its edge vectors formed once, and each pixel then performs exactly
- * InterpolateOnFace's operations on the same operands, so the results are bit-identical to it.
+ * InterpolateOnFace for the many pixels of one face (object-order scan conversion). Where depth
+ * and scalar are affine in the pixel position (parallel projection, finite scalars) and the
+ * projected face covers at least half a pixel, they are evaluated from the face's plane, anchored
+ * at its first vertex: a few operations a pixel, within ~1e-15 relative of InterpolateOnFace
+ * (the plane's gradient is well conditioned at that area). Otherwise each pixel performs exactly
+ * InterpolateOnFace's operations on the same operands, with the face's data loaded once, so the
+ * results are bit-identical to it (slivers, perspective, infinite scalars).
  */
 class FaceInterpolator
 {
 public:
-  FaceInterpolator(const Frame& frame, int32_t u, int32_t v, int32_t w)
+  /// allowPlane: false where exits must be InterpolateOnFace's to the bit (Equidistant samples
+  /// sit at fixed ray distances, so rounding at a cell boundary can move a whole sample).
+  FaceInterpolator(const Frame& frame, int32_t u, int32_t v, int32_t w, bool allowPlane)
     : Perspective(frame.Perspective)
   {
     const ProjectedVertex* pv = frame.Vertices.data();
@@ -142,11 +149,38 @@ public:
       this->Scalar[k] = p[k]->Scalar;
       this->InvDepth[k] = p[k]->InvDepth;
     }
+    // Twice the signed area; the weights' sum at every pixel.
+    const double area2 = this->DX[2] * (p[2]->Y - p[0]->Y) - this->DY[2] * (p[2]->X - p[0]->X);
+    this->Plane = allowPlane && !this->Perspective && std::fabs(area2) >= 1.0 &&
+      std::isfinite(this->Scalar[0] + this->Scalar[1] + this->Scalar[2]);
+    if (this->Plane)
+    {
+      // z(p) = z_u + grad . (p - u): the weights of v and w are the edge values of w -> u and
+      // u -> v, zero at u, with gradients (-(u_y - w_y), u_x - w_x) and (-(v_y - u_y), v_x - u_x).
+      const double dzv = this->Depth[1] - this->Depth[0], dzw = this->Depth[2] - this->Depth[0];
+      const double dsv = this->Scalar[1] - this->Scalar[0];
+      const double dsw = this->Scalar[2] - this->Scalar[0];
+      const double gvx = -this->DY[1], gvy = this->DX[1]; // edge w -> u
+      const double gwx = -this->DY[2], gwy = this->DX[2]; // edge u -> v
+      this->ZX = (gvx * dzv + gwx * dzw) / area2;
+      this->ZY = (gvy * dzv + gwy * dzw) / area2;
+      this->SX = (gvx * dsv + gwx * dsw) / area2;
+      this->SY = (gvy * dsv + gwy * dsw) / area2;
+      this->AX = p[0]->X;
+      this->AY = p[0]->Y;
+    }
   }
 
   /// Depth and scalar at the pixel centre (px, py); false for a degenerate face.
   bool operator()(double px, double py, double& depth, double& scalar) const
   {
+    if (this->Plane)
+    {
+      const double dx = px - this->AX, dy = py - this->AY;
+      depth = this->Depth[0] + (this->ZX * dx + this->ZY * dy);
+      scalar = this->Scalar[0] + (this->SX * dx + this->SY * dy);
+      return true;
+    }
     double e[3];
     for (int k = 0; k < 3; ++k)
     {
@@ -179,8 +213,10 @@ public:
 
 private:
   bool Perspective;
+  bool Plane;
   double OX[3], OY[3], DX[3], DY[3];
   double Depth[3], Scalar[3], InvDepth[3];
+  double AX = 0.0, AY = 0.0, ZX = 0.0, ZY = 0.0, SX = 0.0, SY = 0.0;
 };
 
 /// Fixed-point coordinate of the centre of pixel column/row i.

@@ -1,0 +1,130 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
+"""Time ratios of two renderers on the same scene, measured in interleaved rounds.
+
+On a shared machine whose speed drifts by 2x within minutes, two medians taken minutes apart do
+not compare. Here every round runs both renderers of a pair back to back (A B, then B A in the
+next round, so that a steady drift cancels), the ratio is taken within each round, and the
+report gives the median and the range of the per-round ratios next to the issues' targets:
+
+  bunyk      VTK Bunyk (default integrator) / Koyamada MidPoint     issue 3: at least 8
+  bunyk-lin  VTK Bunyk (linear integrator) / Koyamada Exact         issue 3: at least 15
+  mc         Melting Cells / Koyamada, MidPoint                     issue 5: at most 0.5 at 900²,
+                                                                    averaged over the views
+
+Usage (VTK's mappers need an X display, e.g. under xvfb-run):
+  tetspan_ratios.py [--pairs bunyk,bunyk-lin,mc] [--datasets bf,cc,op] [--sizes 600]
+                    [--views V1] [--rounds 5] [--repeat 3] [--results FILE.md]
+"""
+import argparse
+import os
+import statistics
+import sys
+import time
+
+import benchlib as bl
+import tetspan_bench as tb
+
+# name: (numerator (method, sampling), denominator (method, sampling), target, "min"/"max")
+PAIRS = {
+    "bunyk": (("vtk-bunyk", "midpoint"), ("koyamada", "midpoint"), 8.0, "min"),
+    "bunyk-lin": (("vtk-bunyk-linear", "exact"), ("koyamada", "exact"), 15.0, "min"),
+    "mc": (("mc", "midpoint"), ("koyamada", "midpoint"), 0.5, "max"),
+}
+LABEL = {
+    "bunyk": "VTK Bunyk default / Koyamada MidPoint",
+    "bunyk-lin": "VTK Bunyk linear / Koyamada Exact",
+    "mc": "Melting Cells / Koyamada (MidPoint)",
+}
+
+
+def run(runner, ds, size, view, method, sampling, repeat, tag):
+    job = tb.Job(ds, size, view, method, sampling=sampling, repeat=repeat + 1)
+    stats = runner.render(tag, job.args({}))
+    return bl.timing(stats)["median"]
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("--pairs", default="bunyk,bunyk-lin,mc")
+    p.add_argument("--datasets", default="bf,cc,op")
+    p.add_argument("--sizes", default="600")
+    p.add_argument("--views", default="V1")
+    p.add_argument("--rounds", type=int, default=5)
+    p.add_argument("--repeat", type=int, default=3, help="timed renders per run (plus a warm-up)")
+    p.add_argument("--build", default=os.path.join(bl.ROOT, "build"))
+    p.add_argument("--workdir", default=None)
+    p.add_argument("--results", default=os.path.join(bl.HERE, "RESULTS-ratios.md"))
+    o = p.parse_args()
+    pairs = o.pairs.split(",")
+    for name in pairs:
+        if name not in PAIRS:
+            sys.exit("unknown pair %s (known: %s)" % (name, ", ".join(PAIRS)))
+    datasets = o.datasets.split(",")
+    sizes = [bl.parse_size(s) for s in o.sizes.split(",")]
+    views = o.views.split(",")
+    workdir = o.workdir or os.path.join(o.build, "bench-ratios")
+    runner = bl.Runner(o.build, workdir)
+    started = time.strftime("%Y-%m-%d %H:%M")
+    load0 = os.getloadavg()[0]
+    t0 = time.time()
+    rows = []
+    for name in pairs:
+        (na, sa), (nb, sb), target, kind = PAIRS[name]
+        for ds in datasets:
+            for size in sizes:
+                ratios, times_a, times_b = [], [], []
+                for view in views:
+                    per_view = []
+                    for r in range(o.rounds):
+                        order = [(na, sa, times_a), (nb, sb, times_b)]
+                        if r % 2:
+                            order.reverse()
+                        got = {}
+                        for method, sampling, sink in order:
+                            tag = "%s_%s_%s_%s_%s_r%d" % (ds, bl.size_text(size), view, method,
+                                                          sampling, r)
+                            got[method] = run(runner, ds, size, view, method, sampling,
+                                              o.repeat, tag)
+                            sink.append(got[method])
+                        per_view.append(got[na] / got[nb])
+                        print("%s %s %s %s round %d: %.3f" % (name, ds, bl.size_text(size), view,
+                                                               r + 1, per_view[-1]), flush=True)
+                    ratios.append(per_view)
+                # Averaged over the views: the mean of each view's median ratio.
+                view_medians = [statistics.median(v) for v in ratios]
+                flat = [x for v in ratios for x in v]
+                mean = statistics.mean(view_medians)
+                met = mean >= target if kind == "min" else mean <= target
+                rows.append([LABEL[name], tb.dataset(ds)["label"], bl.size_label(size),
+                             ",".join(views), "%.2f" % mean,
+                             "%.2f-%.2f" % (min(flat), max(flat)),
+                             " ".join("%.2f" % m for m in view_medians),
+                             bl.ms(statistics.median(times_a)), bl.ms(statistics.median(times_b)),
+                             ("%s %g" % ("≥" if kind == "min" else "≤", target)),
+                             "yes" if met else "no"])
+    info = bl.machine_info(runner)
+    header = ["ratio", "dataset", "image", "views", "ratio (mean of the views' medians)",
+              "per-round range", "median per view", "numerator ms (median)",
+              "denominator ms (median)", "target", "met"]
+    lines = ["# TetSpan: time ratios in interleaved rounds", "",
+             "- Machine: %s; %d logical CPUs; %s" % (info["cpu"], info["cpus"], info["os"]),
+             "- Software: %s" % info["software"],
+             "- Run: `tetspan_ratios.py --pairs %s --datasets %s --sizes %s --views %s "
+             "--rounds %d --repeat %d`, %s, %.0f min; load average (1 min) %.2f before, %.2f "
+             "after." % (o.pairs, o.datasets, o.sizes, o.views, o.rounds, o.repeat, started,
+                         (time.time() - t0) / 60, load0, os.getloadavg()[0]),
+             "- Method: each round runs both renderers of a pair as separate processes back to "
+             "back (the order alternates between rounds), each with one warm-up and %d timed "
+             "frames; the ratio is that of the two medians of one round, so the machine's drift "
+             "between rounds cancels. All cores, parallel projection, early termination 0.99, "
+             "tetspan-render's default transfer function." % o.repeat, ""]
+    lines += bl.table(header, rows)
+    text = "\n".join(lines) + "\n"
+    with open(o.results, "w") as f:
+        f.write(text)
+    print(text)
+
+
+if __name__ == "__main__":
+    main()
