@@ -123,7 +123,7 @@ private:
   void EvaluateOutside(int i, double rgbTau[4]) const;
 
   /// FindInterval for FirstS <= s < LastS (so at least two nodes): the bucket, then a scan that
-  /// stops before the last node.
+  /// stops before the last node; S_i <= s < S_i+1 exactly.
   int FindInside(double s) const
   {
     const Node* nodes = this->Nodes.data();
@@ -132,6 +132,11 @@ private:
     {
       const size_t b = static_cast<size_t>((s - this->FirstS) * this->BucketScale);
       i = this->Buckets.data()[std::min(b, this->LastBucket)];
+      // (s - S_0) * scale can round up to a bucket that starts just above s, past a node.
+      while (i > 0 && nodes[i].S > s)
+      {
+        --i;
+      }
     }
     while (nodes[i + 1].S <= s)
     {

@@ -13,8 +13,10 @@ report gives the median and the range of the per-round ratios next to the issues
                                                                     averaged over the views
 
 Usage (VTK's mappers need an X display, e.g. under xvfb-run):
-  tetspan_ratios.py [--pairs bunyk,bunyk-lin,mc] [--datasets bf,cc,op] [--sizes 600]
-                    [--views V1] [--rounds 5] [--repeat 3] [--results FILE.md]
+  tetspan_ratios.py [--pairs bunyk,bunyk-lin,mc] [--datasets bf,cc,op] [--sizes 600,900]
+                    [--views V1,V2] [--rounds 5] [--repeat 3] [--results FILE.md]
+--sizes and --views replace each pair's own scenes (the issue's: 600x600 V1 for the Bunyk pairs,
+900x900 V1-V4 for Melting Cells).
 """
 import argparse
 import os
@@ -25,11 +27,12 @@ import time
 import benchlib as bl
 import tetspan_bench as tb
 
-# name: (numerator (method, sampling), denominator (method, sampling), target, "min"/"max")
+# name: (numerator (method, sampling), denominator (method, sampling), target, "min"/"max",
+# the issue's image size and views)
 PAIRS = {
-    "bunyk": (("vtk-bunyk", "midpoint"), ("koyamada", "midpoint"), 8.0, "min"),
-    "bunyk-lin": (("vtk-bunyk-linear", "exact"), ("koyamada", "exact"), 15.0, "min"),
-    "mc": (("mc", "midpoint"), ("koyamada", "midpoint"), 0.5, "max"),
+    "bunyk": (("vtk-bunyk", "midpoint"), ("koyamada", "midpoint"), 8.0, "min", "600", "V1"),
+    "bunyk-lin": (("vtk-bunyk-linear", "exact"), ("koyamada", "exact"), 15.0, "min", "600", "V1"),
+    "mc": (("mc", "midpoint"), ("koyamada", "midpoint"), 0.5, "max", "900", "V1,V2,V3,V4"),
 }
 LABEL = {
     "bunyk": "VTK Bunyk default / Koyamada MidPoint",
@@ -48,8 +51,8 @@ def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--pairs", default="bunyk,bunyk-lin,mc")
     p.add_argument("--datasets", default="bf,cc,op")
-    p.add_argument("--sizes", default="600")
-    p.add_argument("--views", default="V1")
+    p.add_argument("--sizes", default=None)
+    p.add_argument("--views", default=None)
     p.add_argument("--rounds", type=int, default=5)
     p.add_argument("--repeat", type=int, default=3, help="timed renders per run (plus a warm-up)")
     p.add_argument("--build", default=os.path.join(bl.ROOT, "build"))
@@ -61,8 +64,6 @@ def main():
         if name not in PAIRS:
             sys.exit("unknown pair %s (known: %s)" % (name, ", ".join(PAIRS)))
     datasets = o.datasets.split(",")
-    sizes = [bl.parse_size(s) for s in o.sizes.split(",")]
-    views = o.views.split(",")
     workdir = o.workdir or os.path.join(o.build, "bench-ratios")
     runner = bl.Runner(o.build, workdir)
     started = time.strftime("%Y-%m-%d %H:%M")
@@ -70,7 +71,9 @@ def main():
     t0 = time.time()
     rows = []
     for name in pairs:
-        (na, sa), (nb, sb), target, kind = PAIRS[name]
+        (na, sa), (nb, sb), target, kind, own_sizes, own_views = PAIRS[name]
+        sizes = [bl.parse_size(x) for x in (o.sizes or own_sizes).split(",")]
+        views = (o.views or own_views).split(",")
         for ds in datasets:
             for size in sizes:
                 ratios, times_a, times_b = [], [], []
@@ -110,10 +113,9 @@ def main():
     lines = ["# TetSpan: time ratios in interleaved rounds", "",
              "- Machine: %s; %d logical CPUs; %s" % (info["cpu"], info["cpus"], info["os"]),
              "- Software: %s" % info["software"],
-             "- Run: `tetspan_ratios.py --pairs %s --datasets %s --sizes %s --views %s "
-             "--rounds %d --repeat %d`, %s, %.0f min; load average (1 min) %.2f before, %.2f "
-             "after." % (o.pairs, o.datasets, o.sizes, o.views, o.rounds, o.repeat, started,
-                         (time.time() - t0) / 60, load0, os.getloadavg()[0]),
+             "- Run: `tetspan_ratios.py %s`, %s, %.0f min; load average (1 min) %.2f before, "
+             "%.2f after." % (" ".join(sys.argv[1:]), started, (time.time() - t0) / 60, load0,
+                              os.getloadavg()[0]),
              "- Method: each round runs both renderers of a pair as separate processes back to "
              "back (the order alternates between rounds), each with one warm-up and %d timed "
              "frames; the ratio is that of the two medians of one round, so the machine's drift "

@@ -120,6 +120,45 @@ void TestConstantColourPiece()
   }
 }
 
+void TestIntervalLookup()
+{
+  // Dense functions (the bucketed look-up) with nodes on bucket boundaries, s0 + b / scale: just
+  // below such a node, (s - s0) * scale can round up into the node's bucket. Every query must land
+  // in the interval with S_i <= s < S_i+1.
+  int wrong = 0, queries = 0;
+  for (int trial = 0; trial < 200; ++trial)
+  {
+    const int n = 16 + trial % 40;
+    const double s0 = 0.013 * trial, range = 0.5 + 0.047 * trial;
+    const double scale = static_cast<double>(2 * n) / range; // as Finalize buckets them
+    TransferFunction tf;
+    tf.AddNode(s0, 0.0, 0.0, 0.0, 1.0);
+    tf.AddNode(s0 + range, 1.0, 1.0, 1.0, 2.0);
+    for (int k = 1; k < n - 1; ++k)
+    {
+      const int b = 1 + (k * 7 + trial) % (2 * n - 2);
+      tf.AddNode(s0 + static_cast<double>(b) / scale, 0.5, 0.5, 0.5, 1.5);
+    }
+    tf.Finalize();
+    const auto& nodes = tf.GetNodes();
+    for (size_t k = 0; k + 1 < nodes.size(); ++k)
+    {
+      const double lo = nodes[k].S, hi = nodes[k + 1].S;
+      if (!(lo < hi))
+      {
+        continue; // a jump (two nodes at one scalar): the interval is empty
+      }
+      for (double q : { lo, 0.5 * (lo + hi), std::nextafter(hi, lo) })
+      {
+        ++queries;
+        wrong += tf.FindInterval(q) != static_cast<int>(k);
+      }
+    }
+  }
+  std::printf("interval look-up: %d of %d queries wrong\n", wrong, queries);
+  TS_CHECK(wrong == 0);
+}
+
 void TestThinSegmentsInline()
 {
   // Segments inside one interval of a linear ramp, thin enough for Integrate's inline path,
@@ -181,6 +220,7 @@ int main()
   TestExp();
   TestGaussianIntegral();
   TestThinSegmentsInline();
+  TestIntervalLookup();
   TestConstantColourPiece();
   TestExactAgainstFineSampling();
   return TS_TEST_RESULT();
