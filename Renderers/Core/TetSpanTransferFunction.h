@@ -85,7 +85,8 @@ public:
       this->EvaluateOutside(s >= this->LastS ? this->NumNodes - 1 : -1, rgbTau);
       return;
     }
-    this->EvaluatePiece(this->FindInside(s), s, rgbTau);
+    // S_i <= s < S_i+1: the piece needs no clamp.
+    this->EvaluateInPiece(this->FindInside(s), s, rgbTau);
   }
 
   /// Evaluates the linear piece of interval i (as returned by FindInterval) at s; used by the
@@ -100,8 +101,8 @@ public:
     this->EvaluatePiece(i, s, rgbTau);
   }
 
-  /// EvaluateInInterval for an interval from FindPieceInterval and an s of that segment, which
-  /// lies within the interval's nodes: no range checks or clamps are needed.
+  /// EvaluateInInterval for an s within interval i's nodes (an interval from FindPieceInterval
+  /// and an s of that segment, or FindInside(s)): no range checks or clamps are needed.
   void EvaluateInPiece(int i, double s, double rgbTau[4]) const
   {
     const Node& a = this->Nodes.data()[i];
