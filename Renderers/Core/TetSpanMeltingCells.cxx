@@ -361,8 +361,8 @@ private:
     }
     P.Code = PixelDone;
   }
-  /// The pixel's ray, in cell, leaves it through face at (zExit, sExit), interpolated there as
-  /// ExitOnFace does: Koyamada's integration step.
+  /// The pixel's ray, in cell, leaves it through face at (zExit, sExit) (ExitOnFace, or the
+  /// face's FaceInterpolator): Koyamada's integration step.
   TETSPAN_STEP_INLINE void Step(
     PixelState& P, int i, int j, int32_t cell, int face, double zExit, double sExit);
   /// Koyamada's walk from the pixel's state until it is in cell target (or done).

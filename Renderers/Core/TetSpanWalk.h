@@ -169,7 +169,8 @@ TETSPAN_STEP_INLINE StepEnd IntegrateToExit(const BandContext& ctx, const StepRa
 
 /// Where the ray of pixel centre (x, y) meets face `exitFace` of cell c (z0, s0 when the projected
 /// face is degenerate). The face's vertices in TetFaceVertices order, as every algorithm
-/// interpolates them (FaceInterpolator included): the same arguments give bit-identical exits.
+/// interpolates them: the same arguments give bit-identical exits (FaceInterpolator's plane
+/// differs from them by rounding only).
 TETSPAN_STEP_INLINE void ExitOnFace(const BandContext& ctx, double x, double y,
   const CellRecord& c, int exitFace, double z0, double s0, double& zExit, double& sExit)
 {
