@@ -42,9 +42,10 @@ LABEL = {
 
 
 def run(runner, ds, size, view, method, sampling, repeat, tag):
+    """Median and min of the timed frames of one run."""
     job = tb.Job(ds, size, view, method, sampling=sampling, repeat=repeat + 1)
-    stats = runner.render(tag, job.args({}))
-    return bl.timing(stats)["median"]
+    t = bl.timing(runner.render(tag, job.args({})))
+    return t["median"], t["min"]
 
 
 def main():
@@ -58,6 +59,8 @@ def main():
     p.add_argument("--build", default=os.path.join(bl.ROOT, "build"))
     p.add_argument("--workdir", default=None)
     p.add_argument("--results", default=os.path.join(bl.HERE, "RESULTS-ratios.md"))
+    p.add_argument("--resume", action="store_true",
+                   help="reuse the runs already in the workdir (same commands): rewrite the report")
     o = p.parse_args()
     pairs = o.pairs.split(",")
     for name in pairs:
@@ -65,7 +68,7 @@ def main():
             sys.exit("unknown pair %s (known: %s)" % (name, ", ".join(PAIRS)))
     datasets = o.datasets.split(",")
     workdir = o.workdir or os.path.join(o.build, "bench-ratios")
-    runner = bl.Runner(o.build, workdir)
+    runner = bl.Runner(o.build, workdir, resume=o.resume)
     started = time.strftime("%Y-%m-%d %H:%M")
     load0 = os.getloadavg()[0]
     t0 = time.time()
@@ -76,9 +79,9 @@ def main():
         views = (o.views or own_views).split(",")
         for ds in datasets:
             for size in sizes:
-                ratios, times_a, times_b = [], [], []
+                ratios, min_ratios, times_a, times_b = [], [], [], []
                 for view in views:
-                    per_view = []
+                    per_view, per_view_min = [], []
                     for r in range(o.rounds):
                         order = [(na, sa, times_a), (nb, sb, times_b)]
                         if r % 2:
@@ -89,38 +92,48 @@ def main():
                                                           sampling, r)
                             got[method] = run(runner, ds, size, view, method, sampling,
                                               o.repeat, tag)
-                            sink.append(got[method])
-                        per_view.append(got[na] / got[nb])
-                        print("%s %s %s %s round %d: %.3f" % (name, ds, bl.size_text(size), view,
-                                                               r + 1, per_view[-1]), flush=True)
+                            sink.append(got[method][0])
+                        per_view.append(got[na][0] / got[nb][0])
+                        per_view_min.append(got[na][1] / got[nb][1])
+                        print("%s %s %s %s round %d: %.3f (mins %.3f)" % (
+                            name, ds, bl.size_text(size), view, r + 1, per_view[-1],
+                            per_view_min[-1]), flush=True)
                     ratios.append(per_view)
+                    min_ratios.append(per_view_min)
                 # Averaged over the views: the mean of each view's median ratio.
                 view_medians = [statistics.median(v) for v in ratios]
                 flat = [x for v in ratios for x in v]
                 mean = statistics.mean(view_medians)
+                mean_min = statistics.mean(statistics.median(v) for v in min_ratios)
                 met = mean >= target if kind == "min" else mean <= target
                 rows.append([LABEL[name], tb.dataset(ds)["label"], bl.size_label(size),
                              ",".join(views), "%.2f" % mean,
-                             "%.2f-%.2f" % (min(flat), max(flat)),
+                             "%.2f-%.2f" % (min(flat), max(flat)), "%.2f" % mean_min,
                              " ".join("%.2f" % m for m in view_medians),
                              bl.ms(statistics.median(times_a)), bl.ms(statistics.median(times_b)),
                              ("%s %g" % ("≥" if kind == "min" else "≤", target)),
                              "yes" if met else "no"])
     info = bl.machine_info(runner)
     header = ["ratio", "dataset", "image", "views", "ratio (mean of the views' medians)",
-              "per-round range", "median per view", "numerator ms (median)",
-              "denominator ms (median)", "target", "met"]
+              "per-round range", "same from each run's fastest frame", "median per view",
+              "numerator ms (median)", "denominator ms (median)", "target", "met"]
     lines = ["# TetSpan: time ratios in interleaved rounds", "",
              "- Machine: %s; %d logical CPUs; %s" % (info["cpu"], info["cpus"], info["os"]),
              "- Software: %s" % info["software"],
-             "- Run: `tetspan_ratios.py %s`, %s, %.0f min; load average (1 min) %.2f before, "
-             "%.2f after." % (" ".join(sys.argv[1:]), started, (time.time() - t0) / 60, load0,
-                              os.getloadavg()[0]),
+             ("- Report rewritten by `tetspan_ratios.py %s` at %s from the runs kept in the "
+              "work folder (their times are those of the invocation that made them)." % (
+                  " ".join(sys.argv[1:]), started)) if o.resume else
+             ("- Run: `tetspan_ratios.py %s`, %s, %.0f min; load average (1 min) %.2f before, "
+              "%.2f after." % (" ".join(sys.argv[1:]), started, (time.time() - t0) / 60, load0,
+                               os.getloadavg()[0])),
              "- Method: each round runs both renderers of a pair as separate processes back to "
              "back (the order alternates between rounds), each with one warm-up and %d timed "
              "frames; the ratio is that of the two medians of one round, so the machine's drift "
-             "between rounds cancels. All cores, parallel projection, early termination 0.99, "
-             "tetspan-render's default transfer function." % o.repeat, ""]
+             "between rounds cancels; the column from each run's fastest frame divides the two "
+             "minima instead (noise only ever adds time). A view's figure is the median over "
+             "the rounds, and views are averaged. All cores, parallel projection, early "
+             "termination 0.99, tetspan-render's default transfer function; \"met\" judges the "
+             "medians." % o.repeat, ""]
     lines += bl.table(header, rows)
     text = "\n".join(lines) + "\n"
     with open(o.results, "w") as f:
