@@ -85,8 +85,9 @@ struct StepRay
 
   StepRay(const BandContext& ctx, int i, int j, double lengthPerDepth)
     : LengthPerDepth(lengthPerDepth)
-    , MaxDepth(ctx.MaxDepth ? static_cast<double>(ctx.MaxDepth[static_cast<size_t>(j) * ctx.C.Width + i])
-                            : HUGE_VAL)
+    , MaxDepth(ctx.MaxDepth
+          ? static_cast<double>(ctx.MaxDepth[static_cast<size_t>(j) * ctx.C.Width + i])
+          : HUGE_VAL)
   {
   }
 };
