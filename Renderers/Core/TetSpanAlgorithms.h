@@ -43,7 +43,7 @@ struct WalkCounters
   int64_t PeakHashEntries = 0, PeakMainBuffer = 0, PeakActiveCells = 0; // maxima, not sums
   uint64_t TicksActivation = 0, TicksSpanCreation = 0, TicksSpanLookup = 0;
   // Melting Cells (thesis 3.5).
-  int64_t CellsInCycles = 0, SkippedOpaqueSamples = 0, PeakQueue = 0;
+  int64_t CellsInCycles = 0, SkippedOpaqueSamples = 0, SkippedOpaqueCells = 0, PeakQueue = 0;
   int64_t SecPasses = 0, SecRecomputes = 0, SecFallbacks = 0;
   int64_t MeltingScreenBytes = 0, MeltingBytes = 0; // maxima, not sums
   uint64_t TicksPreprocessing = 0;
@@ -65,6 +65,7 @@ struct WalkCounters
     TicksSpanLookup += o.TicksSpanLookup;
     CellsInCycles += o.CellsInCycles;
     SkippedOpaqueSamples += o.SkippedOpaqueSamples;
+    SkippedOpaqueCells += o.SkippedOpaqueCells;
     PeakQueue = std::max(PeakQueue, o.PeakQueue);
     SecPasses += o.SecPasses;
     SecRecomputes += o.SecRecomputes;

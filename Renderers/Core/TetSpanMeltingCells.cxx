@@ -203,6 +203,7 @@ struct ThreadScratch
   std::vector<int32_t> Queue;
   std::vector<int32_t> CycleCells;
   std::vector<int32_t> Sec; // 3.6.2: the tile's SortedExternalCells still waiting
+  std::vector<int32_t> OpenPixels; // per 8x8 block of the tile: pixels whose ray goes on
   // Strongly connected components.
   std::vector<int32_t> NodeCell, EdgeSrc, EdgeDst, AdjStart, Adj, Index, Low, Comp, Stack,
     CallNode, CallEdge, ForceOrder;
@@ -210,7 +211,8 @@ struct ThreadScratch
   int64_t Bytes() const
   {
     return static_cast<int64_t>(this->Pixels.capacity() * sizeof(PixelState) +
-      (this->Queue.capacity() + this->Sec.capacity()) * sizeof(int32_t));
+      (this->Queue.capacity() + this->Sec.capacity() + this->OpenPixels.capacity()) *
+        sizeof(int32_t));
   }
 };
 
@@ -268,6 +270,24 @@ private:
     return (this->Tile >= t.T0 && this->Tile <= t.T1) ? t.Base + (this->Tile - t.T0) : -1;
   }
   PixelState& Pixel(int i, int j) { return this->TS.Pixels[static_cast<size_t>(j - this->Y0) * this->W + i]; }
+  /// Pixels whose ray goes on, per block of 2^BlockBits x 2^BlockBits pixels (ray lists only: there
+  /// a negative code never turns back), so that a cell over finished pixels is not scan-converted.
+  static constexpr int BlockBits = 3;
+  int32_t& OpenPixels(int i, int j)
+  {
+    return this->TS.OpenPixels[static_cast<size_t>((j - this->Y0) >> BlockBits) * this->BlocksX +
+      (i >> BlockBits)];
+  }
+  /// Ends the pixel's ray for good with the (negative) code.
+  void Close(PixelState& P, int i, int j, int32_t code)
+  {
+    if (!this->Sec && P.Code >= 0)
+    {
+      --this->OpenPixels(i, j);
+    }
+    P.Code = code;
+  }
+  bool AnyOpenPixel(int32_t cell);
   size_t ImagePixel(int i, int j) const { return static_cast<size_t>(j) * this->W + i; }
   double MaxDepthAt(size_t p) const
   {
@@ -353,13 +373,13 @@ private:
       {
         ++this->Cnt.DepthClipped;
         this->ReleaseFrom(p, k + 1);
-        P.Code = PixelStopped;
+        this->Close(P, i, j, PixelStopped);
         return;
       }
       this->StartSegment(P, i, j, k);
       return;
     }
-    P.Code = PixelDone;
+    this->Close(P, i, j, PixelDone);
   }
   /// The pixel's ray, in cell, leaves it through face at (zExit, sExit) (ExitOnFace, or the
   /// face's FaceInterpolator): Koyamada's integration step.
@@ -427,7 +447,7 @@ private:
   bool Sec;
   const uint8_t* FrontBoundary;
   bool StalePixels = false; // 3.6.2: some pixel's next entry must be recomputed
-  int W = 0, Y0 = 0, Y1 = 0;
+  int W = 0, Y0 = 0, Y1 = 0, BlocksX = 0;
   int64_t Head = 0, Tail = 0;
   int64_t ProcessedCells = 0, TileCount = 0;
   bool ComponentsDone = false;
@@ -458,7 +478,7 @@ TETSPAN_STEP_INLINE void TileMelter::Step(
     // Early ray termination or opaque geometry: the pixel stops, later cells skip it, and the
     // cells of its later segments are released.
     this->ReleaseFrom(this->ImagePixel(i, j), P.Frag + 1);
-    P.Code = end == StepEnd::Terminated ? PixelOpaque : PixelStopped;
+    this->Close(P, i, j, end == StepEnd::Terminated ? PixelOpaque : PixelStopped);
     return;
   }
   const int32_t next = this->Cells[cell].Next[face];
@@ -484,7 +504,7 @@ void TileMelter::Walk(PixelState& P, int i, int j, int32_t target)
     {
       ++this->Cnt.Failures;
       this->ReleaseFrom(this->ImagePixel(i, j), P.Frag + 1);
-      P.Code = PixelStopped;
+      this->Close(P, i, j, PixelStopped);
       break;
     }
     const int32_t cell = P.Code >> 2;
@@ -512,6 +532,9 @@ void TileMelter::Process(int32_t cell, int32_t e)
   const uint8_t mask = this->Mask[cell];
   const CellRecord& rec = this->Cells[cell];
   const bool degenerate = this->Degenerate[cell] != 0;
+  // Over finished pixels only (early termination, mostly) the back faces have nothing to add.
+  const bool open = this->Sec || this->AnyOpenPixel(cell);
+  this->Cnt.SkippedOpaqueCells += !open;
   for (int f = 0; f < 4; ++f)
   {
     if (!(mask & (0x10 << f)))
@@ -521,6 +544,10 @@ void TileMelter::Process(int32_t cell, int32_t e)
     if (rec.Next[f] >= 0)
     {
       this->Release(rec.Next[f] >> 2); // the neighbour behind this internal back face
+    }
+    if (!open)
+    {
+      continue;
     }
     const int* fv = TetFaceVertices[f];
     const FaceInterpolator exitOnFace(this->Ctx.F, rec.Vertex[fv[0]], rec.Vertex[fv[1]],
@@ -555,6 +582,45 @@ void TileMelter::Process(int32_t cell, int32_t e)
       this->Step(P, i, j, cell, f, zExit, sExit);
     });
   }
+}
+
+bool TileMelter::AnyOpenPixel(int32_t cell)
+{
+  const int32_t* tv = this->Cells[cell].Vertex;
+  int64_t x0 = INT64_MAX, x1 = INT64_MIN, y0 = INT64_MAX, y1 = INT64_MIN;
+  for (int q = 0; q < 4; ++q)
+  {
+    const ProjectedVertex& v = this->PV[tv[q]];
+    if (!v.Projectable)
+    {
+      return true; // no bounds to trust
+    }
+    x0 = std::min(x0, v.FX);
+    x1 = std::max(x1, v.FX);
+    y0 = std::min(y0, v.FY);
+    y1 = std::max(y1, v.FY);
+  }
+  // The pixels whose centres the cell's faces can cover (ScanConvertFrontTriangle's rounding).
+  const int64_t i0 = std::max<int64_t>(0, FirstPixel(x0));
+  const int64_t i1 = std::min<int64_t>(this->W - 1, LastPixel(x1));
+  const int64_t j0 = std::max<int64_t>(this->Y0, FirstPixel(y0));
+  const int64_t j1 = std::min<int64_t>(this->Y1 - 1, LastPixel(y1));
+  if (i0 > i1 || j0 > j1)
+  {
+    return false; // no pixel centre: nothing to scan-convert
+  }
+  for (int64_t by = (j0 - this->Y0) >> BlockBits; by <= (j1 - this->Y0) >> BlockBits; ++by)
+  {
+    const int32_t* row = this->TS.OpenPixels.data() + by * this->BlocksX;
+    for (int64_t bx = i0 >> BlockBits; bx <= i1 >> BlockBits; ++bx)
+    {
+      if (row[bx] > 0)
+      {
+        return true;
+      }
+    }
+  }
+  return false;
 }
 
 void TileMelter::Force(int32_t cell, int32_t e)
@@ -988,6 +1054,19 @@ bool TileMelter::Run()
         continue;
       }
       this->StartSegment(P, i, j, first);
+    }
+  }
+  if (!this->Sec)
+  {
+    this->BlocksX = (this->W >> BlockBits) + 1;
+    ts.OpenPixels.assign(
+      static_cast<size_t>(this->BlocksX) * (((this->Y1 - this->Y0) >> BlockBits) + 1), 0);
+    for (int j = this->Y0; j < this->Y1; ++j)
+    {
+      for (int i = 0; i < this->W; ++i)
+      {
+        this->OpenPixels(i, j) += this->Pixel(i, j).Code >= 0;
+      }
     }
   }
   // Seed the CellQueue with the unobstructed cells (3.6.2: the front external ones through the

@@ -234,6 +234,7 @@ void StoreWalkCounters(const WalkCounters& total, RenderStatistics& stats)
   stats.PeakActiveCells = total.PeakActiveCells;
   stats.CellsInCycles = total.CellsInCycles;
   stats.SkippedOpaqueSamples = total.SkippedOpaqueSamples;
+  stats.SkippedOpaqueCells = total.SkippedOpaqueCells;
   stats.PeakQueue = total.PeakQueue;
   stats.MeltingCellsBytes = total.MeltingBytes;
   stats.SecPasses = total.SecPasses;

@@ -128,6 +128,7 @@ struct RenderStatistics
   double TimePreprocessing = 0;   ///< T_Pre
   int64_t CellsInCycles = 0;
   int64_t SkippedOpaqueSamples = 0;
+  int64_t SkippedOpaqueCells = 0; ///< cells over finished pixels only: not scan-converted
   int64_t PeakQueue = 0;
   int64_t MeltingCellsBytes = 0; ///< MC's own arrays: pixel entries, in-degrees, tiles, queues
   int64_t SecPasses = 0;         ///< 3.6.2 variant: passes over the SortedExternalCells list

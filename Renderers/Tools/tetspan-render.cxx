@@ -1463,6 +1463,7 @@ void WriteStatistics(std::ostringstream& j, const tetspan::RenderStatistics& st,
   j << indent << "  \"TimePreprocessing\": " << JsonNumber(st.TimePreprocessing) << ",\n";
   j << indent << "  \"CellsInCycles\": " << st.CellsInCycles << ",\n";
   j << indent << "  \"SkippedOpaqueSamples\": " << st.SkippedOpaqueSamples << ",\n";
+  j << indent << "  \"SkippedOpaqueCells\": " << st.SkippedOpaqueCells << ",\n";
   j << indent << "  \"PeakQueue\": " << st.PeakQueue << ",\n";
   j << indent << "  \"MeltingCellsBytes\": " << st.MeltingCellsBytes << ",\n";
   j << indent << "  \"SecPasses\": " << st.SecPasses << ",\n";
