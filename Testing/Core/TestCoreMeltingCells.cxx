@@ -340,11 +340,15 @@ int main()
       TS_CHECK(c.MC.TerminatedRays == c.Koy.TerminatedRays);
       TS_CHECK(c.MC.TerminatedRays > 0);
       TS_CHECK(c.MC.SkippedOpaqueSamples > 0);
+      // Cells behind opaque pixels only are not scan-converted at all (ray-list variant).
+      TS_CHECK(c.MC.SkippedOpaqueCells > 0);
+      TS_CHECK(c.Sec.SkippedOpaqueCells == 0);
       if (mode == SamplingMode::Exact)
       {
-        std::printf("early termination at 0.9: %lld rays stopped, MC skipped %lld of %lld "
-                    "cell-pixel integrations (Koyamada did %lld)\n",
+        std::printf("early termination at 0.9: %lld rays stopped, MC skipped %lld cells and %lld "
+                    "of %lld cell-pixel integrations (Koyamada did %lld)\n",
           static_cast<long long>(c.MC.TerminatedRays),
+          static_cast<long long>(c.MC.SkippedOpaqueCells),
           static_cast<long long>(c.MC.SkippedOpaqueSamples),
           static_cast<long long>(c.MC.SkippedOpaqueSamples + c.MC.Intersections),
           static_cast<long long>(c.Koy.Intersections));
