@@ -393,7 +393,10 @@ const char* vtkTetSpanVolumeMapper::GetLastStatisticsAsJSON()
     << ", \"CellsActivated\": " << s.CellsActivated << ", \"SpansCreated\": " << s.SpansCreated
     << ", \"KoyamadaCells\": " << s.KoyamadaCells << ", \"SpanCells\": " << s.SpanCells
     << ", \"CellsInCycles\": " << s.CellsInCycles
-    << ", \"Aborted\": " << (s.Aborted ? "true" : "false") << "}";
+    << ", \"TimePreprocessing\": " << s.TimePreprocessing << ", \"PeakQueue\": " << s.PeakQueue
+    << ", \"SkippedOpaqueSamples\": " << s.SkippedOpaqueSamples
+    << ", \"SkippedOpaqueCells\": " << s.SkippedOpaqueCells
+    << ", \"MeltingCellsBytes\": " << s.MeltingCellsBytes << ", \"Aborted\": " << (s.Aborted ? "true" : "false") << "}";
   this->Internal->StatsJSON = o.str();
   return this->Internal->StatsJSON.c_str();
 }

@@ -193,7 +193,8 @@ public:
   vtkIdType GetLastNumberOfTerminatedRays();
   vtkIdType GetLastMemoryOverhead();
   const char* GetLastAlgorithmUsed();
-  /// All statistics of the last frame as a JSON object.
+  /// The last frame's statistics as a JSON object: times, counts, memory, and the span and
+  /// Melting Cells figures (tetspan-render --stats writes every field).
   const char* GetLastStatisticsAsJSON();
   ///@}
 
