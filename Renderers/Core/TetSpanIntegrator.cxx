@@ -176,6 +176,13 @@ int SegmentIntegrator::IntegrateEquidistant(
   const double dt = this->SampleDistance;
   // Samples at (k + 1/2) dt in [t0, t1), each standing for a slab of length dt.
   const double k = std::ceil(t0 / dt - 0.5);
+  // More than 2^24 samples in one cell, or sample positions beyond double's integers (where
+  // t + dt rounds to t): the samples would take minutes or never end, and the integral they
+  // converge to is the exact one.
+  if (!(length < 16777216.0 * dt) || !(std::fabs(k) < 4503599627370496.0))
+  {
+    return this->IntegrateExact(s0, s1, length, acc);
+  }
   int count = 0;
   for (double t = (k + 0.5) * dt; t < t1; t += dt)
   {
