@@ -18,19 +18,18 @@ template <typename Int, bool Dissect>
 void RenderBand(const BandContext& ctx, BandRays& rays, WalkCounters& counters)
 {
   const CellRecord* cells = ctx.M.Cells.data();
-  const ProjectedVertex* pv = ctx.F.Vertices.data();
   WalkCounters cnt;
   auto step = [&](const PixelRay& ray, int32_t cell, int fin, double z0, double s0,
                 int& exitFace, double& z1, double& s1, RayAccumulator& acc) {
     const uint64_t t0 = Dissect ? TETSPAN_TICKS() : 0;
-    const CellRecord& c = cells[cell];
-    exitFace = FindExitFace<Int>(c, fin, pv, ray.FX, ray.FY, cnt.EdgeTests);
+    double zExit, sExit;
+    exitFace = KoyamadaExit<Int>(ctx, ray, cells[cell], fin, z0, s0, zExit, sExit, cnt.EdgeTests);
     if (exitFace < 0)
     {
       return StepEnd::Continue;
     }
     const uint64_t t1 = Dissect ? TETSPAN_TICKS() : 0;
-    const StepEnd end = IntegrateCellStep(ctx, ray, c, cell, exitFace, z0, s0, z1, s1, acc, cnt);
+    const StepEnd end = IntegrateToExit(ctx, ray, cell, z0, s0, zExit, sExit, z1, s1, acc, cnt);
     if constexpr (Dissect)
     {
       const uint64_t t2 = TETSPAN_TICKS();
@@ -57,19 +56,16 @@ void RecordBand(
   const BandContext& ctx, BandRays& rays, CrossingCache& cache, WalkCounters& counters)
 {
   const CellRecord* cells = ctx.M.Cells.data();
-  const ProjectedVertex* pv = ctx.F.Vertices.data();
   WalkCounters cnt;
   CrossingRow* row = nullptr;
   auto step = [&](const PixelRay& ray, int32_t cell, int fin, double z0, double s0,
                 int& exitFace, double& z1, double& s1, RayAccumulator&) {
-    const CellRecord& c = cells[cell];
-    exitFace = FindExitFace<Int>(c, fin, pv, ray.FX, ray.FY, cnt.EdgeTests);
+    double zExit, sExit;
+    exitFace = KoyamadaExit<Int>(ctx, ray, cells[cell], fin, z0, s0, zExit, sExit, cnt.EdgeTests);
     if (exitFace < 0)
     {
       return StepEnd::Continue;
     }
-    double zExit, sExit;
-    ExitOnFace(ctx, ray.X, ray.Y, c, exitFace, z0, s0, zExit, sExit);
     const bool clipped = ClampExit(ray, z0, s0, zExit, sExit, z1, s1);
     row->Step(z1 * ray.LengthPerDepth, ctx.CellScalars ? ctx.CellScalars[cell] : s1);
     return clipped ? StepEnd::Clipped : StepEnd::Continue;

@@ -381,7 +381,7 @@ private:
     }
     this->Close(P, i, j, PixelDone);
   }
-  /// The pixel's ray, in cell, leaves it through face at (zExit, sExit) (ExitOnFace, or the
+  /// The pixel's ray, in cell, leaves it through face at (zExit, sExit) (KoyamadaExit, or the
   /// face's FaceInterpolator): Koyamada's integration step.
   TETSPAN_STEP_INLINE void Step(
     PixelState& P, int i, int j, int32_t cell, int face, double zExit, double sExit);
@@ -494,7 +494,7 @@ TETSPAN_STEP_INLINE void TileMelter::Step(
 
 void TileMelter::Walk(PixelState& P, int i, int j, int32_t target)
 {
-  const int64_t px = PixelCenterFixed(i), py = PixelCenterFixed(j);
+  const PixelCentre centre(i, j);
   int64_t steps = 0;
   // A ray crosses each cell at most once; more steps than cells means an inverted mesh.
   const int64_t maxSteps = this->Ctx.M.NumTets + 4;
@@ -509,7 +509,9 @@ void TileMelter::Walk(PixelState& P, int i, int j, int32_t target)
     }
     const int32_t cell = P.Code >> 2;
     const int fin = P.Code & 3;
-    const int exitFace = FindExitFace(this->Cells[cell], fin, this->PV, px, py, this->Cnt.EdgeTests);
+    double zExit, sExit;
+    const int exitFace = KoyamadaExit<WideInt>(
+      this->Ctx, centre, this->Cells[cell], fin, P.Z, P.S, zExit, sExit, this->Cnt.EdgeTests);
     if (exitFace < 0)
     {
       ++this->Cnt.Intersections;
@@ -517,8 +519,6 @@ void TileMelter::Walk(PixelState& P, int i, int j, int32_t target)
       this->Advance(P, i, j, P.Z);
       continue;
     }
-    double zExit, sExit;
-    ExitOnFace(this->Ctx, i + 0.5, j + 0.5, this->Cells[cell], exitFace, P.Z, P.S, zExit, sExit);
     this->Step(P, i, j, cell, exitFace, zExit, sExit);
   }
   this->Cnt.KoyamadaCells += steps;

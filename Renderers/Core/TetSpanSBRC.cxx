@@ -401,7 +401,9 @@ private:
         // Koyamada's test (which never returns the entry face) decides, as the Koyamada walk
         // would.
         const uint64_t t0 = this->Ctx.Dissect ? TETSPAN_TICKS() : 0;
-        exitFace = FindExitFace(c, fin, this->PV, ray.FX, ray.FY, cnt.EdgeTests);
+        double zExit, sExit;
+        exitFace =
+          KoyamadaExit<WideInt>(this->Ctx, ray, c, fin, z0, s0, zExit, sExit, cnt.EdgeTests);
         if (this->Ctx.Dissect)
         {
           cnt.TicksIntersection += TETSPAN_TICKS() - t0;
@@ -412,7 +414,7 @@ private:
         }
         const uint64_t t1 = this->Ctx.Dissect ? TETSPAN_TICKS() : 0;
         const StepEnd end =
-          IntegrateCellStep(this->Ctx, ray, c, cell, exitFace, z0, s0, z1, s1, acc, cnt);
+          IntegrateToExit(this->Ctx, ray, cell, z0, s0, zExit, sExit, z1, s1, acc, cnt);
         if (this->Ctx.Dissect)
         {
           cnt.TicksSampling += TETSPAN_TICKS() - t1;

@@ -18,6 +18,12 @@
 namespace tetspan
 {
 
+/// The exit face FindExitFace found, as the triangle (Apex, U, V) of its exit test.
+struct ExitTriangle
+{
+  int32_t Apex, U, V;
+};
+
 /**
  * Exit face of a ray that entered tet `cell` through face `fin` at the pixel centre (px, py): the
  * one other face that is back-facing and contains the pixel. Only the three edges from the apex
@@ -30,41 +36,109 @@ namespace tetspan
  *   opposite b if t_c > 0 and t_a < 0
  * (on average 2.67 signs). The exit face (apex, x, y), (x, y) = (a, b), (b, c) or (c, a), has the
  * twice-signed area A = E(apex -> x) at y, which is -s times its outward area, so it is
- * back-facing when s A > 0. Returns -1 when no face qualifies (a projected edge of zero length, a
- * face seen exactly edge-on). Int: see EdgeFunction. edgeTests counts signs.
+ * back-facing when s A > 0 (`tri`, when given, receives (apex, x, y)). Returns -1 when no face qualifies (a projected edge of zero length, a face seen exactly
+ * edge-on). Int: see EdgeFunction. edgeTests counts signs.
  */
 template <typename Int = WideInt>
-inline int FindExitFace(const CellRecord& cell, int fin, const ProjectedVertex* pv, int64_t px,
-  int64_t py, int64_t& edgeTests)
+TETSPAN_STEP_INLINE int FindExitFace(const CellRecord& cell, int fin, const ProjectedVertex* pv,
+  int64_t px, int64_t py, int64_t& edgeTests, ExitTriangle* tri = nullptr)
 {
   const int la = (fin + 1) & 3, lb = (fin + 2) & 3, lc = (fin + 3) & 3;
   const int32_t apex = cell.Vertex[fin];
   const int32_t a = cell.Vertex[la], b = cell.Vertex[lb], c = cell.Vertex[lc];
+  const ProjectedVertex& p = pv[apex];
+  const Int dx = Int(px - p.FX), dy = Int(py - p.FY);
   // s = -1 multiplies the signs: E(x -> apex) = -E(apex -> x) and A(apex, y, x) = -A(apex, x, y)
   // exactly, ties included, and every edge keeps the apex as its origin (shared differences).
   // The parity of fin is random: a branch on it mispredicts.
   const int s = 1 - 2 * (fin & 1);
-  auto edge = [&](int32_t x) { return s * EdgeSign<Int>(pv, apex, x, px, py); };
-  // s A; a face seen exactly edge-on is never the exit.
-  auto area = [&](int32_t x, int32_t y) { return TriangleArea2<Int>(pv, apex, x, y) * s; };
-  const int ta = edge(a);
-  const int tb = edge(b);
+  struct Edge
+  {
+    Int U, V, E; // apex -> x, and its edge function at the pixel
+    Int T;       // s E, or s times the tie-break's sign where E = 0: only its sign counts
+  };
+  auto edge = [&](int32_t x) {
+    Edge r;
+    r.U = Int(pv[x].FX - p.FX);
+    r.V = Int(pv[x].FY - p.FY);
+    r.E = r.U * dy - r.V * dx; // EdgeFunction(apex, x), its operations
+    r.T = s * r.E;
+    if (r.T == 0)
+    {
+      r.T = s * TieSign(pv, apex, x);
+    }
+    return r;
+  };
+  // s A (TriangleArea2(apex, x, y)); a face seen exactly edge-on is never the exit.
+  auto exits = [&](const Edge& ex, const Edge& ey, int32_t x, int32_t y) {
+    const Int area = ex.U * ey.V - ex.V * ey.U;
+    if (s * area <= 0)
+    {
+      return false;
+    }
+    if (tri)
+    {
+      *tri = ExitTriangle{ apex, x, y };
+    }
+    return true;
+  };
+  const Edge ea = edge(a);
+  const Edge eb = edge(b);
   edgeTests += 2;
-  if (ta > 0 && tb < 0 && area(a, b) > 0)
+  if (ea.T > 0 && eb.T < 0 && exits(ea, eb, a, b))
   {
     return lc;
   }
-  const int tc = edge(c);
+  const Edge ec = edge(c);
   ++edgeTests;
-  if (tb > 0 && tc < 0 && area(b, c) > 0)
+  if (eb.T > 0 && ec.T < 0 && exits(eb, ec, b, c))
   {
     return la;
   }
-  if (tc > 0 && ta < 0 && area(c, a) > 0)
+  if (ec.T > 0 && ea.T < 0 && exits(ec, ea, c, a))
   {
     return lb;
   }
   return -1;
+}
+
+/**
+ * InterpolateOnFace on FindExitFace's exit triangle: the same weights (edge values of the unsnapped
+ * pixel centre, so equal to them up to rounding), with the differences from the apex shared by
+ * the three of them and the area. Returns false for a degenerate triangle.
+ */
+TETSPAN_STEP_INLINE bool InterpolateExit(
+  const Frame& frame, const ExitTriangle& tri, double x, double y, double& depth, double& scalar)
+{
+  const ProjectedVertex* pv = frame.Vertices.data();
+  const ProjectedVertex &p = pv[tri.Apex], &u = pv[tri.U], &v = pv[tri.V];
+  const double dx = x - p.X, dy = y - p.Y;
+  const double ux = u.X - p.X, uy = u.Y - p.Y, vx = v.X - p.X, vy = v.Y - p.Y;
+  const double area = ux * vy - uy * vx;
+  if (area == 0.0)
+  {
+    return false;
+  }
+  // E(apex -> u) weighs v, E(v -> apex) weighs u, and the three sum to the area.
+  double wv = ux * dy - uy * dx, wu = dx * vy - dy * vx, wp = area - wu - wv;
+  if (frame.Perspective)
+  {
+    wp *= p.InvDepth;
+    wu *= u.InvDepth;
+    wv *= v.InvDepth;
+    const double q = wp + wu + wv;
+    if (q == 0.0)
+    {
+      return false;
+    }
+    depth = area / q;
+    scalar = (wp * p.Scalar + wu * u.Scalar + wv * v.Scalar) / q;
+    return true;
+  }
+  const double inv = 1.0 / area;
+  depth = (wp * p.Depth + wu * u.Depth + wv * v.Depth) * inv;
+  scalar = (wp * p.Scalar + wu * u.Scalar + wv * v.Scalar) * inv;
+  return true;
 }
 
 /**
@@ -92,18 +166,29 @@ struct StepRay
   }
 };
 
-/// Per-ray constants of one pixel.
-struct PixelRay : StepRay
+/// The centre of pixel (i, j), fixed-point for the exit tests and double for interpolation.
+struct PixelCentre
 {
-  int64_t FX, FY; ///< fixed-point pixel centre
-  double X, Y;    ///< pixel centre
+  int64_t FX, FY;
+  double X, Y;
 
-  PixelRay(const BandContext& ctx, int i, int j)
-    : StepRay(ctx, i, j, ctx.C.LengthPerDepth(i + 0.5, j + 0.5))
-    , FX(PixelCenterFixed(i))
+  PixelCentre(int i, int j)
+    : FX(PixelCenterFixed(i))
     , FY(PixelCenterFixed(j))
     , X(i + 0.5)
     , Y(j + 0.5)
+  {
+  }
+};
+
+/// Per-ray constants of one pixel.
+struct PixelRay
+  : StepRay
+  , PixelCentre
+{
+  PixelRay(const BandContext& ctx, int i, int j)
+    : StepRay(ctx, i, j, ctx.C.LengthPerDepth(i + 0.5, j + 0.5))
+    , PixelCentre(i, j)
   {
   }
 };
@@ -184,14 +269,34 @@ TETSPAN_STEP_INLINE void ExitOnFace(const BandContext& ctx, double x, double y,
   }
 }
 
-/// IntegrateToExit with the exit point interpolated on face `exitFace` of the cell.
-TETSPAN_STEP_INLINE StepEnd IntegrateCellStep(const BandContext& ctx, const PixelRay& ray,
-  const CellRecord& c, int32_t cellId, int exitFace, double z0, double s0, double& z1, double& s1,
-  RayAccumulator& acc, WalkCounters& cnt)
+/**
+ * Koyamada's step geometry, shared by its walk, the crossing recorder, H-SBRC's Koyamada cells and
+ * Melting Cells' walks: the exit face (FindExitFace) and the exit (zExit, sExit) on it, from the
+ * exit test's triangle (InterpolateExit). Equidistant samples sit at fixed ray distances, so a
+ * rounding at a cell boundary can move a whole sample: there the exit is ExitOnFace's, which
+ * Melting Cells' scan conversion reproduces to the bit. Returns the exit face, -1 on a walk
+ * failure (zExit, sExit = z0, s0).
+ */
+template <typename Int>
+TETSPAN_STEP_INLINE int KoyamadaExit(const BandContext& ctx, const PixelCentre& ray,
+  const CellRecord& c, int fin, double z0, double s0, double& zExit, double& sExit,
+  int64_t& edgeTests)
 {
-  double zExit, sExit;
-  ExitOnFace(ctx, ray.X, ray.Y, c, exitFace, z0, s0, zExit, sExit);
-  return IntegrateToExit(ctx, ray, cellId, z0, s0, zExit, sExit, z1, s1, acc, cnt);
+  ExitTriangle tri;
+  const int exitFace =
+    FindExitFace<Int>(c, fin, ctx.F.Vertices.data(), ray.FX, ray.FY, edgeTests, &tri);
+  if (exitFace < 0)
+  {
+    zExit = z0;
+    sExit = s0;
+    return -1;
+  }
+  if (ctx.Integrator.GetMode() == SamplingMode::Equidistant ||
+    !InterpolateExit(ctx.F, tri, ray.X, ray.Y, zExit, sExit))
+  {
+    ExitOnFace(ctx, ray.X, ray.Y, c, exitFace, z0, s0, zExit, sExit);
+  }
+  return exitFace;
 }
 
 /// Where a ray segment starts: a cell, the face it enters through (-1: it starts inside, at the

@@ -132,8 +132,9 @@ void CheckEqual(const char* what, const Comparison& c, bool sameCounters)
     TS_CHECK(c.MC.RaySegments == c.Koy.RaySegments);
     TS_CHECK(c.MC.Intersections == c.Koy.Intersections);
     // MC takes a back face's exits from its plane (FaceInterpolator) where Koyamada
-    // interpolates per pixel: they agree to rounding, so a step of zero length (a ray through a
-    // shared edge or vertex), which integrates nothing, may count as a sample in one only.
+    // interpolates from its exit test's triangle (InterpolateExit): they agree to rounding, so a
+    // step of zero length (a ray through a shared edge or vertex), which integrates nothing, may
+    // count as a sample in one only. These meshes put many pixel centres on edges and vertices.
     auto samplesAgree = [&](int64_t samples) {
       const int64_t d = samples > c.Koy.Samples ? samples - c.Koy.Samples : c.Koy.Samples - samples;
       if (d != 0)
@@ -141,7 +142,7 @@ void CheckEqual(const char* what, const Comparison& c, bool sameCounters)
         std::printf("%s: %lld of %lld samples differ from Koyamada's (zero-length steps)\n", what,
           static_cast<long long>(d), static_cast<long long>(c.Koy.Samples));
       }
-      return d <= c.Koy.Samples / 1000;
+      return d <= c.Koy.Samples / 200;
     };
     TS_CHECK(samplesAgree(c.MC.Samples));
     TS_CHECK(c.Sec.RaySegments == c.Koy.RaySegments);
