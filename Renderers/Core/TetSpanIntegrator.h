@@ -125,20 +125,25 @@ public:
       const int i = this->TF.FindPieceInterval(s0, s1);
       if (i >= 0)
       {
-        double v0[4], v1[4];
-        this->TF.EvaluateInPiece(i, s0, v0);
-        this->TF.EvaluateInPiece(i, s1, v1);
-        const double tau0 = std::max(v0[3], 0.0), tau1 = std::max(v1[3], 0.0);
+        // On the piece c(s) = n + (s - S_i) d: c0 = n + ds0 d and c1 - c0 = ds d.
+        const TransferFunction::Node& n = this->TF.PieceStart(i);
+        const TransferFunction::Slope& d = this->TF.PieceSlope(i);
+        const double ds0 = s0 - n.S, ds = s1 - s0;
+        const double tau = n.Tau + ds0 * d.Tau;
+        const double tau0 = std::max(tau, 0.0), tau1 = std::max(tau + ds * d.Tau, 0.0);
         const double a = tau0 * length, b = 0.5 * (tau1 - tau0) * length;
         if (std::max(a, a + 2.0 * b) <= ThinPieceSlope)
         {
-          // C = c0 (1 - J) + c1 (J - e^-T), composited (see the file's comment).
+          // C = c0 (1 - J) + c1 (J - e^-T) = c0 (1 - e^-T) + (c1 - c0) (J - e^-T), composited
+          // with the colours expanded on the piece, so that neither end is evaluated.
           double j, transmittance;
           ThinPiece(a, b, j, transmittance);
-          const double w0 = acc.T * (1.0 - j), w1 = acc.T * (j - transmittance);
-          acc.R += w0 * v0[0] + w1 * v1[0];
-          acc.G += w0 * v0[1] + w1 * v1[1];
-          acc.B += w0 * v0[2] + w1 * v1[2];
+          const double opacity = 1.0 - transmittance;
+          const double w0 = acc.T * opacity;
+          const double w1 = acc.T * (opacity * ds0 + (j - transmittance) * ds);
+          acc.R += w0 * n.R + w1 * d.R;
+          acc.G += w0 * n.G + w1 * d.G;
+          acc.B += w0 * n.B + w1 * d.B;
           acc.T *= transmittance;
           return 1;
         }

@@ -114,6 +114,11 @@ public:
     rgbTau[3] = a.Tau + ds * d.Tau;
   }
 
+  /// Interval i's first node and slopes (0 <= i < NumNodes - 1): the piece is
+  /// PieceStart(i) + (s - PieceStart(i).S) * PieceSlope(i).
+  const Node& PieceStart(int i) const { return this->Nodes.data()[i]; }
+  const Slope& PieceSlope(int i) const { return this->Slopes.data()[i]; }
+
   /// Attenuation only (cheaper; used to skip fully transparent cells).
   double EvaluateTau(double s) const;
 
