@@ -99,12 +99,20 @@ public:
   TETSPAN_STEP_INLINE int Integrate(
     double s0, double s1, double t0, double t1, RayAccumulator& acc) const
   {
+    return this->IntegrateAs(this->Mode, s0, s1, t0, t1, acc);
+  }
+
+  /// Integrate with the mode given (it must be GetMode()): a walk compiled for one mode passes a
+  /// constant, and the dispatch folds away.
+  TETSPAN_STEP_INLINE int IntegrateAs(
+    SamplingMode mode, double s0, double s1, double t0, double t1, RayAccumulator& acc) const
+  {
     const double length = t1 - t0;
     if (!(length > 0.0))
     {
       return 0;
     }
-    if (this->Mode == SamplingMode::MidPoint)
+    if (mode == SamplingMode::MidPoint)
     {
       double v[4];
       this->TF.Evaluate(0.5 * (s0 + s1), v);
@@ -119,7 +127,7 @@ public:
       }
       return 1;
     }
-    if (this->Mode == SamplingMode::Exact)
+    if (mode == SamplingMode::Exact)
     {
       // The usual segment inline: inside one transfer-function interval and thin.
       const int i = this->TF.FindPieceInterval(s0, s1);

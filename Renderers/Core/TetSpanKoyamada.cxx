@@ -14,7 +14,7 @@ namespace tetspan
 
 namespace
 {
-template <typename Int, bool Dissect>
+template <typename Int, bool Dissect, typename Frames>
 void RenderBand(const BandContext& ctx, BandRays& rays, WalkCounters& counters)
 {
   const CellRecord* cells = ctx.M.Cells.data();
@@ -23,13 +23,15 @@ void RenderBand(const BandContext& ctx, BandRays& rays, WalkCounters& counters)
                 int& exitFace, double& z1, double& s1, RayAccumulator& acc) {
     const uint64_t t0 = Dissect ? TETSPAN_TICKS() : 0;
     double zExit, sExit;
-    exitFace = KoyamadaExit<Int>(ctx, ray, cells[cell], fin, z0, s0, zExit, sExit, cnt.EdgeTests);
+    exitFace = KoyamadaExit<Int, Frames>(
+      ctx, ray, cells[cell], fin, z0, s0, zExit, sExit, cnt.EdgeTests);
     if (exitFace < 0)
     {
       return StepEnd::Continue;
     }
     const uint64_t t1 = Dissect ? TETSPAN_TICKS() : 0;
-    const StepEnd end = IntegrateToExit(ctx, ray, cell, z0, s0, zExit, sExit, z1, s1, acc, cnt);
+    const StepEnd end =
+      IntegrateToExit<Frames>(ctx, ray, cell, z0, s0, zExit, sExit, z1, s1, acc, cnt);
     if constexpr (Dissect)
     {
       const uint64_t t2 = TETSPAN_TICKS();
@@ -43,7 +45,7 @@ void RenderBand(const BandContext& ctx, BandRays& rays, WalkCounters& counters)
     const BandScreen& screen = rays.Row(j);
     for (int i = 0; i < rays.Width; ++i)
     {
-      WalkPixel(ctx, screen, i, j, nullptr, cnt, step);
+      WalkPixel<Frames>(ctx, screen, i, j, nullptr, cnt, step);
     }
   }
   counters.Add(cnt);
@@ -113,16 +115,28 @@ bool RecordFrameKoyamada(FrameContext& fc, CrossingCache& cache)
 
 void RenderBandKoyamada(const BandContext& ctx, BandRays& rays, WalkCounters& counters)
 {
-  // The dissection timers are compiled out of the usual frame (three tests a step).
-  if (ctx.F.Narrow)
+  // The dissection timers are compiled out of the usual frame (three tests a step), and so are
+  // the frame's other per-step tests where it is the usual one (UsualFrame).
+  if (!ctx.F.Narrow)
   {
-    ctx.Dissect ? RenderBand<int64_t, true>(ctx, rays, counters)
-                : RenderBand<int64_t, false>(ctx, rays, counters);
+    ctx.Dissect ? RenderBand<WideInt, true, AnyFrame>(ctx, rays, counters)
+                : RenderBand<WideInt, false, AnyFrame>(ctx, rays, counters);
+  }
+  else if (ctx.Dissect)
+  {
+    RenderBand<int64_t, true, AnyFrame>(ctx, rays, counters);
+  }
+  else if (UsualFrame<SamplingMode::MidPoint>::Fits(ctx))
+  {
+    RenderBand<int64_t, false, UsualFrame<SamplingMode::MidPoint>>(ctx, rays, counters);
+  }
+  else if (UsualFrame<SamplingMode::Exact>::Fits(ctx))
+  {
+    RenderBand<int64_t, false, UsualFrame<SamplingMode::Exact>>(ctx, rays, counters);
   }
   else
   {
-    ctx.Dissect ? RenderBand<WideInt, true>(ctx, rays, counters)
-                : RenderBand<WideInt, false>(ctx, rays, counters);
+    RenderBand<int64_t, false, AnyFrame>(ctx, rays, counters);
   }
 }
 

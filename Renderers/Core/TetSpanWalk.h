@@ -18,6 +18,34 @@
 namespace tetspan
 {
 
+/// What a step asks of its frame, read from the context: any frame.
+struct AnyFrame
+{
+  static bool Perspective(const BandContext& ctx) { return ctx.F.Perspective; }
+  static const double* CellScalars(const BandContext& ctx) { return ctx.CellScalars; }
+  static uint8_t* Touched(const BandContext& ctx) { return ctx.Touched; }
+  static SamplingMode Mode(const BandContext& ctx) { return ctx.Integrator.GetMode(); }
+};
+
+/**
+ * The same answers fixed at compile time for the usual frame (parallel projection, point scalars,
+ * no count of touched cells) sampled with mode M: a walk compiled for it drops about 17 tests a
+ * step and gives the same results as with AnyFrame.
+ */
+template <SamplingMode M>
+struct UsualFrame
+{
+  static constexpr bool Perspective(const BandContext&) { return false; }
+  static constexpr const double* CellScalars(const BandContext&) { return nullptr; }
+  static constexpr uint8_t* Touched(const BandContext&) { return nullptr; }
+  static constexpr SamplingMode Mode(const BandContext&) { return M; }
+  static bool Fits(const BandContext& ctx)
+  {
+    return !ctx.F.Perspective && !ctx.CellScalars && !ctx.Touched &&
+      ctx.Integrator.GetMode() == M;
+  }
+};
+
 /// The exit face FindExitFace found, as the triangle (Apex, U, V) of its exit test.
 struct ExitTriangle
 {
@@ -105,10 +133,11 @@ TETSPAN_STEP_INLINE int FindExitFace(const CellRecord& cell, int fin, const Proj
 /**
  * InterpolateOnFace on FindExitFace's exit triangle: the same weights (edge values of the unsnapped
  * pixel centre, so equal to them up to rounding), with the differences from the apex shared by
- * the three of them and the area. Returns false for a degenerate triangle.
+ * the three of them and the area; perspective is frame.Perspective. Returns false for a
+ * degenerate triangle.
  */
-TETSPAN_STEP_INLINE bool InterpolateExit(
-  const Frame& frame, const ExitTriangle& tri, double x, double y, double& depth, double& scalar)
+TETSPAN_STEP_INLINE bool InterpolateExit(const Frame& frame, bool perspective,
+  const ExitTriangle& tri, double x, double y, double& depth, double& scalar)
 {
   const ProjectedVertex* pv = frame.Vertices.data();
   const ProjectedVertex &p = pv[tri.Apex], &u = pv[tri.U], &v = pv[tri.V];
@@ -121,7 +150,7 @@ TETSPAN_STEP_INLINE bool InterpolateExit(
   }
   // E(apex -> u) weighs v, E(v -> apex) weighs u, and the three sum to the area.
   double wv = ux * dy - uy * dx, wu = dx * vy - dy * vx, wp = area - wu - wv;
-  if (frame.Perspective)
+  if (perspective)
   {
     wp *= p.InvDepth;
     wu *= u.InvDepth;
@@ -223,22 +252,23 @@ TETSPAN_STEP_INLINE bool ClampExit(const StepRay& ray, double z0, double s0, dou
 /**
  * Integrates the ray from (z0, s0) to the exit (zExit, sExit) of cell `cellId`, returning the
  * exit actually reached in z1, s1 (ClampExit); NaN scalars are transparent and cell scalars
- * replace the interpolated ones.
+ * replace the interpolated ones. Frames: AnyFrame, or a UsualFrame that fits ctx.
  */
+template <typename Frames = AnyFrame>
 TETSPAN_STEP_INLINE StepEnd IntegrateToExit(const BandContext& ctx, const StepRay& ray,
   int32_t cellId, double z0, double s0, double zExit, double sExit, double& z1, double& s1,
   RayAccumulator& acc, WalkCounters& cnt)
 {
   const bool clipped = ClampExit(ray, z0, s0, zExit, sExit, z1, s1);
   double sa = s0, sb = s1;
-  if (ctx.CellScalars)
+  if (const double* cellScalars = Frames::CellScalars(ctx))
   {
-    sa = sb = ctx.CellScalars[cellId];
+    sa = sb = cellScalars[cellId];
   }
   if (!std::isnan(sa) && !std::isnan(sb))
   {
-    cnt.Samples +=
-      ctx.Integrator.Integrate(sa, sb, z0 * ray.LengthPerDepth, z1 * ray.LengthPerDepth, acc);
+    cnt.Samples += ctx.Integrator.IntegrateAs(
+      Frames::Mode(ctx), sa, sb, z0 * ray.LengthPerDepth, z1 * ray.LengthPerDepth, acc);
   }
   if (acc.Alpha() >= ctx.TerminationAlpha)
   {
@@ -275,9 +305,9 @@ TETSPAN_STEP_INLINE void ExitOnFace(const BandContext& ctx, double x, double y,
  * exit test's triangle (InterpolateExit). Equidistant samples sit at fixed ray distances, so a
  * rounding at a cell boundary can move a whole sample: there the exit is ExitOnFace's, which
  * Melting Cells' scan conversion reproduces to the bit. Returns the exit face, -1 on a walk
- * failure (zExit, sExit = z0, s0).
+ * failure (zExit, sExit = z0, s0). Frames: as for IntegrateToExit.
  */
-template <typename Int>
+template <typename Int, typename Frames = AnyFrame>
 TETSPAN_STEP_INLINE int KoyamadaExit(const BandContext& ctx, const PixelCentre& ray,
   const CellRecord& c, int fin, double z0, double s0, double& zExit, double& sExit,
   int64_t& edgeTests)
@@ -291,8 +321,8 @@ TETSPAN_STEP_INLINE int KoyamadaExit(const BandContext& ctx, const PixelCentre& 
     sExit = s0;
     return -1;
   }
-  if (ctx.Integrator.GetMode() == SamplingMode::Equidistant ||
-    !InterpolateExit(ctx.F, tri, ray.X, ray.Y, zExit, sExit))
+  if (Frames::Mode(ctx) == SamplingMode::Equidistant ||
+    !InterpolateExit(ctx.F, Frames::Perspective(ctx), tri, ray.X, ray.Y, zExit, sExit))
   {
     ExitOnFace(ctx, ray.X, ray.Y, c, exitFace, z0, s0, zExit, sExit);
   }
@@ -322,8 +352,9 @@ struct NoSegmentHook
  * between the algorithms is how one cell's exit is found: `step(cell, fin, z0, s0, exitFace, z1,
  * s1, acc)` finds it (exitFace < 0: walk failure), integrates to it and returns how the step ended.
  * `onSegment(ray, z0, s0)` sees where each followed segment starts (the crossing recorder).
+ * Frames: as for IntegrateToExit.
  */
-template <typename Step, typename OnSegment = NoSegmentHook>
+template <typename Frames = AnyFrame, typename Step, typename OnSegment = NoSegmentHook>
 inline void WalkPixel(const BandContext& ctx, const BandScreen& screen, int i, int j,
   const SegmentStart* eyeStart, WalkCounters& cnt, Step&& step, OnSegment onSegment = {})
 {
@@ -376,9 +407,9 @@ inline void WalkPixel(const BandContext& ctx, const BandScreen& screen, int i, i
         break;
       }
       ++cnt.Intersections;
-      if (ctx.Touched)
+      if (uint8_t* touched = Frames::Touched(ctx))
       {
-        ctx.Touched[cell] = 1;
+        touched[cell] = 1;
       }
       int exitFace;
       double z1, s1;
