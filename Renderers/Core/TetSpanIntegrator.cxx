@@ -103,6 +103,36 @@ void SegmentIntegrator::IntegrateLinearPiece(const double c0[3], const double c1
   }
 }
 
+void SegmentIntegrator::IntegrateThinSplit(const TransferFunction::Node& n,
+  const TransferFunction::Slope& d, double ds0, double ds, double tau0, double tau1,
+  double length, RayAccumulator& acc) const
+{
+  // Each sub-piece is linear in tau and colour between exact points of the piece, and its optical
+  // depth grows by at most the piece's slope / pieces <= ThinPieceSlope.
+  const double slope = std::max(tau0, tau1) * length;
+  const int pieces = std::max(1, static_cast<int>(std::ceil(slope / ThinPieceSlope)));
+  const double l = length / pieces;
+  double tauA = tau0, dsA = ds0;
+  for (int k = 1; k <= pieces; ++k)
+  {
+    const double u = static_cast<double>(k) / pieces;
+    const double tauB = k == pieces ? tau1 : tau0 + (tau1 - tau0) * u;
+    const double dsB = k == pieces ? ds0 + ds : ds0 + ds * u;
+    double j, transmittance;
+    ThinPiece(tauA * l, 0.5 * (tauB - tauA) * l, j, transmittance);
+    // As the inline thin path: c(A) (1 - e^-T) + (c(B) - c(A)) (J - e^-T) on the expanded piece.
+    const double opacity = 1.0 - transmittance;
+    const double w0 = acc.T * opacity;
+    const double w1 = acc.T * (opacity * dsA + (j - transmittance) * (dsB - dsA));
+    acc.R += w0 * n.R + w1 * d.R;
+    acc.G += w0 * n.G + w1 * d.G;
+    acc.B += w0 * n.B + w1 * d.B;
+    acc.T *= transmittance;
+    tauA = tauB;
+    dsA = dsB;
+  }
+}
+
 int SegmentIntegrator::IntegrateExact(
   double s0, double s1, double length, RayAccumulator& acc) const
 {

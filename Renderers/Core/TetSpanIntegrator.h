@@ -18,7 +18,8 @@
  *   the segment is split at transfer-function nodes and each piece has linear tau and c. By parts,
  *   C = c0 - c1 exp(-T) + (c1 - c0) J with J = int_0^1 exp(-(A u + B u^2)) du, A = tau0 l,
  *   B = (tau1 - tau0) l / 2, T = A + B. When the optical depth grows by at most 0.1 over the
- *   piece (the usual case, a thin cell) J is a short series times one exponential; otherwise it is
+ *   piece (the usual case, a thin cell) J is a short series times one exponential; a segment in
+ *   one interval that grows by at most 0.4 is split into that many thin pieces; otherwise J is
  *   closed form when tau is constant and else 5-point Gauss-Legendre on sub-intervals over which
  *   the depth grows by at most 0.5; absolute error below 1e-11 (TestCoreIntegrator); the
  *   integrand beyond optical depth 60 is dropped (< 1e-26).
@@ -61,6 +62,9 @@ struct RayAccumulator
 /// A piece over which the optical depth grows by at most this much (a thin cell, the usual case)
 /// takes ThinPiece.
 constexpr double ThinPieceSlope = 0.1;
+/// A piece up to this many times thicker is split into thin ones (cheaper than quadrature with
+/// five exponentials there).
+constexpr int MaxThinSplits = 4;
 
 /**
  * J(A, B) = int_0^1 exp(-(A u + B u^2)) du and the transmittance exp(-T), T = A + B, of a piece
@@ -155,6 +159,11 @@ public:
           acc.T *= transmittance;
           return 1;
         }
+        if (std::max(a, a + 2.0 * b) <= ThinPieceSlope * MaxThinSplits)
+        {
+          this->IntegrateThinSplit(n, d, ds0, ds, tau0, tau1, length, acc);
+          return 1;
+        }
       }
       return this->IntegrateExact(s0, s1, length, acc);
     }
@@ -171,6 +180,10 @@ public:
   SamplingMode GetMode() const { return this->Mode; }
 
 private:
+  /// A piece of one transfer-function interval (the inline path's n, d, ds0, ds, tau0, tau1) that
+  /// is up to MaxThinSplits times too thick for ThinPiece: equal thin sub-pieces in ray order.
+  void IntegrateThinSplit(const TransferFunction::Node& n, const TransferFunction::Slope& d,
+    double ds0, double ds, double tau0, double tau1, double length, RayAccumulator& acc) const;
   int IntegrateExact(double s0, double s1, double length, RayAccumulator& acc) const;
   int IntegrateEquidistant(double s0, double s1, double t0, double t1, RayAccumulator& acc) const;
 

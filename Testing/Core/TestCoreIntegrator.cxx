@@ -187,6 +187,41 @@ void TestThinSegmentsInline()
   TS_CHECK(worst <= 1e-15);
 }
 
+void TestThickSegmentsSplit()
+{
+  // Segments inside one interval whose optical depth grows by up to 0.94: thin ones (ThinPiece),
+  // ones split into up to MaxThinSplits thin pieces, and thicker ones (quadrature), against
+  // IntegrateLinearPiece composited by hand, whose rule is within 1e-11 (TestGaussianIntegral).
+  TransferFunction tf;
+  tf.AddNode(0.0, 0.1, 0.9, 0.3, 0.0);
+  tf.AddNode(1.0, 0.8, 0.2, 0.6, 1.0);
+  tf.Finalize();
+  const SegmentIntegrator exact(tf, SamplingMode::Exact, 0.0);
+  double worst = 0.0;
+  int kinds[3] = { 0, 0, 0 };
+  for (int k = 0; k < 400; ++k)
+  {
+    const double s0 = 0.0025 * k, s1 = 1.0 - 0.002 * k, length = 0.11 + 0.0025 * (k % 331);
+    RayAccumulator fast;
+    fast.T = 0.75;
+    exact.Integrate(s0, s1, 0.25, 0.25 + length, fast);
+    double v0[4], v1[4], c[3], transmittance;
+    tf.Evaluate(s0, v0);
+    tf.Evaluate(s1, v1);
+    const double slope = std::max(v0[3], v1[3]) * length;
+    ++kinds[slope <= ThinPieceSlope ? 0 : slope <= ThinPieceSlope * MaxThinSplits ? 1 : 2];
+    SegmentIntegrator::IntegrateLinearPiece(v0, v1, v0[3], v1[3], length, c, transmittance);
+    const double ref[4] = { 0.75 * c[0], 0.75 * c[1], 0.75 * c[2], 0.75 * transmittance };
+    worst = std::max({ worst, std::fabs(fast.R - ref[0]), std::fabs(fast.G - ref[1]),
+      std::fabs(fast.B - ref[2]), std::fabs(fast.T - ref[3]) });
+  }
+  std::printf("thick segments (%d thin, %d split, %d by quadrature): against "
+              "IntegrateLinearPiece %.3g\n",
+    kinds[0], kinds[1], kinds[2], worst);
+  TS_CHECK(kinds[0] > 0 && kinds[1] > 100 && kinds[2] > 0);
+  TS_CHECK(worst <= 1e-11);
+}
+
 void TestExactAgainstFineSampling()
 {
   // Nodes inside the segment's range, a jump at s = 0.6, and a clamped end.
@@ -220,6 +255,7 @@ int main()
   TestExp();
   TestGaussianIntegral();
   TestThinSegmentsInline();
+  TestThickSegmentsSplit();
   TestIntervalLookup();
   TestConstantColourPiece();
   TestExactAgainstFineSampling();
