@@ -80,6 +80,33 @@ inline double EdgeValue(const ProjectedVertex* pv, int32_t u, int32_t v, double 
   return (b.X - a.X) * (py - a.Y) - (b.Y - a.Y) * (px - a.X);
 }
 
+/// Depth and scalar at the point of the projected triangle (a, b, c) with the unnormalised
+/// barycentric weights wa, wb, wc (edge values; sum = wa + wb + wc, not 0), perspective-correct
+/// when perspective. Returns false when the perspective weights vanish.
+inline bool BlendOnFace(bool perspective, const ProjectedVertex& a, const ProjectedVertex& b,
+  const ProjectedVertex& c, double wa, double wb, double wc, double sum, double& depth,
+  double& scalar)
+{
+  if (perspective)
+  {
+    wa *= a.InvDepth;
+    wb *= b.InvDepth;
+    wc *= c.InvDepth;
+    const double q = wa + wb + wc;
+    if (q == 0.0)
+    {
+      return false;
+    }
+    depth = sum / q;
+    scalar = (wa * a.Scalar + wb * b.Scalar + wc * c.Scalar) / q;
+    return true;
+  }
+  const double inv = 1.0 / sum;
+  depth = (wa * a.Depth + wb * b.Depth + wc * c.Depth) * inv;
+  scalar = (wa * a.Scalar + wb * b.Scalar + wc * c.Scalar) * inv;
+  return true;
+}
+
 /// Depth and scalar (the vertices' Scalar) where the ray of pixel (px, py) crosses the plane of
 /// triangle (u, v, w), perspective-correct when the frame is perspective. Returns false for a
 /// degenerate triangle.
@@ -87,33 +114,12 @@ inline bool InterpolateOnFace(const Frame& frame, int32_t u, int32_t v, int32_t 
   double py, double& depth, double& scalar)
 {
   const ProjectedVertex* pv = frame.Vertices.data();
-  double eu = EdgeValue(pv, v, w, px, py);
-  double ev = EdgeValue(pv, w, u, px, py);
-  double ew = EdgeValue(pv, u, v, px, py);
+  const double eu = EdgeValue(pv, v, w, px, py);
+  const double ev = EdgeValue(pv, w, u, px, py);
+  const double ew = EdgeValue(pv, u, v, px, py);
   const double sum = eu + ev + ew;
-  if (sum == 0.0)
-  {
-    return false;
-  }
-  const ProjectedVertex &a = pv[u], &b = pv[v], &c = pv[w];
-  if (frame.Perspective)
-  {
-    eu *= a.InvDepth;
-    ev *= b.InvDepth;
-    ew *= c.InvDepth;
-    const double q = eu + ev + ew;
-    if (q == 0.0)
-    {
-      return false;
-    }
-    depth = sum / q;
-    scalar = (eu * a.Scalar + ev * b.Scalar + ew * c.Scalar) / q;
-    return true;
-  }
-  const double inv = 1.0 / sum;
-  depth = (eu * a.Depth + ev * b.Depth + ew * c.Depth) * inv;
-  scalar = (eu * a.Scalar + ev * b.Scalar + ew * c.Scalar) * inv;
-  return true;
+  return sum != 0.0 &&
+    BlendOnFace(frame.Perspective, pv[u], pv[v], pv[w], eu, ev, ew, sum, depth, scalar);
 }
 
 /**

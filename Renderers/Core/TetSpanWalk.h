@@ -149,25 +149,8 @@ TETSPAN_STEP_INLINE bool InterpolateExit(const Frame& frame, bool perspective,
     return false;
   }
   // E(apex -> u) weighs v, E(v -> apex) weighs u, and the three sum to the area.
-  double wv = ux * dy - uy * dx, wu = dx * vy - dy * vx, wp = area - wu - wv;
-  if (perspective)
-  {
-    wp *= p.InvDepth;
-    wu *= u.InvDepth;
-    wv *= v.InvDepth;
-    const double q = wp + wu + wv;
-    if (q == 0.0)
-    {
-      return false;
-    }
-    depth = area / q;
-    scalar = (wp * p.Scalar + wu * u.Scalar + wv * v.Scalar) / q;
-    return true;
-  }
-  const double inv = 1.0 / area;
-  depth = (wp * p.Depth + wu * u.Depth + wv * v.Depth) * inv;
-  scalar = (wp * p.Scalar + wu * u.Scalar + wv * v.Scalar) * inv;
-  return true;
+  const double wv = ux * dy - uy * dx, wu = dx * vy - dy * vx;
+  return BlendOnFace(perspective, p, u, v, area - wu - wv, wu, wv, area, depth, scalar);
 }
 
 /**

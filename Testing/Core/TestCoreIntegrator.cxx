@@ -159,29 +159,41 @@ void TestIntervalLookup()
   TS_CHECK(wrong == 0);
 }
 
-void TestThinSegmentsInline()
+/// The ramp of TestThinSegmentsInline and TestThickSegmentsSplit: one interval.
+TransferFunction OneIntervalRamp()
 {
-  // Segments inside one interval of a linear ramp, thin enough for Integrate's inline path,
-  // against IntegrateLinearPiece composited by hand.
   TransferFunction tf;
   tf.AddNode(0.0, 0.1, 0.9, 0.3, 0.0);
   tf.AddNode(1.0, 0.8, 0.2, 0.6, 1.0);
   tf.Finalize();
+  return tf;
+}
+
+/// Integrate's result for a segment inside one interval, composited behind transmittance 0.75,
+/// against IntegrateLinearPiece composited by hand: the max abs difference over RGBT.
+double AgainstLinearPiece(const TransferFunction& tf, double s0, double s1, double length)
+{
   const SegmentIntegrator exact(tf, SamplingMode::Exact, 0.0);
+  RayAccumulator fast;
+  fast.T = 0.75;
+  exact.Integrate(s0, s1, 0.25, 0.25 + length, fast);
+  double v0[4], v1[4], c[3], transmittance;
+  tf.Evaluate(s0, v0);
+  tf.Evaluate(s1, v1);
+  SegmentIntegrator::IntegrateLinearPiece(v0, v1, v0[3], v1[3], length, c, transmittance);
+  return std::max({ std::fabs(fast.R - 0.75 * c[0]), std::fabs(fast.G - 0.75 * c[1]),
+    std::fabs(fast.B - 0.75 * c[2]), std::fabs(fast.T - 0.75 * transmittance) });
+}
+
+void TestThinSegmentsInline()
+{
+  // Segments thin enough for Integrate's inline path.
+  const TransferFunction tf = OneIntervalRamp();
   double worst = 0.0;
   for (int k = 0; k < 200; ++k)
   {
-    const double s0 = 0.005 * k, s1 = 1.0 - 0.004 * k, length = 0.0005 * (k % 21);
-    RayAccumulator fast;
-    fast.T = 0.75;
-    exact.Integrate(s0, s1, 0.25, 0.25 + length, fast);
-    double v0[4], v1[4], c[3], transmittance;
-    tf.Evaluate(s0, v0);
-    tf.Evaluate(s1, v1);
-    SegmentIntegrator::IntegrateLinearPiece(v0, v1, v0[3], v1[3], length, c, transmittance);
-    const double ref[4] = { 0.75 * c[0], 0.75 * c[1], 0.75 * c[2], 0.75 * transmittance };
-    worst = std::max({ worst, std::fabs(fast.R - ref[0]), std::fabs(fast.G - ref[1]),
-      std::fabs(fast.B - ref[2]), std::fabs(fast.T - ref[3]) });
+    worst =
+      std::max(worst, AgainstLinearPiece(tf, 0.005 * k, 1.0 - 0.004 * k, 0.0005 * (k % 21)));
   }
   std::printf("thin segments: inline path against IntegrateLinearPiece %.3g\n", worst);
   TS_CHECK(worst <= 1e-15);
@@ -189,31 +201,18 @@ void TestThinSegmentsInline()
 
 void TestThickSegmentsSplit()
 {
-  // Segments inside one interval whose optical depth grows by up to 0.94: thin ones (ThinPiece),
-  // ones split into up to MaxThinSplits thin pieces, and thicker ones (quadrature), against
-  // IntegrateLinearPiece composited by hand, whose rule is within 1e-11 (TestGaussianIntegral).
-  TransferFunction tf;
-  tf.AddNode(0.0, 0.1, 0.9, 0.3, 0.0);
-  tf.AddNode(1.0, 0.8, 0.2, 0.6, 1.0);
-  tf.Finalize();
-  const SegmentIntegrator exact(tf, SamplingMode::Exact, 0.0);
+  // Segments whose optical depth grows by up to 0.94: thin ones (ThinPiece), ones split into up
+  // to MaxThinSplits thin pieces, and thicker ones (quadrature). IntegrateLinearPiece's rule is
+  // within 1e-11 (TestGaussianIntegral).
+  const TransferFunction tf = OneIntervalRamp();
   double worst = 0.0;
   int kinds[3] = { 0, 0, 0 };
   for (int k = 0; k < 400; ++k)
   {
     const double s0 = 0.0025 * k, s1 = 1.0 - 0.002 * k, length = 0.11 + 0.0025 * (k % 331);
-    RayAccumulator fast;
-    fast.T = 0.75;
-    exact.Integrate(s0, s1, 0.25, 0.25 + length, fast);
-    double v0[4], v1[4], c[3], transmittance;
-    tf.Evaluate(s0, v0);
-    tf.Evaluate(s1, v1);
-    const double slope = std::max(v0[3], v1[3]) * length;
+    const double slope = std::max(tf.EvaluateTau(s0), tf.EvaluateTau(s1)) * length;
     ++kinds[slope <= ThinPieceSlope ? 0 : slope <= ThinPieceSlope * MaxThinSplits ? 1 : 2];
-    SegmentIntegrator::IntegrateLinearPiece(v0, v1, v0[3], v1[3], length, c, transmittance);
-    const double ref[4] = { 0.75 * c[0], 0.75 * c[1], 0.75 * c[2], 0.75 * transmittance };
-    worst = std::max({ worst, std::fabs(fast.R - ref[0]), std::fabs(fast.G - ref[1]),
-      std::fabs(fast.B - ref[2]), std::fabs(fast.T - ref[3]) });
+    worst = std::max(worst, AgainstLinearPiece(tf, s0, s1, length));
   }
   std::printf("thick segments (%d thin, %d split, %d by quadrature): against "
               "IntegrateLinearPiece %.3g\n",
