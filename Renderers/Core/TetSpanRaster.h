@@ -61,16 +61,6 @@ inline int TieSign(const ProjectedVertex* pv, int32_t u, int32_t v)
   return (dx > 0) - (dx < 0);
 }
 
-/// Sign (+1 / -1, or 0 for a projected edge of zero length) of the directed edge u->v at the
-/// fixed-point pixel centre (px, py), the tie-break applied.
-template <typename Int = WideInt>
-inline int EdgeSign(const ProjectedVertex* pv, int32_t u, int32_t v, int64_t px, int64_t py)
-{
-  const Int e = EdgeFunction<Int>(pv, u, v, px, py);
-  const int s = (e > 0) - (e < 0);
-  return s != 0 ? s : TieSign(pv, u, v);
-}
-
 /// Edge function of u->v at the double pixel centre (px, py), for interpolation weights. The
 /// unsnapped coordinates keep faces of one plane (cracks, re-entries) at one depth.
 inline double EdgeValue(const ProjectedVertex* pv, int32_t u, int32_t v, double px, double py)

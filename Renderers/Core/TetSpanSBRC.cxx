@@ -13,8 +13,8 @@
 // their projection's bottom, so early ray termination never keeps cells alive.
 //
 // Exactness. An edge's crossing with a row is the exact first pixel column on its right side
-// under TetSpan's one fill rule (integer arithmetic on the snapped vertices, the same tie-break as
-// EdgeSign), so a span assigns every pixel to exactly the back face Koyamada's exit test would
+// under TetSpan's one fill rule (integer arithmetic on the snapped vertices, the same tie-break,
+// TieSign), so a span assigns every pixel to exactly the back face Koyamada's exit test would
 // choose. A back face covers, on a row, the columns between the crossings of its two active
 // edges; with exact crossings these intervals partition the cell's row without any ordering
 // step, which is why the thesis's depth-first edge sort is not needed (ties, where two crossings
@@ -88,7 +88,8 @@ inline T CeilDiv(T n, T d)
 /**
  * First pixel column whose centre lies on the right of (or on) edge a-b on the row whose centre
  * is at fixed-point y = py; the edge must cross that row. "On the edge counts as right" is the
- * tie-break of EdgeSign for both edge directions, so this column agrees with EdgeSign exactly.
+ * tie-break (TieSign) for both edge directions, so this column agrees with the exit test's edge
+ * signs exactly.
  */
 int32_t CrossingColumn(const ProjectedVertex& a, const ProjectedVertex& b, int64_t py)
 {

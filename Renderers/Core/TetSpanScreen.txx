@@ -9,8 +9,8 @@ namespace tetspan
 
 namespace detail
 {
-/// Incremental form of EdgeSign for a directed edge: inside when E > 0, or E == 0 and the
-/// tie-break favours this side. Int: see EdgeFunction (the values over a narrow frame's pixels
+/// Incremental edge function of a directed edge: inside when E > 0, or E == 0 and the tie-break
+/// (TieSign) favours this side. Int: see EdgeFunction (the values over a narrow frame's pixels
 /// stay below 2^62).
 template <typename Int>
 struct DirectedEdge

@@ -29,8 +29,8 @@ struct AnyFrame
 
 /**
  * The same answers fixed at compile time for the usual frame (parallel projection, point scalars,
- * no count of touched cells) sampled with mode M: a walk compiled for it drops about 17 tests a
- * step and gives the same results as with AnyFrame.
+ * no count of touched cells) sampled with mode M: a walk compiled for it saves about 15
+ * instructions a step and gives the same results as with AnyFrame.
  */
 template <SamplingMode M>
 struct UsualFrame
@@ -64,8 +64,9 @@ struct ExitTriangle
  *   opposite b if t_c > 0 and t_a < 0
  * (on average 2.67 signs). The exit face (apex, x, y), (x, y) = (a, b), (b, c) or (c, a), has the
  * twice-signed area A = E(apex -> x) at y, which is -s times its outward area, so it is
- * back-facing when s A > 0 (`tri`, when given, receives (apex, x, y)). Returns -1 when no face qualifies (a projected edge of zero length, a face seen exactly
- * edge-on). Int: see EdgeFunction. edgeTests counts signs.
+ * back-facing when s A > 0; `tri`, when given, receives (apex, x, y). Returns -1 when no face
+ * qualifies (a projected edge of zero length, a face seen exactly edge-on). Int: see
+ * EdgeFunction. edgeTests counts signs.
  */
 template <typename Int = WideInt>
 TETSPAN_STEP_INLINE int FindExitFace(const CellRecord& cell, int fin, const ProjectedVertex* pv,
