@@ -144,7 +144,8 @@ public:
         const double tau = n.Tau + ds0 * d.Tau;
         const double tau0 = std::max(tau, 0.0), tau1 = std::max(tau + ds * d.Tau, 0.0);
         const double a = tau0 * length, b = 0.5 * (tau1 - tau0) * length;
-        if (std::max(a, a + 2.0 * b) <= ThinPieceSlope)
+        const double slope = std::max(a, a + 2.0 * b); // the optical depth's growth
+        if (slope <= ThinPieceSlope)
         {
           // C = c0 (1 - J) + c1 (J - e^-T) = c0 (1 - e^-T) + (c1 - c0) (J - e^-T), composited
           // with the colours expanded on the piece, so that neither end is evaluated.
@@ -159,7 +160,7 @@ public:
           acc.T *= transmittance;
           return 1;
         }
-        if (std::max(a, a + 2.0 * b) <= ThinPieceSlope * MaxThinSplits)
+        if (slope <= ThinPieceSlope * MaxThinSplits)
         {
           this->IntegrateThinSplit(n, d, ds0, ds, tau0, tau1, length, acc);
           return 1;
