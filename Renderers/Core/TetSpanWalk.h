@@ -131,11 +131,14 @@ TETSPAN_STEP_INLINE int FindExitFace(const CellRecord& cell, int fin, const Proj
   return -1;
 }
 
+/// The sine (about) of the apex's angle below which InterpolateExit declines a face.
+constexpr double SliverLimit = 1.0 / 1024;
+
 /**
  * InterpolateOnFace on FindExitFace's exit triangle: the same weights (edge values of the unsnapped
  * pixel centre, so equal to them up to rounding), with the differences from the apex shared by
  * the three of them and the area; perspective is frame.Perspective. Returns false for a
- * degenerate triangle.
+ * degenerate or sliver triangle (then ExitOnFace's result is the one to use).
  */
 TETSPAN_STEP_INLINE bool InterpolateExit(const Frame& frame, bool perspective,
   const ExitTriangle& tri, double x, double y, double& depth, double& scalar)
@@ -145,7 +148,11 @@ TETSPAN_STEP_INLINE bool InterpolateExit(const Frame& frame, bool perspective,
   const double dx = x - p.X, dy = y - p.Y;
   const double ux = u.X - p.X, uy = u.Y - p.Y, vx = v.X - p.X, vy = v.Y - p.Y;
   const double area = ux * vy - uy * vx;
-  if (area == 0.0)
+  // A sliver (the apex's two edges nearly parallel on screen) is ill-conditioned: rounding moves
+  // its exit by far more than elsewhere, so it is left to ExitOnFace, whose operations every
+  // algorithm shares (the fuzzer found SBRC 9e-5 away on a face seen edge-on). Elsewhere the two
+  // agree to about 1e-13 relative. Also rejects area 0.
+  if (!(std::fabs(area) >= SliverLimit * (std::fabs(ux * vy) + std::fabs(uy * vx))))
   {
     return false;
   }
