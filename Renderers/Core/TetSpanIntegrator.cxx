@@ -118,16 +118,7 @@ void SegmentIntegrator::IntegrateThinSplit(const TransferFunction::Node& n,
     const double u = static_cast<double>(k) / pieces;
     const double tauB = k == pieces ? tau1 : tau0 + (tau1 - tau0) * u;
     const double dsB = k == pieces ? ds0 + ds : ds0 + ds * u;
-    double j, transmittance;
-    ThinPiece(tauA * l, 0.5 * (tauB - tauA) * l, j, transmittance);
-    // As the inline thin path: c(A) (1 - e^-T) + (c(B) - c(A)) (J - e^-T) on the expanded piece.
-    const double opacity = 1.0 - transmittance;
-    const double w0 = acc.T * opacity;
-    const double w1 = acc.T * (opacity * dsA + (j - transmittance) * (dsB - dsA));
-    acc.R += w0 * n.R + w1 * d.R;
-    acc.G += w0 * n.G + w1 * d.G;
-    acc.B += w0 * n.B + w1 * d.B;
-    acc.T *= transmittance;
+    CompositeThinPiece(n, d, dsA, dsB - dsA, tauA * l, 0.5 * (tauB - tauA) * l, acc);
     tauA = tauB;
     dsA = dsB;
   }

@@ -90,6 +90,26 @@ inline void ThinPiece(double a, double b, double& j, double& transmittance)
   j = half * (f0 + x * (f1 + x * (f2 + x * f3)));
 }
 
+/**
+ * Composites a thin piece (ThinPiece's a, b) of the transfer function's interval starting at node
+ * n with slopes d, whose scalar goes from n.S + ds0 to n.S + ds0 + ds:
+ * C = c0 (1 - J) + c1 (J - e^-T) = c0 (1 - e^-T) + (c1 - c0) (J - e^-T) with the colours
+ * expanded on the piece, c0 = n + ds0 d and c1 - c0 = ds d, so that neither end is evaluated.
+ */
+TETSPAN_STEP_INLINE void CompositeThinPiece(const TransferFunction::Node& n,
+  const TransferFunction::Slope& d, double ds0, double ds, double a, double b, RayAccumulator& acc)
+{
+  double j, transmittance;
+  ThinPiece(a, b, j, transmittance);
+  const double opacity = 1.0 - transmittance;
+  const double w0 = acc.T * opacity;
+  const double w1 = acc.T * (opacity * ds0 + (j - transmittance) * ds);
+  acc.R += w0 * n.R + w1 * d.R;
+  acc.G += w0 * n.G + w1 * d.G;
+  acc.B += w0 * n.B + w1 * d.B;
+  acc.T *= transmittance;
+}
+
 class SegmentIntegrator
 {
 public:
@@ -147,17 +167,7 @@ public:
         const double slope = std::max(a, a + 2.0 * b); // the optical depth's growth
         if (slope <= ThinPieceSlope)
         {
-          // C = c0 (1 - J) + c1 (J - e^-T) = c0 (1 - e^-T) + (c1 - c0) (J - e^-T), composited
-          // with the colours expanded on the piece, so that neither end is evaluated.
-          double j, transmittance;
-          ThinPiece(a, b, j, transmittance);
-          const double opacity = 1.0 - transmittance;
-          const double w0 = acc.T * opacity;
-          const double w1 = acc.T * (opacity * ds0 + (j - transmittance) * ds);
-          acc.R += w0 * n.R + w1 * d.R;
-          acc.G += w0 * n.G + w1 * d.G;
-          acc.B += w0 * n.B + w1 * d.B;
-          acc.T *= transmittance;
+          CompositeThinPiece(n, d, ds0, ds, a, b, acc);
           return 1;
         }
         if (slope <= ThinPieceSlope * MaxThinSplits)

@@ -83,15 +83,14 @@ TETSPAN_STEP_INLINE int FindExitFace(const CellRecord& cell, int fin, const Proj
   const int s = 1 - 2 * (fin & 1);
   struct Edge
   {
-    Int U, V, E; // apex -> x, and its edge function at the pixel
-    Int T;       // s E, or s times the tie-break's sign where E = 0: only its sign counts
+    Int U, V; // apex -> x
+    Int T;    // s E(apex -> x) at the pixel, or s times the tie-break's sign where E = 0
   };
   auto edge = [&](int32_t x) {
     Edge r;
     r.U = Int(pv[x].FX - p.FX);
     r.V = Int(pv[x].FY - p.FY);
-    r.E = r.U * dy - r.V * dx; // EdgeFunction(apex, x), its operations
-    r.T = s * r.E;
+    r.T = s * (r.U * dy - r.V * dx); // EdgeFunction(apex, x), its operations
     if (r.T == 0)
     {
       r.T = s * TieSign(pv, apex, x);
