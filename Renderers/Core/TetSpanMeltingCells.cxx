@@ -258,6 +258,7 @@ public:
     this->W = image.Width;
     this->Y0 = tile * image.TileRows;
     this->Y1 = std::min(image.Height, this->Y0 + image.TileRows);
+    this->ProcessFn = ProcessFor(ctx);
   }
 
   /// Returns false if the 3.6.2 variant gave up on this tile (nothing was stored).
@@ -284,6 +285,7 @@ private:
     if (!this->Sec && P.Code >= 0)
     {
       --this->OpenPixels(i, j);
+      --this->OpenTotal;
     }
     P.Code = code;
   }
@@ -382,12 +384,20 @@ private:
     this->Close(P, i, j, PixelDone);
   }
   /// The pixel's ray, in cell, leaves it through face at (zExit, sExit) (KoyamadaExit, or the
-  /// face's FaceInterpolator): Koyamada's integration step.
+  /// face's FaceInterpolator): Koyamada's integration step. Frames: as for IntegrateToExit.
+  template <typename Frames>
   TETSPAN_STEP_INLINE void Step(
     PixelState& P, int i, int j, int32_t cell, int face, double zExit, double sExit);
   /// Koyamada's walk from the pixel's state until it is in cell target (or done).
   void Walk(PixelState& P, int i, int j, int32_t target);
+  /// Melts one cell; Frames as for IntegrateToExit (ProcessCell is the one that fits the frame).
+  template <typename Frames>
   void Process(int32_t cell, int32_t e);
+  /// Inlined: GCC deems an out-of-line function of prefetches pure and drops its calls.
+  TETSPAN_STEP_INLINE void PrefetchQueued();
+  using ProcessFunction = void (TileMelter::*)(int32_t, int32_t);
+  void ProcessCell(int32_t cell, int32_t e) { (this->*(this->ProcessFn))(cell, e); }
+  static ProcessFunction ProcessFor(const BandContext& ctx);
   void Force(int32_t cell, int32_t e);
   void ComputeComponents();
   bool Admit(int32_t cell, int32_t e);
@@ -448,28 +458,31 @@ private:
   const uint8_t* FrontBoundary;
   bool StalePixels = false; // 3.6.2: some pixel's next entry must be recomputed
   int W = 0, Y0 = 0, Y1 = 0, BlocksX = 0;
+  int64_t OpenTotal = 0; // ray lists: the tile's pixels whose ray goes on
   int64_t Head = 0, Tail = 0;
   int64_t ProcessedCells = 0, TileCount = 0;
   bool ComponentsDone = false;
   size_t ForcePos = 0;
+  ProcessFunction ProcessFn = &TileMelter::Process<AnyFrame>;
 };
 
+template <typename Frames>
 TETSPAN_STEP_INLINE void TileMelter::Step(
   PixelState& P, int i, int j, int32_t cell, int face, double zExit, double sExit)
 {
   const BandContext& ctx = this->Ctx;
   ++this->Cnt.Intersections;
-  if (ctx.Touched)
+  if (uint8_t* touched = Frames::Touched(ctx))
   {
-    ctx.Touched[cell] = 1;
+    touched[cell] = 1;
   }
-  const uint64_t t0 = ctx.Dissect ? TETSPAN_MC_TICKS() : 0;
+  const uint64_t t0 = Frames::Dissect(ctx) ? TETSPAN_MC_TICKS() : 0;
   // The same integration step (clamps, depth limit, NaN and cell scalars) as Koyamada's walk.
   const StepRay ray(ctx, i, j, P.LengthPerDepth);
   double z1, s1;
-  const StepEnd end =
-    IntegrateToExit(ctx, ray, cell, P.Z, P.S, zExit, sExit, z1, s1, P.Acc, this->Cnt);
-  if (ctx.Dissect)
+  const StepEnd end = IntegrateToExit<Frames>(
+    ctx, ray, cell, P.Z, P.S, zExit, sExit, z1, s1, P.Acc, this->Cnt);
+  if (Frames::Dissect(ctx))
   {
     this->Cnt.TicksSampling += TETSPAN_MC_TICKS() - t0;
   }
@@ -519,12 +532,74 @@ void TileMelter::Walk(PixelState& P, int i, int j, int32_t target)
       this->Advance(P, i, j, P.Z);
       continue;
     }
-    this->Step(P, i, j, cell, exitFace, zExit, sExit);
+    this->Step<AnyFrame>(P, i, j, cell, exitFace, zExit, sExit);
   }
   this->Cnt.KoyamadaCells += steps;
   gWalkSteps.fetch_add(steps, std::memory_order_relaxed);
 }
 
+TETSPAN_STEP_INLINE void TileMelter::PrefetchQueued()
+{
+  // The FIFO knows which cells come next, and their records, vertices and neighbours lie far
+  // apart in memory: each is fetched a few cells ahead, in three stages, as each stage's
+  // addresses become known (record -> vertices and neighbours' tiles -> neighbours' entries).
+  // Processing waits on memory without it (a cache miss per array and neighbour).
+  const int32_t* queue = this->TS.Queue.data();
+  const int64_t far = this->Head + 12, mid = this->Head + 6, near = this->Head + 2;
+  if (far < this->Tail)
+  {
+    const int32_t c = queue[far];
+    __builtin_prefetch(&this->Cells[c]);
+    __builtin_prefetch(&this->Img.Tiles[c]);
+    __builtin_prefetch(&this->Mask[c]);
+  }
+  if (mid < this->Tail)
+  {
+    const CellRecord& rec = this->Cells[queue[mid]];
+    for (int q = 0; q < 4; ++q)
+    {
+      __builtin_prefetch(&this->PV[rec.Vertex[q]]);
+      if (rec.Next[q] >= 0)
+      {
+        __builtin_prefetch(&this->Img.Tiles[rec.Next[q] >> 2]);
+      }
+    }
+  }
+  if (near < this->Tail)
+  {
+    const int32_t c = queue[near];
+    const CellRecord& rec = this->Cells[c];
+    __builtin_prefetch(&this->Degenerate[c]);
+    for (int q = 0; q < 4; ++q)
+    {
+      if (rec.Next[q] >= 0 && (this->Mask[c] & (0x10 << q)))
+      {
+        const int32_t e = this->Entry(rec.Next[q] >> 2);
+        if (e >= 0)
+        {
+          __builtin_prefetch(&this->Deg[e]);
+          __builtin_prefetch(&this->State[e]);
+        }
+      }
+    }
+  }
+}
+
+TileMelter::ProcessFunction TileMelter::ProcessFor(const BandContext& ctx)
+{
+  // As Koyamada's walk: the usual frame's per-pixel tests fold away.
+  if (UsualFrame<SamplingMode::MidPoint>::Fits(ctx))
+  {
+    return &TileMelter::Process<UsualFrame<SamplingMode::MidPoint>>;
+  }
+  if (UsualFrame<SamplingMode::Exact>::Fits(ctx))
+  {
+    return &TileMelter::Process<UsualFrame<SamplingMode::Exact>>;
+  }
+  return &TileMelter::Process<AnyFrame>;
+}
+
+template <typename Frames>
 void TileMelter::Process(int32_t cell, int32_t e)
 {
   this->State[e] = Processed;
@@ -551,7 +626,7 @@ void TileMelter::Process(int32_t cell, int32_t e)
     }
     const int* fv = TetFaceVertices[f];
     const FaceInterpolator exitOnFace(this->Ctx.F, rec.Vertex[fv[0]], rec.Vertex[fv[1]],
-      rec.Vertex[fv[2]], this->Ctx.Integrator.GetMode() != SamplingMode::Equidistant);
+      rec.Vertex[fv[2]], Frames::Mode(this->Ctx) != SamplingMode::Equidistant);
     this->ForEachBackFacePixel(cell, f, [&](int i, int j) TETSPAN_PIXEL_INLINE {
       PixelState& P = this->Pixel(i, j);
       if (P.Code < 0)
@@ -579,7 +654,7 @@ void TileMelter::Process(int32_t cell, int32_t e)
         zExit = P.Z;
         sExit = P.S;
       }
-      this->Step(P, i, j, cell, f, zExit, sExit);
+      this->Step<Frames>(P, i, j, cell, f, zExit, sExit);
     });
   }
 }
@@ -654,7 +729,7 @@ void TileMelter::Force(int32_t cell, int32_t e)
     });
   }
   gWalkedPixels.fetch_add(walked, std::memory_order_relaxed);
-  this->Process(cell, e);
+  this->ProcessCell(cell, e);
 }
 
 void TileMelter::ComputeComponents()
@@ -1065,7 +1140,9 @@ bool TileMelter::Run()
     {
       for (int i = 0; i < this->W; ++i)
       {
-        this->OpenPixels(i, j) += this->Pixel(i, j).Code >= 0;
+        const bool open = this->Pixel(i, j).Code >= 0;
+        this->OpenPixels(i, j) += open;
+        this->OpenTotal += open;
       }
     }
   }
@@ -1090,7 +1167,7 @@ bool TileMelter::Run()
   int64_t sinceCheck = 0;
   for (;;)
   {
-    while (this->Tail > this->Head)
+    while (this->Tail > this->Head && (this->Sec || this->OpenTotal > 0))
     {
       const int32_t cell =
         this->Lifo ? ts.Queue[--this->Tail] : ts.Queue[this->Head++];
@@ -1098,7 +1175,11 @@ bool TileMelter::Run()
       {
         this->Head = this->Tail = 0;
       }
-      this->Process(cell, this->Entry(cell));
+      if (!this->Lifo)
+      {
+        this->PrefetchQueued();
+      }
+      this->ProcessCell(cell, this->Entry(cell));
       if (++sinceCheck >= 8192)
       {
         sinceCheck = 0;
@@ -1119,6 +1200,13 @@ bool TileMelter::Run()
     }
     if (aborted || this->ProcessedCells >= this->TileCount)
     {
+      break;
+    }
+    if (!this->Sec && this->OpenTotal == 0)
+    {
+      // Every ray of the tile has ended (early ray termination, mostly): the cells left, queued
+      // or waiting, have nothing to add.
+      this->Cnt.SkippedOpaqueCells += this->TileCount - this->ProcessedCells;
       break;
     }
     if (this->Sec)
@@ -1491,9 +1579,14 @@ void RenderFrameMeltingCells(FrameContext& fc)
     cache->View.Valid = false;
     cache->Image.Valid = false;
   }
-  int tileRows = settings.TileRows > 0
-    ? settings.TileRows
-    : (numThreads <= 1 ? H : std::max(8, (H + 4 * numThreads - 1) / (4 * numThreads)));
+  // Automatic tiles: the FIFO melts a tile in waves that sweep all of its pixels, so their states
+  // should stay in a core's cache (about 2 MB of them; 900x900 in one tile: 1.2x slower), and
+  // about four tiles per thread balance the load.
+  const int64_t stateRowBytes = int64_t(std::max(1, W)) * int64_t(sizeof(PixelState));
+  const int cacheRows = static_cast<int>(std::max<int64_t>(8, (int64_t(2) << 20) / stateRowBytes));
+  const int balanceRows =
+    numThreads <= 1 ? H : std::max(8, (H + 4 * numThreads - 1) / (4 * numThreads));
+  int tileRows = settings.TileRows > 0 ? settings.TileRows : std::min(cacheRows, balanceRows);
   tileRows = std::min(std::max(1, tileRows), H);
   const int numTiles = (H + tileRows - 1) / tileRows;
 

@@ -25,12 +25,13 @@ struct AnyFrame
   static const double* CellScalars(const BandContext& ctx) { return ctx.CellScalars; }
   static uint8_t* Touched(const BandContext& ctx) { return ctx.Touched; }
   static SamplingMode Mode(const BandContext& ctx) { return ctx.Integrator.GetMode(); }
+  static bool Dissect(const BandContext& ctx) { return ctx.Dissect; }
 };
 
 /**
  * The same answers fixed at compile time for the usual frame (parallel projection, point scalars,
- * no count of touched cells) sampled with mode M: a walk compiled for it saves about 15
- * instructions a step and gives the same results as with AnyFrame.
+ * no count of touched cells, no time dissection) sampled with mode M: a walk compiled for it saves
+ * about 15 instructions a step and gives the same results as with AnyFrame.
  */
 template <SamplingMode M>
 struct UsualFrame
@@ -39,9 +40,10 @@ struct UsualFrame
   static constexpr const double* CellScalars(const BandContext&) { return nullptr; }
   static constexpr uint8_t* Touched(const BandContext&) { return nullptr; }
   static constexpr SamplingMode Mode(const BandContext&) { return M; }
+  static constexpr bool Dissect(const BandContext&) { return false; }
   static bool Fits(const BandContext& ctx)
   {
-    return !ctx.F.Perspective && !ctx.CellScalars && !ctx.Touched &&
+    return !ctx.F.Perspective && !ctx.CellScalars && !ctx.Touched && !ctx.Dissect &&
       ctx.Integrator.GetMode() == M;
   }
 };

@@ -146,6 +146,8 @@ void Usage(FILE* f)
     "  --crossing-cache MB   memory the crossing cache may take (default 512; 0 disables it)\n"
     "  --mc-no-cache         Melting Cells: redo the visibility preprocessing every frame (with\n"
     "                        --repeat: full frames instead of cached re-renders)\n"
+    "  --mc-tile-rows N      Melting Cells: rows per screen tile (default 0 = automatic)\n"
+    "  --mc-lifo             Melting Cells: depth-first CellQueue (LIFO) instead of FIFO\n"
     "  --dissect             TetSpan core only: after the timed renders, render once more with\n"
     "                        the thesis's time dissection on (T_I, T_S, T_I', T_CA, T_SC; it\n"
     "                        slows that frame) and write its statistics as \"dissection\"\n"
@@ -194,6 +196,8 @@ struct Options
   bool Dissect = false;
   bool MeltingCellsSec = false;
   bool MeltingCellsNoCache = false;
+  bool MeltingCellsLifo = false;
+  int MeltingCellsTileRows = 0;
   std::string Algorithm = "koyamada";
   int Width = 600, Height = 600;
   double View[3] = { 0, 0, 0 };
@@ -312,6 +316,17 @@ int ParseArguments(int argc, char* argv[], Options& o)
     else if (arg == "--mc-no-cache")
     {
       o.MeltingCellsNoCache = true;
+    }
+    else if (arg == "--mc-lifo")
+    {
+      o.MeltingCellsLifo = true;
+    }
+    else if (arg == "--mc-tile-rows")
+    {
+      if (!next(v) || !ParseInt(v, o.MeltingCellsTileRows) || o.MeltingCellsTileRows < 0)
+      {
+        return bad("--mc-tile-rows must be a non-negative integer (0 = automatic)");
+      }
     }
     else if (arg == "--synthetic")
     {
@@ -490,9 +505,11 @@ int ParseArguments(int argc, char* argv[], Options& o)
   {
     return bad("--tf-edits applies to the TetSpan core only");
   }
-  if ((o.MeltingCellsSec || o.MeltingCellsNoCache) && o.Algorithm != "mc")
+  if ((o.MeltingCellsSec || o.MeltingCellsNoCache || o.MeltingCellsLifo ||
+        o.MeltingCellsTileRows > 0) &&
+    o.Algorithm != "mc")
   {
-    return bad("--mc-sec and --mc-no-cache apply to --algorithm mc only");
+    return bad("--mc-sec, --mc-no-cache, --mc-lifo and --mc-tile-rows apply to --algorithm mc only");
   }
   if (o.Refine > 1 && !o.Input.empty())
   {
@@ -1156,6 +1173,8 @@ bool RenderWithCore(const Options& o, std::shared_ptr<tetspan::Mesh> mesh,
   options.MeltingCellsSortedExternalCells = o.MeltingCellsSec;
   options.CrossingCacheBytes = static_cast<int64_t>(o.CrossingCacheMB * 1048576.0);
   tetspan::GetMeltingCellsSettings().Cache = !o.MeltingCellsNoCache;
+  tetspan::GetMeltingCellsSettings().Lifo = o.MeltingCellsLifo;
+  tetspan::GetMeltingCellsSettings().TileRows = o.MeltingCellsTileRows;
   if (!o.CostFile.empty() && !options.Cost.Load(o.CostFile))
   {
     *error = "cannot read the H-SBRC cost model " + o.CostFile;
@@ -1498,6 +1517,8 @@ bool WriteStats(const std::string& path, const Options& o, const ScalarField& sc
   j << "  \"vtk_pixel_convention\": " << (o.VTKPixelConvention ? "true" : "false") << ",\n";
   j << "  \"mc_sec\": " << (o.MeltingCellsSec ? "true" : "false") << ",\n";
   j << "  \"mc_no_cache\": " << (o.MeltingCellsNoCache ? "true" : "false") << ",\n";
+  j << "  \"mc_lifo\": " << (o.MeltingCellsLifo ? "true" : "false") << ",\n";
+  j << "  \"mc_tile_rows\": " << o.MeltingCellsTileRows << ",\n";
   j << "  \"input\": {";
   if (!o.Input.empty())
   {
