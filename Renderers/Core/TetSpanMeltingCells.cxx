@@ -62,20 +62,6 @@ double Seconds(Clock::time_point a, Clock::time_point b)
   return std::chrono::duration<double>(b - a).count();
 }
 
-// ---- Pixel coverage helpers (the rounding of ScanConvertFrontTriangle) ----
-inline int64_t FirstPixel(int64_t lo)
-{
-  const int64_t S = Frame::SubPixel;
-  const int64_t n = lo - S / 2;
-  return n >= 0 ? (n + S - 1) / S : -((-n) / S);
-}
-inline int64_t LastPixel(int64_t hi)
-{
-  const int64_t S = Frame::SubPixel;
-  const int64_t n = hi - S / 2;
-  return n >= 0 ? n / S : -((-n + S - 1) / S);
-}
-
 // ---- Data ----
 struct Frag
 {
@@ -270,7 +256,10 @@ private:
     const CellTiles& t = this->Img.Tiles[cell];
     return (this->Tile >= t.T0 && this->Tile <= t.T1) ? t.Base + (this->Tile - t.T0) : -1;
   }
-  PixelState& Pixel(int i, int j) { return this->TS.Pixels[static_cast<size_t>(j - this->Y0) * this->W + i]; }
+  PixelState& Pixel(int i, int j)
+  {
+    return this->TS.Pixels[static_cast<size_t>(j - this->Y0) * this->W + i];
+  }
   /// Pixels whose ray goes on, per block of 2^BlockBits x 2^BlockBits pixels (ray lists only: there
   /// a negative code never turns back), so that a cell over finished pixels is not scan-converted.
   static constexpr int BlockBits = 3;
@@ -676,10 +665,10 @@ bool TileMelter::AnyOpenPixel(int32_t cell)
     y1 = std::max(y1, v.FY);
   }
   // The pixels whose centres the cell's faces can cover (ScanConvertFrontTriangle's rounding).
-  const int64_t i0 = std::max<int64_t>(0, FirstPixel(x0));
-  const int64_t i1 = std::min<int64_t>(this->W - 1, LastPixel(x1));
-  const int64_t j0 = std::max<int64_t>(this->Y0, FirstPixel(y0));
-  const int64_t j1 = std::min<int64_t>(this->Y1 - 1, LastPixel(y1));
+  const int64_t i0 = std::max<int64_t>(0, FirstPixelFrom(x0));
+  const int64_t i1 = std::min<int64_t>(this->W - 1, LastPixelTo(x1));
+  const int64_t j0 = std::max<int64_t>(this->Y0, FirstPixelFrom(y0));
+  const int64_t j1 = std::min<int64_t>(this->Y1 - 1, LastPixelTo(y1));
   if (i0 > i1 || j0 > j1)
   {
     return false; // no pixel centre: nothing to scan-convert
@@ -1448,10 +1437,10 @@ void BuildDependencies(FrameContext& fc, const ViewCache& view, ImageCache& img)
         y0 = std::min(y0, pv[tv[q]].FY);
         y1 = std::max(y1, pv[tv[q]].FY);
       }
-      const int64_t i0 = std::max<int64_t>(0, FirstPixel(x0));
-      const int64_t i1 = std::min<int64_t>(W - 1, LastPixel(x1));
-      const int64_t j0 = std::max<int64_t>(0, FirstPixel(y0));
-      const int64_t j1 = std::min<int64_t>(H - 1, LastPixel(y1));
+      const int64_t i0 = std::max<int64_t>(0, FirstPixelFrom(x0));
+      const int64_t i1 = std::min<int64_t>(W - 1, LastPixelTo(x1));
+      const int64_t j0 = std::max<int64_t>(0, FirstPixelFrom(y0));
+      const int64_t j1 = std::min<int64_t>(H - 1, LastPixelTo(y1));
       CellTiles& t = img.Tiles[c];
       if (i0 > i1 || j0 > j1)
       {

@@ -221,6 +221,23 @@ inline int64_t PixelCenterFixed(int i)
   return static_cast<int64_t>(i) * Frame::SubPixel + Frame::SubPixel / 2;
 }
 
+/// The first column/row whose centre is at or after the fixed-point coordinate lo: the rounding
+/// of every scan conversion's bounding box (centre i*S + S/2, so ceil((lo - S/2) / S)).
+inline int64_t FirstPixelFrom(int64_t lo)
+{
+  const int64_t S = Frame::SubPixel;
+  const int64_t n = lo - S / 2;
+  return n >= 0 ? (n + S - 1) / S : -((-n) / S);
+}
+
+/// The last column/row whose centre is at or before the fixed-point coordinate hi.
+inline int64_t LastPixelTo(int64_t hi)
+{
+  const int64_t S = Frame::SubPixel;
+  const int64_t n = hi - S / 2;
+  return n >= 0 ? n / S : -((-n + S - 1) / S);
+}
+
 } // namespace tetspan
 
 #endif

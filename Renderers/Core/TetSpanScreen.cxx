@@ -26,11 +26,9 @@ inline void FaceVertices(const Mesh& mesh, int32_t face, int32_t out[3])
 inline void TriangleRows(const ProjectedVertex* pv, const int32_t v[3], int height, int64_t& j0,
   int64_t& j1)
 {
-  const int64_t S = Frame::SubPixel;
-  const int64_t lo = std::min({ pv[v[0]].FY, pv[v[1]].FY, pv[v[2]].FY }) - S / 2;
-  const int64_t hi = std::max({ pv[v[0]].FY, pv[v[1]].FY, pv[v[2]].FY }) - S / 2;
-  j0 = lo >= 0 ? (lo + S - 1) / S : 0;
-  j1 = std::min<int64_t>(hi >= 0 ? hi / S : -1, height - 1);
+  j0 = std::max<int64_t>(0, FirstPixelFrom(std::min({ pv[v[0]].FY, pv[v[1]].FY, pv[v[2]].FY })));
+  j1 = std::min<int64_t>(
+    height - 1, LastPixelTo(std::max({ pv[v[0]].FY, pv[v[1]].FY, pv[v[2]].FY })));
 }
 }
 

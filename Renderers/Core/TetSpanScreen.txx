@@ -42,22 +42,12 @@ void ScanConvertFrontTriangle(
   {
     return;
   }
-  const int64_t S = Frame::SubPixel;
   const int64_t minX = std::min({ ux, vx, wx }), maxX = std::max({ ux, vx, wx });
   const int64_t minY = std::min({ uy, vy, wy }), maxY = std::max({ uy, vy, wy });
-  // Pixel i's centre is i*S + S/2: the covered columns lie in [ceil((minX - S/2)/S), ...].
-  auto firstPixel = [S](int64_t lo) {
-    const int64_t n = lo - S / 2;
-    return n >= 0 ? (n + S - 1) / S : -((-n) / S);
-  };
-  auto lastPixel = [S](int64_t hi) {
-    const int64_t n = hi - S / 2;
-    return n >= 0 ? n / S : -((-n + S - 1) / S);
-  };
-  const int64_t i0 = std::max<int64_t>(0, firstPixel(minX));
-  const int64_t i1 = std::min<int64_t>(width - 1, lastPixel(maxX));
-  const int64_t j0 = std::max<int64_t>(y0, firstPixel(minY));
-  const int64_t j1 = std::min<int64_t>(y1 - 1, lastPixel(maxY));
+  const int64_t i0 = std::max<int64_t>(0, FirstPixelFrom(minX));
+  const int64_t i1 = std::min<int64_t>(width - 1, LastPixelTo(maxX));
+  const int64_t j0 = std::max<int64_t>(y0, FirstPixelFrom(minY));
+  const int64_t j1 = std::min<int64_t>(y1 - 1, LastPixelTo(maxY));
   if (i0 > i1 || j0 > j1)
   {
     return;

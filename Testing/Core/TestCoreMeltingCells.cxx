@@ -576,7 +576,8 @@ int main()
   // Caching of the visibility preprocessing.
   {
     const double lo[3] = { -1, -1, -1 }, hi[3] = { 1, 1, 1 };
-    const RawMesh raw = MakeBoxGrid(lo, hi, 6, 6, 6, [](int i, int, int k) { return i != 3 || k < 2; });
+    const RawMesh raw =
+      MakeBoxGrid(lo, hi, 6, 6, 6, [](int i, int, int k) { return i != 3 || k < 2; });
     const Scene scene = MakeScene(raw, 0);
     double b[6];
     Bounds(raw, b);
@@ -639,7 +640,8 @@ int main()
     const int n = std::atoi(std::getenv("TETSPAN_MC_BENCH")) > 1
       ? std::atoi(std::getenv("TETSPAN_MC_BENCH"))
       : 40;
-    const int size = std::getenv("TETSPAN_MC_SIZE") ? std::atoi(std::getenv("TETSPAN_MC_SIZE")) : 600;
+    const char* sizeText = std::getenv("TETSPAN_MC_SIZE");
+    const int size = sizeText ? std::atoi(sizeText) : 600;
     const double lo[3] = { -1, -1, -1 }, hi[3] = { 1, 1, 1 };
     const RawMesh raw = MakeBox(lo, hi, n, n, n);
     const Scene scene = MakeScene(raw, 0);
