@@ -1064,15 +1064,22 @@ bool TileMelter::Run()
   ThreadScratch& ts = this->TS;
   const int32_t cb = img.TileStart[this->Tile], ce = img.TileStart[this->Tile + 1];
   this->TileCount = ce - cb;
-  for (int32_t k = cb; k < ce; ++k)
-  {
-    const int32_t e = this->Entry(img.TileCells[k]);
-    this->Deg[e] = img.InitDeg[e];
-    this->State[e] = Waiting;
-  }
   ts.Queue.resize(std::max<int64_t>(1, this->TileCount));
   ts.ForceOrder.clear();
   this->Head = this->Tail = 0;
+  // The in-degrees, and the CellQueue seeded with the unobstructed cells (3.6.2: the front
+  // external ones come through the SortedExternalCells).
+  for (int32_t k = cb; k < ce; ++k)
+  {
+    const int32_t cell = img.TileCells[k];
+    const int32_t e = this->Entry(cell);
+    this->Deg[e] = img.InitDeg[e];
+    this->State[e] = Waiting;
+    if (this->Deg[e] <= 0 && !this->IsSecCell(cell))
+    {
+      this->Push(cell, e);
+    }
+  }
 
   ts.Pixels.resize(static_cast<size_t>(this->Y1 - this->Y0) * this->W);
   if (this->Sec)
@@ -1133,17 +1140,6 @@ bool TileMelter::Run()
         this->OpenPixels(i, j) += open;
         this->OpenTotal += open;
       }
-    }
-  }
-  // Seed the CellQueue with the unobstructed cells (3.6.2: the front external ones through the
-  // SortedExternalCells).
-  for (int32_t k = cb; k < ce; ++k)
-  {
-    const int32_t cell = img.TileCells[k];
-    const int32_t e = this->Entry(cell);
-    if (this->State[e] == Waiting && this->Deg[e] <= 0 && !this->IsSecCell(cell))
-    {
-      this->Push(cell, e);
     }
   }
   bool blocked = false;
