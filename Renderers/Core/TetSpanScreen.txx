@@ -3,6 +3,7 @@
 #include "TetSpanRaster.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace tetspan
 {
@@ -28,6 +29,52 @@ struct DirectedEdge
     this->TieInside = TieSign(pv, u, v) > 0;
   }
   bool Inside(Int e) const { return e > 0 || (e == 0 && this->TieInside); }
+
+  /// Narrows the row's span [lo, hi] (pixel offsets from the bounding box's first column, whose
+  /// value is e) to where this edge's side holds: the side is a half-line of the row, its end
+  /// estimated in double and settled with exact tests, so the span is the per-pixel test's.
+  void ClipRow(Int e, int64_t& lo, int64_t& hi) const
+  {
+    if (this->StepX == 0)
+    {
+      if (!this->Inside(e))
+      {
+        hi = lo - 1;
+      }
+      return;
+    }
+    const int64_t last = hi;
+    auto inside = [&](int64_t t) { return this->Inside(e + Int(t) * this->StepX); };
+    // The zero crossing of e + t StepX, clamped to the row (and so to exact-arithmetic range).
+    const double root = -static_cast<double>(e) / static_cast<double>(this->StepX);
+    int64_t t = root <= double(lo) ? lo : root >= double(last) ? last : int64_t(std::floor(root));
+    if (this->StepX > 0)
+    {
+      // Inside from some t on: the first one.
+      while (t > lo && inside(t - 1))
+      {
+        --t;
+      }
+      while (t <= last && !inside(t))
+      {
+        ++t;
+      }
+      lo = std::max(lo, t);
+    }
+    else
+    {
+      // Inside up to some t: the last one.
+      while (t < last && inside(t + 1))
+      {
+        ++t;
+      }
+      while (t >= lo && !inside(t))
+      {
+        --t;
+      }
+      hi = std::min(hi, t);
+    }
+  }
 };
 }
 
@@ -61,22 +108,14 @@ void ScanConvertFrontTriangle(
   Int r0 = e0.E, r1 = e1.E, r2 = e2.E;
   for (int64_t j = j0; j <= j1; ++j)
   {
-    Int a0 = r0, a1 = r1, a2 = r2;
-    bool entered = false;
-    for (int64_t i = i0; i <= i1; ++i)
+    // A row of the triangle is the span where all three edges' sides hold.
+    int64_t lo = 0, hi = i1 - i0;
+    e0.ClipRow(r0, lo, hi);
+    e1.ClipRow(r1, lo, hi);
+    e2.ClipRow(r2, lo, hi);
+    for (int64_t i = i0 + lo; i <= i0 + hi; ++i)
     {
-      if (e0.Inside(a0) && e1.Inside(a1) && e2.Inside(a2))
-      {
-        emit(static_cast<int>(i), static_cast<int>(j));
-        entered = true;
-      }
-      else if (entered)
-      {
-        break; // a triangle's pixels on one row are contiguous
-      }
-      a0 += e0.StepX;
-      a1 += e1.StepX;
-      a2 += e2.StepX;
+      emit(static_cast<int>(i), static_cast<int>(j));
     }
     r0 += e0.StepY;
     r1 += e1.StepY;

@@ -6,7 +6,8 @@ set(core_tests
   TestCoreMeltingCells
   TestCoreSBRC
   TestCoreIntegrator
-  TestCoreCrossingCache)
+  TestCoreCrossingCache
+  TestCoreRaster)
 
 foreach (test IN LISTS core_tests)
   add_executable(${test} ${test}.cxx)
