@@ -28,18 +28,11 @@
 #define TetSpanIntegrator_h
 
 #include "TetSpanExp.h"
+#include "TetSpanInline.h"
 #include "TetSpanTransferFunction.h"
 
 #include <algorithm>
 #include <cmath>
-
-#if defined(__GNUC__)
-/// For the per-step helpers (here and in TetSpanWalk.h): GCC otherwise keeps them out of line in
-/// the larger walks, at about 40 instructions a call.
-#define TETSPAN_STEP_INLINE inline __attribute__((always_inline))
-#else
-#define TETSPAN_STEP_INLINE inline
-#endif
 
 namespace tetspan
 {

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Template implementation of the scan conversion (included by TetSpanScreen.h).
+#include "TetSpanInline.h"
 #include "TetSpanRaster.h"
 
 #include <algorithm>
-#include <cmath>
 
 namespace tetspan
 {
@@ -19,21 +19,24 @@ struct DirectedEdge
   Int E;     // edge function at the current pixel, in the face's direction
   Int StepX; // change per pixel to the right
   Int StepY; // change per pixel up
+  double RootScale; // -1 / StepX, for the estimate of a row's zero crossing
   bool TieInside;
 
-  void Setup(const ProjectedVertex* pv, int32_t u, int32_t v, int64_t px, int64_t py)
+  TETSPAN_STEP_INLINE void Setup(
+    const ProjectedVertex* pv, int32_t u, int32_t v, int64_t px, int64_t py)
   {
     this->E = EdgeFunction<Int>(pv, u, v, px, py);
     this->StepX = -Int(pv[v].FY - pv[u].FY) * Frame::SubPixel;
     this->StepY = Int(pv[v].FX - pv[u].FX) * Frame::SubPixel;
     this->TieInside = TieSign(pv, u, v) > 0;
+    this->RootScale = this->StepX != 0 ? -1.0 / static_cast<double>(this->StepX) : 0.0;
   }
-  bool Inside(Int e) const { return e > 0 || (e == 0 && this->TieInside); }
+  TETSPAN_STEP_INLINE bool Inside(Int e) const { return e > 0 || (e == 0 && this->TieInside); }
 
   /// Narrows the row's span [lo, hi] (pixel offsets from the bounding box's first column, whose
   /// value is e) to where this edge's side holds: the side is a half-line of the row, its end
   /// estimated in double and settled with exact tests, so the span is the per-pixel test's.
-  void ClipRow(Int e, int64_t& lo, int64_t& hi) const
+  TETSPAN_STEP_INLINE void ClipRow(Int e, int64_t& lo, int64_t& hi) const
   {
     if (this->StepX == 0)
     {
@@ -45,9 +48,10 @@ struct DirectedEdge
     }
     const int64_t last = hi;
     auto inside = [&](int64_t t) { return this->Inside(e + Int(t) * this->StepX); };
-    // The zero crossing of e + t StepX, clamped to the row (and so to exact-arithmetic range).
-    const double root = -static_cast<double>(e) / static_cast<double>(this->StepX);
-    int64_t t = root <= double(lo) ? lo : root >= double(last) ? last : int64_t(std::floor(root));
+    // The zero crossing of e + t StepX, clamped to the row (and so to exact-arithmetic range;
+    // lo >= 0, so truncation is the floor).
+    const double root = static_cast<double>(e) * this->RootScale;
+    int64_t t = root <= double(lo) ? lo : root >= double(last) ? last : static_cast<int64_t>(root);
     if (this->StepX > 0)
     {
       // Inside from some t on: the first one.
@@ -106,13 +110,40 @@ void ScanConvertFrontTriangle(
   e1.Setup(pv, v, w, px0, py0);
   e2.Setup(pv, w, u, px0, py0);
   Int r0 = e0.E, r1 = e1.E, r2 = e2.E;
+  // A row of the triangle is the span where all three edges' sides hold. Finding its ends from
+  // the edges costs about as much as testing a few pixels, so narrow triangles test the pixels.
+  const bool fromEdges = i1 - i0 >= 8;
   for (int64_t j = j0; j <= j1; ++j)
   {
-    // A row of the triangle is the span where all three edges' sides hold.
     int64_t lo = 0, hi = i1 - i0;
-    e0.ClipRow(r0, lo, hi);
-    e1.ClipRow(r1, lo, hi);
-    e2.ClipRow(r2, lo, hi);
+    if (fromEdges)
+    {
+      e0.ClipRow(r0, lo, hi);
+      e1.ClipRow(r1, lo, hi);
+      e2.ClipRow(r2, lo, hi);
+    }
+    else
+    {
+      Int a0 = r0, a1 = r1, a2 = r2;
+      auto inside = [&]() { return e0.Inside(a0) && e1.Inside(a1) && e2.Inside(a2); };
+      auto step = [&]() {
+        a0 += e0.StepX;
+        a1 += e1.StepX;
+        a2 += e2.StepX;
+      };
+      while (lo <= hi && !inside())
+      {
+        ++lo;
+        step();
+      }
+      int64_t end = lo;
+      while (end <= hi && inside())
+      {
+        ++end;
+        step();
+      }
+      hi = end - 1;
+    }
     for (int64_t i = i0 + lo; i <= i0 + hi; ++i)
     {
       emit(static_cast<int>(i), static_cast<int>(j));

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The scan conversion (ScanConvertFrontTriangle, which finds each row's span from its edges)
-// against the fill rule evaluated at every pixel centre of the image: the same pixels, once each,
-// in row order, for both integer widths. Vertices on a coarse sub-pixel lattice put pixel centres
-// on edges and vertices (the tie-break decides); far vertices exercise the span's estimate.
+// The scan conversion (ScanConvertFrontTriangle: each row's span from its edges, or from testing
+// the pixels of a narrow triangle's box) against the fill rule evaluated at every pixel centre of
+// the image: the same pixels, once each, in row order, for both integer widths. Vertices on a
+// quarter-pixel lattice put pixel centres on edges and vertices (the tie-break decides); far
+// vertices put the zero crossings of the edges far outside the rows.
 #include "TetSpanCoreTest.h"
 #include "TetSpanRaster.h"
 #include "TetSpanScreen.h"
@@ -75,7 +76,7 @@ int main()
   // Lattices: quarter pixels (centres on edges and vertices), 2^-18 (general position), and far
   // vertices (a triangle much larger than the image, and rows clipped on both sides).
   const int64_t steps[3] = { S / 4, 1, S / 4 };
-  const int64_t ranges[3] = { 28, 28 * S, 4000 };
+  const int64_t ranges[3] = { 80, 28 * S, 4000 };
   for (int lattice = 0; lattice < 3; ++lattice)
   {
     std::uniform_int_distribution<int64_t> coord(-ranges[lattice] / 4, ranges[lattice]);

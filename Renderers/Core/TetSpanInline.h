@@ -1,0 +1,17 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file TetSpanInline.h
+ * @brief TETSPAN_STEP_INLINE, for the helpers of the per-pixel and per-step loops (the
+ * integrators, the walk, the scan conversion): GCC otherwise keeps some of them out of line in
+ * the larger loops, at about 40 instructions a call.
+ */
+#ifndef TetSpanInline_h
+#define TetSpanInline_h
+
+#if defined(__GNUC__)
+#define TETSPAN_STEP_INLINE inline __attribute__((always_inline))
+#else
+#define TETSPAN_STEP_INLINE inline
+#endif
+
+#endif
