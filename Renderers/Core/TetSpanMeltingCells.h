@@ -24,6 +24,8 @@
  *   source component is forced (the pixels it covers that have not reached it yet are walked up
  *   to it with Koyamada's exit test) and melting resumes; pixels left active at the end are walked
  *   to completion, so the image is always Koyamada's;
+ * - a tile whose rays have all ended (early ray termination) stops: its cells left are skipped
+ *   (SkippedOpaqueCells), and a cycle among them is neither broken nor counted;
  * - tiles (row bands) are independent (own pixels, own in-degrees, own queue) and run in
  *   parallel; the image does not depend on the tiling or the number of threads;
  * - RenderOptions::MeltingCellsSortedExternalCells selects the memory variant of thesis 3.6.2:
