@@ -509,7 +509,8 @@ int ParseArguments(int argc, char* argv[], Options& o)
         o.MeltingCellsTileRows > 0) &&
     o.Algorithm != "mc")
   {
-    return bad("--mc-sec, --mc-no-cache, --mc-lifo and --mc-tile-rows apply to --algorithm mc only");
+    return bad(
+      "--mc-sec, --mc-no-cache, --mc-lifo and --mc-tile-rows apply to --algorithm mc only");
   }
   if (o.Refine > 1 && !o.Input.empty())
   {
