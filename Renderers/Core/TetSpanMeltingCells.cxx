@@ -62,6 +62,29 @@ double Seconds(Clock::time_point a, Clock::time_point b)
   return std::chrono::duration<double>(b - a).count();
 }
 
+/// The pixels [I0, I1] x [J0, J1] whose centres a cell's faces can cover (the bounding box's
+/// rounding of ScanConvertFrontTriangle), clipped to columns [0, width) and rows [y0, y1).
+struct PixelBox
+{
+  int64_t I0, I1, J0, J1;
+  bool Empty() const { return this->I0 > this->I1 || this->J0 > this->J1; }
+};
+inline PixelBox CellPixelBox(
+  const ProjectedVertex* pv, const int32_t* tv, int width, int y0, int y1)
+{
+  int64_t x0 = pv[tv[0]].FX, x1 = x0, yLo = pv[tv[0]].FY, yHi = yLo;
+  for (int q = 1; q < 4; ++q)
+  {
+    x0 = std::min(x0, pv[tv[q]].FX);
+    x1 = std::max(x1, pv[tv[q]].FX);
+    yLo = std::min(yLo, pv[tv[q]].FY);
+    yHi = std::max(yHi, pv[tv[q]].FY);
+  }
+  return { std::max<int64_t>(0, FirstPixelFrom(x0)),
+    std::min<int64_t>(width - 1, LastPixelTo(x1)), std::max<int64_t>(y0, FirstPixelFrom(yLo)),
+    std::min<int64_t>(y1 - 1, LastPixelTo(yHi)) };
+}
+
 // ---- Data ----
 struct Frag
 {
@@ -651,32 +674,23 @@ void TileMelter::Process(int32_t cell, int32_t e)
 bool TileMelter::AnyOpenPixel(int32_t cell)
 {
   const int32_t* tv = this->Cells[cell].Vertex;
-  int64_t x0 = INT64_MAX, x1 = INT64_MIN, y0 = INT64_MAX, y1 = INT64_MIN;
   for (int q = 0; q < 4; ++q)
   {
-    const ProjectedVertex& v = this->PV[tv[q]];
-    if (!v.Projectable)
+    if (!this->PV[tv[q]].Projectable)
     {
       return true; // no bounds to trust
     }
-    x0 = std::min(x0, v.FX);
-    x1 = std::max(x1, v.FX);
-    y0 = std::min(y0, v.FY);
-    y1 = std::max(y1, v.FY);
   }
-  // The pixels whose centres the cell's faces can cover (ScanConvertFrontTriangle's rounding).
-  const int64_t i0 = std::max<int64_t>(0, FirstPixelFrom(x0));
-  const int64_t i1 = std::min<int64_t>(this->W - 1, LastPixelTo(x1));
-  const int64_t j0 = std::max<int64_t>(this->Y0, FirstPixelFrom(y0));
-  const int64_t j1 = std::min<int64_t>(this->Y1 - 1, LastPixelTo(y1));
-  if (i0 > i1 || j0 > j1)
+  const PixelBox box = CellPixelBox(this->PV, tv, this->W, this->Y0, this->Y1);
+  if (box.Empty())
   {
     return false; // no pixel centre: nothing to scan-convert
   }
-  for (int64_t by = (j0 - this->Y0) >> BlockBits; by <= (j1 - this->Y0) >> BlockBits; ++by)
+  for (int64_t by = (box.J0 - this->Y0) >> BlockBits; by <= (box.J1 - this->Y0) >> BlockBits;
+       ++by)
   {
     const int32_t* row = this->TS.OpenPixels.data() + by * this->BlocksX;
-    for (int64_t bx = i0 >> BlockBits; bx <= i1 >> BlockBits; ++bx)
+    for (int64_t bx = box.I0 >> BlockBits; bx <= box.I1 >> BlockBits; ++bx)
     {
       if (row[bx] > 0)
       {
@@ -1424,29 +1438,17 @@ void BuildDependencies(FrameContext& fc, const ViewCache& view, ImageCache& img)
     const int64_t b = item * chunk, e = std::min<int64_t>(mesh.NumTets, b + chunk);
     for (int64_t c = b; c < e; ++c)
     {
-      const int32_t* tv = mesh.Cells[c].Vertex;
-      int64_t x0 = pv[tv[0]].FX, x1 = x0, y0 = pv[tv[0]].FY, y1 = y0;
-      for (int q = 1; q < 4; ++q)
-      {
-        x0 = std::min(x0, pv[tv[q]].FX);
-        x1 = std::max(x1, pv[tv[q]].FX);
-        y0 = std::min(y0, pv[tv[q]].FY);
-        y1 = std::max(y1, pv[tv[q]].FY);
-      }
-      const int64_t i0 = std::max<int64_t>(0, FirstPixelFrom(x0));
-      const int64_t i1 = std::min<int64_t>(W - 1, LastPixelTo(x1));
-      const int64_t j0 = std::max<int64_t>(0, FirstPixelFrom(y0));
-      const int64_t j1 = std::min<int64_t>(H - 1, LastPixelTo(y1));
+      const PixelBox box = CellPixelBox(pv, mesh.Cells[c].Vertex, W, 0, H);
       CellTiles& t = img.Tiles[c];
-      if (i0 > i1 || j0 > j1)
+      if (box.Empty())
       {
         t.T0 = 0;
         t.T1 = -1;
       }
       else
       {
-        t.T0 = static_cast<int32_t>(j0 / R);
-        t.T1 = static_cast<int32_t>(j1 / R);
+        t.T0 = static_cast<int32_t>(box.J0 / R);
+        t.T1 = static_cast<int32_t>(box.J1 / R);
       }
     }
   });

@@ -120,10 +120,7 @@ int32_t CrossingColumn(const ProjectedVertex& a, const ProjectedVertex& b, int64
 /// Lowest row index whose centre the edge crosses (active rows: minFY <= py < maxFY).
 inline int32_t LowestRow(int64_t minFY)
 {
-  // Smallest j with j S + S/2 >= minFY.
-  const int64_t s = Frame::SubPixel;
-  const int64_t n = minFY - s / 2;
-  return static_cast<int32_t>(n >= 0 ? (n + s - 1) / s : -((-n) / s));
+  return static_cast<int32_t>(FirstPixelFrom(minFY));
 }
 
 /// Shared crossings of the back-face edges with the current row (thesis: the Edge hash table).
