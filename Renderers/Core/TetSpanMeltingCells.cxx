@@ -92,19 +92,20 @@ struct Frag
   int32_t Face; // tet * 4 + local face of the front boundary face
 };
 
+constexpr int32_t PixelDone = -1;    // between segments (3.6.2: Z is the last exit depth)
+constexpr int32_t PixelOpaque = -2;  // early ray termination: later cells skip it
+constexpr int32_t PixelStopped = -3; // opaque geometry or a failed walk: nothing more to add
+constexpr int32_t PixelEmpty = -4;   // 3.6.2 only: no segment has entered yet
+
 /// The state of one pixel's ray (the thesis's first ray segment with its Sample), one cache line.
 struct alignas(64) PixelState
 {
   RayAccumulator Acc;
   double Z, S;           // current position: depth and scalar where the ray entered Code's cell
   double LengthPerDepth;
-  int32_t Code;          // 4 * cell + entry face, or PixelDone / PixelOpaque
-  int32_t Frag;          // index (into Frags) of the current segment's fragment
+  int32_t Code = PixelDone; // 4 * cell + entry face, or PixelDone / PixelOpaque
+  int32_t Frag;             // index (into Frags) of the current segment's fragment
 };
-constexpr int32_t PixelDone = -1;    // between segments (3.6.2: Z is the last exit depth)
-constexpr int32_t PixelOpaque = -2;  // early ray termination: later cells skip it
-constexpr int32_t PixelStopped = -3; // opaque geometry or a failed walk: nothing more to add
-constexpr int32_t PixelEmpty = -4;   // 3.6.2 only: no segment has entered yet
 inline bool Finished(int32_t code)
 {
   return code == PixelOpaque || code == PixelStopped;
@@ -186,29 +187,40 @@ struct ImageCache
   uint64_t ViewGeneration = 0;
   int Width = 0, Height = 0, TileRows = 0, NumTiles = 0;
   std::vector<int32_t> FragStart; // per image pixel (row-major) + 1
+  // Per image row: the columns [RowBegin, RowEnd) hold all of its pixels that have fragments.
+  std::vector<int32_t> RowBegin, RowEnd;
   std::vector<Frag> Frags;
   std::vector<CellTiles> Tiles;   // per cell
   std::vector<int32_t> TileStart; // NumTiles + 1
   std::vector<int32_t> TileCells; // cells of each tile, in cell order
   std::vector<int32_t> InitDeg;   // per entry: internal + external in-degree in that tile
+  // Per tile (SeedStart: NumTiles + 1): its cells with in-degree 0, in cell order, that seed the
+  // CellQueue (3.6.2: not the front external ones, they come through SortedExternalCells).
+  std::vector<int32_t> SeedStart, Seeds;
   bool Sec = false;       // built for the 3.6.2 variant: no Screen, internal in-degrees only
   bool SecFailed = false; // 3.6.2 was asked for but fell back to the ray lists for this image
   int64_t Bytes() const
   {
     return static_cast<int64_t>(this->Tiles.capacity() * sizeof(CellTiles) +
-      (this->TileStart.capacity() + this->TileCells.capacity() + this->InitDeg.capacity()) *
+      (this->TileStart.capacity() + this->TileCells.capacity() + this->InitDeg.capacity() +
+        this->SeedStart.capacity() + this->Seeds.capacity()) *
         sizeof(int32_t));
   }
   int64_t ScreenBytes() const
   {
     return static_cast<int64_t>(
-      this->FragStart.capacity() * sizeof(int32_t) + this->Frags.capacity() * sizeof(Frag));
+      (this->FragStart.capacity() + this->RowBegin.capacity() + this->RowEnd.capacity()) *
+        sizeof(int32_t) +
+      this->Frags.capacity() * sizeof(Frag));
   }
 };
 
 struct ThreadScratch
 {
+  // Between tiles every code is PixelDone (a tile resets the pixels it used as it stores them),
+  // so that a tile initialises only its covered columns; Dirty: a tile stopped before that.
   std::vector<PixelState> Pixels;
+  bool Dirty = false;
   std::vector<int32_t> Queue;
   std::vector<int32_t> CycleCells;
   std::vector<int32_t> Sec; // 3.6.2: the tile's SortedExternalCells still waiting
@@ -303,6 +315,9 @@ private:
   }
   bool AnyOpenPixel(int32_t cell);
   size_t ImagePixel(int i, int j) const { return static_cast<size_t>(j) * this->W + i; }
+  /// The columns of row j with fragments (3.6.2, no Screen: all of them).
+  int ColumnBegin(int j) const { return this->Sec ? 0 : this->Img.RowBegin[j]; }
+  int ColumnEnd(int j) const { return this->Sec ? this->W : this->Img.RowEnd[j]; }
   double MaxDepthAt(size_t p) const
   {
     return this->Ctx.MaxDepth ? static_cast<double>(this->Ctx.MaxDepth[p])
@@ -1081,21 +1096,21 @@ bool TileMelter::Run()
   ts.Queue.resize(std::max<int64_t>(1, this->TileCount));
   ts.ForceOrder.clear();
   this->Head = this->Tail = 0;
-  // The in-degrees, and the CellQueue seeded with the unobstructed cells (3.6.2: the front
-  // external ones come through the SortedExternalCells).
-  for (int32_t k = cb; k < ce; ++k)
+  // The CellQueue seeded with the unobstructed cells (the frame copied the in-degrees).
+  for (int32_t k = img.SeedStart[this->Tile]; k < img.SeedStart[this->Tile + 1]; ++k)
   {
-    const int32_t cell = img.TileCells[k];
-    const int32_t e = this->Entry(cell);
-    this->Deg[e] = img.InitDeg[e];
-    this->State[e] = Waiting;
-    if (this->Deg[e] <= 0 && !this->IsSecCell(cell))
-    {
-      this->Push(cell, e);
-    }
+    this->Push(img.Seeds[k], this->Entry(img.Seeds[k]));
   }
 
   ts.Pixels.resize(static_cast<size_t>(this->Y1 - this->Y0) * this->W);
+  if (ts.Dirty)
+  {
+    for (PixelState& P : ts.Pixels)
+    {
+      P.Code = PixelDone;
+    }
+  }
+  ts.Dirty = true;
   if (this->Sec)
   {
     // One entry per pixel, empty; the front external cells of the tile, in cell order.
@@ -1115,14 +1130,19 @@ bool TileMelter::Run()
     }
     this->RecomputeNextEntries();
   }
-  // The first ray segment of every pixel (its Sample is the pixel's accumulator).
+  // The first ray segment of every covered pixel (its Sample is the pixel's accumulator).
+  if (!this->Sec)
+  {
+    this->BlocksX = (this->W >> BlockBits) + 1;
+    ts.OpenPixels.assign(
+      static_cast<size_t>(this->BlocksX) * (((this->Y1 - this->Y0) >> BlockBits) + 1), 0);
+  }
   for (int j = this->Y0; j < this->Y1 && !this->Sec; ++j)
   {
-    for (int i = 0; i < this->W; ++i)
+    for (int i = this->ColumnBegin(j); i < this->ColumnEnd(j); ++i)
     {
       PixelState& P = this->Pixel(i, j);
       P.Acc = RayAccumulator();
-      P.Code = PixelDone;
       const size_t p = this->ImagePixel(i, j);
       const int32_t first = img.FragStart[p], last = img.FragStart[p + 1];
       if (first == last)
@@ -1139,21 +1159,8 @@ bool TileMelter::Run()
         continue;
       }
       this->StartSegment(P, i, j, first);
-    }
-  }
-  if (!this->Sec)
-  {
-    this->BlocksX = (this->W >> BlockBits) + 1;
-    ts.OpenPixels.assign(
-      static_cast<size_t>(this->BlocksX) * (((this->Y1 - this->Y0) >> BlockBits) + 1), 0);
-    for (int j = this->Y0; j < this->Y1; ++j)
-    {
-      for (int i = 0; i < this->W; ++i)
-      {
-        const bool open = this->Pixel(i, j).Code >= 0;
-        this->OpenPixels(i, j) += open;
-        this->OpenTotal += open;
-      }
+      ++this->OpenPixels(i, j);
+      ++this->OpenTotal;
     }
   }
   bool blocked = false;
@@ -1267,10 +1274,11 @@ bool TileMelter::Run()
   }
 
   // Pixels still active (cycles broken late, degenerate input): finish them by ray casting.
+  // Uncovered pixels keep PixelDone throughout (nothing starts a segment there).
   int64_t walked = 0;
   for (int j = this->Y0; j < this->Y1 && !aborted; ++j)
   {
-    for (int i = 0; i < this->W; ++i)
+    for (int i = this->ColumnBegin(j); i < this->ColumnEnd(j); ++i)
     {
       PixelState& P = this->Pixel(i, j);
       if (P.Code >= 0)
@@ -1283,16 +1291,18 @@ bool TileMelter::Run()
   gWalkedPixels.fetch_add(walked, std::memory_order_relaxed);
   for (int j = this->Y0; j < this->Y1; ++j)
   {
-    for (int i = 0; i < this->W; ++i)
+    for (int i = this->ColumnBegin(j); i < this->ColumnEnd(j); ++i)
     {
-      const PixelState& P = this->Pixel(i, j);
+      PixelState& P = this->Pixel(i, j);
       const size_t p = this->ImagePixel(i, j);
       if (this->Sec ? P.Code != PixelEmpty : img.FragStart[p] != img.FragStart[p + 1])
       {
         StorePixel(ctx.Out, i, j, P.Acc);
       }
+      P.Code = PixelDone;
     }
   }
+  ts.Dirty = aborted;
   return true;
 }
 
@@ -1421,6 +1431,22 @@ bool BuildScreen(FrameContext& fc, ImageCache& img)
     fc.RayGenSeconds[thread] += Seconds(a, Clock::now());
   });
   img.FragStart[static_cast<size_t>(W) * H] = static_cast<int32_t>(base[numBands]);
+  img.RowBegin.assign(H, 0);
+  img.RowEnd.assign(H, 0);
+  fc.Pool.ParallelFor(H, [&](int64_t j, int) {
+    const int32_t* row = img.FragStart.data() + j * W;
+    int begin = 0, end = W;
+    while (begin < W && row[begin] == row[begin + 1])
+    {
+      ++begin;
+    }
+    while (end > begin && row[end - 1] == row[end])
+    {
+      --end;
+    }
+    img.RowBegin[j] = begin;
+    img.RowEnd[j] = end;
+  });
   return true;
 }
 
@@ -1482,6 +1508,7 @@ void BuildDependencies(FrameContext& fc, const ViewCache& view, ImageCache& img)
   }
   img.InitDeg.assign(entries, 0);
   const uint8_t* mask = view.Mask.data();
+  std::vector<std::vector<int32_t>> seeds(img.NumTiles);
   fc.Pool.ParallelFor(img.NumTiles, [&](int64_t tile, int) {
     const int T = static_cast<int>(tile);
     auto entry = [&](int32_t cell) {
@@ -1516,7 +1543,26 @@ void BuildDependencies(FrameContext& fc, const ViewCache& view, ImageCache& img)
         }
       }
     }
+    for (int32_t k = img.TileStart[T]; k < img.TileStart[T + 1]; ++k)
+    {
+      const int32_t c = img.TileCells[k];
+      if (img.InitDeg[entry(c)] == 0 && !(img.Sec && view.FrontBoundary[c]))
+      {
+        seeds[T].push_back(c);
+      }
+    }
   });
+  img.SeedStart.assign(static_cast<size_t>(img.NumTiles) + 1, 0);
+  for (int q = 0; q < img.NumTiles; ++q)
+  {
+    img.SeedStart[q + 1] = img.SeedStart[q] + static_cast<int32_t>(seeds[q].size());
+  }
+  img.Seeds.clear();
+  img.Seeds.reserve(img.SeedStart[img.NumTiles]);
+  for (const std::vector<int32_t>& tileSeeds : seeds)
+  {
+    img.Seeds.insert(img.Seeds.end(), tileSeeds.begin(), tileSeeds.end());
+  }
 }
 } // namespace
 
@@ -1614,6 +1660,8 @@ void RenderFrameMeltingCells(FrameContext& fc)
     {
       // No ray lists at all: neither the flattened Screen nor the band Screens it is built from.
       std::vector<int32_t>().swap(img.FragStart);
+      std::vector<int32_t>().swap(img.RowBegin);
+      std::vector<int32_t>().swap(img.RowEnd);
       std::vector<Frag>().swap(img.Frags);
       for (BandScreen& screen : fc.Screens)
       {
@@ -1646,8 +1694,9 @@ void RenderFrameMeltingCells(FrameContext& fc)
   // Rendering: each tile melts its cells with its own queue; the in-degrees are copied.
   cache->Threads.resize(numThreads);
   auto melt = [&]() {
-    cache->Deg.resize(img.InitDeg.size());
-    cache->State.resize(img.InitDeg.size());
+    // Each entry belongs to one tile: one copy for all of them.
+    cache->Deg.assign(img.InitDeg.begin(), img.InitDeg.end());
+    cache->State.assign(img.InitDeg.size(), Waiting);
     cache->NodeOf.resize(img.InitDeg.size());
     for (ThreadScratch& ts : cache->Threads)
     {
