@@ -182,6 +182,7 @@ public:
   static double GaussianIntegral(double a, double b);
 
   SamplingMode GetMode() const { return this->Mode; }
+  const TransferFunction& GetTransferFunction() const { return this->TF; }
 
 private:
   /// A piece of one transfer-function interval (the inline path's n, d, ds0, ds, tau0, tau1) that

@@ -30,6 +30,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 #include <limits>
 #include <memory>
@@ -41,11 +42,13 @@
 #define TETSPAN_MC_TICKS() 0ull
 #endif
 
-#if defined(__GNUC__)
-// The per-pixel body of a back face, inlined into the scan conversion's loop.
-#define TETSPAN_PIXEL_INLINE __attribute__((always_inline))
+#if defined(__x86_64__) && defined(__GNUC__)
+// Back-face spans four pixels at a time, compiled for AVX2 and chosen at run time.
+#define TETSPAN_MC_AVX2 1
+#define TETSPAN_AVX2 __attribute__((target("avx2")))
+#include <immintrin.h>
 #else
-#define TETSPAN_PIXEL_INLINE
+#define TETSPAN_MC_AVX2 0
 #endif
 
 namespace tetspan
@@ -110,6 +113,273 @@ inline bool Finished(int32_t code)
 {
   return code == PixelOpaque || code == PixelStopped;
 }
+
+static_assert(offsetof(PixelState, Acc) == 0 && offsetof(PixelState, Z) == 32 &&
+    offsetof(PixelState, S) == 40 && offsetof(PixelState, LengthPerDepth) == 48,
+  "the span kernel loads Acc and (Z, S, LengthPerDepth) as 4 doubles each");
+
+/// A pixel of a melted span whose ray did not go on into the neighbour: it terminated, or it left
+/// the mesh at depth Z1 (then the melter advances it to its next segment).
+struct SpanEnd
+{
+  int Offset;
+  bool Terminated;
+  double Z1;
+};
+
+/// What a melted span adds to the WalkCounters.
+struct SpanCounts
+{
+  int64_t Intersections = 0, Samples = 0, Terminated = 0, SkippedOpaque = 0;
+};
+
+#if TETSPAN_MC_AVX2
+bool CpuHasAvx2()
+{
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+
+/// Transposes the 4x4 block of rows a, b, c, d (its own inverse).
+TETSPAN_AVX2 inline void Transpose4(__m256d& a, __m256d& b, __m256d& c, __m256d& d)
+{
+  const __m256d t0 = _mm256_unpacklo_pd(a, b), t1 = _mm256_unpackhi_pd(a, b);
+  const __m256d t2 = _mm256_unpacklo_pd(c, d), t3 = _mm256_unpackhi_pd(c, d);
+  a = _mm256_permute2f128_pd(t0, t2, 0x20);
+  b = _mm256_permute2f128_pd(t1, t3, 0x20);
+  c = _mm256_permute2f128_pd(t0, t2, 0x31);
+  d = _mm256_permute2f128_pd(t1, t3, 0x31);
+}
+
+TETSPAN_AVX2 inline int LanesWhere(__m256d a, __m256d b, int predicate)
+{
+  return _mm256_movemask_pd(_mm256_cmp_pd(a, b, predicate));
+}
+
+TETSPAN_AVX2 inline __m256d Splat(double v)
+{
+  return _mm256_set1_pd(v);
+}
+
+TETSPAN_AVX2 inline __m256d LaneMask(int lanes)
+{
+  return _mm256_castsi256_pd(_mm256_set_epi64x(-int64_t((lanes >> 3) & 1),
+    -int64_t((lanes >> 2) & 1), -int64_t((lanes >> 1) & 1), -int64_t(lanes & 1)));
+}
+
+/// OneMinusExpNeg of the lanes set in `lanes`, bit for bit: the same series, operation by
+/// operation (no FMA in this target), and the library's exp on the lanes beyond ExpSeriesLimit.
+TETSPAN_AVX2 inline __m256d OneMinusExpNeg4(__m256d x, int lanes)
+{
+  const __m256d ax = _mm256_andnot_pd(_mm256_set1_pd(-0.0), x);
+  const int shortLanes = LanesWhere(ax, _mm256_set1_pd(ExpShortSeriesLimit), _CMP_LE_OQ);
+  const int seriesLanes = LanesWhere(ax, _mm256_set1_pd(ExpSeriesLimit), _CMP_LE_OQ);
+  const __m256d x2 = x * x, x4 = x2 * x2;
+  const __m256d p0 = (Splat(1.0) + Splat(-1.0 / 2) * x) + (Splat(1.0 / 6) + Splat(-1.0 / 24) * x) * x2;
+  const __m256d p1 = (Splat(1.0 / 120) + Splat(-1.0 / 720) * x) + (Splat(1.0 / 5040) + Splat(-1.0 / 40320) * x) * x2;
+  __m256d r = x * (p0 + p1 * x4);
+  if (lanes & seriesLanes & ~shortLanes)
+  {
+    const __m256d x8 = x4 * x4;
+    const __m256d p2 =
+      (Splat(1.0 / 362880) + Splat(-1.0 / 3628800) * x) + (Splat(1.0 / 39916800) + Splat(-1.0 / 479001600) * x) * x2;
+    r = _mm256_blendv_pd(x * ((p0 + p1 * x4) + p2 * x8), r, LaneMask(shortLanes));
+  }
+  if (const int libraryLanes = lanes & ~seriesLanes)
+  {
+    alignas(32) double xs[4], rs[4];
+    _mm256_store_pd(xs, x);
+    _mm256_store_pd(rs, r);
+    for (int l = 0; l < 4; ++l)
+    {
+      if (libraryLanes & (1 << l))
+      {
+        rs[l] = 1.0 - std::exp(-xs[l]);
+      }
+    }
+    r = _mm256_load_pd(rs);
+  }
+  return r;
+}
+
+/**
+ * TransferFunction::Evaluate at the lanes of `lanes` of mid, bit for bit: its in-piece arithmetic
+ * on four lanes, the interval of each found as Evaluate finds it; lanes outside the nodes (or
+ * NaN) call Evaluate. The other lanes are zero.
+ */
+TETSPAN_AVX2 inline void EvaluateMidPoints(const TransferFunction& tf, __m256d mid, int lanes,
+  __m256d& r, __m256d& g, __m256d& b, __m256d& tau)
+{
+  alignas(32) double ms[4], starts[4];
+  _mm256_store_pd(ms, mid);
+  static const double zeros[4] = { 0.0, 0.0, 0.0, 0.0 };
+  const double* node[4]; // each lane's piece: R, G, B, Tau of its start, and its slopes
+  const double* slope[4];
+  const int last = static_cast<int>(tf.GetNodes().size()) - 1;
+  int outside = 0;
+  for (int l = 0; l < 4; ++l)
+  {
+    const int i = (lanes & (1 << l)) ? tf.FindInterval(ms[l]) : -1;
+    if (i >= 0 && i < last)
+    {
+      node[l] = &tf.PieceStart(i).R;
+      slope[l] = &tf.PieceSlope(i).R;
+      starts[l] = tf.PieceStart(i).S;
+    }
+    else
+    {
+      outside |= (lanes & (1 << l));
+      node[l] = slope[l] = zeros;
+      starts[l] = ms[l]; // ds = 0
+    }
+  }
+  r = _mm256_loadu_pd(node[0]);
+  g = _mm256_loadu_pd(node[1]);
+  b = _mm256_loadu_pd(node[2]);
+  tau = _mm256_loadu_pd(node[3]);
+  Transpose4(r, g, b, tau);
+  __m256d dr = _mm256_loadu_pd(slope[0]), dg = _mm256_loadu_pd(slope[1]);
+  __m256d db = _mm256_loadu_pd(slope[2]), dtau = _mm256_loadu_pd(slope[3]);
+  Transpose4(dr, dg, db, dtau);
+  // EvaluateInPiece: ds = s - S_i, then start + ds * slope per channel.
+  const __m256d ds = mid - _mm256_load_pd(starts);
+  r = r + ds * dr;
+  g = g + ds * dg;
+  b = b + ds * db;
+  tau = tau + ds * dtau;
+  if (outside)
+  {
+    alignas(32) double v[4][4];
+    _mm256_store_pd(v[0], r);
+    _mm256_store_pd(v[1], g);
+    _mm256_store_pd(v[2], b);
+    _mm256_store_pd(v[3], tau);
+    for (int l = 0; l < 4; ++l)
+    {
+      if (outside & (1 << l))
+      {
+        double rgbTau[4];
+        tf.Evaluate(ms[l], rgbTau);
+        for (int q = 0; q < 4; ++q)
+        {
+          v[q][l] = rgbTau[q];
+        }
+      }
+    }
+    r = _mm256_load_pd(v[0]);
+    g = _mm256_load_pd(v[1]);
+    b = _mm256_load_pd(v[2]);
+    tau = _mm256_load_pd(v[3]);
+  }
+}
+
+/**
+ * TileMelter::Step for the n pixels of one row of a back face of `cell`, four at a time, where
+ * Step<UsualFrame<MidPoint>> applies without opaque geometry and the exits come from the face's
+ * plane: bit-identical to stepping them one by one (each operation is the scalar one, in the same
+ * order; the transfer function is evaluated per pixel). Pixels not in the cell are left alone. A
+ * pixel whose ray goes on takes code `next`; the others are listed in ends (in column order), for
+ * the melter to terminate or advance. Returns their number.
+ */
+TETSPAN_AVX2 int MeltSpanMidPoint(PixelState* px, int n, int firstColumn, double y, int32_t cell,
+  int32_t next, const FaceInterpolator::AffineTerms& plane, const TransferFunction& tf,
+  double terminationAlpha, SpanEnd* ends, SpanCounts& counts)
+{
+  const __m256d planeX = _mm256_set1_pd(plane.AX);
+  const double dy = y - plane.AY;
+  const __m256d z0 = _mm256_set1_pd(plane.Z0), zx = _mm256_set1_pd(plane.ZX);
+  const __m256d s0 = _mm256_set1_pd(plane.S0), sx = _mm256_set1_pd(plane.SX);
+  const __m256d zyDy = _mm256_set1_pd(plane.ZY * dy), syDy = _mm256_set1_pd(plane.SY * dy);
+  int numEnds = 0;
+  for (int k = 0; k < n; k += 4)
+  {
+    const int m = std::min(4, n - k);
+    PixelState* lane[4];
+    for (int l = 0; l < 4; ++l)
+    {
+      lane[l] = px + k + (l < m ? l : 0); // lanes past the span repeat its first pixel
+    }
+    const int inSpan = (1 << m) - 1;
+    const __m128i codes =
+      _mm_set_epi32(lane[3]->Code, lane[2]->Code, lane[1]->Code, lane[0]->Code);
+    // cell >= 0: finished pixels never match.
+    const int active = inSpan &
+      _mm_movemask_ps(_mm_castsi128_ps(
+        _mm_cmpeq_epi32(_mm_srai_epi32(codes, 2), _mm_set1_epi32(cell))));
+    counts.SkippedOpaque += __builtin_popcount(inSpan &
+      _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(codes, _mm_set1_epi32(PixelOpaque)))));
+    if (active == 0)
+    {
+      continue;
+    }
+    counts.Intersections += __builtin_popcount(active);
+    __m256d r = _mm256_load_pd(&lane[0]->Acc.R), g = _mm256_load_pd(&lane[1]->Acc.R);
+    __m256d b = _mm256_load_pd(&lane[2]->Acc.R), t = _mm256_load_pd(&lane[3]->Acc.R);
+    Transpose4(r, g, b, t);
+    __m256d z = _mm256_load_pd(&lane[0]->Z), s = _mm256_load_pd(&lane[1]->Z);
+    __m256d lengthPerDepth = _mm256_load_pd(&lane[2]->Z), rest = _mm256_load_pd(&lane[3]->Z);
+    Transpose4(z, s, lengthPerDepth, rest);
+    // FaceInterpolator's plane at the pixel centres, then ClampExit and IntegrateAs's length.
+    const double column = firstColumn + k;
+    const __m256d dx =
+      (_mm256_set_pd(column + 3, column + 2, column + 1, column) + 0.5) - planeX;
+    const __m256d zExit = z0 + (zx * dx + zyDy);
+    const __m256d s1 = s0 + (sx * dx + syDy);
+    const __m256d z1 = _mm256_blendv_pd(zExit, z, _mm256_cmp_pd(zExit, z, _CMP_LT_OQ));
+    const __m256d length = z1 * lengthPerDepth - z * lengthPerDepth;
+    const int integrate = active & LanesWhere(s, s1, _CMP_ORD_Q) &
+      LanesWhere(length, _mm256_setzero_pd(), _CMP_GT_OQ);
+    counts.Samples += __builtin_popcount(integrate);
+    if (integrate)
+    {
+      __m256d cr, cg, cb, tau;
+      EvaluateMidPoints(tf, _mm256_set1_pd(0.5) * (s + s1), integrate, cr, cg, cb, tau);
+      const int composite = integrate & LanesWhere(tau, _mm256_setzero_pd(), _CMP_GT_OQ);
+      if (composite)
+      {
+        const __m256d w = t * OneMinusExpNeg4(tau * length, composite);
+        const __m256d mask = LaneMask(composite);
+        r = _mm256_blendv_pd(r, r + w * cr, mask);
+        g = _mm256_blendv_pd(g, g + w * cg, mask);
+        b = _mm256_blendv_pd(b, b + w * cb, mask);
+        t = _mm256_blendv_pd(t, t - w, mask);
+      }
+    }
+    const int terminated = active &
+      LanesWhere(_mm256_set1_pd(1.0) - t, _mm256_set1_pd(terminationAlpha), _CMP_GE_OQ);
+    counts.Terminated += __builtin_popcount(terminated);
+    Transpose4(r, g, b, t);
+    const __m256d acc[4] = { r, g, b, t };
+    alignas(32) double z1s[4], s1s[4];
+    _mm256_store_pd(z1s, z1);
+    _mm256_store_pd(s1s, s1);
+    for (int l = 0; l < m; ++l)
+    {
+      if (!(active & (1 << l)))
+      {
+        continue;
+      }
+      PixelState& P = *lane[l];
+      _mm256_store_pd(&P.Acc.R, acc[l]);
+      if (terminated & (1 << l))
+      {
+        ends[numEnds++] = { k + l, true, 0.0 };
+      }
+      else if (next >= 0)
+      {
+        P.Code = next;
+        P.Z = z1s[l];
+        P.S = s1s[l];
+      }
+      else
+      {
+        ends[numEnds++] = { k + l, false, z1s[l] };
+      }
+    }
+  }
+  return numEnds;
+}
+#endif
 
 /// Tiles [T0, T1] whose rows meet the cell's pixel bounding box; its entries start at Base.
 struct CellTiles
@@ -225,6 +495,7 @@ struct ThreadScratch
   std::vector<int32_t> CycleCells;
   std::vector<int32_t> Sec; // 3.6.2: the tile's SortedExternalCells still waiting
   std::vector<int32_t> OpenPixels; // per 8x8 block of the tile: pixels whose ray goes on
+  std::vector<SpanEnd> SpanEnds;   // MeltSpan's
   // Strongly connected components.
   std::vector<int32_t> NodeCell, EdgeSrc, EdgeDst, AdjStart, Adj, Index, Low, Comp, Stack,
     CallNode, CallEdge, ForceOrder;
@@ -280,6 +551,10 @@ public:
     this->Y0 = tile * image.TileRows;
     this->Y1 = std::min(image.Height, this->Y0 + image.TileRows);
     this->ProcessFn = ProcessFor(ctx);
+#if TETSPAN_MC_AVX2
+    this->SpanKernel = GetMeltingCellsSettings().Vectorized &&
+      UsualFrame<SamplingMode::MidPoint>::Fits(ctx) && !ctx.MaxDepth && CpuHasAvx2();
+#endif
   }
 
   /// Returns false if the 3.6.2 variant gave up on this tile (nothing was stored).
@@ -447,23 +722,37 @@ private:
       }
     }
   }
-  template <typename Emit>
-  void ForEachBackFacePixel(int32_t cell, int face, Emit emit)
+  template <typename EmitSpan>
+  void ForEachBackFaceSpan(int32_t cell, int face, EmitSpan emitSpan)
   {
     const int32_t* tv = this->Cells[cell].Vertex;
     const int* fv = TetFaceVertices[face];
     // Reversed, the clockwise back face is counter-clockwise: same fill rule, same pixels.
     if (this->Ctx.F.Narrow)
     {
-      ScanConvertFrontTriangle<int64_t>(this->PV, tv[fv[2]], tv[fv[1]], tv[fv[0]], this->W,
-        this->Y0, this->Y1, emit);
+      ScanConvertFrontTriangleSpans<int64_t>(this->PV, tv[fv[2]], tv[fv[1]], tv[fv[0]], this->W,
+        this->Y0, this->Y1, emitSpan);
     }
     else
     {
-      ScanConvertFrontTriangle(this->PV, tv[fv[2]], tv[fv[1]], tv[fv[0]], this->W, this->Y0,
-        this->Y1, emit);
+      ScanConvertFrontTriangleSpans(this->PV, tv[fv[2]], tv[fv[1]], tv[fv[0]], this->W,
+        this->Y0, this->Y1, emitSpan);
     }
   }
+  template <typename Emit>
+  void ForEachBackFacePixel(int32_t cell, int face, Emit emit)
+  {
+    this->ForEachBackFaceSpan(cell, face, [&](int j, int first, int last) TETSPAN_LAMBDA_INLINE {
+      for (int i = first; i <= last; ++i)
+      {
+        emit(i, j);
+      }
+    });
+  }
+  /// Steps the pixels first..last of row j in cell through its back face of plane `plane`
+  /// (MeltSpanMidPoint), then terminates or advances those whose ray does not go on into next.
+  void MeltSpan(int j, int first, int last, int32_t cell, int32_t next,
+    const FaceInterpolator::AffineTerms& plane);
 
   const BandContext& Ctx;
   const CellRecord* Cells;
@@ -491,6 +780,7 @@ private:
   bool ComponentsDone = false;
   size_t ForcePos = 0;
   ProcessFunction ProcessFn = &TileMelter::Process<AnyFrame>;
+  bool SpanKernel = false; // MeltSpan applies (MidPoint usual frame, no opaque geometry, AVX2)
 };
 
 template <typename Frames>
@@ -654,7 +944,19 @@ void TileMelter::Process(int32_t cell, int32_t e)
     const int* fv = TetFaceVertices[f];
     const FaceInterpolator exitOnFace(this->Ctx.F, rec.Vertex[fv[0]], rec.Vertex[fv[1]],
       rec.Vertex[fv[2]], Frames::Mode(this->Ctx) != SamplingMode::Equidistant);
-    this->ForEachBackFacePixel(cell, f, [&](int i, int j) TETSPAN_PIXEL_INLINE {
+    if constexpr (std::is_same<Frames, UsualFrame<SamplingMode::MidPoint>>::value)
+    {
+      FaceInterpolator::AffineTerms plane;
+      if (this->SpanKernel && !degenerate && exitOnFace.GetPlane(plane))
+      {
+        const int32_t next = rec.Next[f];
+        this->ForEachBackFaceSpan(cell, f, [&](int j, int first, int last) TETSPAN_LAMBDA_INLINE {
+          this->MeltSpan(j, first, last, cell, next, plane);
+        });
+        continue;
+      }
+    }
+    this->ForEachBackFacePixel(cell, f, [&](int i, int j) TETSPAN_LAMBDA_INLINE {
       PixelState& P = this->Pixel(i, j);
       if (P.Code < 0)
       {
@@ -684,6 +986,43 @@ void TileMelter::Process(int32_t cell, int32_t e)
       this->Step<Frames>(P, i, j, cell, f, zExit, sExit);
     });
   }
+}
+
+void TileMelter::MeltSpan(int j, int first, int last, int32_t cell, int32_t next,
+  const FaceInterpolator::AffineTerms& plane)
+{
+#if TETSPAN_MC_AVX2
+  std::vector<SpanEnd>& ends = this->TS.SpanEnds;
+  if (ends.size() < static_cast<size_t>(this->W))
+  {
+    ends.resize(this->W);
+  }
+  SpanCounts counts;
+  const int numEnds = MeltSpanMidPoint(&this->Pixel(first, j), last - first + 1, first, j + 0.5,
+    cell, next, plane, this->Ctx.Integrator.GetTransferFunction(), this->Ctx.TerminationAlpha,
+    ends.data(), counts);
+  this->Cnt.Intersections += counts.Intersections;
+  this->Cnt.Samples += counts.Samples;
+  this->Cnt.Terminated += counts.Terminated;
+  this->Cnt.SkippedOpaqueSamples += counts.SkippedOpaque;
+  for (int k = 0; k < numEnds; ++k)
+  {
+    const int i = first + ends[k].Offset;
+    PixelState& P = this->Pixel(i, j);
+    if (ends[k].Terminated)
+    {
+      // As Step: later cells skip the pixel, and the cells of its later segments are released.
+      this->ReleaseFrom(this->ImagePixel(i, j), P.Frag + 1);
+      this->Close(P, i, j, PixelOpaque);
+    }
+    else
+    {
+      this->Advance(P, i, j, ends[k].Z1);
+    }
+  }
+#else
+  (void)j, (void)first, (void)last, (void)cell, (void)next, (void)plane;
+#endif
 }
 
 bool TileMelter::AnyOpenPixel(int32_t cell)
@@ -1570,6 +1909,15 @@ MeltingCellsSettings& GetMeltingCellsSettings()
 {
   static MeltingCellsSettings settings;
   return settings;
+}
+
+bool MeltingCellsHasVectorSteps()
+{
+#if TETSPAN_MC_AVX2
+  return CpuHasAvx2();
+#else
+  return false;
+#endif
 }
 
 MeltingCellsCounters GetMeltingCellsCounters()

@@ -56,8 +56,14 @@ struct MeltingCellsSettings
   int TileRows = 0;
   /// Reuse the visibility preprocessing between frames (see the counters below).
   bool Cache = true;
+  /// Step the rows of a back face four pixels at a time with AVX2, where the CPU has it and the
+  /// frame is the usual MidPoint one (parallel, point scalars, no opaque geometry): the same
+  /// operations as the per-pixel steps, so the image is bit-identical either way.
+  bool Vectorized = true;
 };
 MeltingCellsSettings& GetMeltingCellsSettings();
+/// Whether MeltingCellsSettings::Vectorized can take effect here (an x86-64 build, AVX2 CPU).
+bool MeltingCellsHasVectorSteps();
 
 /// Process-wide counters (monotonic; tests compare differences).
 struct MeltingCellsCounters

@@ -167,6 +167,19 @@ public:
     }
   }
 
+  /// The plane operator() evaluates, when it does: depth = Z0 + (ZX (px - AX) + ZY (py - AY)),
+  /// scalar = S0 + (SX (px - AX) + SY (py - AY)), in that order of operations.
+  struct AffineTerms
+  {
+    double AX, AY, Z0, ZX, ZY, S0, SX, SY;
+  };
+  bool GetPlane(AffineTerms& t) const
+  {
+    t = { this->AX, this->AY, this->Depth[0], this->ZX, this->ZY, this->Scalar[0], this->SX,
+      this->SY };
+    return this->Plane;
+  }
+
   /// Depth and scalar at the pixel centre (px, py); false for a degenerate face.
   bool operator()(double px, double py, double& depth, double& scalar) const
   {

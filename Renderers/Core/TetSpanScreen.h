@@ -115,6 +115,11 @@ template <typename Int = WideInt, typename Emit>
 void ScanConvertFrontTriangle(
   const ProjectedVertex* pv, int32_t u, int32_t v, int32_t w, int width, int y0, int y1, Emit emit);
 
+/// The same pixels, one call emitSpan(j, first, last) per row that has any (columns first..last).
+template <typename Int = WideInt, typename EmitSpan>
+void ScanConvertFrontTriangleSpans(const ProjectedVertex* pv, int32_t u, int32_t v, int32_t w,
+  int width, int y0, int y1, EmitSpan emitSpan);
+
 } // namespace tetspan
 
 #include "TetSpanScreen.txx"

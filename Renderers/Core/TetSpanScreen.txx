@@ -82,9 +82,9 @@ struct DirectedEdge
 };
 }
 
-template <typename Int, typename Emit>
-void ScanConvertFrontTriangle(
-  const ProjectedVertex* pv, int32_t u, int32_t v, int32_t w, int width, int y0, int y1, Emit emit)
+template <typename Int, typename EmitSpan>
+TETSPAN_STEP_INLINE void ScanConvertFrontTriangleSpans(const ProjectedVertex* pv, int32_t u, int32_t v, int32_t w,
+  int width, int y0, int y1, EmitSpan emitSpan)
 {
   const int64_t ux = pv[u].FX, uy = pv[u].FY;
   const int64_t vx = pv[v].FX, vy = pv[v].FY;
@@ -144,14 +144,27 @@ void ScanConvertFrontTriangle(
       }
       hi = end - 1;
     }
-    for (int64_t i = i0 + lo; i <= i0 + hi; ++i)
+    if (lo <= hi)
     {
-      emit(static_cast<int>(i), static_cast<int>(j));
+      emitSpan(static_cast<int>(j), static_cast<int>(i0 + lo), static_cast<int>(i0 + hi));
     }
     r0 += e0.StepY;
     r1 += e1.StepY;
     r2 += e2.StepY;
   }
+}
+
+template <typename Int, typename Emit>
+void ScanConvertFrontTriangle(
+  const ProjectedVertex* pv, int32_t u, int32_t v, int32_t w, int width, int y0, int y1, Emit emit)
+{
+  ScanConvertFrontTriangleSpans<Int>(pv, u, v, w, width, y0, y1,
+    [&](int j, int first, int last) TETSPAN_LAMBDA_INLINE {
+      for (int i = first; i <= last; ++i)
+      {
+        emit(i, j);
+      }
+    });
 }
 
 } // namespace tetspan

@@ -148,6 +148,8 @@ void Usage(FILE* f)
     "                        --repeat: full frames instead of cached re-renders)\n"
     "  --mc-tile-rows N      Melting Cells: rows per screen tile (default 0 = automatic)\n"
     "  --mc-lifo             Melting Cells: depth-first CellQueue (LIFO) instead of FIFO\n"
+    "  --mc-scalar           Melting Cells: step back faces pixel by pixel, not four at a time\n"
+    "                        with AVX2 (the same image, bit for bit)\n"
     "  --dissect             TetSpan core only: after the timed renders, render once more with\n"
     "                        the thesis's time dissection on (T_I, T_S, T_I', T_CA, T_SC; it\n"
     "                        slows that frame) and write its statistics as \"dissection\"\n"
@@ -197,6 +199,7 @@ struct Options
   bool MeltingCellsSec = false;
   bool MeltingCellsNoCache = false;
   bool MeltingCellsLifo = false;
+  bool MeltingCellsScalar = false;
   int MeltingCellsTileRows = 0;
   std::string Algorithm = "koyamada";
   int Width = 600, Height = 600;
@@ -320,6 +323,10 @@ int ParseArguments(int argc, char* argv[], Options& o)
     else if (arg == "--mc-lifo")
     {
       o.MeltingCellsLifo = true;
+    }
+    else if (arg == "--mc-scalar")
+    {
+      o.MeltingCellsScalar = true;
     }
     else if (arg == "--mc-tile-rows")
     {
@@ -506,11 +513,11 @@ int ParseArguments(int argc, char* argv[], Options& o)
     return bad("--tf-edits applies to the TetSpan core only");
   }
   if ((o.MeltingCellsSec || o.MeltingCellsNoCache || o.MeltingCellsLifo ||
-        o.MeltingCellsTileRows > 0) &&
+        o.MeltingCellsScalar || o.MeltingCellsTileRows > 0) &&
     o.Algorithm != "mc")
   {
-    return bad(
-      "--mc-sec, --mc-no-cache, --mc-lifo and --mc-tile-rows apply to --algorithm mc only");
+    return bad("--mc-sec, --mc-no-cache, --mc-lifo, --mc-scalar and --mc-tile-rows apply to "
+               "--algorithm mc only");
   }
   if (o.Refine > 1 && !o.Input.empty())
   {
@@ -1175,6 +1182,7 @@ bool RenderWithCore(const Options& o, std::shared_ptr<tetspan::Mesh> mesh,
   options.CrossingCacheBytes = static_cast<int64_t>(o.CrossingCacheMB * 1048576.0);
   tetspan::GetMeltingCellsSettings().Cache = !o.MeltingCellsNoCache;
   tetspan::GetMeltingCellsSettings().Lifo = o.MeltingCellsLifo;
+  tetspan::GetMeltingCellsSettings().Vectorized = !o.MeltingCellsScalar;
   tetspan::GetMeltingCellsSettings().TileRows = o.MeltingCellsTileRows;
   if (!o.CostFile.empty() && !options.Cost.Load(o.CostFile))
   {
@@ -1519,6 +1527,7 @@ bool WriteStats(const std::string& path, const Options& o, const ScalarField& sc
   j << "  \"mc_sec\": " << (o.MeltingCellsSec ? "true" : "false") << ",\n";
   j << "  \"mc_no_cache\": " << (o.MeltingCellsNoCache ? "true" : "false") << ",\n";
   j << "  \"mc_lifo\": " << (o.MeltingCellsLifo ? "true" : "false") << ",\n";
+  j << "  \"mc_scalar\": " << (o.MeltingCellsScalar ? "true" : "false") << ",\n";
   j << "  \"mc_tile_rows\": " << o.MeltingCellsTileRows << ",\n";
   j << "  \"input\": {";
   if (!o.Input.empty())

@@ -11,6 +11,9 @@
 //   an oblique axis that has cycles at the thesis's V2 and V3 (the Delta Wing's case), where the
 //   statistics must report cells in cycles;
 // - 1, 2 and 3 threads, forced tilings and a LIFO queue: identical images;
+// - the four-pixel (AVX2) steps of MidPoint frames against the per-pixel ones: bit-identical
+//   images and counters, with and without early termination, optical depths past the series
+//   (the library's exp), scalars outside the transfer function's nodes, 1 and 2 threads;
 // - caching: a transfer-function change reuses the whole visibility preprocessing, an image-size
 //   change rebuilds only the image-dependent part, a view change rebuilds both;
 // - the memory variant of thesis 3.6.2 (MeltingCellsSortedExternalCells): every comparison above
@@ -570,6 +573,57 @@ int main()
         }
       }
     }
+    settings = saved;
+  }
+
+  // Four-pixel steps against per-pixel steps: the same operations, so the same bits.
+  {
+    std::printf("vector steps: %s\n", MeltingCellsHasVectorSteps() ? "AVX2" : "not available");
+    const RawMesh raw = MakeJitteredHoles(9, 5);
+    const Scene scene = MakeScene(raw, 0);
+    double b[6];
+    Bounds(raw, b);
+    Renderer r;
+    r.SetMesh(scene.M);
+    std::string error;
+    TS_CHECK(r.SetScalars(scene.Scalars.data(), static_cast<int64_t>(scene.Scalars.size()), false,
+      &error));
+    MeltingCellsSettings& settings = GetMeltingCellsSettings();
+    const MeltingCellsSettings saved = settings;
+    // Nodes inside the scalar range (scalars outside them), and depths past the series' range.
+    TransferFunction narrow;
+    narrow.AddNode(-0.6, 0.1, 0.5, 1.0, 4.0);
+    narrow.AddNode(0.2, 1.0, 0.3, 0.0, 40.0);
+    narrow.AddNode(0.7, 0.2, 1.0, 0.4, 0.0);
+    narrow.Finalize();
+    int cases = 0;
+    int64_t terminated = 0;
+    for (const TransferFunction& tf : { ThreeNodeTF(), ThreeNodeTF(25.0), narrow })
+    {
+      for (double ert : { 0.99, 2.0 })
+      {
+        for (int threads : { 1, 2 })
+        {
+          const Camera cam = Camera::Orbit(b, 35, 20 + 40 * (cases % 7), 10, 83, 61);
+          RenderOptions opt = Options(SamplingMode::MidPoint, ert, threads);
+          opt.Method = Algorithm::MeltingCells;
+          RenderStatistics sv, ss;
+          settings.Vectorized = true;
+          const Image vec = Render(r, cam, tf, opt, &sv);
+          settings.Vectorized = false;
+          const Image one = Render(r, cam, tf, opt, &ss);
+          TS_CHECK(MaxDiff(vec, one) == 0.0);
+          TS_CHECK(sv.Intersections == ss.Intersections && sv.Samples == ss.Samples);
+          TS_CHECK(sv.TerminatedRays == ss.TerminatedRays && sv.PeakQueue == ss.PeakQueue);
+          TS_CHECK(sv.SkippedOpaqueSamples == ss.SkippedOpaqueSamples &&
+            sv.SkippedOpaqueCells == ss.SkippedOpaqueCells);
+          TS_CHECK(sv.Intersections > 0);
+          terminated += sv.TerminatedRays;
+          ++cases;
+        }
+      }
+    }
+    TS_CHECK(terminated > 0);
     settings = saved;
   }
 
