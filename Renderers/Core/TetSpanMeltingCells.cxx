@@ -202,54 +202,134 @@ TETSPAN_AVX2 inline __m256d OneMinusExpNeg4(__m256d x, int lanes)
   return r;
 }
 
-/**
- * TransferFunction::Evaluate at the lanes of `lanes` of mid, bit for bit: its in-piece arithmetic
- * on four lanes, the interval of each found as Evaluate finds it; lanes outside the nodes (or
- * NaN) call Evaluate. The other lanes are zero.
- */
-TETSPAN_AVX2 inline void EvaluateMidPoints(const TransferFunction& tf, __m256d mid, int lanes,
-  __m256d& r, __m256d& g, __m256d& b, __m256d& tau)
+/// A transfer function of at most five nodes (four pieces) as four-lane tables, so that the
+/// piece of each lane is a count of node comparisons and a permutation (MeltSpanMidPoint).
+struct LaneTable
 {
-  alignas(32) double ms[4], starts[4];
-  _mm256_store_pd(ms, mid);
-  static const double zeros[4] = { 0.0, 0.0, 0.0, 0.0 };
-  const double* node[4]; // each lane's piece: R, G, B, Tau of its start, and its slopes
-  const double* slope[4];
-  const int last = static_cast<int>(tf.GetNodes().size()) - 1;
-  int outside = 0;
-  for (int l = 0; l < 4; ++l)
+  bool Valid = false;
+  int Interior = 0; // nodes strictly between the first and the last
+  double FirstS = 0.0, LastS = 0.0, InteriorS[3] = { 0.0, 0.0, 0.0 };
+  alignas(32) double S[4] = {}, R[4] = {}, G[4] = {}, B[4] = {}, Tau[4] = {};
+  alignas(32) double DR[4] = {}, DG[4] = {}, DB[4] = {}, DTau[4] = {};
+};
+
+LaneTable MakeLaneTable(const TransferFunction& tf)
+{
+  LaneTable t;
+  const int n = static_cast<int>(tf.GetNodes().size());
+  if (n < 2 || n > 5)
   {
-    const int i = (lanes & (1 << l)) ? tf.FindInterval(ms[l]) : -1;
-    if (i >= 0 && i < last)
+    return t;
+  }
+  t.Valid = true;
+  t.Interior = n - 2;
+  t.FirstS = tf.GetNodes().front().S;
+  t.LastS = tf.GetNodes().back().S;
+  for (int i = 0; i < n - 1; ++i)
+  {
+    const TransferFunction::Node& a = tf.PieceStart(i);
+    const TransferFunction::Slope& d = tf.PieceSlope(i);
+    t.S[i] = a.S;
+    t.R[i] = a.R;
+    t.G[i] = a.G;
+    t.B[i] = a.B;
+    t.Tau[i] = a.Tau;
+    t.DR[i] = d.R;
+    t.DG[i] = d.G;
+    t.DB[i] = d.B;
+    t.DTau[i] = d.Tau;
+    if (i > 0)
     {
-      node[l] = &tf.PieceStart(i).R;
-      slope[l] = &tf.PieceSlope(i).R;
-      starts[l] = tf.PieceStart(i).S;
-    }
-    else
-    {
-      outside |= (lanes & (1 << l));
-      node[l] = slope[l] = zeros;
-      starts[l] = ms[l]; // ds = 0
+      t.InteriorS[i - 1] = a.S;
     }
   }
-  r = _mm256_loadu_pd(node[0]);
-  g = _mm256_loadu_pd(node[1]);
-  b = _mm256_loadu_pd(node[2]);
-  tau = _mm256_loadu_pd(node[3]);
-  Transpose4(r, g, b, tau);
-  __m256d dr = _mm256_loadu_pd(slope[0]), dg = _mm256_loadu_pd(slope[1]);
-  __m256d db = _mm256_loadu_pd(slope[2]), dtau = _mm256_loadu_pd(slope[3]);
-  Transpose4(dr, dg, db, dtau);
+  return t;
+}
+
+/// column[i] in each lane, index holding floats 2i and 2i + 1 (the two halves of double i).
+TETSPAN_AVX2 inline __m256d PickLanes(const double* column, __m256i index)
+{
+  return _mm256_castps_pd(
+    _mm256_permutevar8x32_ps(_mm256_castpd_ps(_mm256_load_pd(column)), index));
+}
+
+/**
+ * TransferFunction::Evaluate at the lanes of `lanes` of mid, bit for bit: its in-piece arithmetic
+ * (EvaluateInPiece) on four lanes, each lane's piece the one Evaluate finds (the last node at or
+ * below it: a count of comparisons with the table's nodes, else FindInterval per lane); lanes
+ * outside the nodes (or NaN) call Evaluate. The other lanes are garbage.
+ */
+TETSPAN_AVX2 inline void EvaluateMidPoints(const TransferFunction& tf, const LaneTable& table,
+  __m256d mid, int lanes, __m256d& r, __m256d& g, __m256d& b, __m256d& tau)
+{
+  __m256d start, dr, dg, db, dtau;
+  int outside;
+  if (table.Valid)
+  {
+    outside = lanes &
+      ~(LanesWhere(mid, Splat(table.FirstS), _CMP_GE_OQ) &
+        LanesWhere(mid, Splat(table.LastS), _CMP_LT_OQ));
+    // Each comparison true is -1 in its lane: the piece is minus the sum.
+    __m256i count = _mm256_setzero_si256();
+    for (int q = 0; q < table.Interior; ++q)
+    {
+      count = _mm256_add_epi64(count,
+        _mm256_castpd_si256(_mm256_cmp_pd(Splat(table.InteriorS[q]), mid, _CMP_LE_OQ)));
+    }
+    const __m256i piece = _mm256_sub_epi64(_mm256_setzero_si256(), count);
+    // Double i of a table is floats 2i and 2i + 1.
+    const __m256i twice = _mm256_slli_epi32(_mm256_or_si256(piece, _mm256_slli_epi64(piece, 32)), 1);
+    const __m256i index = _mm256_add_epi32(twice, _mm256_set_epi32(1, 0, 1, 0, 1, 0, 1, 0));
+    start = PickLanes(table.S, index);
+    r = PickLanes(table.R, index);
+    g = PickLanes(table.G, index);
+    b = PickLanes(table.B, index);
+    tau = PickLanes(table.Tau, index);
+    dr = PickLanes(table.DR, index);
+    dg = PickLanes(table.DG, index);
+    db = PickLanes(table.DB, index);
+    dtau = PickLanes(table.DTau, index);
+  }
+  else
+  {
+    alignas(32) double ms[4], starts[4];
+    _mm256_store_pd(ms, mid);
+    static const double zeros[4] = { 0.0, 0.0, 0.0, 0.0 };
+    const double* node[4]; // each lane's piece: R, G, B, Tau of its start, and its slopes
+    const double* slope[4];
+    const int last = static_cast<int>(tf.GetNodes().size()) - 1;
+    outside = 0;
+    for (int l = 0; l < 4; ++l)
+    {
+      const int i = (lanes & (1 << l)) ? tf.FindInterval(ms[l]) : -1;
+      const bool piece = i >= 0 && i < last;
+      outside |= piece ? 0 : (lanes & (1 << l));
+      node[l] = piece ? &tf.PieceStart(i).R : zeros;
+      slope[l] = piece ? &tf.PieceSlope(i).R : zeros;
+      starts[l] = piece ? tf.PieceStart(i).S : 0.0;
+    }
+    r = _mm256_loadu_pd(node[0]);
+    g = _mm256_loadu_pd(node[1]);
+    b = _mm256_loadu_pd(node[2]);
+    tau = _mm256_loadu_pd(node[3]);
+    Transpose4(r, g, b, tau);
+    dr = _mm256_loadu_pd(slope[0]);
+    dg = _mm256_loadu_pd(slope[1]);
+    db = _mm256_loadu_pd(slope[2]);
+    dtau = _mm256_loadu_pd(slope[3]);
+    Transpose4(dr, dg, db, dtau);
+    start = _mm256_load_pd(starts);
+  }
   // EvaluateInPiece: ds = s - S_i, then start + ds * slope per channel.
-  const __m256d ds = mid - _mm256_load_pd(starts);
+  const __m256d ds = mid - start;
   r = r + ds * dr;
   g = g + ds * dg;
   b = b + ds * db;
   tau = tau + ds * dtau;
   if (outside)
   {
-    alignas(32) double v[4][4];
+    alignas(32) double ms[4], v[4][4];
+    _mm256_store_pd(ms, mid);
     _mm256_store_pd(v[0], r);
     _mm256_store_pd(v[1], g);
     _mm256_store_pd(v[2], b);
@@ -277,27 +357,28 @@ TETSPAN_AVX2 inline void EvaluateMidPoints(const TransferFunction& tf, __m256d m
  * TileMelter::Step for the n pixels of one row of a back face of `cell`, four at a time, where
  * Step<UsualFrame<MidPoint>> applies without opaque geometry and the exits come from the face's
  * plane: bit-identical to stepping them one by one (each operation is the scalar one, in the same
- * order; the transfer function is evaluated per pixel). Pixels not in the cell are left alone. A
- * pixel whose ray goes on takes code `next`; the others are listed in ends (in column order), for
- * the melter to terminate or advance. Returns their number.
+ * order). Pixels not in the cell keep their state. A pixel whose ray goes on takes code `next`;
+ * the others are listed in ends (in column order), for the melter to terminate or advance.
+ * Returns their number.
  */
 TETSPAN_AVX2 int MeltSpanMidPoint(PixelState* px, int n, int firstColumn, double y, int32_t cell,
   int32_t next, const FaceInterpolator::AffineTerms& plane, const TransferFunction& tf,
-  double terminationAlpha, SpanEnd* ends, SpanCounts& counts)
+  const LaneTable& table, double terminationAlpha, SpanEnd* ends, SpanCounts& counts)
 {
   const __m256d planeX = _mm256_set1_pd(plane.AX);
   const double dy = y - plane.AY;
   const __m256d z0 = _mm256_set1_pd(plane.Z0), zx = _mm256_set1_pd(plane.ZX);
   const __m256d s0 = _mm256_set1_pd(plane.S0), sx = _mm256_set1_pd(plane.SX);
   const __m256d zyDy = _mm256_set1_pd(plane.ZY * dy), syDy = _mm256_set1_pd(plane.SY * dy);
+  const __m256i nextCodes = _mm256_set1_epi32(next);
   int numEnds = 0;
   for (int k = 0; k < n; k += 4)
   {
     const int m = std::min(4, n - k);
-    PixelState* lane[4];
-    for (int l = 0; l < 4; ++l)
+    PixelState* lane[4] = { px + k, px + k + 1, px + k + 2, px + k + 3 };
+    for (int l = m; l < 4; ++l)
     {
-      lane[l] = px + k + (l < m ? l : 0); // lanes past the span repeat its first pixel
+      lane[l] = px + k; // lanes past the span repeat its first pixel (never stored)
     }
     const int inSpan = (1 << m) - 1;
     const __m128i codes =
@@ -318,7 +399,7 @@ TETSPAN_AVX2 int MeltSpanMidPoint(PixelState* px, int n, int firstColumn, double
     Transpose4(r, g, b, t);
     __m256d z = _mm256_load_pd(&lane[0]->Z), s = _mm256_load_pd(&lane[1]->Z);
     __m256d lengthPerDepth = _mm256_load_pd(&lane[2]->Z), rest = _mm256_load_pd(&lane[3]->Z);
-    Transpose4(z, s, lengthPerDepth, rest);
+    Transpose4(z, s, lengthPerDepth, rest); // rest: Code and Frag
     // FaceInterpolator's plane at the pixel centres, then ClampExit and IntegrateAs's length.
     const double column = firstColumn + k;
     const __m256d dx =
@@ -333,7 +414,7 @@ TETSPAN_AVX2 int MeltSpanMidPoint(PixelState* px, int n, int firstColumn, double
     if (integrate)
     {
       __m256d cr, cg, cb, tau;
-      EvaluateMidPoints(tf, _mm256_set1_pd(0.5) * (s + s1), integrate, cr, cg, cb, tau);
+      EvaluateMidPoints(tf, table, _mm256_set1_pd(0.5) * (s + s1), integrate, cr, cg, cb, tau);
       const int composite = integrate & LanesWhere(tau, _mm256_setzero_pd(), _CMP_GT_OQ);
       if (composite)
       {
@@ -348,32 +429,33 @@ TETSPAN_AVX2 int MeltSpanMidPoint(PixelState* px, int n, int firstColumn, double
     const int terminated = active &
       LanesWhere(_mm256_set1_pd(1.0) - t, _mm256_set1_pd(terminationAlpha), _CMP_GE_OQ);
     counts.Terminated += __builtin_popcount(terminated);
+    // The pixels that go on take the exit and the neighbour's code; the others keep theirs.
+    const int goOn = next >= 0 ? active & ~terminated : 0;
+    const __m256d goOnMask = LaneMask(goOn);
+    const __m256d zOut = _mm256_blendv_pd(z, z1, goOnMask);
+    const __m256d sOut = _mm256_blendv_pd(s, s1, goOnMask);
+    __m256d restOut = _mm256_blendv_pd(rest,
+      _mm256_castsi256_pd(_mm256_blend_epi32(_mm256_castpd_si256(rest), nextCodes, 0x55)),
+      goOnMask);
+    __m256d zRow = zOut, sRow = sOut, lRow = lengthPerDepth;
     Transpose4(r, g, b, t);
-    const __m256d acc[4] = { r, g, b, t };
-    alignas(32) double z1s[4], s1s[4];
-    _mm256_store_pd(z1s, z1);
-    _mm256_store_pd(s1s, s1);
+    Transpose4(zRow, sRow, lRow, restOut);
+    const __m256d accRows[4] = { r, g, b, t }, posRows[4] = { zRow, sRow, lRow, restOut };
     for (int l = 0; l < m; ++l)
     {
-      if (!(active & (1 << l)))
+      _mm256_store_pd(&lane[l]->Acc.R, accRows[l]);
+      _mm256_store_pd(&lane[l]->Z, posRows[l]);
+    }
+    if (const int stopped = active & ~goOn)
+    {
+      alignas(32) double z1s[4];
+      _mm256_store_pd(z1s, z1);
+      for (int l = 0; l < m; ++l)
       {
-        continue;
-      }
-      PixelState& P = *lane[l];
-      _mm256_store_pd(&P.Acc.R, acc[l]);
-      if (terminated & (1 << l))
-      {
-        ends[numEnds++] = { k + l, true, 0.0 };
-      }
-      else if (next >= 0)
-      {
-        P.Code = next;
-        P.Z = z1s[l];
-        P.S = s1s[l];
-      }
-      else
-      {
-        ends[numEnds++] = { k + l, false, z1s[l] };
+        if (stopped & (1 << l))
+        {
+          ends[numEnds++] = { k + l, (terminated & (1 << l)) != 0, z1s[l] };
+        }
       }
     }
   }
@@ -554,6 +636,10 @@ public:
 #if TETSPAN_MC_AVX2
     this->SpanKernel = GetMeltingCellsSettings().Vectorized &&
       UsualFrame<SamplingMode::MidPoint>::Fits(ctx) && !ctx.MaxDepth && CpuHasAvx2();
+    if (this->SpanKernel)
+    {
+      this->Table = MakeLaneTable(ctx.Integrator.GetTransferFunction());
+    }
 #endif
   }
 
@@ -781,6 +867,7 @@ private:
   size_t ForcePos = 0;
   ProcessFunction ProcessFn = &TileMelter::Process<AnyFrame>;
   bool SpanKernel = false; // MeltSpan applies (MidPoint usual frame, no opaque geometry, AVX2)
+  LaneTable Table;         // its transfer function, when small
 };
 
 template <typename Frames>
@@ -999,8 +1086,8 @@ void TileMelter::MeltSpan(int j, int first, int last, int32_t cell, int32_t next
   }
   SpanCounts counts;
   const int numEnds = MeltSpanMidPoint(&this->Pixel(first, j), last - first + 1, first, j + 0.5,
-    cell, next, plane, this->Ctx.Integrator.GetTransferFunction(), this->Ctx.TerminationAlpha,
-    ends.data(), counts);
+    cell, next, plane, this->Ctx.Integrator.GetTransferFunction(), this->Table,
+    this->Ctx.TerminationAlpha, ends.data(), counts);
   this->Cnt.Intersections += counts.Intersections;
   this->Cnt.Samples += counts.Samples;
   this->Cnt.Terminated += counts.Terminated;

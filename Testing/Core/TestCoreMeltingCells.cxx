@@ -13,7 +13,8 @@
 // - 1, 2 and 3 threads, forced tilings and a LIFO queue: identical images;
 // - the four-pixel (AVX2) steps of MidPoint frames against the per-pixel ones: bit-identical
 //   images and counters, with and without early termination, optical depths past the series
-//   (the library's exp), scalars outside the transfer function's nodes, 1 and 2 threads;
+//   (the library's exp), scalars outside the transfer function's nodes, transfer functions of
+//   three nodes (four-lane tables) and of eight with a jump (searched per lane), 1 and 2 threads;
 // - caching: a transfer-function change reuses the whole visibility preprocessing, an image-size
 //   change rebuilds only the image-dependent part, a view change rebuilds both;
 // - the memory variant of thesis 3.6.2 (MeltingCellsSortedExternalCells): every comparison above
@@ -596,9 +597,17 @@ int main()
     narrow.AddNode(0.2, 1.0, 0.3, 0.0, 40.0);
     narrow.AddNode(0.7, 0.2, 1.0, 0.4, 0.0);
     narrow.Finalize();
+    // More nodes than the four-lane tables hold (each lane's piece searched), and a jump.
+    TransferFunction many;
+    for (int q = 0; q < 7; ++q)
+    {
+      many.AddNode(-1.2 + 0.35 * q, 0.1 * q, 1.0 - 0.1 * q, 0.5, q == 3 ? 30.0 : 0.4 * q);
+    }
+    many.AddNode(-1.2 + 0.35 * 3, 0.0, 0.0, 1.0, 0.0);
+    many.Finalize();
     int cases = 0;
     int64_t terminated = 0;
-    for (const TransferFunction& tf : { ThreeNodeTF(), ThreeNodeTF(25.0), narrow })
+    for (const TransferFunction& tf : { ThreeNodeTF(), ThreeNodeTF(25.0), narrow, many })
     {
       for (double ert : { 0.99, 2.0 })
       {
