@@ -161,10 +161,15 @@ TETSPAN_AVX2 inline __m256d Splat(double v)
   return _mm256_set1_pd(v);
 }
 
+/// All ones in the lanes set in `lanes` (a blend mask), from a table: built from the bits each
+/// time, it cost a tenth of the kernel.
 TETSPAN_AVX2 inline __m256d LaneMask(int lanes)
 {
-  return _mm256_castsi256_pd(_mm256_set_epi64x(-int64_t((lanes >> 3) & 1),
-    -int64_t((lanes >> 2) & 1), -int64_t((lanes >> 1) & 1), -int64_t(lanes & 1)));
+  alignas(32) static const int64_t masks[16][4] = { { 0, 0, 0, 0 }, { -1, 0, 0, 0 },
+    { 0, -1, 0, 0 }, { -1, -1, 0, 0 }, { 0, 0, -1, 0 }, { -1, 0, -1, 0 }, { 0, -1, -1, 0 },
+    { -1, -1, -1, 0 }, { 0, 0, 0, -1 }, { -1, 0, 0, -1 }, { 0, -1, 0, -1 }, { -1, -1, 0, -1 },
+    { 0, 0, -1, -1 }, { -1, 0, -1, -1 }, { 0, -1, -1, -1 }, { -1, -1, -1, -1 } };
+  return _mm256_load_pd(reinterpret_cast<const double*>(masks[lanes & 15]));
 }
 
 /// OneMinusExpNeg of the lanes set in `lanes`, bit for bit: the same series, operation by
@@ -372,6 +377,8 @@ TETSPAN_AVX2 int MeltSpanMidPoint(PixelState* px, int n, int firstColumn, double
   const __m256d zyDy = _mm256_set1_pd(plane.ZY * dy), syDy = _mm256_set1_pd(plane.SY * dy);
   const __m256i nextCodes = _mm256_set1_epi32(next);
   int numEnds = 0;
+  // Counted in registers: the vector stores below may alias anything.
+  int64_t intersections = 0, samples = 0, terminatedRays = 0, skippedOpaque = 0;
   for (int k = 0; k < n; k += 4)
   {
     const int m = std::min(4, n - k);
@@ -387,13 +394,13 @@ TETSPAN_AVX2 int MeltSpanMidPoint(PixelState* px, int n, int firstColumn, double
     const int active = inSpan &
       _mm_movemask_ps(_mm_castsi128_ps(
         _mm_cmpeq_epi32(_mm_srai_epi32(codes, 2), _mm_set1_epi32(cell))));
-    counts.SkippedOpaque += __builtin_popcount(inSpan &
+    skippedOpaque += __builtin_popcount(inSpan &
       _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(codes, _mm_set1_epi32(PixelOpaque)))));
     if (active == 0)
     {
       continue;
     }
-    counts.Intersections += __builtin_popcount(active);
+    intersections += __builtin_popcount(active);
     __m256d r = _mm256_load_pd(&lane[0]->Acc.R), g = _mm256_load_pd(&lane[1]->Acc.R);
     __m256d b = _mm256_load_pd(&lane[2]->Acc.R), t = _mm256_load_pd(&lane[3]->Acc.R);
     Transpose4(r, g, b, t);
@@ -410,7 +417,7 @@ TETSPAN_AVX2 int MeltSpanMidPoint(PixelState* px, int n, int firstColumn, double
     const __m256d length = z1 * lengthPerDepth - z * lengthPerDepth;
     const int integrate = active & LanesWhere(s, s1, _CMP_ORD_Q) &
       LanesWhere(length, _mm256_setzero_pd(), _CMP_GT_OQ);
-    counts.Samples += __builtin_popcount(integrate);
+    samples += __builtin_popcount(integrate);
     if (integrate)
     {
       __m256d cr, cg, cb, tau;
@@ -428,7 +435,7 @@ TETSPAN_AVX2 int MeltSpanMidPoint(PixelState* px, int n, int firstColumn, double
     }
     const int terminated = active &
       LanesWhere(_mm256_set1_pd(1.0) - t, _mm256_set1_pd(terminationAlpha), _CMP_GE_OQ);
-    counts.Terminated += __builtin_popcount(terminated);
+    terminatedRays += __builtin_popcount(terminated);
     // The pixels that go on take the exit and the neighbour's code; the others keep theirs.
     const int goOn = next >= 0 ? active & ~terminated : 0;
     const __m256d goOnMask = LaneMask(goOn);
@@ -459,6 +466,10 @@ TETSPAN_AVX2 int MeltSpanMidPoint(PixelState* px, int n, int firstColumn, double
       }
     }
   }
+  counts.Intersections += intersections;
+  counts.Samples += samples;
+  counts.Terminated += terminatedRays;
+  counts.SkippedOpaque += skippedOpaque;
   return numEnds;
 }
 #endif
