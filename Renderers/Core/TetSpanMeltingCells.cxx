@@ -118,16 +118,22 @@ static_assert(offsetof(PixelState, Acc) == 0 && offsetof(PixelState, Z) == 32 &&
     offsetof(PixelState, S) == 40 && offsetof(PixelState, LengthPerDepth) == 48,
   "the span kernel loads Acc and (Z, S, LengthPerDepth) as 4 doubles each");
 
-/// A pixel of a melted span whose ray did not go on into the neighbour: it terminated, or it left
+/// One row of a back face's pixels: columns First..Last of row Row.
+struct RowSpan
+{
+  int Row, First, Last;
+};
+
+/// A pixel of a melted face whose ray did not go on into the neighbour: it terminated, or it left
 /// the mesh at depth Z1 (then the melter advances it to its next segment).
 struct SpanEnd
 {
-  int Offset;
+  int Column, Row;
   bool Terminated;
   double Z1;
 };
 
-/// What a melted span adds to the WalkCounters.
+/// What a melted face adds to the WalkCounters.
 struct SpanCounts
 {
   int64_t Intersections = 0, Samples = 0, Terminated = 0, SkippedOpaque = 0;
@@ -359,26 +365,32 @@ TETSPAN_AVX2 inline void EvaluateMidPoints(const TransferFunction& tf, const Lan
 }
 
 /**
- * TileMelter::Step for the n pixels of one row of a back face of `cell`, four at a time, where
- * Step<UsualFrame<MidPoint>> applies without opaque geometry and the exits come from the face's
- * plane: bit-identical to stepping them one by one (each operation is the scalar one, in the same
- * order). Pixels not in the cell keep their state. A pixel whose ray goes on takes code `next`;
- * the others are listed in ends (in column order), for the melter to terminate or advance.
- * Returns their number.
+ * TileMelter::Step for the pixels of the rows `spans` of a back face of `cell` (a tile's pixel
+ * states from row y0, `width` per row), four at a time, where Step<UsualFrame<MidPoint>> applies
+ * without opaque geometry and the exits come from the face's plane: bit-identical to stepping
+ * them one by one (each operation is the scalar one, in the same order). Pixels not in the cell
+ * keep their state. A pixel whose ray goes on takes code `next`; the others are listed in ends (in
+ * scan order), for the melter to terminate or advance. Returns their number.
  */
-TETSPAN_AVX2 int MeltSpanMidPoint(PixelState* px, int n, int firstColumn, double y, int32_t cell,
-  int32_t next, const FaceInterpolator::AffineTerms& plane, const TransferFunction& tf,
-  const LaneTable& table, double terminationAlpha, SpanEnd* ends, SpanCounts& counts)
+TETSPAN_AVX2 int MeltFaceMidPoint(PixelState* tilePixels, int width, int y0,
+  const RowSpan* spans, int numSpans, int32_t cell, int32_t next,
+  const FaceInterpolator::AffineTerms& plane, const TransferFunction& tf, const LaneTable& table,
+  double terminationAlpha, SpanEnd* ends, SpanCounts& counts)
 {
   const __m256d planeX = _mm256_set1_pd(plane.AX);
-  const double dy = y - plane.AY;
   const __m256d z0 = _mm256_set1_pd(plane.Z0), zx = _mm256_set1_pd(plane.ZX);
   const __m256d s0 = _mm256_set1_pd(plane.S0), sx = _mm256_set1_pd(plane.SX);
-  const __m256d zyDy = _mm256_set1_pd(plane.ZY * dy), syDy = _mm256_set1_pd(plane.SY * dy);
   const __m256i nextCodes = _mm256_set1_epi32(next);
   int numEnds = 0;
   // Counted in registers: the vector stores below may alias anything.
   int64_t intersections = 0, samples = 0, terminatedRays = 0, skippedOpaque = 0;
+  for (int q = 0; q < numSpans; ++q)
+  {
+  const RowSpan& span = spans[q];
+  PixelState* px = tilePixels + static_cast<size_t>(span.Row - y0) * width + span.First;
+  const int n = span.Last - span.First + 1, firstColumn = span.First;
+  const double dy = (span.Row + 0.5) - plane.AY;
+  const __m256d zyDy = _mm256_set1_pd(plane.ZY * dy), syDy = _mm256_set1_pd(plane.SY * dy);
   for (int k = 0; k < n; k += 4)
   {
     const int m = std::min(4, n - k);
@@ -461,10 +473,12 @@ TETSPAN_AVX2 int MeltSpanMidPoint(PixelState* px, int n, int firstColumn, double
       {
         if (stopped & (1 << l))
         {
-          ends[numEnds++] = { k + l, (terminated & (1 << l)) != 0, z1s[l] };
+          ends[numEnds++] = { firstColumn + k + l, span.Row, (terminated & (1 << l)) != 0,
+            z1s[l] };
         }
       }
     }
+  }
   }
   counts.Intersections += intersections;
   counts.Samples += samples;
@@ -588,7 +602,8 @@ struct ThreadScratch
   std::vector<int32_t> CycleCells;
   std::vector<int32_t> Sec; // 3.6.2: the tile's SortedExternalCells still waiting
   std::vector<int32_t> OpenPixels; // per 8x8 block of the tile: pixels whose ray goes on
-  std::vector<SpanEnd> SpanEnds;   // MeltSpan's
+  std::vector<RowSpan> Spans;      // MeltFace's
+  std::vector<SpanEnd> SpanEnds;
   // Strongly connected components.
   std::vector<int32_t> NodeCell, EdgeSrc, EdgeDst, AdjStart, Adj, Index, Low, Comp, Stack,
     CallNode, CallEdge, ForceOrder;
@@ -846,10 +861,9 @@ private:
       }
     });
   }
-  /// Steps the pixels first..last of row j in cell through its back face of plane `plane`
-  /// (MeltSpanMidPoint), then terminates or advances those whose ray does not go on into next.
-  void MeltSpan(int j, int first, int last, int32_t cell, int32_t next,
-    const FaceInterpolator::AffineTerms& plane);
+  /// Steps the pixels in cell through its back face f of plane `plane` (MeltFaceMidPoint), then
+  /// terminates or advances those whose ray does not go on into the neighbour.
+  void MeltFace(int32_t cell, int f, const FaceInterpolator::AffineTerms& plane);
 
   const BandContext& Ctx;
   const CellRecord* Cells;
@@ -877,7 +891,7 @@ private:
   bool ComponentsDone = false;
   size_t ForcePos = 0;
   ProcessFunction ProcessFn = &TileMelter::Process<AnyFrame>;
-  bool SpanKernel = false; // MeltSpan applies (MidPoint usual frame, no opaque geometry, AVX2)
+  bool SpanKernel = false; // MeltFace applies (MidPoint usual frame, no opaque geometry, AVX2)
   LaneTable Table;         // its transfer function, when small
 };
 
@@ -1047,10 +1061,7 @@ void TileMelter::Process(int32_t cell, int32_t e)
       FaceInterpolator::AffineTerms plane;
       if (this->SpanKernel && !degenerate && exitOnFace.GetPlane(plane))
       {
-        const int32_t next = rec.Next[f];
-        this->ForEachBackFaceSpan(cell, f, [&](int j, int first, int last) TETSPAN_LAMBDA_INLINE {
-          this->MeltSpan(j, first, last, cell, next, plane);
-        });
+        this->MeltFace(cell, f, plane);
         continue;
       }
     }
@@ -1086,26 +1097,33 @@ void TileMelter::Process(int32_t cell, int32_t e)
   }
 }
 
-void TileMelter::MeltSpan(int j, int first, int last, int32_t cell, int32_t next,
-  const FaceInterpolator::AffineTerms& plane)
+void TileMelter::MeltFace(int32_t cell, int f, const FaceInterpolator::AffineTerms& plane)
 {
 #if TETSPAN_MC_AVX2
-  std::vector<SpanEnd>& ends = this->TS.SpanEnds;
-  if (ends.size() < static_cast<size_t>(this->W))
+  std::vector<RowSpan>& spans = this->TS.Spans;
+  spans.resize(std::max<size_t>(spans.size(), static_cast<size_t>(this->Y1 - this->Y0)));
+  int numSpans = 0, pixels = 0;
+  this->ForEachBackFaceSpan(cell, f, [&](int j, int first, int last) TETSPAN_LAMBDA_INLINE {
+    spans[numSpans++] = { j, first, last };
+    pixels += last - first + 1;
+  });
+  if (numSpans == 0)
   {
-    ends.resize(this->W);
+    return;
   }
+  std::vector<SpanEnd>& ends = this->TS.SpanEnds;
+  ends.resize(std::max<size_t>(ends.size(), static_cast<size_t>(pixels)));
   SpanCounts counts;
-  const int numEnds = MeltSpanMidPoint(&this->Pixel(first, j), last - first + 1, first, j + 0.5,
-    cell, next, plane, this->Ctx.Integrator.GetTransferFunction(), this->Table,
-    this->Ctx.TerminationAlpha, ends.data(), counts);
+  const int numEnds = MeltFaceMidPoint(this->TS.Pixels.data(), this->W, this->Y0, spans.data(),
+    numSpans, cell, this->Cells[cell].Next[f], plane, this->Ctx.Integrator.GetTransferFunction(),
+    this->Table, this->Ctx.TerminationAlpha, ends.data(), counts);
   this->Cnt.Intersections += counts.Intersections;
   this->Cnt.Samples += counts.Samples;
   this->Cnt.Terminated += counts.Terminated;
   this->Cnt.SkippedOpaqueSamples += counts.SkippedOpaque;
   for (int k = 0; k < numEnds; ++k)
   {
-    const int i = first + ends[k].Offset;
+    const int i = ends[k].Column, j = ends[k].Row;
     PixelState& P = this->Pixel(i, j);
     if (ends[k].Terminated)
     {
@@ -1119,7 +1137,7 @@ void TileMelter::MeltSpan(int j, int first, int last, int32_t cell, int32_t next
     }
   }
 #else
-  (void)j, (void)first, (void)last, (void)cell, (void)next, (void)plane;
+  (void)cell, (void)f, (void)plane;
 #endif
 }
 
