@@ -118,10 +118,22 @@ static_assert(offsetof(PixelState, Acc) == 0 && offsetof(PixelState, Z) == 32 &&
     offsetof(PixelState, S) == 40 && offsetof(PixelState, LengthPerDepth) == 48,
   "the span kernel loads Acc and (Z, S, LengthPerDepth) as 4 doubles each");
 
-/// One row of a back face's pixels: columns First..Last of row Row.
-struct RowSpan
+/// The pixels of a back face in scan order (columns, rows, and their states' offsets in the tile),
+/// with room for a group of four past the end.
+struct FacePixels
 {
-  int Row, First, Last;
+  std::vector<int32_t> Column, Row, Offset;
+  int Count = 0;
+  void Reserve(size_t n)
+  {
+    if (this->Column.size() < n + 4)
+    {
+      const size_t size = std::max(2 * this->Column.size(), n + 4);
+      this->Column.resize(size, 0);
+      this->Row.resize(size, 0);
+      this->Offset.resize(size, 0);
+    }
+  }
 };
 
 /// A pixel of a melted face whose ray did not go on into the neighbour: it terminated, or it left
@@ -365,39 +377,37 @@ TETSPAN_AVX2 inline void EvaluateMidPoints(const TransferFunction& tf, const Lan
 }
 
 /**
- * TileMelter::Step for the pixels of the rows `spans` of a back face of `cell` (a tile's pixel
- * states from row y0, `width` per row), four at a time, where Step<UsualFrame<MidPoint>> applies
- * without opaque geometry and the exits come from the face's plane: bit-identical to stepping
- * them one by one (each operation is the scalar one, in the same order). Pixels not in the cell
- * keep their state. A pixel whose ray goes on takes code `next`; the others are listed in ends (in
- * scan order), for the melter to terminate or advance. Returns their number.
+ * TileMelter::Step for the pixels `face` of a back face of `cell` (tilePixels: the tile's pixel
+ * states), four at a time whatever their rows, where Step<UsualFrame<MidPoint>> applies without
+ * opaque geometry and the exits come from the face's plane: bit-identical to stepping them one by
+ * one (each operation is the scalar one, in the same order). Pixels not in the cell keep their
+ * state. A pixel whose ray goes on takes code `next`; the others are listed in ends (in scan
+ * order), for the melter to terminate or advance. Returns their number.
  */
-TETSPAN_AVX2 int MeltFaceMidPoint(PixelState* tilePixels, int width, int y0,
-  const RowSpan* spans, int numSpans, int32_t cell, int32_t next,
-  const FaceInterpolator::AffineTerms& plane, const TransferFunction& tf, const LaneTable& table,
-  double terminationAlpha, SpanEnd* ends, SpanCounts& counts)
+TETSPAN_AVX2 int MeltFaceMidPoint(PixelState* tilePixels, const FacePixels& face, int32_t cell,
+  int32_t next, const FaceInterpolator::AffineTerms& plane, const TransferFunction& tf,
+  const LaneTable& table, double terminationAlpha, SpanEnd* ends, SpanCounts& counts)
 {
-  const __m256d planeX = _mm256_set1_pd(plane.AX);
+  const __m256d planeX = _mm256_set1_pd(plane.AX), planeY = _mm256_set1_pd(plane.AY);
   const __m256d z0 = _mm256_set1_pd(plane.Z0), zx = _mm256_set1_pd(plane.ZX);
-  const __m256d s0 = _mm256_set1_pd(plane.S0), sx = _mm256_set1_pd(plane.SX);
+  const __m256d zy = _mm256_set1_pd(plane.ZY), s0 = _mm256_set1_pd(plane.S0);
+  const __m256d sx = _mm256_set1_pd(plane.SX), sy = _mm256_set1_pd(plane.SY);
   const __m256i nextCodes = _mm256_set1_epi32(next);
+  const int32_t* columns = face.Column.data();
+  const int32_t* rows = face.Row.data();
+  const int32_t* offsets = face.Offset.data();
+  const int n = face.Count;
   int numEnds = 0;
   // Counted in registers: the vector stores below may alias anything.
   int64_t intersections = 0, samples = 0, terminatedRays = 0, skippedOpaque = 0;
-  for (int q = 0; q < numSpans; ++q)
-  {
-  const RowSpan& span = spans[q];
-  PixelState* px = tilePixels + static_cast<size_t>(span.Row - y0) * width + span.First;
-  const int n = span.Last - span.First + 1, firstColumn = span.First;
-  const double dy = (span.Row + 0.5) - plane.AY;
-  const __m256d zyDy = _mm256_set1_pd(plane.ZY * dy), syDy = _mm256_set1_pd(plane.SY * dy);
   for (int k = 0; k < n; k += 4)
   {
     const int m = std::min(4, n - k);
-    PixelState* lane[4] = { px + k, px + k + 1, px + k + 2, px + k + 3 };
-    for (int l = m; l < 4; ++l)
+    PixelState* lane[4];
+    for (int l = 0; l < 4; ++l)
     {
-      lane[l] = px + k; // lanes past the span repeat its first pixel (never stored)
+      // Lanes past the end repeat the group's first pixel (never stored).
+      lane[l] = tilePixels + offsets[l < m ? k + l : k];
     }
     const int inSpan = (1 << m) - 1;
     const __m128i codes =
@@ -420,11 +430,15 @@ TETSPAN_AVX2 int MeltFaceMidPoint(PixelState* tilePixels, int width, int y0,
     __m256d lengthPerDepth = _mm256_load_pd(&lane[2]->Z), rest = _mm256_load_pd(&lane[3]->Z);
     Transpose4(z, s, lengthPerDepth, rest); // rest: Code and Frag
     // FaceInterpolator's plane at the pixel centres, then ClampExit and IntegrateAs's length.
-    const double column = firstColumn + k;
-    const __m256d dx =
-      (_mm256_set_pd(column + 3, column + 2, column + 1, column) + 0.5) - planeX;
-    const __m256d zExit = z0 + (zx * dx + zyDy);
-    const __m256d s1 = s0 + (sx * dx + syDy);
+    const __m256d dx = (_mm256_cvtepi32_pd(_mm_loadu_si128(
+                          reinterpret_cast<const __m128i*>(columns + k))) +
+                         0.5) -
+      planeX;
+    const __m256d dy =
+      (_mm256_cvtepi32_pd(_mm_loadu_si128(reinterpret_cast<const __m128i*>(rows + k))) + 0.5) -
+      planeY;
+    const __m256d zExit = z0 + (zx * dx + zy * dy);
+    const __m256d s1 = s0 + (sx * dx + sy * dy);
     const __m256d z1 = _mm256_blendv_pd(zExit, z, _mm256_cmp_pd(zExit, z, _CMP_LT_OQ));
     const __m256d length = z1 * lengthPerDepth - z * lengthPerDepth;
     const int integrate = active & LanesWhere(s, s1, _CMP_ORD_Q) &
@@ -473,12 +487,11 @@ TETSPAN_AVX2 int MeltFaceMidPoint(PixelState* tilePixels, int width, int y0,
       {
         if (stopped & (1 << l))
         {
-          ends[numEnds++] = { firstColumn + k + l, span.Row, (terminated & (1 << l)) != 0,
+          ends[numEnds++] = { columns[k + l], rows[k + l], (terminated & (1 << l)) != 0,
             z1s[l] };
         }
       }
     }
-  }
   }
   counts.Intersections += intersections;
   counts.Samples += samples;
@@ -602,7 +615,7 @@ struct ThreadScratch
   std::vector<int32_t> CycleCells;
   std::vector<int32_t> Sec; // 3.6.2: the tile's SortedExternalCells still waiting
   std::vector<int32_t> OpenPixels; // per 8x8 block of the tile: pixels whose ray goes on
-  std::vector<RowSpan> Spans;      // MeltFace's
+  FacePixels Face; // MeltFace's
   std::vector<SpanEnd> SpanEnds;
   // Strongly connected components.
   std::vector<int32_t> NodeCell, EdgeSrc, EdgeDst, AdjStart, Adj, Index, Low, Comp, Stack,
@@ -1100,23 +1113,29 @@ void TileMelter::Process(int32_t cell, int32_t e)
 void TileMelter::MeltFace(int32_t cell, int f, const FaceInterpolator::AffineTerms& plane)
 {
 #if TETSPAN_MC_AVX2
-  std::vector<RowSpan>& spans = this->TS.Spans;
-  spans.resize(std::max<size_t>(spans.size(), static_cast<size_t>(this->Y1 - this->Y0)));
-  int numSpans = 0, pixels = 0;
+  FacePixels& face = this->TS.Face;
+  face.Count = 0;
   this->ForEachBackFaceSpan(cell, f, [&](int j, int first, int last) TETSPAN_LAMBDA_INLINE {
-    spans[numSpans++] = { j, first, last };
-    pixels += last - first + 1;
+    face.Reserve(static_cast<size_t>(face.Count) + (last - first + 1));
+    const int32_t rowOffset = (j - this->Y0) * this->W;
+    for (int i = first; i <= last; ++i)
+    {
+      face.Column[face.Count] = i;
+      face.Row[face.Count] = j;
+      face.Offset[face.Count] = rowOffset + i;
+      ++face.Count;
+    }
   });
-  if (numSpans == 0)
+  if (face.Count == 0)
   {
     return;
   }
   std::vector<SpanEnd>& ends = this->TS.SpanEnds;
-  ends.resize(std::max<size_t>(ends.size(), static_cast<size_t>(pixels)));
+  ends.resize(std::max<size_t>(ends.size(), static_cast<size_t>(face.Count)));
   SpanCounts counts;
-  const int numEnds = MeltFaceMidPoint(this->TS.Pixels.data(), this->W, this->Y0, spans.data(),
-    numSpans, cell, this->Cells[cell].Next[f], plane, this->Ctx.Integrator.GetTransferFunction(),
-    this->Table, this->Ctx.TerminationAlpha, ends.data(), counts);
+  const int numEnds = MeltFaceMidPoint(this->TS.Pixels.data(), face, cell,
+    this->Cells[cell].Next[f], plane, this->Ctx.Integrator.GetTransferFunction(), this->Table,
+    this->Ctx.TerminationAlpha, ends.data(), counts);
   this->Cnt.Intersections += counts.Intersections;
   this->Cnt.Samples += counts.Samples;
   this->Cnt.Terminated += counts.Terminated;
