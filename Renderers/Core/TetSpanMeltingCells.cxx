@@ -642,6 +642,12 @@ struct MeltingCellsCache
 
 constexpr uint8_t Waiting = 0, Queued = 1, Processed = 2;
 
+/// A tile whose rays still going on are fewer than its cells left over this stops melting and
+/// walks them (Koyamada's walk, the same integration): once early termination has ended most
+/// rays, the cells behind them still cost their queue and dependency work, while a walk costs
+/// only the cells its rays meet.
+constexpr int64_t StragglerCells = 32;
+
 // ---- One tile: its own pixels, in-degrees and CellQueue ----
 class TileMelter
 {
@@ -672,6 +678,7 @@ public:
     this->Y0 = tile * image.TileRows;
     this->Y1 = std::min(image.Height, this->Y0 + image.TileRows);
     this->ProcessFn = ProcessFor(ctx);
+    this->WalkFn = WalkFor(ctx);
 #if TETSPAN_MC_AVX2
     this->SpanKernel = GetMeltingCellsSettings().Vectorized &&
       UsualFrame<SamplingMode::MidPoint>::Fits(ctx) && !ctx.MaxDepth && CpuHasAvx2();
@@ -815,8 +822,16 @@ private:
   template <typename Frames>
   TETSPAN_STEP_INLINE void Step(
     PixelState& P, int i, int j, int32_t cell, int face, double zExit, double sExit);
-  /// Koyamada's walk from the pixel's state until it is in cell target (or done).
-  void Walk(PixelState& P, int i, int j, int32_t target);
+  /// Koyamada's walk from the pixel's state until it is in cell target (or done); Int and
+  /// Frames as in Koyamada's own walk (WalkFor picks them for the frame).
+  template <typename Int, typename Frames>
+  void WalkAs(PixelState& P, int i, int j, int32_t target);
+  using WalkFunction = void (TileMelter::*)(PixelState&, int, int, int32_t);
+  void Walk(PixelState& P, int i, int j, int32_t target)
+  {
+    (this->*(this->WalkFn))(P, i, j, target);
+  }
+  static WalkFunction WalkFor(const BandContext& ctx);
   /// Melts one cell; Frames as for IntegrateToExit (ProcessCell is the one that fits the frame).
   template <typename Frames>
   void Process(int32_t cell, int32_t e);
@@ -904,6 +919,7 @@ private:
   bool ComponentsDone = false;
   size_t ForcePos = 0;
   ProcessFunction ProcessFn = &TileMelter::Process<AnyFrame>;
+  WalkFunction WalkFn = &TileMelter::WalkAs<WideInt, AnyFrame>;
   bool SpanKernel = false; // MeltFace applies (MidPoint usual frame, no opaque geometry, AVX2)
   LaneTable Table;         // its transfer function, when small
 };
@@ -947,7 +963,8 @@ TETSPAN_STEP_INLINE void TileMelter::Step(
   P.S = s1;
 }
 
-void TileMelter::Walk(PixelState& P, int i, int j, int32_t target)
+template <typename Int, typename Frames>
+void TileMelter::WalkAs(PixelState& P, int i, int j, int32_t target)
 {
   const PixelCentre centre(i, j);
   int64_t steps = 0;
@@ -965,7 +982,7 @@ void TileMelter::Walk(PixelState& P, int i, int j, int32_t target)
     const int32_t cell = P.Code >> 2;
     const int fin = P.Code & 3;
     double zExit, sExit;
-    const int exitFace = KoyamadaExit<WideInt>(
+    const int exitFace = KoyamadaExit<Int, Frames>(
       this->Ctx, centre, this->Cells[cell], fin, P.Z, P.S, zExit, sExit, this->Cnt.EdgeTests);
     if (exitFace < 0)
     {
@@ -974,7 +991,7 @@ void TileMelter::Walk(PixelState& P, int i, int j, int32_t target)
       this->Advance(P, i, j, P.Z);
       continue;
     }
-    this->Step<AnyFrame>(P, i, j, cell, exitFace, zExit, sExit);
+    this->Step<Frames>(P, i, j, cell, exitFace, zExit, sExit);
   }
   this->Cnt.KoyamadaCells += steps;
   gWalkSteps.fetch_add(steps, std::memory_order_relaxed);
@@ -1025,6 +1042,22 @@ TETSPAN_STEP_INLINE void TileMelter::PrefetchQueued()
       }
     }
   }
+}
+
+TileMelter::WalkFunction TileMelter::WalkFor(const BandContext& ctx)
+{
+  const bool narrow = ctx.F.Narrow;
+  if (UsualFrame<SamplingMode::MidPoint>::Fits(ctx))
+  {
+    return narrow ? &TileMelter::WalkAs<int64_t, UsualFrame<SamplingMode::MidPoint>>
+                  : &TileMelter::WalkAs<WideInt, UsualFrame<SamplingMode::MidPoint>>;
+  }
+  if (UsualFrame<SamplingMode::Exact>::Fits(ctx))
+  {
+    return narrow ? &TileMelter::WalkAs<int64_t, UsualFrame<SamplingMode::Exact>>
+                  : &TileMelter::WalkAs<WideInt, UsualFrame<SamplingMode::Exact>>;
+  }
+  return narrow ? &TileMelter::WalkAs<int64_t, AnyFrame> : &TileMelter::WalkAs<WideInt, AnyFrame>;
 }
 
 TileMelter::ProcessFunction TileMelter::ProcessFor(const BandContext& ctx)
@@ -1643,7 +1676,7 @@ bool TileMelter::Run()
     this->SecPass(blocked);
   }
 
-  bool aborted = false;
+  bool aborted = false, stragglers = false;
   int64_t sinceCheck = 0;
   for (;;)
   {
@@ -1660,6 +1693,11 @@ bool TileMelter::Run()
         this->PrefetchQueued();
       }
       this->ProcessCell(cell, this->Entry(cell));
+      if (!this->Sec && this->OpenTotal * StragglerCells < this->TileCount - this->ProcessedCells)
+      {
+        stragglers = true;
+        break;
+      }
       if (++sinceCheck >= 8192)
       {
         sinceCheck = 0;
@@ -1682,10 +1720,11 @@ bool TileMelter::Run()
     {
       break;
     }
-    if (!this->Sec && this->OpenTotal == 0)
+    if (!this->Sec && (this->OpenTotal == 0 || stragglers))
     {
-      // Every ray of the tile has ended (early ray termination, mostly): the cells left, queued
-      // or waiting, have nothing to add.
+      // Every ray of the tile has ended (early ray termination, mostly), or so few go on that
+      // walking them costs less than melting the cells left: these are skipped, queued or
+      // waiting, and the walk below finishes the rays.
       this->Cnt.SkippedOpaqueCells += this->TileCount - this->ProcessedCells;
       break;
     }
