@@ -57,7 +57,7 @@ namespace tetspan
 namespace
 {
 std::atomic<int64_t> gFrames(0), gViewBuilds(0), gImageBuilds(0), gStalls(0), gForced(0),
-  gWalkedPixels(0), gWalkSteps(0);
+  gWalkedPixels(0), gWalkSteps(0), gStragglerTiles(0);
 
 using Clock = std::chrono::steady_clock;
 double Seconds(Clock::time_point a, Clock::time_point b)
@@ -1726,6 +1726,10 @@ bool TileMelter::Run()
       // walking them costs less than melting the cells left: these are skipped, queued or
       // waiting, and the walk below finishes the rays.
       this->Cnt.SkippedOpaqueCells += this->TileCount - this->ProcessedCells;
+      if (stragglers)
+      {
+        gStragglerTiles.fetch_add(1, std::memory_order_relaxed);
+      }
       break;
     }
     if (this->Sec)
@@ -2103,6 +2107,7 @@ MeltingCellsCounters GetMeltingCellsCounters()
   c.Stalls = gStalls.load();
   c.ForcedCells = gForced.load();
   c.WalkedPixels = gWalkedPixels.load();
+  c.StragglerTiles = gStragglerTiles.load();
   c.WalkSteps = gWalkSteps.load();
   return c;
 }

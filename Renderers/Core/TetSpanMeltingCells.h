@@ -18,14 +18,20 @@
  * - a cell is processed by scan-converting its back faces with the fill rule of TetSpanRaster.h
  *   (the reversed vertex order of a clockwise face is counter-clockwise), so a pixel is covered by
  *   exactly the back face that Koyamada's exit test would choose, and the per-pixel sequence of
- *   (depth, scalar) pairs and integrations is Koyamada's, bit for bit;
+ *   (depth, scalar) pairs and integrations is Koyamada's (the exits from the face's plane, equal
+ *   to Koyamada's interpolation up to rounding);
  * - a visibility cycle shows up as an empty queue with unprocessed cells: the strongly connected
  *   components of the remaining dependency graph are counted (CellsInCycles), one cell of a
  *   source component is forced (the pixels it covers that have not reached it yet are walked up
  *   to it with Koyamada's exit test) and melting resumes; pixels left active at the end are walked
  *   to completion, so the image is always Koyamada's;
  * - a tile whose rays have all ended (early ray termination) stops: its cells left are skipped
- *   (SkippedOpaqueCells), and a cycle among them is neither broken nor counted;
+ *   (SkippedOpaqueCells), and a cycle among them is neither broken nor counted; so does a tile
+ *   whose rays still going on are fewer than 1/32 of its cells left, after walking those rays to
+ *   their end with Koyamada's walk (the cells behind early-terminated rays cost queue and
+ *   dependency work that a walk does not);
+ * - MidPoint frames step a back face's pixels four at a time (AVX2, where the CPU has it), with
+ *   the scalar steps' operations in the same order: the image is the same to the bit;
  * - tiles (row bands) are independent (own pixels, own in-degrees, own queue) and run in
  *   parallel; the image does not depend on the tiling or the number of threads;
  * - RenderOptions::MeltingCellsSortedExternalCells selects the memory variant of thesis 3.6.2:
@@ -73,8 +79,9 @@ struct MeltingCellsCounters
   int64_t ImageBuilds = 0;  ///< Screen, tiles and external dependencies recomputed
   int64_t Stalls = 0;       ///< queue ran empty with cells left (per tile)
   int64_t ForcedCells = 0;  ///< cells processed out of order to break a cycle
-  int64_t WalkedPixels = 0; ///< pixels advanced by the Koyamada walk of the cycle fallback
+  int64_t WalkedPixels = 0; ///< pixels advanced by Koyamada's walk (cycles, stragglers)
   int64_t WalkSteps = 0;    ///< cell steps done by that walk
+  int64_t StragglerTiles = 0; ///< tiles that walked their last rays instead of melting on
 };
 MeltingCellsCounters GetMeltingCellsCounters();
 

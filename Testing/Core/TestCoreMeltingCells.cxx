@@ -11,6 +11,8 @@
 //   an oblique axis that has cycles at the thesis's V2 and V3 (the Delta Wing's case), where the
 //   statistics must report cells in cycles;
 // - 1, 2 and 3 threads, forced tilings and a LIFO queue: identical images;
+// - a mesh where early termination ends all rays but those through a transparent column: tiles
+//   walk those to the end (StragglerTiles) and the image is still Koyamada's;
 // - the four-pixel (AVX2) steps of MidPoint frames against the per-pixel ones: bit-identical
 //   images and counters, with and without early termination, optical depths past the series
 //   (the library's exp), scalars outside the transfer function's nodes, transfer functions of
@@ -575,6 +577,43 @@ int main()
       }
     }
     settings = saved;
+  }
+
+  // Stragglers: early termination ends every ray but those through a transparent column, and
+  // the tiles walk those instead of melting the cells behind the opaque rays.
+  {
+    const double lo[3] = { -1, -1, -1 }, hi[3] = { 1, 1, 1 };
+    const RawMesh raw = MakeBox(lo, hi, 12, 12, 30);
+    Scene scene = MakeScene(raw, 0);
+    for (size_t q = 0; q < scene.Scalars.size(); ++q)
+    {
+      const double x = raw.Points[3 * q], y = raw.Points[3 * q + 1];
+      scene.Scalars[q] = x * x + y * y < 0.1 ? 0.0 : 1.0 + 0.2 * raw.Points[3 * q + 2];
+    }
+    TransferFunction tf;
+    tf.AddNode(0.0, 0.2, 0.4, 1.0, 0.05);
+    tf.AddNode(0.5, 1.0, 0.5, 0.0, 60.0);
+    tf.AddNode(1.3, 1.0, 1.0, 1.0, 90.0);
+    tf.Finalize();
+    double b[6];
+    Bounds(raw, b);
+    const MeltingCellsCounters before = GetMeltingCellsCounters();
+    for (SamplingMode mode : AllModes)
+    {
+      for (int threads : { 1, 2 })
+      {
+        // Looking down the column (along z), slightly tilted.
+        const Camera cam = Camera::Orbit(b, 3, 4, 0, 96, 80);
+        const Comparison c = Compare(scene, cam, tf, Options(mode, 0.99, threads));
+        CheckEqual("stragglers", c, false);
+        TS_CHECK(c.MC.TerminatedRays == c.Koy.TerminatedRays && c.MC.TerminatedRays > 0);
+        TS_CHECK(c.MC.SkippedOpaqueCells > 0);
+      }
+    }
+    const MeltingCellsCounters after = GetMeltingCellsCounters();
+    std::printf("stragglers: %lld tiles walked their last rays\n",
+      static_cast<long long>(after.StragglerTiles - before.StragglerTiles));
+    TS_CHECK(after.StragglerTiles > before.StragglerTiles);
   }
 
   // Four-pixel steps against per-pixel steps: the same operations, so the same bits.
