@@ -1149,15 +1149,19 @@ void TileMelter::MeltFace(int32_t cell, int f, const FaceInterpolator::AffineTer
   FacePixels& face = this->TS.Face;
   face.Count = 0;
   this->ForEachBackFaceSpan(cell, f, [&](int j, int first, int last) TETSPAN_LAMBDA_INLINE {
-    face.Reserve(static_cast<size_t>(face.Count) + (last - first + 1));
+    const int n = last - first + 1;
+    face.Reserve(static_cast<size_t>(face.Count) + n);
     const int32_t rowOffset = (j - this->Y0) * this->W;
-    for (int i = first; i <= last; ++i)
+    int32_t* columns = face.Column.data() + face.Count;
+    int32_t* rows = face.Row.data() + face.Count;
+    int32_t* offsets = face.Offset.data() + face.Count;
+    for (int k = 0; k < n; ++k)
     {
-      face.Column[face.Count] = i;
-      face.Row[face.Count] = j;
-      face.Offset[face.Count] = rowOffset + i;
-      ++face.Count;
+      columns[k] = first + k;
+      rows[k] = j;
+      offsets[k] = rowOffset + first + k;
     }
+    face.Count += n;
   });
   if (face.Count == 0)
   {

@@ -19,7 +19,7 @@ struct DirectedEdge
   Int E;     // edge function at the current pixel, in the face's direction
   Int StepX; // change per pixel to the right
   Int StepY; // change per pixel up
-  double RootScale; // -1 / StepX, for the estimate of a row's zero crossing
+  double RootScale = 0.0; // -1 / StepX, for the estimate of a row's zero crossing (PrepareClip)
   bool TieInside;
 
   TETSPAN_STEP_INLINE void Setup(
@@ -29,6 +29,10 @@ struct DirectedEdge
     this->StepX = -Int(pv[v].FY - pv[u].FY) * Frame::SubPixel;
     this->StepY = Int(pv[v].FX - pv[u].FX) * Frame::SubPixel;
     this->TieInside = TieSign(pv, u, v) > 0;
+  }
+  /// Before ClipRow (a division, which the per-pixel tests of narrow triangles do not need).
+  TETSPAN_STEP_INLINE void PrepareClip()
+  {
     this->RootScale = this->StepX != 0 ? -1.0 / static_cast<double>(this->StepX) : 0.0;
   }
   TETSPAN_STEP_INLINE bool Inside(Int e) const { return e > 0 || (e == 0 && this->TieInside); }
@@ -113,6 +117,12 @@ TETSPAN_STEP_INLINE void ScanConvertFrontTriangleSpans(const ProjectedVertex* pv
   // A row of the triangle is the span where all three edges' sides hold. Finding its ends from
   // the edges costs about as much as testing a few pixels, so narrow triangles test the pixels.
   const bool fromEdges = i1 - i0 >= 8;
+  if (fromEdges)
+  {
+    e0.PrepareClip();
+    e1.PrepareClip();
+    e2.PrepareClip();
+  }
   for (int64_t j = j0; j <= j1; ++j)
   {
     int64_t lo = 0, hi = i1 - i0;
