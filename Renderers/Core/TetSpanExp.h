@@ -7,8 +7,8 @@
  * small: there Taylor polynomials (8 terms below 1/32, 12 below 1/4, in Estrin form for short
  * dependency chains) replace calls to glibc's expm1/exp, which were a third of a MidPoint
  * render. 1 - exp(-x) below 1/4 has a relative error below 1e-16 without cancellation, above it
- * the library's exp is used (at most 4 ulp lost to the subtraction); exp(-x) below 0.1 has a relative error below 3e-15. NaN stays
- * NaN; +inf gives 1 and 0.
+ * the library's exp is used (at most 4 ulp lost to the subtraction); exp(-x) below 0.1 has a
+ * relative error below 3e-15. NaN stays NaN; +inf gives 1 and 0.
  */
 #ifndef TetSpanExp_h
 #define TetSpanExp_h
@@ -21,13 +21,18 @@ namespace tetspan
 /// Below this optical depth the series is used.
 constexpr double ExpSeriesLimit = 0.25;
 
+/// The series' coefficients (-1)^k / (k+1)!, k = 0..11 (also Melting Cells' four-lane copy).
+constexpr double OneMinusExpNegTerms[12] = { 1.0, -1.0 / 2, 1.0 / 6, -1.0 / 24, 1.0 / 120,
+  -1.0 / 720, 1.0 / 5040, -1.0 / 40320, 1.0 / 362880, -1.0 / 3628800, 1.0 / 39916800,
+  -1.0 / 479001600 };
+
 /// 1 - exp(-x) for |x| <= ExpSeriesLimit: x * sum_{k=0}^{11} (-1)^k x^k / (k+1)! (the
 /// truncation is below x^13 / 13! = 1e-17 x there).
 inline double OneMinusExpNegSeries(double x)
 {
-  constexpr double a0 = 1.0, a1 = -1.0 / 2, a2 = 1.0 / 6, a3 = -1.0 / 24, a4 = 1.0 / 120,
-                   a5 = -1.0 / 720, a6 = 1.0 / 5040, a7 = -1.0 / 40320, a8 = 1.0 / 362880,
-                   a9 = -1.0 / 3628800, a10 = 1.0 / 39916800, a11 = -1.0 / 479001600;
+  const double* a = OneMinusExpNegTerms;
+  const double a0 = a[0], a1 = a[1], a2 = a[2], a3 = a[3], a4 = a[4], a5 = a[5], a6 = a[6],
+               a7 = a[7], a8 = a[8], a9 = a[9], a10 = a[10], a11 = a[11];
   const double x2 = x * x, x4 = x2 * x2, x8 = x4 * x4;
   const double p0 = (a0 + a1 * x) + (a2 + a3 * x) * x2;
   const double p1 = (a4 + a5 * x) + (a6 + a7 * x) * x2;
@@ -42,8 +47,9 @@ constexpr double ExpShortSeriesLimit = 1.0 / 32;
 /// truncation is below x^9 / 9! = 3e-18 x there).
 inline double OneMinusExpNegShortSeries(double x)
 {
-  constexpr double a0 = 1.0, a1 = -1.0 / 2, a2 = 1.0 / 6, a3 = -1.0 / 24, a4 = 1.0 / 120,
-                   a5 = -1.0 / 720, a6 = 1.0 / 5040, a7 = -1.0 / 40320;
+  const double* a = OneMinusExpNegTerms;
+  const double a0 = a[0], a1 = a[1], a2 = a[2], a3 = a[3], a4 = a[4], a5 = a[5], a6 = a[6],
+               a7 = a[7];
   const double x2 = x * x, x4 = x2 * x2;
   const double p0 = (a0 + a1 * x) + (a2 + a3 * x) * x2;
   const double p1 = (a4 + a5 * x) + (a6 + a7 * x) * x2;

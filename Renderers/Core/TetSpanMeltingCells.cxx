@@ -138,7 +138,7 @@ struct FacePixels
 
 /// A pixel of a melted face whose ray did not go on into the neighbour: it terminated, or it left
 /// the mesh at depth Z1 (then the melter advances it to its next segment).
-struct SpanEnd
+struct StoppedPixel
 {
   int Column, Row;
   bool Terminated;
@@ -146,7 +146,7 @@ struct SpanEnd
 };
 
 /// What a melted face adds to the WalkCounters.
-struct SpanCounts
+struct FaceCounts
 {
   int64_t Intersections = 0, Samples = 0, Terminated = 0, SkippedOpaque = 0;
 };
@@ -190,22 +190,23 @@ TETSPAN_AVX2 inline __m256d LaneMask(int lanes)
   return _mm256_load_pd(reinterpret_cast<const double*>(masks[lanes & 15]));
 }
 
-/// OneMinusExpNeg of the lanes set in `lanes`, bit for bit: the same series, operation by
-/// operation (no FMA in this target), and the library's exp on the lanes beyond ExpSeriesLimit.
+/// OneMinusExpNeg of the lanes set in `lanes`, bit for bit: the same series (TetSpanExp.h),
+/// operation by operation (no FMA in this target), and the library's exp on the lanes beyond
+/// ExpSeriesLimit.
 TETSPAN_AVX2 inline __m256d OneMinusExpNeg4(__m256d x, int lanes)
 {
   const __m256d ax = _mm256_andnot_pd(_mm256_set1_pd(-0.0), x);
   const int shortLanes = LanesWhere(ax, _mm256_set1_pd(ExpShortSeriesLimit), _CMP_LE_OQ);
   const int seriesLanes = LanesWhere(ax, _mm256_set1_pd(ExpSeriesLimit), _CMP_LE_OQ);
+  const double* a = OneMinusExpNegTerms;
   const __m256d x2 = x * x, x4 = x2 * x2;
-  const __m256d p0 = (Splat(1.0) + Splat(-1.0 / 2) * x) + (Splat(1.0 / 6) + Splat(-1.0 / 24) * x) * x2;
-  const __m256d p1 = (Splat(1.0 / 120) + Splat(-1.0 / 720) * x) + (Splat(1.0 / 5040) + Splat(-1.0 / 40320) * x) * x2;
+  const __m256d p0 = (Splat(a[0]) + Splat(a[1]) * x) + (Splat(a[2]) + Splat(a[3]) * x) * x2;
+  const __m256d p1 = (Splat(a[4]) + Splat(a[5]) * x) + (Splat(a[6]) + Splat(a[7]) * x) * x2;
   __m256d r = x * (p0 + p1 * x4);
   if (lanes & seriesLanes & ~shortLanes)
   {
     const __m256d x8 = x4 * x4;
-    const __m256d p2 =
-      (Splat(1.0 / 362880) + Splat(-1.0 / 3628800) * x) + (Splat(1.0 / 39916800) + Splat(-1.0 / 479001600) * x) * x2;
+    const __m256d p2 = (Splat(a[8]) + Splat(a[9]) * x) + (Splat(a[10]) + Splat(a[11]) * x) * x2;
     r = _mm256_blendv_pd(x * ((p0 + p1 * x4) + p2 * x8), r, LaneMask(shortLanes));
   }
   if (const int libraryLanes = lanes & ~seriesLanes)
@@ -226,7 +227,7 @@ TETSPAN_AVX2 inline __m256d OneMinusExpNeg4(__m256d x, int lanes)
 }
 
 /// A transfer function of at most five nodes (four pieces) as four-lane tables, so that the
-/// piece of each lane is a count of node comparisons and a permutation (MeltSpanMidPoint).
+/// piece of each lane is a count of node comparisons and a permutation (MeltFaceMidPoint).
 struct LaneTable
 {
   bool Valid = false;
@@ -386,7 +387,7 @@ TETSPAN_AVX2 inline void EvaluateMidPoints(const TransferFunction& tf, const Lan
  */
 TETSPAN_AVX2 int MeltFaceMidPoint(PixelState* tilePixels, const FacePixels& face, int32_t cell,
   int32_t next, const FaceInterpolator::AffineTerms& plane, const TransferFunction& tf,
-  const LaneTable& table, double terminationAlpha, SpanEnd* ends, SpanCounts& counts)
+  const LaneTable& table, double terminationAlpha, StoppedPixel* ends, FaceCounts& counts)
 {
   const __m256d planeX = _mm256_set1_pd(plane.AX), planeY = _mm256_set1_pd(plane.AY);
   const __m256d z0 = _mm256_set1_pd(plane.Z0), zx = _mm256_set1_pd(plane.ZX);
@@ -616,7 +617,7 @@ struct ThreadScratch
   std::vector<int32_t> Sec; // 3.6.2: the tile's SortedExternalCells still waiting
   std::vector<int32_t> OpenPixels; // per 8x8 block of the tile: pixels whose ray goes on
   FacePixels Face; // MeltFace's
-  std::vector<SpanEnd> SpanEnds;
+  std::vector<StoppedPixel> StoppedPixels;
   // Strongly connected components.
   std::vector<int32_t> NodeCell, EdgeSrc, EdgeDst, AdjStart, Adj, Index, Low, Comp, Stack,
     CallNode, CallEdge, ForceOrder;
@@ -1167,9 +1168,9 @@ void TileMelter::MeltFace(int32_t cell, int f, const FaceInterpolator::AffineTer
   {
     return;
   }
-  std::vector<SpanEnd>& ends = this->TS.SpanEnds;
+  std::vector<StoppedPixel>& ends = this->TS.StoppedPixels;
   ends.resize(std::max<size_t>(ends.size(), static_cast<size_t>(face.Count)));
-  SpanCounts counts;
+  FaceCounts counts;
   const int numEnds = MeltFaceMidPoint(this->TS.Pixels.data(), face, cell,
     this->Cells[cell].Next[f], plane, this->Ctx.Integrator.GetTransferFunction(), this->Table,
     this->Ctx.TerminationAlpha, ends.data(), counts);
