@@ -2146,11 +2146,25 @@ void RenderFrameMeltingCells(FrameContext& fc)
   }
   // Automatic tiles: the FIFO melts a tile in waves that sweep all of its pixels, so their states
   // should stay in a core's cache (about 2 MB of them; 900x900 in one tile: 1.2x slower), and
-  // about four tiles per thread balance the load.
+  // about four tiles per thread over the rows the mesh covers (the bands with front boundary
+  // faces) balance the load: the LOX Post seen end-on covers 108 rows of 900.
   const int64_t stateRowBytes = int64_t(std::max(1, W)) * int64_t(sizeof(PixelState));
   const int cacheRows = static_cast<int>(std::max<int64_t>(8, (int64_t(2) << 20) / stateRowBytes));
-  const int balanceRows =
-    numThreads <= 1 ? H : std::max(8, (H + 4 * numThreads - 1) / (4 * numThreads));
+  int firstBand = -1, lastBand = -1;
+  for (int b = 0; b < fc.Bins.NumBands; ++b)
+  {
+    if (fc.Bins.BandStart[b + 1] > fc.Bins.BandStart[b])
+    {
+      firstBand = firstBand < 0 ? b : firstBand;
+      lastBand = b;
+    }
+  }
+  const int coveredRows = firstBand < 0
+    ? H
+    : std::min(H, (lastBand + 1) * fc.Bins.BandHeight) - firstBand * fc.Bins.BandHeight;
+  const int balanceRows = numThreads <= 1
+    ? H
+    : std::max(8, (coveredRows + 4 * numThreads - 1) / (4 * numThreads));
   int tileRows = settings.TileRows > 0 ? settings.TileRows : std::min(cacheRows, balanceRows);
   tileRows = std::min(std::max(1, tileRows), H);
   const int numTiles = (H + tileRows - 1) / tileRows;

@@ -58,7 +58,7 @@ struct MeltingCellsSettings
   /// CellQueue discipline: false = FIFO (breadth first), true = LIFO (depth first).
   bool Lifo = false;
   /// Rows per screen tile; 0 = automatic (as many rows as keep the tile's pixel states within
-  /// about 2 MB, and at least four tiles per thread).
+  /// about 2 MB, and at least four tiles per thread over the rows the mesh covers).
   int TileRows = 0;
   /// Reuse the visibility preprocessing between frames (see the counters below).
   bool Cache = true;
