@@ -302,7 +302,8 @@ TETSPAN_AVX2 inline void EvaluateMidPoints(const TransferFunction& tf, const Lan
     }
     const __m256i piece = _mm256_sub_epi64(_mm256_setzero_si256(), count);
     // Double i of a table is floats 2i and 2i + 1.
-    const __m256i twice = _mm256_slli_epi32(_mm256_or_si256(piece, _mm256_slli_epi64(piece, 32)), 1);
+    const __m256i twice =
+      _mm256_slli_epi32(_mm256_or_si256(piece, _mm256_slli_epi64(piece, 32)), 1);
     const __m256i index = _mm256_add_epi32(twice, _mm256_set_epi32(1, 0, 1, 0, 1, 0, 1, 0));
     start = PickLanes(table.S, index);
     r = PickLanes(table.R, index);

@@ -87,8 +87,8 @@ struct DirectedEdge
 }
 
 template <typename Int, typename EmitSpan>
-TETSPAN_STEP_INLINE void ScanConvertFrontTriangleSpans(const ProjectedVertex* pv, int32_t u, int32_t v, int32_t w,
-  int width, int y0, int y1, EmitSpan emitSpan)
+TETSPAN_STEP_INLINE void ScanConvertFrontTriangleSpans(const ProjectedVertex* pv, int32_t u,
+  int32_t v, int32_t w, int width, int y0, int y1, EmitSpan emitSpan)
 {
   const int64_t ux = pv[u].FX, uy = pv[u].FY;
   const int64_t vx = pv[v].FX, vy = pv[v].FY;

@@ -81,18 +81,24 @@ struct Comparison
   RenderStatistics Sec;
 };
 
+/// Gives the renderer the scene's mesh and scalars.
+void Load(Renderer& r, const Scene& scene)
+{
+  std::string error;
+  r.SetMesh(scene.M);
+  TS_CHECK(r.SetScalars(scene.Scalars.data(), static_cast<int64_t>(scene.Scalars.size()),
+    scene.CellScalars, &error));
+}
+
 /// Renders with Koyamada, Melting Cells and MC's 3.6.2 variant on separate renderers and
 /// compares.
 Comparison Compare(const Scene& scene, const Camera& cam, const TransferFunction& tf,
   RenderOptions opt)
 {
   Renderer rk, rm, rs;
-  std::string error;
   for (Renderer* r : { &rk, &rm, &rs })
   {
-    r->SetMesh(scene.M);
-    TS_CHECK(r->SetScalars(scene.Scalars.data(), static_cast<int64_t>(scene.Scalars.size()),
-      scene.CellScalars, &error));
+    Load(*r, scene);
   }
   Comparison c;
   opt.Method = Algorithm::Koyamada;
@@ -540,10 +546,7 @@ int main()
     const TransferFunction tf = ThreeNodeTF();
     const Camera cam = Camera::Orbit(b, 25, 65, 15, 71, 59, 0.0, 0.03);
     Renderer r;
-    r.SetMesh(scene.M);
-    std::string error;
-    TS_CHECK(r.SetScalars(scene.Scalars.data(), static_cast<int64_t>(scene.Scalars.size()), false,
-      &error));
+    Load(r, scene);
     RenderOptions opt = Options(SamplingMode::Exact);
     opt.Method = Algorithm::Koyamada;
     const Image ref = Render(r, cam, tf, opt);
@@ -624,10 +627,7 @@ int main()
     double b[6];
     Bounds(raw, b);
     Renderer r;
-    r.SetMesh(scene.M);
-    std::string error;
-    TS_CHECK(r.SetScalars(scene.Scalars.data(), static_cast<int64_t>(scene.Scalars.size()), false,
-      &error));
+    Load(r, scene);
     MeltingCellsSettings& settings = GetMeltingCellsSettings();
     const MeltingCellsSettings saved = settings;
     // Nodes inside the scalar range (scalars outside them), and depths past the series' range.
@@ -684,10 +684,7 @@ int main()
     double b[6];
     Bounds(raw, b);
     Renderer r;
-    r.SetMesh(scene.M);
-    std::string error;
-    TS_CHECK(r.SetScalars(scene.Scalars.data(), static_cast<int64_t>(scene.Scalars.size()), false,
-      &error));
+    Load(r, scene);
     RenderOptions opt = Options(SamplingMode::Exact);
     opt.Method = Algorithm::MeltingCells;
     opt.CrossingCacheBytes = 0; // MC's own caches: the crossing cache would take the TF change
@@ -714,6 +711,7 @@ int main()
     {
       other[i] = std::cos(3.0 * raw.Points[3 * i]);
     }
+    std::string error;
     TS_CHECK(r.SetScalars(other.data(), static_cast<int64_t>(other.size()), false, &error));
     const Image img3 = Render(r, cam, tf2, opt);
     TS_CHECK(GetMeltingCellsCounters().ImageBuilds == c2.ImageBuilds);
@@ -751,9 +749,7 @@ int main()
     Bounds(raw, b);
     const Camera cam = Camera::Orbit(b, 20, 30, 10, size, size);
     Renderer r;
-    r.SetMesh(scene.M);
-    std::string error;
-    r.SetScalars(scene.Scalars.data(), static_cast<int64_t>(scene.Scalars.size()), false, &error);
+    Load(r, scene);
     const TransferFunction tf = ThreeNodeTF(0.3);
     std::printf("bench: %d^3 box (%lld tets), %dx%d\n", n,
       static_cast<long long>(scene.M->NumTets), size, size);
