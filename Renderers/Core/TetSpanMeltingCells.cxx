@@ -169,9 +169,11 @@ TETSPAN_AVX2 inline void Transpose4(__m256d& a, __m256d& b, __m256d& c, __m256d&
   d = _mm256_permute2f128_pd(t1, t3, 0x31);
 }
 
-TETSPAN_AVX2 inline int LanesWhere(__m256d a, __m256d b, int predicate)
+/// The lanes where a `Predicate` b (an immediate for the comparison: a template argument).
+template <int Predicate>
+TETSPAN_AVX2 inline int LanesWhere(__m256d a, __m256d b)
 {
-  return _mm256_movemask_pd(_mm256_cmp_pd(a, b, predicate));
+  return _mm256_movemask_pd(_mm256_cmp_pd(a, b, Predicate));
 }
 
 TETSPAN_AVX2 inline __m256d Splat(double v)
@@ -196,8 +198,8 @@ TETSPAN_AVX2 inline __m256d LaneMask(int lanes)
 TETSPAN_AVX2 inline __m256d OneMinusExpNeg4(__m256d x, int lanes)
 {
   const __m256d ax = _mm256_andnot_pd(_mm256_set1_pd(-0.0), x);
-  const int shortLanes = LanesWhere(ax, _mm256_set1_pd(ExpShortSeriesLimit), _CMP_LE_OQ);
-  const int seriesLanes = LanesWhere(ax, _mm256_set1_pd(ExpSeriesLimit), _CMP_LE_OQ);
+  const int shortLanes = LanesWhere<_CMP_LE_OQ>(ax, _mm256_set1_pd(ExpShortSeriesLimit));
+  const int seriesLanes = LanesWhere<_CMP_LE_OQ>(ax, _mm256_set1_pd(ExpSeriesLimit));
   const double* a = OneMinusExpNegTerms;
   const __m256d x2 = x * x, x4 = x2 * x2;
   const __m256d p0 = (Splat(a[0]) + Splat(a[1]) * x) + (Splat(a[2]) + Splat(a[3]) * x) * x2;
@@ -291,8 +293,8 @@ TETSPAN_AVX2 inline void EvaluateMidPoints(const TransferFunction& tf, const Lan
   if (table.Valid)
   {
     outside = lanes &
-      ~(LanesWhere(mid, Splat(table.FirstS), _CMP_GE_OQ) &
-        LanesWhere(mid, Splat(table.LastS), _CMP_LT_OQ));
+      ~(LanesWhere<_CMP_GE_OQ>(mid, Splat(table.FirstS)) &
+        LanesWhere<_CMP_LT_OQ>(mid, Splat(table.LastS)));
     // Each comparison true is -1 in its lane: the piece is minus the sum.
     __m256i count = _mm256_setzero_si256();
     for (int q = 0; q < table.Interior; ++q)
@@ -443,14 +445,14 @@ TETSPAN_AVX2 int MeltFaceMidPoint(PixelState* tilePixels, const FacePixels& face
     const __m256d s1 = s0 + (sx * dx + sy * dy);
     const __m256d z1 = _mm256_blendv_pd(zExit, z, _mm256_cmp_pd(zExit, z, _CMP_LT_OQ));
     const __m256d length = z1 * lengthPerDepth - z * lengthPerDepth;
-    const int integrate = active & LanesWhere(s, s1, _CMP_ORD_Q) &
-      LanesWhere(length, _mm256_setzero_pd(), _CMP_GT_OQ);
+    const int integrate = active & LanesWhere<_CMP_ORD_Q>(s, s1) &
+      LanesWhere<_CMP_GT_OQ>(length, _mm256_setzero_pd());
     samples += __builtin_popcount(integrate);
     if (integrate)
     {
       __m256d cr, cg, cb, tau;
       EvaluateMidPoints(tf, table, _mm256_set1_pd(0.5) * (s + s1), integrate, cr, cg, cb, tau);
-      const int composite = integrate & LanesWhere(tau, _mm256_setzero_pd(), _CMP_GT_OQ);
+      const int composite = integrate & LanesWhere<_CMP_GT_OQ>(tau, _mm256_setzero_pd());
       if (composite)
       {
         const __m256d w = t * OneMinusExpNeg4(tau * length, composite);
@@ -462,7 +464,7 @@ TETSPAN_AVX2 int MeltFaceMidPoint(PixelState* tilePixels, const FacePixels& face
       }
     }
     const int terminated = active &
-      LanesWhere(_mm256_set1_pd(1.0) - t, _mm256_set1_pd(terminationAlpha), _CMP_GE_OQ);
+      LanesWhere<_CMP_GE_OQ>(_mm256_set1_pd(1.0) - t, _mm256_set1_pd(terminationAlpha));
     terminatedRays += __builtin_popcount(terminated);
     // The pixels that go on take the exit and the neighbour's code; the others keep theirs.
     const int goOn = next >= 0 ? active & ~terminated : 0;
@@ -610,7 +612,8 @@ struct ImageCache
 struct ThreadScratch
 {
   // Between tiles every code is PixelDone (a tile resets the pixels it used as it stores them),
-  // so that a tile initialises only its covered columns; Dirty: a tile stopped before that.
+  // so that a tile initialises only its covered columns (an aborted tile stores and resets too);
+  // Dirty: a tile gave up before that (3.6.2, whose frame then falls back to the ray lists).
   std::vector<PixelState> Pixels;
   bool Dirty = false;
   std::vector<int32_t> Queue;
@@ -1825,7 +1828,7 @@ bool TileMelter::Run()
       P.Code = PixelDone;
     }
   }
-  ts.Dirty = aborted;
+  ts.Dirty = false;
   return true;
 }
 

@@ -13,6 +13,7 @@
 // - 1, 2 and 3 threads, forced tilings and a LIFO queue: identical images;
 // - a mesh where early termination ends all rays but those through a transparent column: tiles
 //   walk those to the end (StragglerTiles) and the image is still Koyamada's;
+// - a frame aborted inside a tile, then the next frame: the full image;
 // - the four-pixel (AVX2) steps of MidPoint frames against the per-pixel ones: bit-identical
 //   images and counters, with and without early termination, optical depths past the series
 //   (the library's exp), scalars outside the transfer function's nodes, transfer functions of
@@ -617,6 +618,34 @@ int main()
     std::printf("stragglers: %lld tiles walked their last rays\n",
       static_cast<long long>(after.StragglerTiles - before.StragglerTiles));
     TS_CHECK(after.StragglerTiles > before.StragglerTiles);
+  }
+
+  // An aborted frame (inside a tile: its pixel states are left mid-ray) and the frames after
+  // it: the next frame of the same renderer is the full image.
+  {
+    const double lo[3] = { -1, -1, -1 }, hi[3] = { 1, 1, 1 };
+    const RawMesh raw = MakeBox(lo, hi, 18, 18, 18); // 29 160 tets: the abort check comes inside
+    const Scene scene = MakeScene(raw, 0);
+    double b[6];
+    Bounds(raw, b);
+    const TransferFunction tf = ThreeNodeTF();
+    const Camera cam = Camera::Orbit(b, 25, 35, 5, 90, 70);
+    for (SamplingMode mode : { SamplingMode::MidPoint, SamplingMode::Exact })
+    {
+      RenderOptions opt = Options(mode);
+      opt.Method = Algorithm::MeltingCells;
+      Renderer fresh, r;
+      Load(fresh, scene);
+      Load(r, scene);
+      const Image ref = Render(fresh, cam, tf, opt);
+      RenderOptions stop = opt;
+      stop.Progress = [](double) { return true; };
+      RenderStatistics st;
+      Render(r, cam, tf, stop, &st);
+      TS_CHECK(st.Aborted);
+      const Image after = Render(r, cam, tf, opt, &st);
+      TS_CHECK(!st.Aborted && MaxDiff(ref, after) == 0.0);
+    }
   }
 
   // Four-pixel steps against per-pixel steps: the same operations, so the same bits.
