@@ -84,6 +84,11 @@ void ThreadPool::WorkerLoop(int threadIndex, uint64_t seen)
         return;
       }
       seen = this->JobGeneration;
+      if (!this->JobOpen)
+      {
+        continue; // woken too late: the caller has done all the items
+      }
+      ++this->ActiveWorkers;
     }
     this->RunItems(threadIndex);
     {
@@ -116,12 +121,17 @@ void ThreadPool::ParallelFor(int64_t numItems, const std::function<void(int64_t,
     this->Body = &body;
     this->NumItems = numItems;
     this->NextItem = &next;
-    this->ActiveWorkers = static_cast<int>(this->Workers.size());
+    this->ActiveWorkers = 0;
+    this->JobOpen = true;
     ++this->JobGeneration;
   }
   this->WakeWorkers.notify_all();
   this->RunItems(0);
+  // Every item is taken. Wait only for the workers that joined (they may be in an item); one that
+  // has not woken yet finds the job closed. Waiting for all of them cost up to 10 ms a call on a
+  // virtual machine whose other vCPU was descheduled (a 5 ms projection took 15).
   std::unique_lock<std::mutex> lock(this->Mutex);
+  this->JobOpen = false;
   this->JobDone.wait(lock, [&] { return this->ActiveWorkers == 0; });
   this->Body = nullptr;
   this->NextItem = nullptr;

@@ -54,7 +54,8 @@ private:
   std::condition_variable WakeWorkers;
   std::condition_variable JobDone;
   uint64_t JobGeneration = 0;
-  int ActiveWorkers = 0;
+  int ActiveWorkers = 0; // workers in the current job's items
+  bool JobOpen = false;   // workers may still join the current job
   bool Quit = false;
   const std::function<void(int64_t, int)>* Body = nullptr;
   int64_t NumItems = 0;
