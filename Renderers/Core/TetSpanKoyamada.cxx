@@ -126,17 +126,11 @@ void RenderBandKoyamada(const BandContext& ctx, BandRays& rays, WalkCounters& co
   {
     RenderBand<int64_t, true, AnyFrame>(ctx, rays, counters);
   }
-  else if (UsualFrame<SamplingMode::MidPoint>::Fits(ctx))
-  {
-    RenderBand<int64_t, false, UsualFrame<SamplingMode::MidPoint>>(ctx, rays, counters);
-  }
-  else if (UsualFrame<SamplingMode::Exact>::Fits(ctx))
-  {
-    RenderBand<int64_t, false, UsualFrame<SamplingMode::Exact>>(ctx, rays, counters);
-  }
   else
   {
-    RenderBand<int64_t, false, AnyFrame>(ctx, rays, counters);
+    ForFrames(ctx, [&](auto frames) {
+      RenderBand<int64_t, false, decltype(frames)>(ctx, rays, counters);
+    });
   }
 }
 

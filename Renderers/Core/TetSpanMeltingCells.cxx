@@ -1051,32 +1051,17 @@ TETSPAN_STEP_INLINE void TileMelter::PrefetchQueued()
 
 TileMelter::WalkFunction TileMelter::WalkFor(const BandContext& ctx)
 {
-  const bool narrow = ctx.F.Narrow;
-  if (UsualFrame<SamplingMode::MidPoint>::Fits(ctx))
-  {
-    return narrow ? &TileMelter::WalkAs<int64_t, UsualFrame<SamplingMode::MidPoint>>
-                  : &TileMelter::WalkAs<WideInt, UsualFrame<SamplingMode::MidPoint>>;
-  }
-  if (UsualFrame<SamplingMode::Exact>::Fits(ctx))
-  {
-    return narrow ? &TileMelter::WalkAs<int64_t, UsualFrame<SamplingMode::Exact>>
-                  : &TileMelter::WalkAs<WideInt, UsualFrame<SamplingMode::Exact>>;
-  }
-  return narrow ? &TileMelter::WalkAs<int64_t, AnyFrame> : &TileMelter::WalkAs<WideInt, AnyFrame>;
+  return ForFrames(ctx, [&](auto frames) {
+    using Frames = decltype(frames);
+    return ctx.F.Narrow ? &TileMelter::WalkAs<int64_t, Frames>
+                        : &TileMelter::WalkAs<WideInt, Frames>;
+  });
 }
 
 TileMelter::ProcessFunction TileMelter::ProcessFor(const BandContext& ctx)
 {
   // As Koyamada's walk: the usual frame's per-pixel tests fold away.
-  if (UsualFrame<SamplingMode::MidPoint>::Fits(ctx))
-  {
-    return &TileMelter::Process<UsualFrame<SamplingMode::MidPoint>>;
-  }
-  if (UsualFrame<SamplingMode::Exact>::Fits(ctx))
-  {
-    return &TileMelter::Process<UsualFrame<SamplingMode::Exact>>;
-  }
-  return &TileMelter::Process<AnyFrame>;
+  return ForFrames(ctx, [](auto frames) { return &TileMelter::Process<decltype(frames)>; });
 }
 
 template <typename Frames>

@@ -48,6 +48,22 @@ struct UsualFrame
   }
 };
 
+/// f(Frames()) for the frame policy that fits ctx: the usual frame of its sampling mode where one
+/// fits (MidPoint, Exact), else AnyFrame. The one place where the walks pick it.
+template <typename F>
+auto ForFrames(const BandContext& ctx, F f)
+{
+  if (UsualFrame<SamplingMode::MidPoint>::Fits(ctx))
+  {
+    return f(UsualFrame<SamplingMode::MidPoint>());
+  }
+  if (UsualFrame<SamplingMode::Exact>::Fits(ctx))
+  {
+    return f(UsualFrame<SamplingMode::Exact>());
+  }
+  return f(AnyFrame());
+}
+
 /// The exit face FindExitFace found, as the triangle (Apex, U, V) of its exit test.
 struct ExitTriangle
 {
