@@ -510,6 +510,11 @@ struct CellTiles
 {
   int32_t Base;
   int32_t T0, T1; // T1 < T0: the bounding box holds no pixel centre
+  /// The cell's entry (in-degree, state) in tile `tile`, or -1 when it does not meet the tile.
+  int32_t EntryIn(int tile) const
+  {
+    return (tile >= this->T0 && tile <= this->T1) ? this->Base + (tile - this->T0) : -1;
+  }
 };
 
 struct MeshKey
@@ -698,11 +703,7 @@ public:
   bool Run();
 
 private:
-  int32_t Entry(int32_t cell) const
-  {
-    const CellTiles& t = this->Img.Tiles[cell];
-    return (this->Tile >= t.T0 && this->Tile <= t.T1) ? t.Base + (this->Tile - t.T0) : -1;
-  }
+  int32_t Entry(int32_t cell) const { return this->Img.Tiles[cell].EntryIn(this->Tile); }
   PixelState& Pixel(int i, int j)
   {
     return this->TS.Pixels[static_cast<size_t>(j - this->Y0) * this->W + i];
@@ -2022,10 +2023,7 @@ void BuildDependencies(FrameContext& fc, const ViewCache& view, ImageCache& img)
   std::vector<std::vector<int32_t>> seeds(img.NumTiles);
   fc.Pool.ParallelFor(img.NumTiles, [&](int64_t tile, int) {
     const int T = static_cast<int>(tile);
-    auto entry = [&](int32_t cell) {
-      const CellTiles& t = img.Tiles[cell];
-      return (T >= t.T0 && T <= t.T1) ? t.Base + (T - t.T0) : -1;
-    };
+    auto entry = [&](int32_t cell) { return img.Tiles[cell].EntryIn(T); };
     // Internal: one per front internal face whose neighbour also meets the tile.
     for (int32_t k = img.TileStart[T]; k < img.TileStart[T + 1]; ++k)
     {
