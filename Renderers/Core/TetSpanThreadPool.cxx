@@ -129,7 +129,7 @@ void ThreadPool::ParallelFor(int64_t numItems, const std::function<void(int64_t,
   this->RunItems(0);
   // Every item is taken. Wait only for the workers that joined (they may be in an item); one that
   // has not woken yet finds the job closed. Waiting for all of them cost up to 10 ms a call on a
-  // virtual machine whose other vCPU was descheduled (a 5 ms projection took 15).
+  // virtual machine whose other vCPU was descheduled (a 3 ms projection took 5-15 ms).
   std::unique_lock<std::mutex> lock(this->Mutex);
   this->JobOpen = false;
   this->JobDone.wait(lock, [&] { return this->ActiveWorkers == 0; });
