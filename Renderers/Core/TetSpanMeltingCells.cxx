@@ -1146,11 +1146,19 @@ void TileMelter::MeltFace(int32_t cell, int f, const FaceInterpolator::AffineTer
     int32_t* columns = face.Column.data() + face.Count;
     int32_t* rows = face.Row.data() + face.Count;
     int32_t* offsets = face.Offset.data() + face.Count;
-    for (int k = 0; k < n; ++k)
+    // Four at a time, into the room past the end (spans are short: a scalar loop's set-up for
+    // its vector body cost more than the stores).
+    const __m128i ramp = _mm_setr_epi32(0, 1, 2, 3), four = _mm_set1_epi32(4);
+    const __m128i row = _mm_set1_epi32(j);
+    __m128i column = _mm_add_epi32(_mm_set1_epi32(first), ramp);
+    __m128i offset = _mm_add_epi32(_mm_set1_epi32(rowOffset + first), ramp);
+    for (int k = 0; k < n; k += 4)
     {
-      columns[k] = first + k;
-      rows[k] = j;
-      offsets[k] = rowOffset + first + k;
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(columns + k), column);
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(rows + k), row);
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(offsets + k), offset);
+      column = _mm_add_epi32(column, four);
+      offset = _mm_add_epi32(offset, four);
     }
     face.Count += n;
   });

@@ -4,6 +4,7 @@
 #include "TetSpanRaster.h"
 
 #include <algorithm>
+#include <type_traits>
 
 namespace tetspan
 {
@@ -84,30 +85,14 @@ struct DirectedEdge
     }
   }
 };
-}
 
+/// The spans of a counter-clockwise triangle, its box [i0, i1] x [j0, j1] already clipped, for
+/// any integer width: each row's ends estimated from the edges and settled with exact tests.
 template <typename Int, typename EmitSpan>
-TETSPAN_STEP_INLINE void ScanConvertFrontTriangleSpans(const ProjectedVertex* pv, int32_t u,
-  int32_t v, int32_t w, int width, int y0, int y1, EmitSpan emitSpan)
+TETSPAN_STEP_INLINE void ScanConvertSpansClipped(const ProjectedVertex* pv, int32_t u, int32_t v,
+  int32_t w, int64_t i0, int64_t i1, int64_t j0, int64_t j1, EmitSpan emitSpan)
 {
-  const int64_t ux = pv[u].FX, uy = pv[u].FY;
-  const int64_t vx = pv[v].FX, vy = pv[v].FY;
-  const int64_t wx = pv[w].FX, wy = pv[w].FY;
-  if (TriangleArea2<Int>(pv, u, v, w) <= 0)
-  {
-    return;
-  }
-  const int64_t minX = std::min({ ux, vx, wx }), maxX = std::max({ ux, vx, wx });
-  const int64_t minY = std::min({ uy, vy, wy }), maxY = std::max({ uy, vy, wy });
-  const int64_t i0 = std::max<int64_t>(0, FirstPixelFrom(minX));
-  const int64_t i1 = std::min<int64_t>(width - 1, LastPixelTo(maxX));
-  const int64_t j0 = std::max<int64_t>(y0, FirstPixelFrom(minY));
-  const int64_t j1 = std::min<int64_t>(y1 - 1, LastPixelTo(maxY));
-  if (i0 > i1 || j0 > j1)
-  {
-    return;
-  }
-  detail::DirectedEdge<Int> e0, e1, e2;
+  DirectedEdge<Int> e0, e1, e2;
   const int64_t px0 = PixelCenterFixed(static_cast<int>(i0));
   const int64_t py0 = PixelCenterFixed(static_cast<int>(j0));
   e0.Setup(pv, u, v, px0, py0);
@@ -161,6 +146,198 @@ TETSPAN_STEP_INLINE void ScanConvertFrontTriangleSpans(const ProjectedVertex* pv
     r0 += e0.StepY;
     r1 += e1.StepY;
     r2 += e2.StepY;
+  }
+}
+
+/// floor(n / d) and its residue n - floor(n / d) d, for d > 0 a multiple of Frame::SubPixel and
+/// |n| < 2^63 (a narrow frame's edge values): the quotient, below 2^45, is estimated in double to
+/// within one and settled exactly (the residue in wrapping arithmetic, its true value being
+/// small).
+TETSPAN_STEP_INLINE void FloorDivide(int64_t n, int64_t d, int64_t& q, int64_t& r)
+{
+  const double estimate = static_cast<double>(n) / static_cast<double>(d);
+  q = static_cast<int64_t>(estimate); // truncated: one below for negative non-integers
+  q -= estimate < static_cast<double>(q);
+  r = static_cast<int64_t>(static_cast<uint64_t>(n) - static_cast<uint64_t>(q) * uint64_t(d));
+  while (r < 0)
+  {
+    --q;
+    r += d;
+  }
+  while (r >= d)
+  {
+    ++q;
+    r -= d;
+  }
+}
+
+/// Where one edge's side holds along an axis, e + t step > threshold (the fill rule: threshold
+/// -1 when the tie-break is inside, else 0). Returns +1 when it holds for
+/// t >= floor(value / divisor) + 1, -1 when for t <= floor(value / divisor), and 0 when step is
+/// 0 (then value 0: it holds everywhere, -1: nowhere).
+TETSPAN_STEP_INLINE int SideBound(
+  int64_t e, int64_t threshold, int64_t step, int64_t& value, int64_t& divisor)
+{
+  if (step > 0)
+  {
+    value = threshold - e; // inside for t > value / step
+    divisor = step;
+    return 1;
+  }
+  if (step < 0)
+  {
+    value = e - threshold - 1; // inside for t <= (e - threshold - 1) / -step
+    divisor = -step;
+    return -1;
+  }
+  value = e > threshold ? 0 : -1;
+  divisor = 0;
+  return 0;
+}
+
+/// One edge's bound on the columns of each row, stepped row by row without drift: Q is the
+/// bound's floor quotient and R its residue; a row adds (DQ, DR) and carries.
+struct RowBound
+{
+  int64_t Q = 0, R = 0, D = 1, DQ = 0, DR = 0;
+
+  TETSPAN_STEP_INLINE void Setup(int64_t value, int64_t divisor, int64_t perRow, int64_t offset)
+  {
+    FloorDivide(value, divisor, this->Q, this->R);
+    FloorDivide(perRow, divisor, this->DQ, this->DR);
+    this->Q += offset;
+    this->D = divisor;
+  }
+  TETSPAN_STEP_INLINE void NextRow()
+  {
+    this->Q += this->DQ;
+    this->R += this->DR;
+    const bool carry = this->R >= this->D;
+    this->Q += carry;
+    this->R -= carry ? this->D : 0;
+  }
+};
+
+/// The spans of a counter-clockwise triangle in a narrow frame (int64 edge values), its box
+/// [i0, i1] x [j0, j1] already clipped: each edge bounds the rows' columns from one side (an
+/// edge with a row step bounds the rows), and each row's span is the intersection of those
+/// bounds, the exact per-pixel test's pixels without testing pixels.
+template <typename EmitSpan>
+TETSPAN_STEP_INLINE void ScanConvertSpansStepped(const ProjectedVertex* pv, const int32_t* vertex,
+  int64_t i0, int64_t i1, int64_t j0, int64_t j1, EmitSpan emitSpan)
+{
+  const int64_t px0 = PixelCenterFixed(static_cast<int>(i0));
+  const int64_t last = i1 - i0;
+  RowBound lower[2], upper[2];
+  lower[0].Q = lower[1].Q = 0;
+  upper[0].Q = upper[1].Q = last;
+  int numLower = 0, numUpper = 0;
+  int64_t rowFirst = j0, rowLast = j1;
+  struct Edge
+  {
+    int64_t E, StepX, StepY, Threshold;
+  } edges[3];
+  for (int k = 0; k < 3; ++k)
+  {
+    const int32_t a = vertex[k], b = vertex[(k + 1) % 3];
+    Edge& edge = edges[k];
+    edge.E = EdgeFunction<int64_t>(pv, a, b, px0, PixelCenterFixed(static_cast<int>(j0)));
+    edge.StepX = -(pv[b].FY - pv[a].FY) * Frame::SubPixel;
+    edge.StepY = (pv[b].FX - pv[a].FX) * Frame::SubPixel;
+    edge.Threshold = TieSign(pv, a, b) > 0 ? -1 : 0;
+    if (edge.StepX == 0)
+    {
+      // A horizontal edge: its side is a range of rows.
+      int64_t value, divisor;
+      const int kind = SideBound(edge.E, edge.Threshold, edge.StepY, value, divisor);
+      if (kind == 0)
+      {
+        if (value < 0)
+        {
+          return;
+        }
+        continue;
+      }
+      int64_t q, r;
+      FloorDivide(value, divisor, q, r);
+      if (kind > 0)
+      {
+        rowFirst = std::max(rowFirst, j0 + q + 1);
+      }
+      else
+      {
+        rowLast = std::min(rowLast, j0 + q);
+      }
+    }
+  }
+  if (rowFirst > rowLast)
+  {
+    return;
+  }
+  for (const Edge& edge : edges)
+  {
+    if (edge.StepX == 0)
+    {
+      continue;
+    }
+    const int64_t e = edge.E + (rowFirst - j0) * edge.StepY;
+    int64_t value, divisor;
+    const int kind = SideBound(e, edge.Threshold, edge.StepX, value, divisor);
+    // A row adds StepY to e: value falls by it (first) or rises by it (last).
+    if (kind > 0)
+    {
+      lower[numLower++].Setup(value, divisor, -edge.StepY, 1);
+    }
+    else
+    {
+      upper[numUpper++].Setup(value, divisor, edge.StepY, 0);
+    }
+  }
+  for (int64_t j = rowFirst; j <= rowLast; ++j)
+  {
+    const int64_t lo = std::max({ int64_t(0), lower[0].Q, lower[1].Q });
+    const int64_t hi = std::min({ last, upper[0].Q, upper[1].Q });
+    if (lo <= hi)
+    {
+      emitSpan(static_cast<int>(j), static_cast<int>(i0 + lo), static_cast<int>(i0 + hi));
+    }
+    lower[0].NextRow();
+    lower[1].NextRow();
+    upper[0].NextRow();
+    upper[1].NextRow();
+  }
+}
+}
+
+template <typename Int, typename EmitSpan>
+TETSPAN_STEP_INLINE void ScanConvertFrontTriangleSpans(const ProjectedVertex* pv, int32_t u,
+  int32_t v, int32_t w, int width, int y0, int y1, EmitSpan emitSpan)
+{
+  const int64_t ux = pv[u].FX, uy = pv[u].FY;
+  const int64_t vx = pv[v].FX, vy = pv[v].FY;
+  const int64_t wx = pv[w].FX, wy = pv[w].FY;
+  if (TriangleArea2<Int>(pv, u, v, w) <= 0)
+  {
+    return;
+  }
+  const int64_t minX = std::min({ ux, vx, wx }), maxX = std::max({ ux, vx, wx });
+  const int64_t minY = std::min({ uy, vy, wy }), maxY = std::max({ uy, vy, wy });
+  const int64_t i0 = std::max<int64_t>(0, FirstPixelFrom(minX));
+  const int64_t i1 = std::min<int64_t>(width - 1, LastPixelTo(maxX));
+  const int64_t j0 = std::max<int64_t>(y0, FirstPixelFrom(minY));
+  const int64_t j1 = std::min<int64_t>(y1 - 1, LastPixelTo(maxY));
+  if (i0 > i1 || j0 > j1)
+  {
+    return;
+  }
+  if constexpr (std::is_same<Int, int64_t>::value)
+  {
+    const int32_t vertex[3] = { u, v, w };
+    detail::ScanConvertSpansStepped(pv, vertex, i0, i1, j0, j1, emitSpan);
+  }
+  else
+  {
+    detail::ScanConvertSpansClipped<Int>(pv, u, v, w, i0, i1, j0, j1, emitSpan);
   }
 }
 

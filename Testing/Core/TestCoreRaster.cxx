@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The scan conversion (ScanConvertFrontTriangle: each row's span from its edges, or from testing
-// the pixels of a narrow triangle's box) against the fill rule evaluated at every pixel centre of
-// the image: the same pixels, once each, in row order, for both integer widths. Vertices on a
+// The scan conversion (ScanConvertFrontTriangle: in int64, each row's span stepped exactly from
+// the edges' floor quotients; in WideInt, each row's ends estimated from the edges, or the pixels
+// of a narrow triangle's box tested) against the fill rule evaluated at every pixel centre of the
+// image: the same pixels, once each, in row order, for both integer widths. Vertices on a
 // quarter-pixel lattice put pixel centres on edges and vertices (the tie-break decides); far
 // vertices put the zero crossings of the edges far outside the rows.
 #include "TetSpanCoreTest.h"
