@@ -221,22 +221,21 @@ struct RowBound
 /// The spans of a counter-clockwise triangle in a narrow frame (int64 edge values), its box
 /// [i0, i1] x [j0, j1] already clipped: each edge bounds the rows' columns from one side (an
 /// edge with a row step bounds the rows), and each row's span is the intersection of those
-/// bounds, the exact per-pixel test's pixels without testing pixels.
+/// bounds, the exact per-pixel test's pixels without testing pixels. A row whose centre is
+/// above (below) the middle vertex needs only the two edges that meet its y: there the third
+/// edge's side holds strictly wherever theirs do (the triangle is convex).
 template <typename EmitSpan>
 TETSPAN_STEP_INLINE void ScanConvertSpansStepped(const ProjectedVertex* pv, const int32_t* vertex,
   int64_t i0, int64_t i1, int64_t j0, int64_t j1, EmitSpan emitSpan)
 {
   const int64_t px0 = PixelCenterFixed(static_cast<int>(i0));
   const int64_t last = i1 - i0;
-  RowBound lower[2], upper[2];
-  lower[0].Q = lower[1].Q = 0;
-  upper[0].Q = upper[1].Q = last;
-  int numLower = 0, numUpper = 0;
-  int64_t rowFirst = j0, rowLast = j1;
   struct Edge
   {
-    int64_t E, StepX, StepY, Threshold;
+    int64_t E, StepX, StepY, Threshold, YMin, YMax;
   } edges[3];
+  int64_t rowFirst = j0, rowLast = j1;
+  int sloped[3], numSloped = 0;
   for (int k = 0; k < 3; ++k)
   {
     const int32_t a = vertex[k], b = vertex[(k + 1) % 3];
@@ -245,66 +244,108 @@ TETSPAN_STEP_INLINE void ScanConvertSpansStepped(const ProjectedVertex* pv, cons
     edge.StepX = -(pv[b].FY - pv[a].FY) * Frame::SubPixel;
     edge.StepY = (pv[b].FX - pv[a].FX) * Frame::SubPixel;
     edge.Threshold = TieSign(pv, a, b) > 0 ? -1 : 0;
-    if (edge.StepX == 0)
+    edge.YMin = std::min(pv[a].FY, pv[b].FY);
+    edge.YMax = std::max(pv[a].FY, pv[b].FY);
+    if (edge.StepX != 0)
     {
-      // A horizontal edge: its side is a range of rows.
-      int64_t value, divisor;
-      const int kind = SideBound(edge.E, edge.Threshold, edge.StepY, value, divisor);
-      if (kind == 0)
-      {
-        if (value < 0)
-        {
-          return;
-        }
-        continue;
-      }
-      int64_t q, r;
-      FloorDivide(value, divisor, q, r);
-      if (kind > 0)
-      {
-        rowFirst = std::max(rowFirst, j0 + q + 1);
-      }
-      else
-      {
-        rowLast = std::min(rowLast, j0 + q);
-      }
-    }
-  }
-  if (rowFirst > rowLast)
-  {
-    return;
-  }
-  for (const Edge& edge : edges)
-  {
-    if (edge.StepX == 0)
-    {
+      sloped[numSloped++] = k;
       continue;
     }
-    const int64_t e = edge.E + (rowFirst - j0) * edge.StepY;
+    // A horizontal edge: its side is a range of rows.
     int64_t value, divisor;
-    const int kind = SideBound(e, edge.Threshold, edge.StepX, value, divisor);
-    // A row adds StepY to e: value falls by it (first) or rises by it (last).
+    const int kind = SideBound(edge.E, edge.Threshold, edge.StepY, value, divisor);
+    if (kind == 0)
+    {
+      if (value < 0)
+      {
+        return;
+      }
+      continue;
+    }
+    int64_t q, r;
+    FloorDivide(value, divisor, q, r);
     if (kind > 0)
     {
-      lower[numLower++].Setup(value, divisor, -edge.StepY, 1);
+      rowFirst = std::max(rowFirst, j0 + q + 1);
     }
     else
     {
-      upper[numUpper++].Setup(value, divisor, edge.StepY, 0);
+      rowLast = std::min(rowLast, j0 + q);
     }
   }
-  for (int64_t j = rowFirst; j <= rowLast; ++j)
+  if (rowFirst > rowLast || numSloped < 2)
   {
-    const int64_t lo = std::max({ int64_t(0), lower[0].Q, lower[1].Q });
-    const int64_t hi = std::min({ last, upper[0].Q, upper[1].Q });
-    if (lo <= hi)
+    return;
+  }
+  // The edge's bound on the columns from row j on; returns its side (+1 first, -1 last).
+  auto setup = [&](const Edge& edge, int64_t j, RowBound& bound) TETSPAN_LAMBDA_INLINE {
+    const int64_t e = edge.E + (j - j0) * edge.StepY;
+    int64_t value, divisor;
+    const int kind = SideBound(e, edge.Threshold, edge.StepX, value, divisor);
+    // A row adds StepY to e: value falls by it (first) or rises by it (last).
+    bound.Setup(value, divisor, kind > 0 ? -edge.StepY : edge.StepY, kind > 0 ? 1 : 0);
+    return kind;
+  };
+  // Rows [from, to] bounded by one edge of each side (first, last), stepped in registers.
+  auto rows = [&](int64_t from, int64_t to, RowBound& firstBound, RowBound& lastBound)
+    TETSPAN_LAMBDA_INLINE {
+      RowBound lower = firstBound, upper = lastBound;
+      for (int64_t j = from; j <= to; ++j)
+      {
+        const int64_t lo = std::max(int64_t(0), lower.Q), hi = std::min(last, upper.Q);
+        if (lo <= hi)
+        {
+          emitSpan(static_cast<int>(j), static_cast<int>(i0 + lo), static_cast<int>(i0 + hi));
+        }
+        lower.NextRow();
+        upper.NextRow();
+      }
+      firstBound = lower;
+      lastBound = upper;
+    };
+  // Two edges meet each row: one per side.
+  auto pair = [&](const Edge& a, const Edge& b, int64_t from, int64_t to) TETSPAN_LAMBDA_INLINE {
+    RowBound ba, bb;
+    if (setup(a, from, ba) > 0)
     {
-      emitSpan(static_cast<int>(j), static_cast<int>(i0 + lo), static_cast<int>(i0 + hi));
+      setup(b, from, bb);
+      rows(from, to, ba, bb);
     }
-    lower[0].NextRow();
-    lower[1].NextRow();
-    upper[0].NextRow();
-    upper[1].NextRow();
+    else
+    {
+      setup(b, from, bb);
+      rows(from, to, bb, ba);
+    }
+  };
+  if (numSloped == 2)
+  {
+    pair(edges[sloped[0]], edges[sloped[1]], rowFirst, rowLast);
+    return;
+  }
+  // The middle vertex's y: the long edge spans it, the two others end there.
+  int longEdge = 0;
+  for (int k = 1; k < 3; ++k)
+  {
+    if (edges[k].YMax - edges[k].YMin > edges[longEdge].YMax - edges[longEdge].YMin)
+    {
+      longEdge = k;
+    }
+  }
+  const Edge& upperChain = edges[(longEdge + 1) % 3].YMin == edges[longEdge].YMin
+    ? edges[(longEdge + 1) % 3]
+    : edges[(longEdge + 2) % 3];
+  const Edge& lowerChain = &upperChain == &edges[(longEdge + 1) % 3] ? edges[(longEdge + 2) % 3]
+                                                                     : edges[(longEdge + 1) % 3];
+  // Rows whose centre is above the middle vertex, then the others: a centre at its y counts as
+  // below, as the tie-break moves it by (eps, eps^2).
+  const int64_t middleRow = FirstPixelFrom(upperChain.YMax);
+  if (rowFirst < middleRow)
+  {
+    pair(edges[longEdge], upperChain, rowFirst, std::min(rowLast, middleRow - 1));
+  }
+  if (std::max(rowFirst, middleRow) <= rowLast)
+  {
+    pair(edges[longEdge], lowerChain, std::max(rowFirst, middleRow), rowLast);
   }
 }
 }
