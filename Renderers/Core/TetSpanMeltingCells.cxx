@@ -119,7 +119,7 @@ static_assert(offsetof(PixelState, Acc) == 0 && offsetof(PixelState, Z) == 32 &&
   "the span kernel loads Acc and (Z, S, LengthPerDepth) as 4 doubles each");
 
 /// The pixels of a back face in scan order (columns, rows, and their states' offsets in the tile),
-/// with room for a group of four past the end.
+/// with room for a group of four past the end (where Offset repeats the last pixel's).
 struct FacePixels
 {
   std::vector<int32_t> Column, Row, Offset;
@@ -410,8 +410,7 @@ TETSPAN_AVX2 int MeltFaceMidPoint(PixelState* tilePixels, const FacePixels& face
     PixelState* lane[4];
     for (int l = 0; l < 4; ++l)
     {
-      // Lanes past the end repeat the group's first pixel (never stored).
-      lane[l] = tilePixels + offsets[l < m ? k + l : k];
+      lane[l] = tilePixels + offsets[k + l]; // past the end: the last pixel, never stored
     }
     const int inSpan = (1 << m) - 1;
     const __m128i codes =
@@ -1091,17 +1090,19 @@ void TileMelter::Process(int32_t cell, int32_t e)
       continue;
     }
     const int* fv = TetFaceVertices[f];
-    const FaceInterpolator exitOnFace(this->Ctx.F, rec.Vertex[fv[0]], rec.Vertex[fv[1]],
-      rec.Vertex[fv[2]], Frames::Mode(this->Ctx) != SamplingMode::Equidistant);
     if constexpr (std::is_same<Frames, UsualFrame<SamplingMode::MidPoint>>::value)
     {
       FaceInterpolator::AffineTerms plane;
-      if (this->SpanKernel && !degenerate && exitOnFace.GetPlane(plane))
+      if (this->SpanKernel && !degenerate &&
+        FaceInterpolator::ComputePlane(
+          this->Ctx.F, rec.Vertex[fv[0]], rec.Vertex[fv[1]], rec.Vertex[fv[2]], plane))
       {
         this->MeltFace(cell, f, plane);
         continue;
       }
     }
+    const FaceInterpolator exitOnFace(this->Ctx.F, rec.Vertex[fv[0]], rec.Vertex[fv[1]],
+      rec.Vertex[fv[2]], Frames::Mode(this->Ctx) != SamplingMode::Equidistant);
     this->ForEachBackFacePixel(cell, f, [&](int i, int j) TETSPAN_LAMBDA_INLINE {
       PixelState& P = this->Pixel(i, j);
       if (P.Code < 0)
@@ -1166,6 +1167,7 @@ void TileMelter::MeltFace(int32_t cell, int f, const FaceInterpolator::AffineTer
   {
     return;
   }
+  std::fill_n(face.Offset.begin() + face.Count, 3, face.Offset[face.Count - 1]);
   std::vector<StoppedPixel>& ends = this->TS.StoppedPixels;
   ends.resize(std::max<size_t>(ends.size(), static_cast<size_t>(face.Count)));
   FaceCounts counts;

@@ -124,11 +124,58 @@ inline bool InterpolateOnFace(const Frame& frame, int32_t u, int32_t v, int32_t 
 class FaceInterpolator
 {
 public:
+  /// The plane operator() evaluates, when it does: depth = Z0 + (ZX (px - AX) + ZY (py - AY)),
+  /// scalar = S0 + (SX (px - AX) + SY (py - AY)), in that order of operations.
+  struct AffineTerms
+  {
+    double AX, AY, Z0, ZX, ZY, S0, SX, SY;
+  };
+
+  /// The face's plane alone (what GetPlane gives, without the per-pixel fallback's data): false
+  /// where operator() would not use a plane.
+  static bool ComputePlane(const Frame& frame, int32_t u, int32_t v, int32_t w, AffineTerms& t)
+  {
+    const ProjectedVertex* pv = frame.Vertices.data();
+    const ProjectedVertex& p0 = pv[u];
+    const ProjectedVertex& p1 = pv[v];
+    const ProjectedVertex& p2 = pv[w];
+    // Edge k runs from vertex k + 1 to vertex k + 2 (weight k, as in InterpolateOnFace).
+    const double dx1 = p0.X - p2.X, dy1 = p0.Y - p2.Y;
+    const double dx2 = p1.X - p0.X, dy2 = p1.Y - p0.Y;
+    // Twice the signed area; the weights' sum at every pixel.
+    const double area2 = dx2 * (p2.Y - p0.Y) - dy2 * (p2.X - p0.X);
+    if (frame.Perspective || !(std::fabs(area2) >= 1.0) ||
+      !std::isfinite(p0.Scalar + p1.Scalar + p2.Scalar))
+    {
+      return false;
+    }
+    // z(p) = z_u + grad . (p - u): the weights of v and w are the edge values of w -> u and
+    // u -> v, zero at u, with gradients (-(u_y - w_y), u_x - w_x) and (-(v_y - u_y), v_x - u_x).
+    const double dzv = p1.Depth - p0.Depth, dzw = p2.Depth - p0.Depth;
+    const double dsv = p1.Scalar - p0.Scalar, dsw = p2.Scalar - p0.Scalar;
+    const double gvx = -dy1, gvy = dx1; // edge w -> u
+    const double gwx = -dy2, gwy = dx2; // edge u -> v
+    t.AX = p0.X;
+    t.AY = p0.Y;
+    t.Z0 = p0.Depth;
+    t.ZX = (gvx * dzv + gwx * dzw) / area2;
+    t.ZY = (gvy * dzv + gwy * dzw) / area2;
+    t.S0 = p0.Scalar;
+    t.SX = (gvx * dsv + gwx * dsw) / area2;
+    t.SY = (gvy * dsv + gwy * dsw) / area2;
+    return true;
+  }
+
   /// allowPlane: false where exits must be InterpolateOnFace's to the bit (Equidistant samples
   /// sit at fixed ray distances, so rounding at a cell boundary can move a whole sample).
   FaceInterpolator(const Frame& frame, int32_t u, int32_t v, int32_t w, bool allowPlane)
     : Perspective(frame.Perspective)
   {
+    this->Plane = allowPlane && ComputePlane(frame, u, v, w, this->Terms);
+    if (this->Plane)
+    {
+      return; // the per-pixel data below is not used
+    }
     const ProjectedVertex* pv = frame.Vertices.data();
     const ProjectedVertex* p[3] = { &pv[u], &pv[v], &pv[w] };
     for (int k = 0; k < 3; ++k)
@@ -145,38 +192,11 @@ public:
       this->Scalar[k] = p[k]->Scalar;
       this->InvDepth[k] = p[k]->InvDepth;
     }
-    // Twice the signed area; the weights' sum at every pixel.
-    const double area2 = this->DX[2] * (p[2]->Y - p[0]->Y) - this->DY[2] * (p[2]->X - p[0]->X);
-    this->Plane = allowPlane && !this->Perspective && std::fabs(area2) >= 1.0 &&
-      std::isfinite(this->Scalar[0] + this->Scalar[1] + this->Scalar[2]);
-    if (this->Plane)
-    {
-      // z(p) = z_u + grad . (p - u): the weights of v and w are the edge values of w -> u and
-      // u -> v, zero at u, with gradients (-(u_y - w_y), u_x - w_x) and (-(v_y - u_y), v_x - u_x).
-      const double dzv = this->Depth[1] - this->Depth[0], dzw = this->Depth[2] - this->Depth[0];
-      const double dsv = this->Scalar[1] - this->Scalar[0];
-      const double dsw = this->Scalar[2] - this->Scalar[0];
-      const double gvx = -this->DY[1], gvy = this->DX[1]; // edge w -> u
-      const double gwx = -this->DY[2], gwy = this->DX[2]; // edge u -> v
-      this->ZX = (gvx * dzv + gwx * dzw) / area2;
-      this->ZY = (gvy * dzv + gwy * dzw) / area2;
-      this->SX = (gvx * dsv + gwx * dsw) / area2;
-      this->SY = (gvy * dsv + gwy * dsw) / area2;
-      this->AX = p[0]->X;
-      this->AY = p[0]->Y;
-    }
   }
 
-  /// The plane operator() evaluates, when it does: depth = Z0 + (ZX (px - AX) + ZY (py - AY)),
-  /// scalar = S0 + (SX (px - AX) + SY (py - AY)), in that order of operations.
-  struct AffineTerms
-  {
-    double AX, AY, Z0, ZX, ZY, S0, SX, SY;
-  };
   bool GetPlane(AffineTerms& t) const
   {
-    t = { this->AX, this->AY, this->Depth[0], this->ZX, this->ZY, this->Scalar[0], this->SX,
-      this->SY };
+    t = this->Terms;
     return this->Plane;
   }
 
@@ -185,9 +205,10 @@ public:
   {
     if (this->Plane)
     {
-      const double dx = px - this->AX, dy = py - this->AY;
-      depth = this->Depth[0] + (this->ZX * dx + this->ZY * dy);
-      scalar = this->Scalar[0] + (this->SX * dx + this->SY * dy);
+      const AffineTerms& t = this->Terms;
+      const double dx = px - t.AX, dy = py - t.AY;
+      depth = t.Z0 + (t.ZX * dx + t.ZY * dy);
+      scalar = t.S0 + (t.SX * dx + t.SY * dy);
       return true;
     }
     double e[3];
@@ -225,7 +246,7 @@ private:
   bool Plane;
   double OX[3], OY[3], DX[3], DY[3];
   double Depth[3], Scalar[3], InvDepth[3];
-  double AX = 0.0, AY = 0.0, ZX = 0.0, ZY = 0.0, SX = 0.0, SY = 0.0;
+  AffineTerms Terms = {};
 };
 
 /// Fixed-point coordinate of the centre of pixel column/row i.
