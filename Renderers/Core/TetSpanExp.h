@@ -6,14 +6,18 @@
  * Every ray-cell step evaluates one of them, and per-cell optical depths are almost always
  * small: there Taylor polynomials (8 terms below 1/32, 12 below 1/4, in Estrin form for short
  * dependency chains) replace calls to glibc's expm1/exp, which were a third of a MidPoint
- * render. 1 - exp(-x) below 1/4 has a relative error below 1e-16 without cancellation, above it
- * the library's exp is used (at most 4 ulp lost to the subtraction); exp(-x) below 0.1 has a
- * relative error below 3e-15. NaN stays NaN; +inf gives 1 and 0.
+ * render. 1 - exp(-x) below 1/4 has a relative error below 1e-16 without cancellation; from 1/4
+ * to 40 (opaque transfer functions: half of the LOX Post's steps) exp(-x) is reduced to
+ * 2^-k exp(-r), |r| <= ln2 / 2, and a Taylor polynomial (below 1e-15 relative; the same
+ * operations in Melting Cells' four-lane copy); from 40 on it is 1. exp(-x) below 0.1
+ * has a relative error below 3e-15. NaN stays NaN; +inf gives 1 and 0.
  */
 #ifndef TetSpanExp_h
 #define TetSpanExp_h
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 namespace tetspan
 {
@@ -66,6 +70,47 @@ inline double ExpNegSmall(double x)
   return ((1.0 - x) + (a2 + a3 * x) * x2) + ((a4 + a5 * x) + (a6 + a7 * x) * x2 + a8 * x4) * x4;
 }
 
+/// From this optical depth on, 1 - exp(-x) rounds to 1 (exp(-40) = 4e-18 < 2^-54).
+constexpr double ExpOpaqueLimit = 40.0;
+
+/// ln 2 in two parts (the first with trailing zero bits, so k * ExpLn2Hi is exact for k < 2^11),
+/// and 1 / ln 2: the range reduction x = k ln 2 + r.
+constexpr double ExpLn2Hi = 6.93147180369123816490e-01;
+constexpr double ExpLn2Lo = 1.90821492927058770002e-10;
+constexpr double ExpInvLn2 = 1.44269504088896338700e+00;
+
+/// Taylor coefficients of exp(-r), (-1)^k / k!, k = 0..13 (also Melting Cells' four-lane copy).
+constexpr double ExpNegTerms[14] = { 1.0, -1.0, 1.0 / 2, -1.0 / 6, 1.0 / 24, -1.0 / 120,
+  1.0 / 720, -1.0 / 5040, 1.0 / 40320, -1.0 / 362880, 1.0 / 3628800, -1.0 / 39916800,
+  1.0 / 479001600, -1.0 / 6227020800.0 };
+
+/// exp(-r) - 1 for |r| <= ln2 / 2 (up to rounding): r times the Taylor polynomial of
+/// (exp(-r) - 1) / r to r^12, in Estrin form (the truncation is below 0.35^14 / 14! = 4e-18).
+inline double ExpNegMinusOneReduced(double r)
+{
+  const double* a = ExpNegTerms;
+  const double r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
+  const double q0 = (a[1] + a[2] * r) + (a[3] + a[4] * r) * r2;
+  const double q1 = (a[5] + a[6] * r) + (a[7] + a[8] * r) * r2;
+  const double q2 = (a[9] + a[10] * r) + (a[11] + a[12] * r) * r2;
+  return r * ((q0 + q1 * r4) + (q2 + a[13] * r4) * r8);
+}
+
+/// 1 - exp(-x) for ExpSeriesLimit < x < ExpOpaqueLimit: exp(-x) = 2^-k exp(-r) with
+/// k = round(x / ln 2) (at most 58, so s = 2^-k is a normal number built from its exponent bits)
+/// and r = x - k ln 2 in two steps (Cody and Waite); then 1 - exp(-x) = (1 - s) - s (exp(-r) - 1),
+/// where 1 - s is exact and the rounding of the small second term hardly shows.
+inline double OneMinusExpNegReduced(double x)
+{
+  const int k = static_cast<int>(x * ExpInvLn2 + 0.5);
+  const double dk = static_cast<double>(k);
+  const double r = (x - dk * ExpLn2Hi) - dk * ExpLn2Lo;
+  const uint64_t bits = static_cast<uint64_t>(1023 - k) << 52;
+  double scale;
+  std::memcpy(&scale, &bits, sizeof(scale));
+  return (1.0 - scale) - scale * ExpNegMinusOneReduced(r);
+}
+
 /// 1 - exp(-x) (the opacity of optical depth x).
 inline double OneMinusExpNeg(double x)
 {
@@ -74,7 +119,15 @@ inline double OneMinusExpNeg(double x)
   {
     return OneMinusExpNegShortSeries(x);
   }
-  return ax <= ExpSeriesLimit ? OneMinusExpNegSeries(x) : 1.0 - std::exp(-x);
+  if (ax <= ExpSeriesLimit)
+  {
+    return OneMinusExpNegSeries(x);
+  }
+  if (x > 0.0 && x < ExpOpaqueLimit)
+  {
+    return OneMinusExpNegReduced(x);
+  }
+  return x >= ExpOpaqueLimit ? 1.0 : 1.0 - std::exp(-x); // NaN stays NaN
 }
 
 /// exp(-x) (the transmittance of optical depth x); no cancellation to avoid here, only the call.

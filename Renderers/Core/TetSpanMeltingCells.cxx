@@ -192,9 +192,9 @@ TETSPAN_AVX2 inline __m256d LaneMask(int lanes)
   return _mm256_load_pd(reinterpret_cast<const double*>(masks[lanes & 15]));
 }
 
-/// OneMinusExpNeg of the lanes set in `lanes`, bit for bit: the same series (TetSpanExp.h),
-/// operation by operation (no FMA in this target), and the library's exp on the lanes beyond
-/// ExpSeriesLimit.
+/// OneMinusExpNeg of the lanes set in `lanes`, bit for bit: the same series and range reduction
+/// (TetSpanExp.h), operation by operation (no FMA in this target); the scalar function on the
+/// lanes it answers otherwise (opaque, negative, NaN).
 TETSPAN_AVX2 inline __m256d OneMinusExpNeg4(__m256d x, int lanes)
 {
   const __m256d ax = _mm256_andnot_pd(_mm256_set1_pd(-0.0), x);
@@ -211,16 +211,41 @@ TETSPAN_AVX2 inline __m256d OneMinusExpNeg4(__m256d x, int lanes)
     const __m256d p2 = (Splat(a[8]) + Splat(a[9]) * x) + (Splat(a[10]) + Splat(a[11]) * x) * x2;
     r = _mm256_blendv_pd(x * ((p0 + p1 * x4) + p2 * x8), r, LaneMask(shortLanes));
   }
-  if (const int libraryLanes = lanes & ~seriesLanes)
+  const int beyondLanes = lanes & ~seriesLanes;
+  if (!beyondLanes)
   {
+    return r;
+  }
+  // OneMinusExpNegReduced, where it applies.
+  const int reducedLanes = beyondLanes & LanesWhere<_CMP_GT_OQ>(x, _mm256_setzero_pd()) &
+    LanesWhere<_CMP_LT_OQ>(x, Splat(ExpOpaqueLimit));
+  if (reducedLanes)
+  {
+    const __m128i k = _mm256_cvttpd_epi32(x * Splat(ExpInvLn2) + Splat(0.5));
+    const __m256d dk = _mm256_cvtepi32_pd(k);
+    const __m256d t = (x - dk * Splat(ExpLn2Hi)) - dk * Splat(ExpLn2Lo);
+    const __m256d scale = _mm256_castsi256_pd(_mm256_slli_epi64(
+      _mm256_sub_epi64(_mm256_set1_epi64x(1023), _mm256_cvtepi32_epi64(k)), 52));
+    const double* e = ExpNegTerms;
+    const __m256d t2 = t * t, t4 = t2 * t2, t8 = t4 * t4;
+    const __m256d q0 = (Splat(e[1]) + Splat(e[2]) * t) + (Splat(e[3]) + Splat(e[4]) * t) * t2;
+    const __m256d q1 = (Splat(e[5]) + Splat(e[6]) * t) + (Splat(e[7]) + Splat(e[8]) * t) * t2;
+    const __m256d q2 = (Splat(e[9]) + Splat(e[10]) * t) + (Splat(e[11]) + Splat(e[12]) * t) * t2;
+    const __m256d minusOne = t * ((q0 + q1 * t4) + (q2 + Splat(e[13]) * t4) * t8);
+    r = _mm256_blendv_pd(
+      r, (Splat(1.0) - scale) - scale * minusOne, LaneMask(reducedLanes));
+  }
+  if (const int otherLanes = beyondLanes & ~reducedLanes)
+  {
+    // Opaque (1), and negative or NaN optical depths (the scalar function's own answer).
     alignas(32) double xs[4], rs[4];
     _mm256_store_pd(xs, x);
     _mm256_store_pd(rs, r);
     for (int l = 0; l < 4; ++l)
     {
-      if (libraryLanes & (1 << l))
+      if (otherLanes & (1 << l))
       {
-        rs[l] = 1.0 - std::exp(-xs[l]);
+        rs[l] = OneMinusExpNeg(xs[l]);
       }
     }
     r = _mm256_load_pd(rs);

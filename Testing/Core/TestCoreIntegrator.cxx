@@ -35,8 +35,19 @@ void TestExp()
     worstOneMinus = std::max(worstOneMinus, RelativeError(OneMinusExpNeg(x), -std::expm1(-x)));
     worstExp = std::max(worstExp, RelativeError(ExpNeg(x), std::exp(-x)));
   }
-  std::printf("1 - exp(-x): max relative error %.3g; exp(-x): %.3g\n", worstOneMinus, worstExp);
+  // The reduced range of opaque steps, densely, against the library (and through the limit).
+  double worstReduced = 0.0;
+  for (int k = 0; k <= 400000; ++k)
+  {
+    const double x = ExpSeriesLimit + (ExpOpaqueLimit + 1.0 - ExpSeriesLimit) * k / 400000.0;
+    worstReduced = std::max(worstReduced, RelativeError(OneMinusExpNeg(x), -std::expm1(-x)));
+  }
+  std::printf("1 - exp(-x): max relative error %.3g (%.3g from 1/4 to 41); exp(-x): %.3g\n",
+    worstOneMinus, worstReduced, worstExp);
   TS_CHECK(worstOneMinus <= 1e-15);
+  TS_CHECK(worstReduced <= 1e-15);
+  TS_CHECK(OneMinusExpNeg(ExpOpaqueLimit) == 1.0 && OneMinusExpNeg(1e300) == 1.0);
+  TS_CHECK(RelativeError(OneMinusExpNeg(-0.5), -std::expm1(0.5)) <= 1e-15);
   TS_CHECK(worstExp <= 5e-15);
   // Small negative arguments (rounding in the quadrature) take the series as well.
   TS_CHECK(RelativeError(ExpNeg(-1e-3), std::exp(1e-3)) <= 5e-15);
