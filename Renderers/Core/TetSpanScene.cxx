@@ -494,6 +494,18 @@ Camera Camera::Orbit(const double b[6], double theta, double phi, double omega, 
   return cam;
 }
 
+namespace
+{
+/// std::llround for |v| < 2^62 (the guard band's fixed-point range), inlined: the library call
+/// was most of the projection's time.
+inline int64_t RoundHalfAway(double v)
+{
+  const int64_t t = static_cast<int64_t>(v); // exact from 2^52 on, where v is an integer
+  const double rest = v - static_cast<double>(t);
+  return t + (rest >= 0.5) - (rest <= -0.5);
+}
+}
+
 bool Frame::Project(
   const Mesh& mesh, const Camera& camera, const double* pointScalars, ThreadPool& pool)
 {
@@ -559,8 +571,8 @@ bool Frame::Project(
       }
       pv.X = x;
       pv.Y = y;
-      pv.FX = static_cast<int64_t>(std::llround(x * SubPixel));
-      pv.FY = static_cast<int64_t>(std::llround(y * SubPixel));
+      pv.FX = RoundHalfAway(x * SubPixel);
+      pv.FY = RoundHalfAway(y * SubPixel);
       pv.Depth = depth;
       if (ok)
       {
