@@ -530,6 +530,10 @@ bool Frame::Project(
   const double guard = GuardBandPixels;
   pool.ParallelFor(numChunks, [&](int64_t c, int) {
     const int64_t end = std::min(n, (c + 1) * chunk);
+    // Per chunk in registers, stored once: neighbouring chunks' entries share cache lines.
+    int64_t chunkOutside = 0, chunkExtent = 0;
+    double chunkMin = std::numeric_limits<double>::max();
+    double chunkMax = -std::numeric_limits<double>::max();
     for (int64_t i = c * chunk; i < end; ++i)
     {
       const double* p = &mesh.Points[3 * i];
@@ -566,7 +570,7 @@ bool Frame::Project(
       {
         // Points no rendered tet uses (or non-finite ones, which only such tets use) do not
         // matter wherever they project.
-        outside[c] += (finitePoint && mesh.PointUsed[i]) ? 1 : 0;
+        chunkOutside += (finitePoint && mesh.PointUsed[i]) ? 1 : 0;
         x = y = 0.0;
       }
       pv.X = x;
@@ -576,11 +580,15 @@ bool Frame::Project(
       pv.Depth = depth;
       if (ok)
       {
-        dmin[c] = std::min(dmin[c], depth);
-        dmax[c] = std::max(dmax[c], depth);
-        extent[c] = std::max({ extent[c], std::abs(pv.FX), std::abs(pv.FY) });
+        chunkMin = std::min(chunkMin, depth);
+        chunkMax = std::max(chunkMax, depth);
+        chunkExtent = std::max({ chunkExtent, std::abs(pv.FX), std::abs(pv.FY) });
       }
     }
+    outside[c] = chunkOutside;
+    dmin[c] = chunkMin;
+    dmax[c] = chunkMax;
+    extent[c] = chunkExtent;
   });
   this->VerticesOutsideGuardBand = 0;
   int64_t maxExtent = static_cast<int64_t>(std::max(camera.Width, camera.Height)) * SubPixel;
