@@ -52,7 +52,8 @@ void FaceBins::Build(const Mesh& mesh, const Frame& frame, const Camera& camera,
     {
       continue; // partly behind the eye: only the camera-inside walk can see it
     }
-    if (TriangleArea2(pv, v[0], v[1], v[2]) <= 0)
+    if ((frame.Narrow ? TriangleArea2<int64_t>(pv, v[0], v[1], v[2])
+                      : TriangleArea2(pv, v[0], v[1], v[2])) <= 0)
     {
       continue;
     }
@@ -114,17 +115,26 @@ void BandScreen::Build(const Mesh& mesh, const Frame& frame, const Camera& camer
     const int32_t face = faces[k];
     int32_t v[3];
     FaceVertices(mesh, face, v);
-    ScanConvertFrontTriangle(pv, v[0], v[1], v[2], this->Width, this->Y0, this->Y1,
-      [&](int i, int j) {
-        Fragment f;
-        f.Face = face;
-        f.Pixel = (j - this->Y0) * this->Width + i;
-        if (!InterpolateOnFace(frame, v[0], v[1], v[2], i + 0.5, j + 0.5, f.Depth, f.Scalar))
-        {
-          return;
-        }
-        this->Unsorted.push_back(f);
-      });
+    auto emit = [&](int i, int j) {
+      Fragment f;
+      f.Face = face;
+      f.Pixel = (j - this->Y0) * this->Width + i;
+      if (!InterpolateOnFace(frame, v[0], v[1], v[2], i + 0.5, j + 0.5, f.Depth, f.Scalar))
+      {
+        return;
+      }
+      this->Unsorted.push_back(f);
+    };
+    // The same pixels in either width (TestCoreRaster); int64 where the frame allows it.
+    if (frame.Narrow)
+    {
+      ScanConvertFrontTriangle<int64_t>(
+        pv, v[0], v[1], v[2], this->Width, this->Y0, this->Y1, emit);
+    }
+    else
+    {
+      ScanConvertFrontTriangle(pv, v[0], v[1], v[2], this->Width, this->Y0, this->Y1, emit);
+    }
   }
   // Counting sort by pixel, then by entry depth inside each (short) list.
   this->Start.assign(numPixels + 1, 0);
