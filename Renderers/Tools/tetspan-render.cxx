@@ -136,6 +136,10 @@ void Usage(FILE* f)
     "                        mappers do (Cx, Cy + 0.5) instead of at the pixel centre i + 0.5\n"
     "  --repeat N            render N times (the per-frame work is redone each time); the\n"
     "                        median, min and max are reported (default 1)\n"
+    "  --interleave A        TetSpan core only: every repeat also renders with core algorithm A\n"
+    "                        (same view, options and transfer function), alternating which goes\n"
+    "                        first (A B, B A, ...): its times and the per-repeat time ratios\n"
+    "                        (main / A) are reported, both measured under the same machine load\n"
     "  --mc-sec              Melting Cells: the memory variant of thesis 3.6.2 (no ray lists,\n"
     "                        one entry per pixel, SortedExternalCells; same image, falls back to\n"
     "                        the ray lists where it cannot order a pixel's segments)\n"
@@ -214,6 +218,7 @@ struct Options
   bool ScanlineScreen = false;
   int Repeat = 1;
   int TfEdits = 0;                // --tf-edits
+  std::string Interleave;         // --interleave: a second core algorithm, frame by frame
   double CrossingCacheMB = 512.0; // --crossing-cache
   bool VTKPixelConvention = false;
   std::string CostFile;      // H-SBRC cost model to use (--cost)
@@ -248,6 +253,8 @@ std::vector<std::string> Split(const std::string& s, char sep)
   }
   return parts;
 }
+
+bool ParseCoreAlgorithm(const std::string& name, tetspan::Algorithm& a);
 
 /// Returns 0 on success, 2 (with a message) on bad usage, -1 when help/version was printed.
 int ParseArguments(int argc, char* argv[], Options& o)
@@ -464,6 +471,15 @@ int ParseArguments(int argc, char* argv[], Options& o)
         return bad("--threads must be an integer >= 0");
       }
     }
+    else if (arg == "--interleave")
+    {
+      tetspan::Algorithm a;
+      if (!next(v) || !ParseCoreAlgorithm(v, a))
+      {
+        return bad("--interleave takes a TetSpan core algorithm (koyamada, sbrc, ... mc)");
+      }
+      o.Interleave = v;
+    }
     else if (arg == "--tf-edits")
     {
       if (!next(v) || !ParseInt(v, o.TfEdits) || o.TfEdits < 0)
@@ -511,6 +527,10 @@ int ParseArguments(int argc, char* argv[], Options& o)
   if (o.TfEdits > 0 && o.IsVTK())
   {
     return bad("--tf-edits applies to the TetSpan core only");
+  }
+  if (!o.Interleave.empty() && o.IsVTK())
+  {
+    return bad("--interleave applies to the TetSpan core only");
   }
   if ((o.MeltingCellsSec || o.MeltingCellsNoCache || o.MeltingCellsLifo ||
         o.MeltingCellsScalar || o.MeltingCellsTileRows > 0) &&
@@ -986,6 +1006,8 @@ struct RunResult
   MemorySample AfterRender;  // after the timed renders (Peak: their high-water mark)
   bool PeakReset = false;
   std::vector<double> TfEditTimes;      // --tf-edits
+  std::vector<double> InterleaveTimes;  // --interleave: the second algorithm's, per repeat
+  std::string InterleaveUsed;
   std::vector<std::string> TfEditModes; // full, recorded, replayed
   int64_t CrossingCacheBytes = 0;
 };
@@ -1205,14 +1227,40 @@ bool RenderWithCore(const Options& o, std::shared_ptr<tetspan::Mesh> mesh,
   }
   tetspan::Image image;
   StartMemory(result);
+  tetspan::RenderOptions other = options;
+  tetspan::Image otherImage;
+  tetspan::RenderStatistics otherStats;
+  auto renderOther = [&]() {
+    const auto t0 = Clock::now();
+    if (!renderer.Render(camera, tf, other, otherImage, otherStats, error))
+    {
+      return false;
+    }
+    result.InterleaveTimes.push_back(Seconds(t0, Clock::now()));
+    result.InterleaveUsed = otherStats.AlgorithmUsed;
+    return true;
+  };
+  if (!o.Interleave.empty())
+  {
+    ParseCoreAlgorithm(o.Interleave, other.Method);
+  }
   for (int r = 0; r < o.Repeat; ++r)
   {
+    const bool otherFirst = !o.Interleave.empty() && r % 2 == 1;
+    if (otherFirst && !renderOther())
+    {
+      return false;
+    }
     const auto t0 = Clock::now();
     if (!renderer.Render(camera, tf, options, image, result.Stats, error))
     {
       return false;
     }
     result.Times.push_back(Seconds(t0, Clock::now()));
+    if (!o.Interleave.empty() && !otherFirst && !renderOther())
+    {
+      return false;
+    }
   }
   result.AfterRender = ReadMemory();
   if (o.Dissect)
@@ -1599,6 +1647,11 @@ bool WriteStats(const std::string& path, const Options& o, const ScalarField& sc
     }
     j << "], \"crossing_cache_bytes\": " << r.CrossingCacheBytes << "},\n";
   }
+  if (!r.InterleaveTimes.empty())
+  {
+    j << "  \"interleave\": {\"algorithm\": \"" << o.Interleave << "\", \"algorithm_used\": \""
+      << r.InterleaveUsed << "\", \"times\": " << JsonNumbers(r.InterleaveTimes) << "},\n";
+  }
   if (r.HaveDissect)
   {
     j << "  \"dissection\": {\n";
@@ -1723,6 +1776,20 @@ int main(int argc, char* argv[])
       s.Median, s.Min, s.Max, o.Repeat, st.Threads, static_cast<long long>(st.Pixels),
       static_cast<long long>(st.RaySegments), static_cast<long long>(st.Intersections),
       static_cast<long long>(mesh->NumPoints), static_cast<long long>(mesh->NumTets));
+    if (!result.InterleaveTimes.empty())
+    {
+      const Summary b = Summarize(result.InterleaveTimes);
+      std::vector<double> ratios;
+      for (size_t k = 0; k < result.Times.size(); ++k)
+      {
+        ratios.push_back(result.Times[k] / result.InterleaveTimes[k]);
+      }
+      const Summary q = Summarize(ratios);
+      std::printf("  interleaved %s (%s): median %.4f s (min %.4f); time ratio %s / %s per "
+                  "repeat: median %.3f (min %.3f, max %.3f)\n",
+        o.Interleave.c_str(), result.InterleaveUsed.c_str(), b.Median, b.Min,
+        o.Algorithm.c_str(), o.Interleave.c_str(), q.Median, q.Min, q.Max);
+    }
     if (!result.TfEditTimes.empty())
     {
       std::vector<double> later(result.TfEditTimes.begin() + 1, result.TfEditTimes.end());

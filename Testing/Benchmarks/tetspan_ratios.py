@@ -5,7 +5,11 @@
 On a shared machine whose speed drifts by 2x within minutes, two medians taken minutes apart do
 not compare. Here every round runs both renderers of a pair back to back (A B, then B A in the
 next round, so that a steady drift cancels), the ratio is taken within each round, and the
-report gives the median and the range of the per-round ratios next to the issues' targets:
+report gives the median and the range of the per-round ratios next to the issues' targets. A pair
+of two TetSpan core algorithms runs in one process per round, frame by frame (tetspan-render
+--interleave: A B, B A, ...), and its round's ratio is the median of the per-frame ratios: the
+load changes within a second here, so frames seconds apart, in separate processes, still differ
+by up to 30%; a VTK mapper's pair runs as two processes.
 
   bunyk      VTK Bunyk (default integrator) / Koyamada MidPoint     issue 3: at least 8
   bunyk-lin  VTK Bunyk (linear integrator) / Koyamada Exact         issue 3: at least 15
@@ -48,6 +52,18 @@ def run(runner, ds, size, view, method, sampling, repeat, tag):
     return t["median"], t["min"]
 
 
+def run_interleaved(runner, ds, size, view, a, b, sampling, repeat, tag):
+    """Core algorithms a and b frame by frame in one process (the first pair is the warm-up):
+    the median of the per-frame ratios a / b, the ratio of the minima, and both medians."""
+    job = tb.Job(ds, size, view, a, sampling=sampling, repeat=repeat + 1,
+                 extra=("--interleave", b))
+    stats = runner.render(tag, job.args({}))
+    ta, tb_ = stats["times"][1:], stats["interleave"]["times"][1:]
+    ratios = [x / y for x, y in zip(ta, tb_)]
+    return (statistics.median(ratios), min(ta) / min(tb_), statistics.median(ta),
+            statistics.median(tb_))
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--pairs", default="bunyk,bunyk-lin,mc")
@@ -75,6 +91,7 @@ def main():
     rows = []
     for name in pairs:
         (na, sa), (nb, sb), target, kind, own_sizes, own_views = PAIRS[name]
+        interleaved = not na.startswith("vtk") and not nb.startswith("vtk") and sa == sb
         sizes = [bl.parse_size(x) for x in (o.sizes or own_sizes).split(",")]
         views = (o.views or own_views).split(",")
         for ds in datasets:
@@ -83,6 +100,19 @@ def main():
                 for view in views:
                     per_view, per_view_min = [], []
                     for r in range(o.rounds):
+                        if interleaved:
+                            tag = "%s_%s_%s_%s_%s_%s_r%d" % (ds, bl.size_text(size), view, na,
+                                                             nb, sa, r)
+                            ratio, ratio_min, ma, mb = run_interleaved(
+                                runner, ds, size, view, na, nb, sa, o.repeat, tag)
+                            per_view.append(ratio)
+                            per_view_min.append(ratio_min)
+                            times_a.append(ma)
+                            times_b.append(mb)
+                            print("%s %s %s %s round %d: %.3f (mins %.3f)" % (
+                                name, ds, bl.size_text(size), view, r + 1, ratio, ratio_min),
+                                flush=True)
+                            continue
                         order = [(na, sa, times_a), (nb, sb, times_b)]
                         if r % 2:
                             order.reverse()
@@ -126,14 +156,17 @@ def main():
              ("- Run: `tetspan_ratios.py %s`, %s, %.0f min; load average (1 min) %.2f before, "
               "%.2f after." % (" ".join(sys.argv[1:]), started, (time.time() - t0) / 60, load0,
                                os.getloadavg()[0])),
-             "- Method: each round runs both renderers of a pair as separate processes back to "
-             "back (the order alternates between rounds), each with one warm-up and %d timed "
-             "frames; the ratio is that of the two medians of one round, so the machine's drift "
-             "between rounds cancels; the column from each run's fastest frame divides the two "
-             "minima instead (noise only ever adds time). A view's figure is the median over "
-             "the rounds, and views are averaged. All cores, parallel projection, early "
-             "termination 0.99, tetspan-render's default transfer function; \"met\" judges the "
-             "medians." % o.repeat, ""]
+             "- Method: a pair with a VTK mapper runs both renderers of a round as separate "
+             "processes back to back (the order alternates between rounds), each with one "
+             "warm-up and %d timed frames, and the round's ratio is that of the two medians; a "
+             "pair of two TetSpan core algorithms runs one process per round that renders them "
+             "frame by frame (tetspan-render --interleave, the order alternating, one warm-up "
+             "pair and %d timed pairs), and the round's ratio is the median of the per-frame "
+             "ratios. The column from the fastest frames divides the two minima instead (noise "
+             "only ever adds time). A view's figure is the median over the rounds, and views "
+             "are averaged. All cores, parallel projection, early termination 0.99, "
+             "tetspan-render's default transfer function; \"met\" judges the medians."
+             % (o.repeat, o.repeat), ""]
     lines += bl.table(header, rows)
     text = "\n".join(lines) + "\n"
     with open(o.results, "w") as f:
