@@ -337,15 +337,29 @@ TETSPAN_STEP_INLINE void ScanConvertSpansStepped(const ProjectedVertex* pv, cons
   const Edge& lowerChain = &upperChain == &edges[(longEdge + 1) % 3] ? edges[(longEdge + 2) % 3]
                                                                      : edges[(longEdge + 1) % 3];
   // Rows whose centre is above the middle vertex, then the others: a centre at its y counts as
-  // below, as the tie-break moves it by (eps, eps^2).
+  // below, as the tie-break moves it by (eps, eps^2). The long edge's bound steps through both.
   const int64_t middleRow = FirstPixelFrom(upperChain.YMax);
+  RowBound longBound;
+  const bool longFirst = setup(edges[longEdge], rowFirst, longBound) > 0;
+  auto along = [&](const Edge& chain, int64_t from, int64_t to) TETSPAN_LAMBDA_INLINE {
+    RowBound chainBound;
+    setup(chain, from, chainBound);
+    if (longFirst)
+    {
+      rows(from, to, longBound, chainBound);
+    }
+    else
+    {
+      rows(from, to, chainBound, longBound);
+    }
+  };
   if (rowFirst < middleRow)
   {
-    pair(edges[longEdge], upperChain, rowFirst, std::min(rowLast, middleRow - 1));
+    along(upperChain, rowFirst, std::min(rowLast, middleRow - 1));
   }
   if (std::max(rowFirst, middleRow) <= rowLast)
   {
-    pair(edges[longEdge], lowerChain, std::max(rowFirst, middleRow), rowLast);
+    along(lowerChain, std::max(rowFirst, middleRow), rowLast);
   }
 }
 }
