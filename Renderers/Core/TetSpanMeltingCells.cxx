@@ -34,6 +34,7 @@
 #include <cstring>
 #include <limits>
 #include <memory>
+#include <numeric>
 
 #if defined(__x86_64__) || defined(_M_X64)
 #include <x86intrin.h>
@@ -620,13 +621,17 @@ struct ImageCache
   // Per tile (SeedStart: NumTiles + 1): its cells with in-degree 0, in cell order, that seed the
   // CellQueue (3.6.2: not the front external ones, they come through SortedExternalCells).
   std::vector<int32_t> SeedStart, Seeds;
+  // The tiles by decreasing cell count, the order the threads take them in: the largest go
+  // first and the small ones fill the gaps at the end (the tiles take from 0 to a seventh of a
+  // frame, and a thread left with the last large one idled while the other waited).
+  std::vector<int32_t> TileOrder;
   bool Sec = false;       // built for the 3.6.2 variant: no Screen, internal in-degrees only
   bool SecFailed = false; // 3.6.2 was asked for but fell back to the ray lists for this image
   int64_t Bytes() const
   {
     return static_cast<int64_t>(this->Tiles.capacity() * sizeof(CellTiles) +
       (this->TileStart.capacity() + this->TileCells.capacity() + this->InitDeg.capacity() +
-        this->SeedStart.capacity() + this->Seeds.capacity()) *
+        this->SeedStart.capacity() + this->Seeds.capacity() + this->TileOrder.capacity()) *
         sizeof(int32_t));
   }
   int64_t ScreenBytes() const
@@ -2107,6 +2112,11 @@ void BuildDependencies(FrameContext& fc, const ViewCache& view, ImageCache& img)
   {
     img.Seeds.insert(img.Seeds.end(), tileSeeds.begin(), tileSeeds.end());
   }
+  img.TileOrder.resize(img.NumTiles);
+  std::iota(img.TileOrder.begin(), img.TileOrder.end(), 0);
+  auto cells = [&](int32_t t) { return img.TileStart[t + 1] - img.TileStart[t]; };
+  std::stable_sort(img.TileOrder.begin(), img.TileOrder.end(),
+    [&](int32_t a, int32_t b) { return cells(a) > cells(b); });
 }
 } // namespace
 
@@ -2272,11 +2282,12 @@ void RenderFrameMeltingCells(FrameContext& fc)
     }
     std::atomic<int64_t> tilesDone(0);
     std::atomic<bool> gaveUp(false);
-    fc.Pool.ParallelFor(numTiles, [&](int64_t tile, int thread) {
+    fc.Pool.ParallelFor(numTiles, [&](int64_t item, int thread) {
       if (fc.Abort.load(std::memory_order_relaxed) || gaveUp.load(std::memory_order_relaxed))
       {
         return;
       }
+      const int32_t tile = img.TileOrder[item];
       const auto a = Clock::now();
       TileMelter melter(ctx, view, img, *cache, cache->Threads[thread], fc.Counters[thread],
         static_cast<int>(tile), settings.Lifo, fc, thread, tilesDone.load(), img.Sec);
