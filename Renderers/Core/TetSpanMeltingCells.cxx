@@ -445,8 +445,11 @@ TETSPAN_AVX2 int MeltFaceMidPoint(PixelState* tilePixels, const FacePixels& face
     const int active = inSpan &
       _mm_movemask_ps(_mm_castsi128_ps(
         _mm_cmpeq_epi32(_mm_srai_epi32(codes, 2), _mm_set1_epi32(cell))));
-    skippedOpaque += __builtin_popcount(inSpan &
-      _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(codes, _mm_set1_epi32(PixelOpaque)))));
+    if (active != inSpan) // an active lane is not opaque
+    {
+      skippedOpaque += __builtin_popcount(inSpan &
+        _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(codes, _mm_set1_epi32(PixelOpaque)))));
+    }
     if (active == 0)
     {
       continue;
@@ -503,10 +506,21 @@ TETSPAN_AVX2 int MeltFaceMidPoint(PixelState* tilePixels, const FacePixels& face
     Transpose4(r, g, b, t);
     Transpose4(zRow, sRow, lRow, restOut);
     const __m256d accRows[4] = { r, g, b, t }, posRows[4] = { zRow, sRow, lRow, restOut };
-    for (int l = 0; l < m; ++l)
+    if (m == 4)
     {
-      _mm256_store_pd(&lane[l]->Acc.R, accRows[l]);
-      _mm256_store_pd(&lane[l]->Z, posRows[l]);
+      for (int l = 0; l < 4; ++l) // unrolled
+      {
+        _mm256_store_pd(&lane[l]->Acc.R, accRows[l]);
+        _mm256_store_pd(&lane[l]->Z, posRows[l]);
+      }
+    }
+    else
+    {
+      for (int l = 0; l < m; ++l)
+      {
+        _mm256_store_pd(&lane[l]->Acc.R, accRows[l]);
+        _mm256_store_pd(&lane[l]->Z, posRows[l]);
+      }
     }
     if (const int stopped = active & ~goOn)
     {
