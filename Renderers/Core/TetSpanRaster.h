@@ -131,8 +131,8 @@ public:
     double AX, AY, Z0, ZX, ZY, S0, SX, SY;
   };
 
-  /// The face's plane alone (what GetPlane gives, without the per-pixel fallback's data): false
-  /// where operator() would not use a plane.
+  /// The face's plane alone, the one operator() evaluates (without the per-pixel fallback's
+  /// data): false where operator() would not use a plane.
   static bool ComputePlane(const Frame& frame, int32_t u, int32_t v, int32_t w, AffineTerms& t)
   {
     const ProjectedVertex* pv = frame.Vertices.data();
@@ -192,12 +192,6 @@ public:
       this->Scalar[k] = p[k]->Scalar;
       this->InvDepth[k] = p[k]->InvDepth;
     }
-  }
-
-  bool GetPlane(AffineTerms& t) const
-  {
-    t = this->Terms;
-    return this->Plane;
   }
 
   /// Depth and scalar at the pixel centre (px, py); false for a degenerate face.
