@@ -21,6 +21,12 @@ add_test(NAME TetSpanToolsRenderVTKBunyk
   COMMAND ${python} ${check} render "${out}/tools_bluntfin_vtk_bunyk.json" --vtk
     -- $<TARGET_FILE:tetspan-render> ${bluntfin} --algorithm vtk-bunyk
     --out "${out}/tools_bluntfin_vtk_bunyk.png" --stats "${out}/tools_bluntfin_vtk_bunyk.json")
+# Melting Cells and Koyamada frame by frame in one process (tetspan_ratios.py's measurement).
+add_test(NAME TetSpanToolsRenderInterleave
+  COMMAND ${python} ${check} render "${out}/tools_bluntfin_interleave.json"
+    --min-intersections 1000
+    -- $<TARGET_FILE:tetspan-render> ${bluntfin} --algorithm mc --interleave koyamada --repeat 3
+    --out "${out}/tools_bluntfin_interleave.png" --stats "${out}/tools_bluntfin_interleave.json")
 # A 32x32 image for the size-mismatch check.
 add_test(NAME TetSpanToolsRenderSmall
   COMMAND ${python} ${check} render "${out}/tools_bluntfin_32.json"
@@ -49,7 +55,7 @@ set_tests_properties(TetSpanToolsCompareSizeMismatch PROPERTIES
   FIXTURES_REQUIRED "TetSpanToolsMidPoint;TetSpanToolsSmall")
 set_tests_properties(
   TetSpanToolsRenderMidPoint TetSpanToolsRenderExact TetSpanToolsRenderVTKBunyk
-  TetSpanToolsRenderSmall TetSpanToolsCompareSelf TetSpanToolsCompareMidPointExact
+  TetSpanToolsRenderInterleave TetSpanToolsRenderSmall TetSpanToolsCompareSelf TetSpanToolsCompareMidPointExact
   TetSpanToolsCompareSizeMismatch
   PROPERTIES LABELS "tools" TIMEOUT 300)
 

@@ -4,7 +4,8 @@
 
   tetspan_tools_check.py render STATS_JSON [--min-intersections N] [--vtk] -- COMMAND...
       runs COMMAND (a tetspan-render call writing STATS_JSON and its --out image) and checks the
-      exit status, that the image and the statistics exist and that the statistics make sense.
+      exit status, that the image and the statistics exist and that the statistics make sense
+      (with --interleave: the second algorithm's times too).
   tetspan_tools_check.py compare-self COMPARE_EXE IMAGE
       an image against itself: RMSE 0, PSNR inf (null in JSON), identical.
   tetspan_tools_check.py compare-close COMPARE_EXE A B MIN_PSNR
@@ -76,6 +77,12 @@ def check_render(args):
         fail("expected %d positive times, got %s" % (repeat, stats["times"]))
     if not (stats["min"] <= stats["median"] <= stats["max"]):
         fail("median outside [min, max]")
+    if option(command, "--interleave"):
+        other = stats.get("interleave")
+        if not other or len(other["times"]) != repeat or not all(t > 0 for t in other["times"]):
+            fail("expected %d positive interleaved times, got %s" % (repeat, other))
+        if not other["algorithm_used"]:
+            fail("the interleaved algorithm is not named")
     if stats["mesh"]["N"] <= 0 or stats["mesh"]["C"] <= 0:
         fail("empty mesh in the statistics")
     if stats["image"]["covered_pixels"] <= 0:
