@@ -2304,7 +2304,7 @@ void RenderFrameMeltingCells(FrameContext& fc)
       const int32_t tile = img.TileOrder[item];
       const auto a = Clock::now();
       TileMelter melter(ctx, view, img, *cache, cache->Threads[thread], fc.Counters[thread],
-        static_cast<int>(tile), settings.Lifo, fc, thread, tilesDone.load(), img.Sec);
+        tile, settings.Lifo, fc, thread, tilesDone.load(), img.Sec);
       if (!melter.Run())
       {
         gaveUp.store(true);

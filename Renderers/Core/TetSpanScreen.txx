@@ -303,56 +303,47 @@ TETSPAN_STEP_INLINE void ScanConvertSpansStepped(const ProjectedVertex* pv, cons
       firstBound = lower;
       lastBound = upper;
     };
-  // Two edges meet each row: one per side.
-  auto pair = [&](const Edge& a, const Edge& b, int64_t from, int64_t to) TETSPAN_LAMBDA_INLINE {
-    RowBound ba, bb;
-    if (setup(a, from, ba) > 0)
+  // The edge that spans the rows (the first sloped edge beside a horizontal one, else the long
+  // edge across the middle vertex's y) is set up once and steps through all of them; a row's
+  // other edge is the other sloped one, or the chain's edge above or below the middle vertex.
+  int spanning = sloped[0];
+  if (numSloped == 3)
+  {
+    for (int k = 1; k < 3; ++k)
     {
-      setup(b, from, bb);
-      rows(from, to, ba, bb);
+      if (edges[k].YMax - edges[k].YMin > edges[spanning].YMax - edges[spanning].YMin)
+      {
+        spanning = k;
+      }
+    }
+  }
+  RowBound spanBound;
+  const bool spanFirst = setup(edges[spanning], rowFirst, spanBound) > 0;
+  auto along = [&](const Edge& chain, int64_t from, int64_t to) TETSPAN_LAMBDA_INLINE {
+    RowBound chainBound;
+    setup(chain, from, chainBound);
+    if (spanFirst)
+    {
+      rows(from, to, spanBound, chainBound);
     }
     else
     {
-      setup(b, from, bb);
-      rows(from, to, bb, ba);
+      rows(from, to, chainBound, spanBound);
     }
   };
   if (numSloped == 2)
   {
-    pair(edges[sloped[0]], edges[sloped[1]], rowFirst, rowLast);
+    along(edges[sloped[1]], rowFirst, rowLast);
     return;
   }
-  // The middle vertex's y: the long edge spans it, the two others end there.
-  int longEdge = 0;
-  for (int k = 1; k < 3; ++k)
-  {
-    if (edges[k].YMax - edges[k].YMin > edges[longEdge].YMax - edges[longEdge].YMin)
-    {
-      longEdge = k;
-    }
-  }
-  const Edge& upperChain = edges[(longEdge + 1) % 3].YMin == edges[longEdge].YMin
-    ? edges[(longEdge + 1) % 3]
-    : edges[(longEdge + 2) % 3];
-  const Edge& lowerChain = &upperChain == &edges[(longEdge + 1) % 3] ? edges[(longEdge + 2) % 3]
-                                                                     : edges[(longEdge + 1) % 3];
+  const Edge& upperChain = edges[(spanning + 1) % 3].YMin == edges[spanning].YMin
+    ? edges[(spanning + 1) % 3]
+    : edges[(spanning + 2) % 3];
+  const Edge& lowerChain = &upperChain == &edges[(spanning + 1) % 3] ? edges[(spanning + 2) % 3]
+                                                                     : edges[(spanning + 1) % 3];
   // Rows whose centre is above the middle vertex, then the others: a centre at its y counts as
-  // below, as the tie-break moves it by (eps, eps^2). The long edge's bound steps through both.
+  // below, as the tie-break moves it by (eps, eps^2).
   const int64_t middleRow = FirstPixelFrom(upperChain.YMax);
-  RowBound longBound;
-  const bool longFirst = setup(edges[longEdge], rowFirst, longBound) > 0;
-  auto along = [&](const Edge& chain, int64_t from, int64_t to) TETSPAN_LAMBDA_INLINE {
-    RowBound chainBound;
-    setup(chain, from, chainBound);
-    if (longFirst)
-    {
-      rows(from, to, longBound, chainBound);
-    }
-    else
-    {
-      rows(from, to, chainBound, longBound);
-    }
-  };
   if (rowFirst < middleRow)
   {
     along(upperChain, rowFirst, std::min(rowLast, middleRow - 1));

@@ -219,6 +219,7 @@ struct Options
   int Repeat = 1;
   int TfEdits = 0;                // --tf-edits
   std::string Interleave;         // --interleave: a second core algorithm, frame by frame
+  tetspan::Algorithm InterleaveMethod = tetspan::Algorithm::Koyamada;
   double CrossingCacheMB = 512.0; // --crossing-cache
   bool VTKPixelConvention = false;
   std::string CostFile;      // H-SBRC cost model to use (--cost)
@@ -473,8 +474,7 @@ int ParseArguments(int argc, char* argv[], Options& o)
     }
     else if (arg == "--interleave")
     {
-      tetspan::Algorithm a;
-      if (!next(v) || !ParseCoreAlgorithm(v, a))
+      if (!next(v) || !ParseCoreAlgorithm(v, o.InterleaveMethod))
       {
         return bad("--interleave takes a TetSpan core algorithm (koyamada, sbrc, ... mc)");
       }
@@ -1228,6 +1228,7 @@ bool RenderWithCore(const Options& o, std::shared_ptr<tetspan::Mesh> mesh,
   tetspan::Image image;
   StartMemory(result);
   tetspan::RenderOptions other = options;
+  other.Method = o.InterleaveMethod;
   tetspan::Image otherImage;
   tetspan::RenderStatistics otherStats;
   auto renderOther = [&]() {
@@ -1240,10 +1241,6 @@ bool RenderWithCore(const Options& o, std::shared_ptr<tetspan::Mesh> mesh,
     result.InterleaveUsed = otherStats.AlgorithmUsed;
     return true;
   };
-  if (!o.Interleave.empty())
-  {
-    ParseCoreAlgorithm(o.Interleave, other.Method);
-  }
   for (int r = 0; r < o.Repeat; ++r)
   {
     const bool otherFirst = !o.Interleave.empty() && r % 2 == 1;
