@@ -127,9 +127,9 @@ struct FacePixels
   int Count = 0;
   void Reserve(size_t n)
   {
-    if (this->Column.size() < n + 4)
+    if (this->Column.size() < n + 8)
     {
-      const size_t size = std::max(2 * this->Column.size(), n + 4);
+      const size_t size = std::max(2 * this->Column.size(), n + 8);
       this->Column.resize(size, 0);
       this->Row.resize(size, 0);
       this->Offset.resize(size, 0);
@@ -556,6 +556,19 @@ struct CellTiles
   }
 };
 
+/// What melting a cell in a tile reads, in one record per entry instead of a lookup per array
+/// and neighbour (a closed cell, over finished pixels only, then costs about half the cache
+/// lines): the entries of the neighbours behind its back faces in the same tile, its face mask,
+/// and its pixel box.
+struct alignas(32) EntryInfo
+{
+  int32_t Behind[4]; // entry of the neighbour behind back face f in this tile, else -1
+  uint16_t I0, I1, J0, J1; // CellPixelBox over the image (unless NoBox)
+  uint8_t Mask;            // ViewCache::Mask
+  uint8_t Flags;           // Degenerate, NoBox
+  static constexpr uint8_t Degenerate = 1, NoBox = 2;
+};
+
 struct MeshKey
 {
   const Mesh* Ptr = nullptr;
@@ -632,6 +645,7 @@ struct ImageCache
   std::vector<int32_t> TileStart; // NumTiles + 1
   std::vector<int32_t> TileCells; // cells of each tile, in cell order
   std::vector<int32_t> InitDeg;   // per entry: internal + external in-degree in that tile
+  std::vector<EntryInfo> Info;    // per entry
   // Per tile (SeedStart: NumTiles + 1): its cells with in-degree 0, in cell order, that seed the
   // CellQueue (3.6.2: not the front external ones, they come through SortedExternalCells).
   std::vector<int32_t> SeedStart, Seeds;
@@ -644,6 +658,7 @@ struct ImageCache
   int64_t Bytes() const
   {
     return static_cast<int64_t>(this->Tiles.capacity() * sizeof(CellTiles) +
+      this->Info.capacity() * sizeof(EntryInfo) +
       (this->TileStart.capacity() + this->TileCells.capacity() + this->InitDeg.capacity() +
         this->SeedStart.capacity() + this->Seeds.capacity() + this->TileOrder.capacity()) *
         sizeof(int32_t));
@@ -714,6 +729,7 @@ public:
     , Mask(view.Mask.data())
     , Degenerate(view.Degenerate.data())
     , Img(image)
+    , Info(image.Info.data())
     , Deg(cache.Deg.data())
     , State(cache.State.data())
     , NodeOf(cache.NodeOf.data())
@@ -769,7 +785,7 @@ private:
     }
     P.Code = code;
   }
-  bool AnyOpenPixel(int32_t cell);
+  bool AnyOpenPixel(int32_t cell, const EntryInfo& info);
   size_t ImagePixel(int i, int j) const { return static_cast<size_t>(j) * this->W + i; }
   /// The columns of row j with fragments (3.6.2, no Screen: all of them).
   int ColumnBegin(int j) const { return this->Sec ? 0 : this->Img.RowBegin[j]; }
@@ -787,9 +803,10 @@ private:
     this->Cnt.PeakQueue = std::max<int64_t>(this->Cnt.PeakQueue, this->Tail - this->Head);
   }
   /// Removes one dependency of cell (internal or external); enqueues it when none are left.
-  void Release(int32_t cell)
+  void Release(int32_t cell) { this->Release(cell, this->Entry(cell)); }
+  /// The same, with the cell's entry in this tile (-1: none).
+  void Release(int32_t cell, int32_t e)
   {
-    const int32_t e = this->Entry(cell);
     if (e >= 0 && this->State[e] == Waiting && --this->Deg[e] <= 0)
     {
       if (this->Sec && this->FrontBoundary[cell])
@@ -948,6 +965,7 @@ private:
   const uint8_t* Mask;
   const uint8_t* Degenerate;
   const ImageCache& Img;
+  const EntryInfo* Info;
   int32_t* Deg;
   uint8_t* State;
   int32_t* NodeOf;
@@ -1050,8 +1068,8 @@ TETSPAN_STEP_INLINE void TileMelter::PrefetchQueued()
 {
   // The FIFO knows which cells come next, and their records, vertices and neighbours lie far
   // apart in memory: each is fetched a few cells ahead, in three stages, as each stage's
-  // addresses become known (record -> vertices and neighbours' tiles -> neighbours' entries).
-  // Processing waits on memory without it (a cache miss per array and neighbour).
+  // addresses become known (record and tiles -> entry record and vertices -> neighbours'
+  // entries). Processing waits on memory without it (a cache miss per array and neighbour).
   const int32_t* queue = this->TS.Queue.data();
   const int64_t far = this->Head + 12, mid = this->Head + 6, near = this->Head + 2;
   if (far < this->Tail)
@@ -1059,35 +1077,26 @@ TETSPAN_STEP_INLINE void TileMelter::PrefetchQueued()
     const int32_t c = queue[far];
     __builtin_prefetch(&this->Cells[c]);
     __builtin_prefetch(&this->Img.Tiles[c]);
-    __builtin_prefetch(&this->Mask[c]);
   }
   if (mid < this->Tail)
   {
-    const CellRecord& rec = this->Cells[queue[mid]];
+    const int32_t c = queue[mid];
+    __builtin_prefetch(&this->Info[this->Entry(c)]);
+    const CellRecord& rec = this->Cells[c];
     for (int q = 0; q < 4; ++q)
     {
       __builtin_prefetch(&this->PV[rec.Vertex[q]]);
-      if (rec.Next[q] >= 0)
-      {
-        __builtin_prefetch(&this->Img.Tiles[rec.Next[q] >> 2]);
-      }
     }
   }
   if (near < this->Tail)
   {
-    const int32_t c = queue[near];
-    const CellRecord& rec = this->Cells[c];
-    __builtin_prefetch(&this->Degenerate[c]);
+    const EntryInfo& info = this->Info[this->Entry(queue[near])];
     for (int q = 0; q < 4; ++q)
     {
-      if (rec.Next[q] >= 0 && (this->Mask[c] & (0x10 << q)))
+      if (const int32_t e = info.Behind[q]; e >= 0)
       {
-        const int32_t e = this->Entry(rec.Next[q] >> 2);
-        if (e >= 0)
-        {
-          __builtin_prefetch(&this->Deg[e]);
-          __builtin_prefetch(&this->State[e]);
-        }
+        __builtin_prefetch(&this->Deg[e]);
+        __builtin_prefetch(&this->State[e]);
       }
     }
   }
@@ -1113,11 +1122,12 @@ void TileMelter::Process(int32_t cell, int32_t e)
 {
   this->State[e] = Processed;
   ++this->ProcessedCells;
-  const uint8_t mask = this->Mask[cell];
+  const EntryInfo& info = this->Info[e];
+  const uint8_t mask = info.Mask;
   const CellRecord& rec = this->Cells[cell];
-  const bool degenerate = this->Degenerate[cell] != 0;
+  const bool degenerate = (info.Flags & EntryInfo::Degenerate) != 0;
   // Over finished pixels only (early termination, mostly) the back faces have nothing to add.
-  const bool open = this->Sec || this->AnyOpenPixel(cell);
+  const bool open = this->Sec || this->AnyOpenPixel(cell, info);
   this->Cnt.SkippedOpaqueCells += !open;
   for (int f = 0; f < 4; ++f)
   {
@@ -1125,9 +1135,9 @@ void TileMelter::Process(int32_t cell, int32_t e)
     {
       continue;
     }
-    if (rec.Next[f] >= 0)
+    if (info.Behind[f] >= 0)
     {
-      this->Release(rec.Next[f] >> 2); // the neighbour behind this internal back face
+      this->Release(rec.Next[f] >> 2, info.Behind[f]); // behind this internal back face
     }
     if (!open)
     {
@@ -1191,20 +1201,25 @@ void TileMelter::MeltFace(int32_t cell, int f, const FaceInterpolator::AffineTer
     int32_t* columns = face.Column.data() + face.Count;
     int32_t* rows = face.Row.data() + face.Count;
     int32_t* offsets = face.Offset.data() + face.Count;
-    // Four at a time, into the room past the end (spans are short: a scalar loop's set-up for
-    // its vector body cost more than the stores).
+    // Eight at a time, into the room past the end: spans are short (2 to 5 pixels on average),
+    // and a loop whose trip count varies from span to span mispredicts its exit.
     const __m128i ramp = _mm_setr_epi32(0, 1, 2, 3), four = _mm_set1_epi32(4);
     const __m128i row = _mm_set1_epi32(j);
     __m128i column = _mm_add_epi32(_mm_set1_epi32(first), ramp);
     __m128i offset = _mm_add_epi32(_mm_set1_epi32(rowOffset + first), ramp);
-    for (int k = 0; k < n; k += 4)
+    int k = 0;
+    do
     {
-      _mm_storeu_si128(reinterpret_cast<__m128i*>(columns + k), column);
-      _mm_storeu_si128(reinterpret_cast<__m128i*>(rows + k), row);
-      _mm_storeu_si128(reinterpret_cast<__m128i*>(offsets + k), offset);
-      column = _mm_add_epi32(column, four);
-      offset = _mm_add_epi32(offset, four);
-    }
+      for (int h = 0; h < 8; h += 4) // unrolled
+      {
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(columns + k + h), column);
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(rows + k + h), row);
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(offsets + k + h), offset);
+        column = _mm_add_epi32(column, four);
+        offset = _mm_add_epi32(offset, four);
+      }
+      k += 8;
+    } while (k < n);
     face.Count += n;
   });
   if (face.Count == 0)
@@ -1242,17 +1257,26 @@ void TileMelter::MeltFace(int32_t cell, int f, const FaceInterpolator::AffineTer
 #endif
 }
 
-bool TileMelter::AnyOpenPixel(int32_t cell)
+bool TileMelter::AnyOpenPixel(int32_t cell, const EntryInfo& info)
 {
-  const int32_t* tv = this->Cells[cell].Vertex;
-  for (int q = 0; q < 4; ++q)
+  PixelBox box;
+  if (info.Flags & EntryInfo::NoBox)
   {
-    if (!this->PV[tv[q]].Projectable)
+    const int32_t* tv = this->Cells[cell].Vertex;
+    for (int q = 0; q < 4; ++q)
     {
-      return true; // no bounds to trust
+      if (!this->PV[tv[q]].Projectable)
+      {
+        return true; // no bounds to trust
+      }
     }
+    box = CellPixelBox(this->PV, tv, this->W, this->Y0, this->Y1);
   }
-  const PixelBox box = CellPixelBox(this->PV, tv, this->W, this->Y0, this->Y1);
+  else
+  {
+    box = { info.I0, info.I1, std::max<int64_t>(info.J0, this->Y0),
+      std::min<int64_t>(info.J1, this->Y1 - 1) };
+  }
   if (box.Empty())
   {
     return false; // no pixel centre: nothing to scan-convert
@@ -2073,7 +2097,10 @@ void BuildDependencies(FrameContext& fc, const ViewCache& view, ImageCache& img)
     }
   }
   img.InitDeg.assign(entries, 0);
+  img.Info.resize(entries);
   const uint8_t* mask = view.Mask.data();
+  // Boxes in 16 bits: larger images leave them out (AnyOpenPixel then projects the vertices).
+  const bool narrowImage = W <= 65536 && H <= 65536;
   std::vector<std::vector<int32_t>> seeds(img.NumTiles);
   fc.Pool.ParallelFor(img.NumTiles, [&](int64_t tile, int) {
     const int T = static_cast<int>(tile);
@@ -2084,14 +2111,36 @@ void BuildDependencies(FrameContext& fc, const ViewCache& view, ImageCache& img)
       const int32_t c = img.TileCells[k];
       const CellRecord& rec = mesh.Cells[c];
       int32_t deg = 0;
+      EntryInfo& info = img.Info[entry(c)];
       for (int f = 0; f < 4; ++f)
       {
         if ((mask[c] & (1u << f)) && rec.Next[f] >= 0 && entry(rec.Next[f] >> 2) >= 0)
         {
           ++deg;
         }
+        info.Behind[f] =
+          (mask[c] & (0x10u << f)) && rec.Next[f] >= 0 ? entry(rec.Next[f] >> 2) : -1;
       }
       img.InitDeg[entry(c)] = deg;
+      info.Mask = mask[c];
+      info.Flags = view.Degenerate[c] ? EntryInfo::Degenerate : 0;
+      bool projectable = narrowImage;
+      for (int q = 0; q < 4; ++q)
+      {
+        projectable = projectable && pv[rec.Vertex[q]].Projectable;
+      }
+      if (projectable)
+      {
+        const PixelBox box = CellPixelBox(pv, rec.Vertex, W, 0, H); // not empty: in the tile
+        info.I0 = static_cast<uint16_t>(box.I0);
+        info.I1 = static_cast<uint16_t>(box.I1);
+        info.J0 = static_cast<uint16_t>(box.J0);
+        info.J1 = static_cast<uint16_t>(box.J1);
+      }
+      else
+      {
+        info.Flags |= EntryInfo::NoBox;
+      }
     }
     // External: one per ray segment that is not the first of its pixel.
     const int y0 = T * R, y1 = std::min(H, y0 + R);
