@@ -702,13 +702,20 @@ struct MeltingCellsCache
   ViewCache View;
   ImageCache Image;
   uint64_t NextGeneration = 1;
-  std::vector<int32_t> Deg;   // per entry, working copy of InitDeg
-  std::vector<uint8_t> State; // per entry: 0 waiting, 1 queued, 2 processed
+  // Per entry: the working copy of InitDeg while the cell waits, then Taken (queued or
+  // processed), in one array so that a release reads one cache line.
+  std::vector<int32_t> Deg;
   std::vector<int32_t> NodeOf; // per entry, SCC node index during a stall
   std::vector<ThreadScratch> Threads;
 };
 
-constexpr uint8_t Waiting = 0, Queued = 1, Processed = 2;
+/// Deg of a cell queued or processed. A waiting cell's count stays far above it (it can fall to
+/// -1 at most: the 3.6.2 variant keeps a released front external cell waiting at 0).
+constexpr int32_t Taken = std::numeric_limits<int32_t>::min() / 2;
+inline bool Waiting(int32_t deg)
+{
+  return deg > Taken / 2;
+}
 
 /// A tile whose rays still going on are fewer than its cells left over this stops melting and
 /// walks them (Koyamada's walk, the same integration): once early termination has ended most
@@ -731,7 +738,6 @@ public:
     , Img(image)
     , Info(image.Info.data())
     , Deg(cache.Deg.data())
-    , State(cache.State.data())
     , NodeOf(cache.NodeOf.data())
     , TS(ts)
     , Cnt(cnt)
@@ -798,7 +804,7 @@ private:
 
   void Push(int32_t cell, int32_t e)
   {
-    this->State[e] = Queued;
+    this->Deg[e] = Taken;
     this->TS.Queue[this->Tail++] = cell;
     this->Cnt.PeakQueue = std::max<int64_t>(this->Cnt.PeakQueue, this->Tail - this->Head);
   }
@@ -807,7 +813,7 @@ private:
   /// The same, with the cell's entry in this tile (-1: none).
   void Release(int32_t cell, int32_t e)
   {
-    if (e >= 0 && this->State[e] == Waiting && --this->Deg[e] <= 0)
+    if (e >= 0 && Waiting(this->Deg[e]) && --this->Deg[e] <= 0)
     {
       if (this->Sec && this->FrontBoundary[cell])
       {
@@ -967,7 +973,6 @@ private:
   const ImageCache& Img;
   const EntryInfo* Info;
   int32_t* Deg;
-  uint8_t* State;
   int32_t* NodeOf;
   ThreadScratch& TS;
   WalkCounters& Cnt;
@@ -1096,7 +1101,6 @@ TETSPAN_STEP_INLINE void TileMelter::PrefetchQueued()
       if (const int32_t e = info.Behind[q]; e >= 0)
       {
         __builtin_prefetch(&this->Deg[e]);
-        __builtin_prefetch(&this->State[e]);
       }
     }
   }
@@ -1120,7 +1124,7 @@ TileMelter::ProcessFunction TileMelter::ProcessFor(const BandContext& ctx)
 template <typename Frames>
 void TileMelter::Process(int32_t cell, int32_t e)
 {
-  this->State[e] = Processed;
+  this->Deg[e] = Taken;
   ++this->ProcessedCells;
   const EntryInfo& info = this->Info[e];
   const uint8_t mask = info.Mask;
@@ -1340,7 +1344,7 @@ void TileMelter::ComputeComponents()
   {
     const int32_t cell = img.TileCells[k];
     const int32_t e = this->Entry(cell);
-    if (this->State[e] == Waiting)
+    if (Waiting(this->Deg[e]))
     {
       this->NodeOf[e] = static_cast<int32_t>(ts.NodeCell.size());
       ts.NodeCell.push_back(cell);
@@ -1613,7 +1617,7 @@ void TileMelter::RecomputeNextEntries()
   }
   for (const int32_t cell : this->TS.Sec)
   {
-    if (this->State[this->Entry(cell)] != Waiting)
+    if (!Waiting(this->Deg[this->Entry(cell)]))
     {
       continue;
     }
@@ -1647,7 +1651,7 @@ bool TileMelter::SecPass(bool& blocked)
   {
     const int32_t cell = sec[k];
     const int32_t e = this->Entry(cell);
-    if (this->State[e] != Waiting)
+    if (!Waiting(this->Deg[e]))
     {
       continue; // admitted earlier: leaves the list
     }
@@ -1835,7 +1839,7 @@ bool TileMelter::Run()
     while (this->ForcePos < ts.ForceOrder.size())
     {
       const int32_t cell = ts.ForceOrder[this->ForcePos++];
-      if (this->State[this->Entry(cell)] == Waiting && !this->IsSecCell(cell))
+      if (Waiting(this->Deg[this->Entry(cell)]) && !this->IsSecCell(cell))
       {
         forced = cell;
         break;
@@ -1846,7 +1850,7 @@ bool TileMelter::Run()
       for (int32_t k = cb; k < ce && forced < 0; ++k)
       {
         const int32_t cell = img.TileCells[k];
-        if (this->State[this->Entry(cell)] == Waiting && !this->IsSecCell(cell))
+        if (Waiting(this->Deg[this->Entry(cell)]) && !this->IsSecCell(cell))
         {
           forced = cell;
         }
@@ -2337,7 +2341,6 @@ void RenderFrameMeltingCells(FrameContext& fc)
   auto melt = [&]() {
     // Each entry belongs to one tile: one copy for all of them.
     cache->Deg.assign(img.InitDeg.begin(), img.InitDeg.end());
-    cache->State.assign(img.InitDeg.size(), Waiting);
     cache->NodeOf.resize(img.InitDeg.size());
     for (ThreadScratch& ts : cache->Threads)
     {
@@ -2388,7 +2391,7 @@ void RenderFrameMeltingCells(FrameContext& fc)
   // Wall-clock ticks; the renderer divides the sum over threads by the thread count.
   fc.Counters[0].TicksPreprocessing += prepTicks * static_cast<uint64_t>(numThreads);
   int64_t bytes = img.Bytes() +
-    static_cast<int64_t>(cache->Deg.capacity() * sizeof(int32_t) + cache->State.capacity() +
+    static_cast<int64_t>(cache->Deg.capacity() * sizeof(int32_t) +
       cache->NodeOf.capacity() * sizeof(int32_t) + view.Mask.capacity() +
       view.Degenerate.capacity() + view.FrontBoundary.capacity());
   for (const ThreadScratch& ts : cache->Threads)
