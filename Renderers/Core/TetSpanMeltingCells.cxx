@@ -93,7 +93,8 @@ inline PixelBox CellPixelBox(
 struct Frag
 {
   double Depth;
-  int32_t Face; // tet * 4 + local face of the front boundary face
+  int32_t Face;  // tet * 4 + local face of the front boundary face
+  int32_t Entry; // the tet's entry in the tile of the fragment's pixel (BuildDependencies)
 };
 
 constexpr int32_t PixelDone = -1;    // between segments (3.6.2: Z is the last exit depth)
@@ -672,6 +673,12 @@ struct ImageCache
   }
 };
 
+/// A CellQueue item: the cell and its entry in the tile.
+struct QueuedCell
+{
+  int32_t Cell, Entry;
+};
+
 struct ThreadScratch
 {
   // Between tiles every code is PixelDone (a tile resets the pixels it used as it stores them),
@@ -679,7 +686,7 @@ struct ThreadScratch
   // Dirty: a tile gave up before that (3.6.2, whose frame then falls back to the ray lists).
   std::vector<PixelState> Pixels;
   bool Dirty = false;
-  std::vector<int32_t> Queue;
+  std::vector<QueuedCell> Queue;
   std::vector<int32_t> CycleCells;
   std::vector<int32_t> Sec; // 3.6.2: the tile's SortedExternalCells still waiting
   std::vector<int32_t> OpenPixels; // per 8x8 block of the tile: pixels whose ray goes on
@@ -692,8 +699,8 @@ struct ThreadScratch
   int64_t Bytes() const
   {
     return static_cast<int64_t>(this->Pixels.capacity() * sizeof(PixelState) +
-      (this->Queue.capacity() + this->Sec.capacity() + this->OpenPixels.capacity()) *
-        sizeof(int32_t));
+      this->Queue.capacity() * sizeof(QueuedCell) +
+      (this->Sec.capacity() + this->OpenPixels.capacity()) * sizeof(int32_t));
   }
 };
 
@@ -734,7 +741,6 @@ public:
     , Cells(ctx.M.Cells.data())
     , PV(ctx.F.Vertices.data())
     , Mask(view.Mask.data())
-    , Degenerate(view.Degenerate.data())
     , Img(image)
     , Info(image.Info.data())
     , Deg(cache.Deg.data())
@@ -805,12 +811,11 @@ private:
   void Push(int32_t cell, int32_t e)
   {
     this->Deg[e] = Taken;
-    this->TS.Queue[this->Tail++] = cell;
+    this->TS.Queue[this->Tail++] = { cell, e };
     this->Cnt.PeakQueue = std::max<int64_t>(this->Cnt.PeakQueue, this->Tail - this->Head);
   }
-  /// Removes one dependency of cell (internal or external); enqueues it when none are left.
-  void Release(int32_t cell) { this->Release(cell, this->Entry(cell)); }
-  /// The same, with the cell's entry in this tile (-1: none).
+  /// Removes one dependency (internal or external) of cell, of entry e in this tile (-1: none);
+  /// enqueues it when none are left.
   void Release(int32_t cell, int32_t e)
   {
     if (e >= 0 && Waiting(this->Deg[e]) && --this->Deg[e] <= 0)
@@ -834,7 +839,7 @@ private:
     const int32_t end = this->Img.FragStart[p + 1];
     for (; k < end; ++k)
     {
-      this->Release(this->Img.Frags[k].Face >> 2);
+      this->Release(this->Img.Frags[k].Face >> 2, this->Img.Frags[k].Entry);
     }
   }
   void StartSegment(PixelState& P, int i, int j, int32_t k)
@@ -871,7 +876,7 @@ private:
     for (int32_t k = P.Frag + 1; k < end; ++k)
     {
       const Frag& f = this->Img.Frags[k];
-      this->Release(f.Face >> 2);
+      this->Release(f.Face >> 2, f.Entry);
       if (EntryBehindExit(f.Depth, lastExit, this->Ctx.OverlapTolerance))
       {
         ++this->Cnt.Overlaps;
@@ -969,7 +974,6 @@ private:
   const CellRecord* Cells;
   const ProjectedVertex* PV;
   const uint8_t* Mask;
-  const uint8_t* Degenerate;
   const ImageCache& Img;
   const EntryInfo* Info;
   int32_t* Deg;
@@ -1073,21 +1077,18 @@ TETSPAN_STEP_INLINE void TileMelter::PrefetchQueued()
 {
   // The FIFO knows which cells come next, and their records, vertices and neighbours lie far
   // apart in memory: each is fetched a few cells ahead, in three stages, as each stage's
-  // addresses become known (record and tiles -> entry record and vertices -> neighbours'
-  // entries). Processing waits on memory without it (a cache miss per array and neighbour).
-  const int32_t* queue = this->TS.Queue.data();
+  // addresses become known (records -> vertices and neighbours' entries). Processing waits on
+  // memory without it (a cache miss per array and neighbour).
+  const QueuedCell* queue = this->TS.Queue.data();
   const int64_t far = this->Head + 12, mid = this->Head + 6, near = this->Head + 2;
   if (far < this->Tail)
   {
-    const int32_t c = queue[far];
-    __builtin_prefetch(&this->Cells[c]);
-    __builtin_prefetch(&this->Img.Tiles[c]);
+    __builtin_prefetch(&this->Cells[queue[far].Cell]);
+    __builtin_prefetch(&this->Info[queue[far].Entry]);
   }
   if (mid < this->Tail)
   {
-    const int32_t c = queue[mid];
-    __builtin_prefetch(&this->Info[this->Entry(c)]);
-    const CellRecord& rec = this->Cells[c];
+    const CellRecord& rec = this->Cells[queue[mid].Cell];
     for (int q = 0; q < 4; ++q)
     {
       __builtin_prefetch(&this->PV[rec.Vertex[q]]);
@@ -1095,7 +1096,7 @@ TETSPAN_STEP_INLINE void TileMelter::PrefetchQueued()
   }
   if (near < this->Tail)
   {
-    const EntryInfo& info = this->Info[this->Entry(queue[near])];
+    const EntryInfo& info = this->Info[queue[near].Entry];
     for (int q = 0; q < 4; ++q)
     {
       if (const int32_t e = info.Behind[q]; e >= 0)
@@ -1759,8 +1760,7 @@ bool TileMelter::Run()
   {
     while (this->Tail > this->Head && (this->Sec || this->OpenTotal > 0))
     {
-      const int32_t cell =
-        this->Lifo ? ts.Queue[--this->Tail] : ts.Queue[this->Head++];
+      const QueuedCell item = this->Lifo ? ts.Queue[--this->Tail] : ts.Queue[this->Head++];
       if (this->Lifo && this->Tail == this->Head)
       {
         this->Head = this->Tail = 0;
@@ -1769,7 +1769,7 @@ bool TileMelter::Run()
       {
         this->PrefetchQueued();
       }
-      this->ProcessCell(cell, this->Entry(cell));
+      this->ProcessCell(item.Cell, item.Entry);
       if (!this->Sec && this->OpenTotal * StragglerCells < this->TileCount - this->ProcessedCells)
       {
         stragglers = true;
@@ -2150,12 +2150,13 @@ void BuildDependencies(FrameContext& fc, const ViewCache& view, ImageCache& img)
     const int y0 = T * R, y1 = std::min(H, y0 + R);
     for (size_t p = static_cast<size_t>(y0) * W; p < static_cast<size_t>(y1) * W && !img.Sec; ++p)
     {
-      for (int32_t k = img.FragStart[p] + 1; k < img.FragStart[p + 1]; ++k)
+      for (int32_t k = img.FragStart[p]; k < img.FragStart[p + 1]; ++k)
       {
-        const int32_t e = entry(img.Frags[k].Face >> 2);
-        if (e >= 0)
+        Frag& f = img.Frags[k];
+        f.Entry = entry(f.Face >> 2);
+        if (f.Entry >= 0 && k > img.FragStart[p])
         {
-          ++img.InitDeg[e];
+          ++img.InitDeg[f.Entry];
         }
       }
     }
