@@ -716,8 +716,8 @@ struct MeltingCellsCache
   std::vector<ThreadScratch> Threads;
 };
 
-/// Deg of a cell queued or processed. A waiting cell's count stays far above it (it can fall to
-/// -1 at most: the 3.6.2 variant keeps a released front external cell waiting at 0).
+/// Deg of a cell queued or processed. A waiting cell's count stays far above it (at 0 at least:
+/// each dependency is released once, and the 3.6.2 variant keeps a cell waiting at 0).
 constexpr int32_t Taken = std::numeric_limits<int32_t>::min() / 2;
 inline bool Waiting(int32_t deg)
 {
@@ -2340,8 +2340,14 @@ void RenderFrameMeltingCells(FrameContext& fc)
   // Rendering: each tile melts its cells with its own queue; the in-degrees are copied.
   cache->Threads.resize(numThreads);
   auto melt = [&]() {
-    // Each entry belongs to one tile: one copy for all of them.
-    cache->Deg.assign(img.InitDeg.begin(), img.InitDeg.end());
+    // Each entry belongs to one tile: one copy for all of them, by all threads (a few MB: on
+    // the LOX Post's end-on views one thread's copy took 2% of the frame).
+    const int64_t numEntries = static_cast<int64_t>(img.InitDeg.size()), chunk = 1 << 16;
+    cache->Deg.resize(numEntries);
+    fc.Pool.ParallelFor((numEntries + chunk - 1) / chunk, [&](int64_t item, int) {
+      const int64_t b = item * chunk, e = std::min(numEntries, b + chunk);
+      std::copy(img.InitDeg.begin() + b, img.InitDeg.begin() + e, cache->Deg.begin() + b);
+    });
     cache->NodeOf.resize(img.InitDeg.size());
     for (ThreadScratch& ts : cache->Threads)
     {
