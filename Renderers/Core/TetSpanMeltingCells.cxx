@@ -121,7 +121,8 @@ static_assert(offsetof(PixelState, Acc) == 0 && offsetof(PixelState, Z) == 32 &&
   "the span kernel loads Acc and (Z, S, LengthPerDepth) as 4 doubles each");
 
 /// The pixels of a back face in scan order (columns, rows, and their states' offsets in the tile),
-/// with room for a group of four past the end (where Offset repeats the last pixel's).
+/// with room for eight past the end (where Offset repeats the last pixel's). Reserved for a whole
+/// tile once, so that a span's stores check nothing.
 struct FacePixels
 {
   std::vector<int32_t> Column, Row, Offset;
@@ -1197,15 +1198,17 @@ void TileMelter::Process(int32_t cell, int32_t e)
 void TileMelter::MeltFace(int32_t cell, int f, const FaceInterpolator::AffineTerms& plane)
 {
 #if TETSPAN_MC_AVX2
-  FacePixels& face = this->TS.Face;
-  face.Count = 0;
+  FacePixels& face = this->TS.Face; // Run reserved a tile's pixels
+  int32_t* const columnList = face.Column.data();
+  int32_t* const rowList = face.Row.data();
+  int32_t* const offsetList = face.Offset.data();
+  int count = 0;
   this->ForEachBackFaceSpan(cell, f, [&](int j, int first, int last) TETSPAN_LAMBDA_INLINE {
     const int n = last - first + 1;
-    face.Reserve(static_cast<size_t>(face.Count) + n);
     const int32_t rowOffset = (j - this->Y0) * this->W;
-    int32_t* columns = face.Column.data() + face.Count;
-    int32_t* rows = face.Row.data() + face.Count;
-    int32_t* offsets = face.Offset.data() + face.Count;
+    int32_t* columns = columnList + count;
+    int32_t* rows = rowList + count;
+    int32_t* offsets = offsetList + count;
     // Eight at a time, into the room past the end: spans are short (2 to 5 pixels on average),
     // and a loop whose trip count varies from span to span mispredicts its exit.
     const __m128i ramp = _mm_setr_epi32(0, 1, 2, 3), four = _mm_set1_epi32(4);
@@ -1225,15 +1228,15 @@ void TileMelter::MeltFace(int32_t cell, int f, const FaceInterpolator::AffineTer
       }
       k += 8;
     } while (k < n);
-    face.Count += n;
+    count += n;
   });
+  face.Count = count;
   if (face.Count == 0)
   {
     return;
   }
   std::fill_n(face.Offset.begin() + face.Count, 3, face.Offset[face.Count - 1]);
-  std::vector<StoppedPixel>& ends = this->TS.StoppedPixels;
-  ends.resize(std::max<size_t>(ends.size(), static_cast<size_t>(face.Count)));
+  std::vector<StoppedPixel>& ends = this->TS.StoppedPixels; // as many as the tile's pixels
   FaceCounts counts;
   const int numEnds = MeltFaceMidPoint(this->TS.Pixels.data(), face, cell,
     this->Cells[cell].Next[f], plane, this->Ctx.Integrator.GetTransferFunction(), this->Table,
@@ -1688,6 +1691,11 @@ bool TileMelter::Run()
   }
 
   ts.Pixels.resize(static_cast<size_t>(this->Y1 - this->Y0) * this->W);
+  if (this->SpanKernel)
+  {
+    ts.Face.Reserve(ts.Pixels.size()); // a back face covers each pixel once at most
+    ts.StoppedPixels.resize(std::max(ts.StoppedPixels.size(), ts.Pixels.size()));
+  }
   if (ts.Dirty)
   {
     for (PixelState& P : ts.Pixels)
