@@ -565,11 +565,13 @@ struct CellTiles
 struct alignas(32) EntryInfo
 {
   int32_t Behind[4]; // entry of the neighbour behind back face f in this tile, else -1
+  int32_t Cell;
   uint16_t I0, I1, J0, J1; // CellPixelBox over the image (unless NoBox)
   uint8_t Mask;            // ViewCache::Mask
   uint8_t Flags;           // Degenerate, NoBox
   static constexpr uint8_t Degenerate = 1, NoBox = 2;
 };
+static_assert(sizeof(EntryInfo) == 32, "one entry record in half a cache line");
 
 struct MeshKey
 {
@@ -674,12 +676,6 @@ struct ImageCache
   }
 };
 
-/// A CellQueue item: the cell and its entry in the tile.
-struct QueuedCell
-{
-  int32_t Cell, Entry;
-};
-
 struct ThreadScratch
 {
   // Between tiles every code is PixelDone (a tile resets the pixels it used as it stores them),
@@ -687,7 +683,7 @@ struct ThreadScratch
   // Dirty: a tile gave up before that (3.6.2, whose frame then falls back to the ray lists).
   std::vector<PixelState> Pixels;
   bool Dirty = false;
-  std::vector<QueuedCell> Queue;
+  std::vector<int32_t> Queue; // entries
   std::vector<int32_t> CycleCells;
   std::vector<int32_t> Sec; // 3.6.2: the tile's SortedExternalCells still waiting
   std::vector<int32_t> OpenPixels; // per 8x8 block of the tile: pixels whose ray goes on
@@ -700,8 +696,8 @@ struct ThreadScratch
   int64_t Bytes() const
   {
     return static_cast<int64_t>(this->Pixels.capacity() * sizeof(PixelState) +
-      this->Queue.capacity() * sizeof(QueuedCell) +
-      (this->Sec.capacity() + this->OpenPixels.capacity()) * sizeof(int32_t));
+      (this->Queue.capacity() + this->Sec.capacity() + this->OpenPixels.capacity()) *
+        sizeof(int32_t));
   }
 };
 
@@ -809,25 +805,26 @@ private:
                               : std::numeric_limits<double>::infinity();
   }
 
-  void Push(int32_t cell, int32_t e)
+  void Push(int32_t e)
   {
     this->Deg[e] = Taken;
-    this->TS.Queue[this->Tail++] = { cell, e };
+    this->TS.Queue[this->Tail++] = e;
     this->Cnt.PeakQueue = std::max<int64_t>(this->Cnt.PeakQueue, this->Tail - this->Head);
   }
-  /// Removes one dependency (internal or external) of cell, of entry e in this tile (-1: none);
-  /// enqueues it when none are left.
-  void Release(int32_t cell, int32_t e)
+  /// Removes one dependency (internal or external) of the cell of entry e in this tile (-1:
+  /// none); enqueues it when none are left.
+  void Release(int32_t e)
   {
     if (e >= 0 && Waiting(this->Deg[e]) && --this->Deg[e] <= 0)
     {
-      if (this->Sec && this->FrontBoundary[cell])
+      if (this->Sec && this->FrontBoundary[this->Info[e].Cell])
       {
-        this->Admit(cell, e); // else it waits for a pass over the SortedExternalCells
+        // Else it waits for a pass over the SortedExternalCells.
+        this->Admit(this->Info[e].Cell, e);
       }
       else
       {
-        this->Push(cell, e);
+        this->Push(e);
       }
     }
   }
@@ -840,7 +837,7 @@ private:
     const int32_t end = this->Img.FragStart[p + 1];
     for (; k < end; ++k)
     {
-      this->Release(this->Img.Frags[k].Face >> 2, this->Img.Frags[k].Entry);
+      this->Release(this->Img.Frags[k].Entry);
     }
   }
   void StartSegment(PixelState& P, int i, int j, int32_t k)
@@ -877,7 +874,7 @@ private:
     for (int32_t k = P.Frag + 1; k < end; ++k)
     {
       const Frag& f = this->Img.Frags[k];
-      this->Release(f.Face >> 2, f.Entry);
+      this->Release(f.Entry);
       if (EntryBehindExit(f.Depth, lastExit, this->Ctx.OverlapTolerance))
       {
         ++this->Cnt.Overlaps;
@@ -1078,32 +1075,32 @@ TETSPAN_STEP_INLINE void TileMelter::PrefetchQueued()
 {
   // The FIFO knows which cells come next, and their records, vertices and neighbours lie far
   // apart in memory: each is fetched a few cells ahead, in three stages, as each stage's
-  // addresses become known (records -> vertices and neighbours' entries). Processing waits on
-  // memory without it (a cache miss per array and neighbour).
-  const QueuedCell* queue = this->TS.Queue.data();
+  // addresses become known (entry record -> cell record and neighbours' entries -> vertices).
+  // Processing waits on memory without it (a cache miss per array and neighbour).
+  const int32_t* queue = this->TS.Queue.data();
   const int64_t far = this->Head + 12, mid = this->Head + 6, near = this->Head + 2;
   if (far < this->Tail)
   {
-    __builtin_prefetch(&this->Cells[queue[far].Cell]);
-    __builtin_prefetch(&this->Info[queue[far].Entry]);
+    __builtin_prefetch(&this->Info[queue[far]]);
   }
   if (mid < this->Tail)
   {
-    const CellRecord& rec = this->Cells[queue[mid].Cell];
-    for (int q = 0; q < 4; ++q)
-    {
-      __builtin_prefetch(&this->PV[rec.Vertex[q]]);
-    }
-  }
-  if (near < this->Tail)
-  {
-    const EntryInfo& info = this->Info[queue[near].Entry];
+    const EntryInfo& info = this->Info[queue[mid]];
+    __builtin_prefetch(&this->Cells[info.Cell]);
     for (int q = 0; q < 4; ++q)
     {
       if (const int32_t e = info.Behind[q]; e >= 0)
       {
         __builtin_prefetch(&this->Deg[e]);
       }
+    }
+  }
+  if (near < this->Tail)
+  {
+    const CellRecord& rec = this->Cells[this->Info[queue[near]].Cell];
+    for (int q = 0; q < 4; ++q)
+    {
+      __builtin_prefetch(&this->PV[rec.Vertex[q]]);
     }
   }
 }
@@ -1143,7 +1140,7 @@ void TileMelter::Process(int32_t cell, int32_t e)
     }
     if (info.Behind[f] >= 0)
     {
-      this->Release(rec.Next[f] >> 2, info.Behind[f]); // behind this internal back face
+      this->Release(info.Behind[f]); // the neighbour behind this internal back face
     }
     if (!open)
     {
@@ -1603,7 +1600,7 @@ bool TileMelter::Admit(int32_t cell, int32_t e)
       P.Z = z;
       P.S = sv;
     });
-  this->Push(cell, e);
+  this->Push(e);
   return true;
 }
 
@@ -1687,7 +1684,7 @@ bool TileMelter::Run()
   // The CellQueue seeded with the unobstructed cells (the frame copied the in-degrees).
   for (int32_t k = img.SeedStart[this->Tile]; k < img.SeedStart[this->Tile + 1]; ++k)
   {
-    this->Push(img.Seeds[k], this->Entry(img.Seeds[k]));
+    this->Push(this->Entry(img.Seeds[k]));
   }
 
   ts.Pixels.resize(static_cast<size_t>(this->Y1 - this->Y0) * this->W);
@@ -1768,7 +1765,7 @@ bool TileMelter::Run()
   {
     while (this->Tail > this->Head && (this->Sec || this->OpenTotal > 0))
     {
-      const QueuedCell item = this->Lifo ? ts.Queue[--this->Tail] : ts.Queue[this->Head++];
+      const int32_t e = this->Lifo ? ts.Queue[--this->Tail] : ts.Queue[this->Head++];
       if (this->Lifo && this->Tail == this->Head)
       {
         this->Head = this->Tail = 0;
@@ -1777,7 +1774,7 @@ bool TileMelter::Run()
       {
         this->PrefetchQueued();
       }
-      this->ProcessCell(item.Cell, item.Entry);
+      this->ProcessCell(this->Info[e].Cell, e);
       if (!this->Sec && this->OpenTotal * StragglerCells < this->TileCount - this->ProcessedCells)
       {
         stragglers = true;
@@ -2134,6 +2131,7 @@ void BuildDependencies(FrameContext& fc, const ViewCache& view, ImageCache& img)
           (mask[c] & (0x10u << f)) && rec.Next[f] >= 0 ? entry(rec.Next[f] >> 2) : -1;
       }
       img.InitDeg[entry(c)] = deg;
+      info.Cell = c;
       info.Mask = mask[c];
       info.Flags = view.Degenerate[c] ? EntryInfo::Degenerate : 0;
       bool projectable = narrowImage;
