@@ -560,8 +560,8 @@ struct CellTiles
 
 /// What melting a cell in a tile reads, in one record per entry instead of a lookup per array
 /// and neighbour (a closed cell, over finished pixels only, then costs about half the cache
-/// lines): the entries of the neighbours behind its back faces in the same tile, its face mask,
-/// and its pixel box.
+/// lines): the entries of the neighbours behind its back faces in the same tile, its cell, its
+/// face mask and its pixel box.
 struct alignas(32) EntryInfo
 {
   int32_t Behind[4]; // entry of the neighbour behind back face f in this tile, else -1
