@@ -932,7 +932,7 @@ private:
         const int* fv = TetFaceVertices[f];
         // The Screen's vertex order: the same pixels, depths and scalars as its fragments.
         const int32_t a = tv[fv[0]], b = tv[fv[1]], c = tv[fv[2]];
-        ScanConvertFrontTriangle(this->PV, a, b, c, this->W, this->Y0, this->Y1,
+        ScanConvertFrontTriangle(this->Ctx.F, a, b, c, this->W, this->Y0, this->Y1,
           [&](int i, int j) { emit(i, j, 4 * cell + f, a, b, c); });
       }
     }
@@ -943,16 +943,8 @@ private:
     const int32_t* tv = this->Cells[cell].Vertex;
     const int* fv = TetFaceVertices[face];
     // Reversed, the clockwise back face is counter-clockwise: same fill rule, same pixels.
-    if (this->Ctx.F.Narrow)
-    {
-      ScanConvertFrontTriangleSpans<int64_t>(this->PV, tv[fv[2]], tv[fv[1]], tv[fv[0]], this->W,
-        this->Y0, this->Y1, emitSpan);
-    }
-    else
-    {
-      ScanConvertFrontTriangleSpans(this->PV, tv[fv[2]], tv[fv[1]], tv[fv[0]], this->W,
-        this->Y0, this->Y1, emitSpan);
-    }
+    ScanConvertFrontTriangleSpans(
+      this->Ctx.F, tv[fv[2]], tv[fv[1]], tv[fv[0]], this->W, this->Y0, this->Y1, emitSpan);
   }
   template <typename Emit>
   void ForEachBackFacePixel(int32_t cell, int face, Emit emit)

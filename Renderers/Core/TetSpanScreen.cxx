@@ -109,7 +109,6 @@ void BandScreen::Build(const Mesh& mesh, const Frame& frame, const Camera& camer
   this->Y1 = y1;
   const int numPixels = this->Width * (this->Y1 - this->Y0);
   this->Unsorted.clear();
-  const ProjectedVertex* pv = frame.Vertices.data();
   for (size_t k = 0; k < numFaces; ++k)
   {
     const int32_t face = faces[k];
@@ -125,16 +124,7 @@ void BandScreen::Build(const Mesh& mesh, const Frame& frame, const Camera& camer
       }
       this->Unsorted.push_back(f);
     };
-    // The same pixels in either width (TestCoreRaster); int64 where the frame allows it.
-    if (frame.Narrow)
-    {
-      ScanConvertFrontTriangle<int64_t>(
-        pv, v[0], v[1], v[2], this->Width, this->Y0, this->Y1, emit);
-    }
-    else
-    {
-      ScanConvertFrontTriangle(pv, v[0], v[1], v[2], this->Width, this->Y0, this->Y1, emit);
-    }
+    ScanConvertFrontTriangle(frame, v[0], v[1], v[2], this->Width, this->Y0, this->Y1, emit);
   }
   // Counting sort by pixel, then by entry depth inside each (short) list.
   this->Start.assign(numPixels + 1, 0);

@@ -120,6 +120,15 @@ template <typename Int = WideInt, typename EmitSpan>
 void ScanConvertFrontTriangleSpans(const ProjectedVertex* pv, int32_t u, int32_t v, int32_t w,
   int width, int y0, int y1, EmitSpan emitSpan);
 
+/// Both of them over the frame's vertices, in the integer width the frame allows (int64_t where
+/// it is narrow, else WideInt: the same pixels either way, TestCoreRaster).
+template <typename Emit>
+void ScanConvertFrontTriangle(
+  const Frame& frame, int32_t u, int32_t v, int32_t w, int width, int y0, int y1, Emit emit);
+template <typename EmitSpan>
+void ScanConvertFrontTriangleSpans(const Frame& frame, int32_t u, int32_t v, int32_t w, int width,
+  int y0, int y1, EmitSpan emitSpan);
+
 } // namespace tetspan
 
 #include "TetSpanScreen.txx"

@@ -400,4 +400,32 @@ void ScanConvertFrontTriangle(
     });
 }
 
+template <typename EmitSpan>
+TETSPAN_STEP_INLINE void ScanConvertFrontTriangleSpans(const Frame& frame, int32_t u, int32_t v,
+  int32_t w, int width, int y0, int y1, EmitSpan emitSpan)
+{
+  const ProjectedVertex* pv = frame.Vertices.data();
+  if (frame.Narrow)
+  {
+    ScanConvertFrontTriangleSpans<int64_t>(pv, u, v, w, width, y0, y1, emitSpan);
+  }
+  else
+  {
+    ScanConvertFrontTriangleSpans<WideInt>(pv, u, v, w, width, y0, y1, emitSpan);
+  }
+}
+
+template <typename Emit>
+void ScanConvertFrontTriangle(
+  const Frame& frame, int32_t u, int32_t v, int32_t w, int width, int y0, int y1, Emit emit)
+{
+  ScanConvertFrontTriangleSpans(frame, u, v, w, width, y0, y1,
+    [&](int j, int first, int last) TETSPAN_LAMBDA_INLINE {
+      for (int i = first; i <= last; ++i)
+      {
+        emit(i, j);
+      }
+    });
+}
+
 } // namespace tetspan
