@@ -103,12 +103,12 @@ struct BandContext
 };
 
 /// What a frame's algorithm gets from Renderer::Render: the per-pixel context, the threads, the
-/// front boundary faces binned by band, and per-thread scratch and counters.
+/// front boundary faces binned by band (on request), and per-thread scratch and counters.
 struct FrameContext
 {
   const BandContext& Band;
   ThreadPool& Pool;
-  const FaceBins& Bins;
+  LazyFaceBins& Bins;
   std::vector<BandScreen>& Screens;   ///< one per thread (Melting Cells)
   std::vector<BandRays>& Rays;        ///< one per thread (the ray casters)
   bool ScanlineScreen;                ///< BandRays per scanline (thesis 3.6.1)

@@ -641,6 +641,7 @@ struct ImageCache
   std::vector<double> Key;
   uint64_t ViewGeneration = 0;
   int Width = 0, Height = 0, TileRows = 0, NumTiles = 0;
+  int64_t FrontFaces = 0; // the face bins' count when the Screen was built
   std::vector<int32_t> FragStart; // per image pixel (row-major) + 1
   // Per image row: the columns [RowBegin, RowEnd) hold all of its pixels that have fragments.
   std::vector<int32_t> RowBegin, RowEnd;
@@ -1912,11 +1913,16 @@ std::vector<double> ViewKey(const Camera& c)
   return k;
 }
 
-std::vector<double> ImageKey(const Camera& c, int tileRows, int bandHeight)
+/// What the image cache depends on besides the view: the image, the tiles asked for (automatic
+/// tiles depend on the thread count, not on the frame: the same camera covers the same rows) and
+/// the bands of its Screen. A frame whose key matches needs no face bins.
+std::vector<double> ImageKey(
+  const Camera& c, int requestedTileRows, int numThreads, int bandHeight, bool sec)
 {
   std::vector<double> k(c.EyeFromWorld, c.EyeFromWorld + 12);
   const double more[] = { double(c.Width), double(c.Height), c.Perspective ? 1.0 : 0.0, c.Fx, c.Fy,
-    c.Cx, c.Cy, c.NearDepth, double(tileRows), double(bandHeight) };
+    c.Cx, c.Cy, c.NearDepth, double(requestedTileRows),
+    requestedTileRows > 0 ? 0.0 : double(numThreads), double(bandHeight), sec ? 1.0 : 0.0 };
   k.insert(k.end(), std::begin(more), std::end(more));
   return k;
 }
@@ -1978,14 +1984,15 @@ void BuildView(const Mesh& mesh, const Frame& frame, ThreadPool& pool, ViewCache
 bool BuildScreen(FrameContext& fc, ImageCache& img)
 {
   const BandContext& ctx = fc.Band;
-  const int numBands = fc.Bins.NumBands;
+  const FaceBins& bins = fc.Bins.Get();
+  const int numBands = bins.NumBands;
   const int W = ctx.C.Width, H = ctx.C.Height;
   std::vector<std::vector<Frag>> bandFrags(numBands);
   std::vector<std::vector<int32_t>> bandStart(numBands);
   fc.Pool.ParallelFor(numBands, [&](int64_t band, int thread) {
     const auto a = Clock::now();
     BandScreen& screen = fc.Screens[thread];
-    screen.Build(ctx.M, ctx.F, ctx.C, fc.Bins, static_cast<int>(band));
+    screen.Build(ctx.M, ctx.F, ctx.C, bins, static_cast<int>(band));
     std::vector<Frag>& out = bandFrags[band];
     out.resize(screen.Sorted.size());
     for (size_t k = 0; k < screen.Sorted.size(); ++k)
@@ -2009,8 +2016,8 @@ bool BuildScreen(FrameContext& fc, ImageCache& img)
   img.FragStart.resize(static_cast<size_t>(W) * H + 1);
   fc.Pool.ParallelFor(numBands, [&](int64_t band, int thread) {
     const auto a = Clock::now();
-    const int y0 = static_cast<int>(band) * fc.Bins.BandHeight;
-    const int y1 = std::min(H, y0 + fc.Bins.BandHeight);
+    const int y0 = static_cast<int>(band) * bins.BandHeight;
+    const int y1 = std::min(H, y0 + bins.BandHeight);
     std::copy(bandFrags[band].begin(), bandFrags[band].end(), img.Frags.begin() + base[band]);
     const int n = W * (y1 - y0);
     for (int l = 0; l < n; ++l)
@@ -2242,31 +2249,6 @@ void RenderFrameMeltingCells(FrameContext& fc)
     cache->View.Valid = false;
     cache->Image.Valid = false;
   }
-  // Automatic tiles: the FIFO melts a tile in waves that sweep all of its pixels, so their states
-  // should stay in a core's cache (about 2 MB of them; 900x900 in one tile: 1.2x slower), and
-  // about four tiles per thread over the rows the mesh covers (the bands with front boundary
-  // faces) balance the load: the LOX Post seen end-on covers 108 rows of 900.
-  const int64_t stateRowBytes = int64_t(std::max(1, W)) * int64_t(sizeof(PixelState));
-  const int cacheRows = static_cast<int>(std::max<int64_t>(8, (int64_t(2) << 20) / stateRowBytes));
-  int firstBand = -1, lastBand = -1;
-  for (int b = 0; b < fc.Bins.NumBands; ++b)
-  {
-    if (fc.Bins.BandStart[b + 1] > fc.Bins.BandStart[b])
-    {
-      firstBand = firstBand < 0 ? b : firstBand;
-      lastBand = b;
-    }
-  }
-  const int coveredRows = firstBand < 0
-    ? H
-    : std::min(H, (lastBand + 1) * fc.Bins.BandHeight) - firstBand * fc.Bins.BandHeight;
-  const int balanceRows = numThreads <= 1
-    ? H
-    : std::max(8, (coveredRows + 4 * numThreads - 1) / (4 * numThreads));
-  int tileRows = settings.TileRows > 0 ? settings.TileRows : std::min(cacheRows, balanceRows);
-  tileRows = std::min(std::max(1, tileRows), H);
-  const int numTiles = (H + tileRows - 1) / tileRows;
-
   const MeshKey meshKey = MakeMeshKey(ctx.M);
   uint64_t prepTicks = 0;
 
@@ -2290,8 +2272,44 @@ void RenderFrameMeltingCells(FrameContext& fc)
   // internal in-degrees only). Independent of the transfer function.
   ImageCache& img = cache->Image;
   const bool secWanted = fc.MeltingCellsSortedExternalCells;
-  std::vector<double> imageKey = ImageKey(ctx.C, tileRows, fc.Bins.BandHeight);
-  imageKey.push_back(secWanted ? 1.0 : 0.0);
+  const std::vector<double> imageKey =
+    ImageKey(ctx.C, settings.TileRows, numThreads, fc.Bins.BandHeight(), secWanted);
+  const bool imageCached = img.Valid && img.Mesh_ == meshKey &&
+    img.ViewGeneration == view.Generation && SameKey(img.Key, imageKey);
+  int tileRows = img.TileRows;
+  if (imageCached)
+  {
+    fc.Bins.FrontFaces = img.FrontFaces;
+  }
+  else
+  {
+    // Automatic tiles: the FIFO melts a tile in waves that sweep all of its pixels, so their
+    // states should stay in a core's cache (about 2 MB of them; 900x900 in one tile: 1.2x
+    // slower), and about four tiles per thread over the rows the mesh covers (the bands with
+    // front boundary faces) balance the load: the LOX Post seen end-on covers 108 rows of 900.
+    const FaceBins& bins = fc.Bins.Get();
+    const int64_t stateRowBytes = int64_t(std::max(1, W)) * int64_t(sizeof(PixelState));
+    const int cacheRows =
+      static_cast<int>(std::max<int64_t>(8, (int64_t(2) << 20) / stateRowBytes));
+    int firstBand = -1, lastBand = -1;
+    for (int b = 0; b < bins.NumBands; ++b)
+    {
+      if (bins.BandStart[b + 1] > bins.BandStart[b])
+      {
+        firstBand = firstBand < 0 ? b : firstBand;
+        lastBand = b;
+      }
+    }
+    const int coveredRows = firstBand < 0
+      ? H
+      : std::min(H, (lastBand + 1) * bins.BandHeight) - firstBand * bins.BandHeight;
+    const int balanceRows = numThreads <= 1
+      ? H
+      : std::max(8, (coveredRows + 4 * numThreads - 1) / (4 * numThreads));
+    tileRows = settings.TileRows > 0 ? settings.TileRows : std::min(cacheRows, balanceRows);
+    tileRows = std::min(std::max(1, tileRows), H);
+  }
+  const int numTiles = (H + tileRows - 1) / tileRows;
   auto buildImage = [&](bool sec) {
     img.Valid = false;
     img.Width = W;
@@ -2300,6 +2318,7 @@ void RenderFrameMeltingCells(FrameContext& fc)
     img.NumTiles = numTiles;
     img.Sec = sec;
     img.SecFailed = secWanted && !sec;
+    img.FrontFaces = fc.Bins.Get().FrontFaces;
     if (sec)
     {
       // No ray lists at all: neither the flattened Screen nor the band Screens it is built from.
@@ -2326,9 +2345,7 @@ void RenderFrameMeltingCells(FrameContext& fc)
     gImageBuilds.fetch_add(1, std::memory_order_relaxed);
     return true;
   };
-  if (!(img.Valid && img.Mesh_ == meshKey && img.ViewGeneration == view.Generation &&
-        SameKey(img.Key, imageKey)) &&
-    !buildImage(secWanted))
+  if (!imageCached && !buildImage(secWanted))
   {
     // More ray segments than 32-bit indices: render with Koyamada's walk (same image).
     RenderFrameKoyamada(fc);

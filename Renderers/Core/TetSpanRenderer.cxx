@@ -311,7 +311,7 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
   }
   image.Width = camera.Width;
   image.Height = camera.Height;
-  image.RGBA.assign(static_cast<size_t>(camera.Width) * camera.Height * 4, 0.0f);
+  image.RGBA.resize(static_cast<size_t>(camera.Width) * camera.Height * 4); // cleared below
   const Mesh* mesh = this->MeshPtr.get();
   if (!mesh || mesh->NumTets == 0)
   {
@@ -343,6 +343,15 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
   this->Pool->SetNumberOfThreads(options.NumberOfThreads);
   const int numThreads = this->Pool->GetNumberOfThreads();
   stats.Threads = numThreads;
+  {
+    // By all threads: one thread's memset of a 900x900 image took 1.4 ms, a tenth of a short
+    // frame (the LOX Post seen end-on), and the algorithms write only the pixels they cover.
+    const int64_t size = static_cast<int64_t>(image.RGBA.size()), chunk = int64_t(1) << 18;
+    float* rgba = image.RGBA.data();
+    this->Pool->ParallelFor((size + chunk - 1) / chunk, [&](int64_t c, int) {
+      std::fill(rgba + c * chunk, rgba + std::min(size, (c + 1) * chunk), 0.0f);
+    });
+  }
 
   if (tf.Empty() || tf.IsFullyTransparent())
   {
@@ -451,8 +460,7 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
   const int bandHeight = spans
     ? std::max(options.BandHeight, std::min(128, camera.Height / (8 * numThreads)))
     : options.BandHeight;
-  work.Bins.Build(*mesh, frame, camera, bandHeight);
-  stats.FrontBoundaryFaces = work.Bins.FrontFaces;
+  LazyFaceBins bins(work.Bins, *mesh, frame, camera, bandHeight);
   work.Screens.resize(numThreads);
   work.Rays.resize(numThreads);
   work.Counters.assign(numThreads, WalkCounters());
@@ -467,7 +475,7 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
     image, 1e-9 * (std::fabs(frame.DepthRange[0]) + std::fabs(frame.DepthRange[1])) };
 
   std::atomic<bool> abort(false);
-  FrameContext fc{ ctx, *this->Pool, work.Bins, work.Screens, work.Rays, options.ScanlineScreen,
+  FrameContext fc{ ctx, *this->Pool, bins, work.Screens, work.Rays, options.ScanlineScreen,
     work.Counters, rayGenSeconds, walkSeconds, options.Progress, abort };
   fc.Cache = work.AlgorithmCache;
   fc.MeltingCellsSortedExternalCells = options.MeltingCellsSortedExternalCells;
@@ -537,6 +545,7 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
     stats.Aborted = abort.load();
   }
 
+  stats.FrontBoundaryFaces = std::max<int64_t>(0, bins.FrontFaces);
   WalkCounters total;
   for (int t = 0; t < numThreads; ++t)
   {
@@ -693,7 +702,8 @@ void ForEachBand(
 {
   const BandContext& ctx = fc.Band;
   std::atomic<int64_t> bandsDone(0);
-  const int numBands = fc.Bins.NumBands;
+  const FaceBins& bins = fc.Bins.Get();
+  const int numBands = bins.NumBands;
   // Progress (and with it the abort check) runs on the calling thread only, after its bands; on a
   // short frame the other threads may take every band, so check once before the first as well.
   if (fc.Progress && fc.Progress(0.0))
@@ -708,7 +718,7 @@ void ForEachBand(
     }
     BandRays& rays = fc.Rays[thread];
     const auto a = Clock::now();
-    rays.Begin(ctx.M, ctx.F, ctx.C, fc.Bins, static_cast<int>(band), fc.ScanlineScreen);
+    rays.Begin(ctx.M, ctx.F, ctx.C, bins, static_cast<int>(band), fc.ScanlineScreen);
     const auto b = Clock::now();
     walk(rays, fc.Counters[thread], thread);
     const auto c = Clock::now();

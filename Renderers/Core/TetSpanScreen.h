@@ -15,6 +15,7 @@
 #include "TetSpanRaster.h"
 #include "TetSpanScene.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -44,6 +45,45 @@ struct FaceBins
   {
     return static_cast<int64_t>((BandStart.size() + BandFaces.size()) * sizeof(int32_t));
   }
+};
+
+/// A frame's FaceBins, built on first use: Melting Cells' frames that reuse their cached Screen
+/// need none. Not thread-safe: Get() them on the frame's thread, before a parallel loop.
+class LazyFaceBins
+{
+public:
+  LazyFaceBins(FaceBins& bins, const Mesh& mesh, const Frame& frame, const Camera& camera,
+    int bandHeight)
+    : Bins(bins)
+    , M(mesh)
+    , F(frame)
+    , C(camera)
+    , Height(std::max(1, bandHeight))
+  {
+  }
+  const FaceBins& Get()
+  {
+    if (!this->Built)
+    {
+      this->Bins.Build(this->M, this->F, this->C, this->Height);
+      this->Built = true;
+      this->FrontFaces = this->Bins.FrontFaces;
+    }
+    return this->Bins;
+  }
+  bool IsBuilt() const { return this->Built; }
+  int BandHeight() const { return this->Height; } ///< FaceBins::BandHeight, before building
+  /// FaceBins::FrontFaces: the built bins', else what a cache of the same view recalls; -1 if
+  /// neither.
+  int64_t FrontFaces = -1;
+
+private:
+  FaceBins& Bins;
+  const Mesh& M;
+  const Frame& F;
+  const Camera& C;
+  int Height;
+  bool Built = false;
 };
 
 /// The per-pixel sorted ray-segment lists of one band.
