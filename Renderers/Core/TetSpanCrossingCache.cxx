@@ -9,16 +9,6 @@
 namespace tetspan
 {
 
-namespace
-{
-bool SameCamera(const Camera& a, const Camera& b)
-{
-  return a.Width == b.Width && a.Height == b.Height && a.Perspective == b.Perspective &&
-    std::memcmp(a.EyeFromWorld, b.EyeFromWorld, sizeof(a.EyeFromWorld)) == 0 && a.Fx == b.Fx &&
-    a.Fy == b.Fy && a.Cx == b.Cx && a.Cy == b.Cy && a.NearDepth == b.NearDepth;
-}
-}
-
 bool CrossingCache::Key::operator==(const Key& o) const
 {
   return this->MeshPtr == o.MeshPtr && this->SceneGeneration == o.SceneGeneration &&

@@ -418,8 +418,16 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
   // View-dependent work: vertex projection.
   auto t0 = Clock::now();
   Frame& frame = this->CurrentFrame;
-  const bool projected =
-    frame.Project(*mesh, camera, this->CellScalars ? nullptr : this->Scalars.data(), *this->Pool);
+  if (!(this->FrameValid && this->FrameGeneration == this->SceneGeneration &&
+        SameCamera(this->FrameCamera, camera)))
+  {
+    this->FrameProjected = frame.Project(
+      *mesh, camera, this->CellScalars ? nullptr : this->Scalars.data(), *this->Pool);
+    this->FrameValid = true;
+    this->FrameGeneration = this->SceneGeneration;
+    this->FrameCamera = camera;
+  }
+  const bool projected = this->FrameProjected;
   bool inside = false;
   InsideStart insideStart;
   if (!projected)

@@ -180,6 +180,12 @@ private:
   uint64_t SceneGeneration = 0; ///< bumped by SetMesh and SetScalars (the crossing cache's key)
   std::unique_ptr<ThreadPool> Pool;
   Frame CurrentFrame;
+  /// What CurrentFrame was projected for: a frame of the same scene and camera (a transfer
+  /// function edit, a redraw) reuses it.
+  bool FrameValid = false;
+  bool FrameProjected = false; ///< Frame::Project's answer
+  uint64_t FrameGeneration = 0;
+  Camera FrameCamera;
   struct Scratch;
   std::unique_ptr<Scratch> Work;
 };

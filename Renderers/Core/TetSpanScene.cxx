@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <limits>
 
 namespace tetspan
@@ -504,6 +505,13 @@ inline int64_t RoundHalfAway(double v)
   const double rest = v - static_cast<double>(t);
   return t + (rest >= 0.5) - (rest <= -0.5);
 }
+}
+
+bool SameCamera(const Camera& a, const Camera& b)
+{
+  return a.Width == b.Width && a.Height == b.Height && a.Perspective == b.Perspective &&
+    std::memcmp(a.EyeFromWorld, b.EyeFromWorld, sizeof(a.EyeFromWorld)) == 0 && a.Fx == b.Fx &&
+    a.Fy == b.Fy && a.Cx == b.Cx && a.Cy == b.Cy && a.NearDepth == b.NearDepth;
 }
 
 bool Frame::Project(

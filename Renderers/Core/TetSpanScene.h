@@ -101,6 +101,9 @@ struct Camera
     int width, int height, double perspectiveAngle = 0.0, double margin = 0.02);
 };
 
+/// The same image and projection, bit for bit.
+bool SameCamera(const Camera& a, const Camera& b);
+
 /// One projected vertex, one cache line: what a walk step reads of a vertex.
 struct alignas(64) ProjectedVertex
 {

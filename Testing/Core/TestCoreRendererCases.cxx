@@ -10,7 +10,9 @@
 // - fully transparent transfer function: no work at all;
 // - Auto tries Koyamada, H-SBRC BBA, Melting Cells and Koyamada again on a scene's first frames,
 //   then renders with the fastest of them, and starts again for a new image size; same image
-//   every frame.
+//   every frame;
+// - one renderer over a sequence of views, image sizes and scalar fields (its projection reused
+//   only for the same scene and camera) renders each frame as a fresh renderer does.
 #include "TetSpanCoreMeshes.h"
 #include "TetSpanCoreTest.h"
 #include "TetSpanRenderer.h"
@@ -324,6 +326,59 @@ int main()
         }
         TS_CHECK(diff <= 1e-6);
       }
+    }
+  }
+  // A frame reuses the previous frame's projection only for the same scene and camera: each
+  // frame of a sequence equals a fresh renderer's, for every algorithm.
+  {
+    RawMesh raw = MakeBox(lo, hi, 4, 3, 3);
+    std::vector<double> sx(raw.Points.size() / 3), sy(sx.size());
+    for (size_t i = 0; i < sx.size(); ++i)
+    {
+      sx[i] = raw.Points[3 * i];
+      sy[i] = raw.Points[3 * i + 1];
+    }
+    TransferFunction tf;
+    tf.AddNode(-1.0, 0.2, 0.4, 0.9, 0.5);
+    tf.AddNode(1.0, 0.9, 0.3, 0.1, 2.0);
+    tf.Finalize();
+    const Camera a = Camera::Orbit(bounds, 20, 30, 0, 32, 32);
+    const Camera b = Camera::Orbit(bounds, 70, 10, 5, 32, 32);
+    const Camera wide = Camera::Orbit(bounds, 20, 30, 0, 40, 32);
+    struct Step
+    {
+      const Camera* Cam;
+      const std::vector<double>* Scalars; // set before the frame when not null
+      const std::vector<double>* Field;
+    };
+    const Step steps[] = { { &a, &sx, &sx }, { &a, nullptr, &sx }, { &b, nullptr, &sx },
+      { &a, nullptr, &sx }, { &a, &sy, &sy }, { &wide, nullptr, &sy }, { &a, nullptr, &sy } };
+    for (const Algorithm method : { Algorithm::Koyamada, Algorithm::SBRC,
+           Algorithm::MeltingCells })
+    {
+      Renderer renderer;
+      renderer.SetMesh(BuildMesh(raw));
+      RenderOptions opt;
+      opt.Method = method;
+      std::string error;
+      double worst = 0.0;
+      for (const Step& step : steps)
+      {
+        if (step.Scalars)
+        {
+          TS_CHECK(renderer.SetScalars(step.Scalars->data(),
+            static_cast<int64_t>(step.Scalars->size()), false, &error));
+        }
+        Image img;
+        RenderStatistics st;
+        TS_CHECK(renderer.Render(*step.Cam, tf, opt, img, st, &error));
+        const Image fresh = RenderWith(raw, *step.Field, *step.Cam, tf, opt);
+        TS_CHECK(!img.RGBA.empty());
+        worst = std::max(worst, MaxDiff(img, fresh));
+      }
+      std::printf("frame sequence, %s: max |renderer - fresh renderer| = %.3g\n",
+        AlgorithmName(method), worst);
+      TS_CHECK(worst == 0.0);
     }
   }
   return TS_TEST_RESULT();
