@@ -685,6 +685,7 @@ struct ThreadScratch
   std::vector<PixelState> Pixels;
   bool Dirty = false;
   std::vector<int32_t> Queue; // entries
+  std::vector<uint8_t> QueueCover; // per Queue slot: TileMelter::Cover
   std::vector<int32_t> CycleCells;
   std::vector<int32_t> Sec; // 3.6.2: the tile's SortedExternalCells still waiting
   std::vector<int32_t> OpenPixels; // per 8x8 block of the tile: pixels whose ray goes on
@@ -698,7 +699,8 @@ struct ThreadScratch
   {
     return static_cast<int64_t>(this->Pixels.capacity() * sizeof(PixelState) +
       (this->Queue.capacity() + this->Sec.capacity() + this->OpenPixels.capacity()) *
-        sizeof(int32_t));
+        sizeof(int32_t) +
+      this->QueueCover.capacity());
   }
 };
 
@@ -806,9 +808,19 @@ private:
                               : std::numeric_limits<double>::infinity();
   }
 
+  /// What a queued entry's pixels were found to be as it neared the head of the queue (the FIFO's
+  /// prefetch): a finished pixel never opens again (ray lists), so Closed stays true; Open may
+  /// be out of date by the time the cell is melted, which only costs its scan conversion.
+  enum Cover : uint8_t
+  {
+    CoverUnknown,
+    CoverOpen,
+    CoverClosed
+  };
   void Push(int32_t e)
   {
     this->Deg[e] = Taken;
+    this->TS.QueueCover[this->Tail] = CoverUnknown;
     this->TS.Queue[this->Tail++] = e;
     this->Cnt.PeakQueue = std::max<int64_t>(this->Cnt.PeakQueue, this->Tail - this->Head);
   }
@@ -909,12 +921,32 @@ private:
   }
   static WalkFunction WalkFor(const BandContext& ctx);
   /// Melts one cell; Frames as for IntegrateToExit (ProcessCell is the one that fits the frame).
+  /// knownOpen: the cover was found open (else it is tested here).
   template <typename Frames>
-  void Process(int32_t cell, int32_t e);
+  void Process(int32_t cell, int32_t e, bool knownOpen);
+  /// A cell over finished pixels only (early termination, mostly): its back faces have nothing
+  /// to add; it releases the cells behind them.
+  void ReleaseBehind(int32_t e)
+  {
+    this->Deg[e] = Taken;
+    ++this->ProcessedCells;
+    ++this->Cnt.SkippedOpaqueCells;
+    const EntryInfo& info = this->Info[e];
+    for (int f = 0; f < 4; ++f)
+    {
+      if ((info.Mask & (0x10 << f)) && info.Behind[f] >= 0)
+      {
+        this->Release(info.Behind[f]);
+      }
+    }
+  }
   /// Inlined: GCC deems an out-of-line function of prefetches pure and drops its calls.
   TETSPAN_STEP_INLINE void PrefetchQueued();
-  using ProcessFunction = void (TileMelter::*)(int32_t, int32_t);
-  void ProcessCell(int32_t cell, int32_t e) { (this->*(this->ProcessFn))(cell, e); }
+  using ProcessFunction = void (TileMelter::*)(int32_t, int32_t, bool);
+  void ProcessCell(int32_t cell, int32_t e, bool knownOpen = false)
+  {
+    (this->*(this->ProcessFn))(cell, e, knownOpen);
+  }
   static ProcessFunction ProcessFor(const BandContext& ctx);
   void Force(int32_t cell, int32_t e);
   void ComputeComponents();
@@ -1068,9 +1100,11 @@ TETSPAN_STEP_INLINE void TileMelter::PrefetchQueued()
 {
   // The FIFO knows which cells come next, and their records, vertices and neighbours lie far
   // apart in memory: each is fetched a few cells ahead, in three stages, as each stage's
-  // addresses become known (entry record -> cell record and neighbours' entries -> vertices).
-  // Processing waits on memory without it (a cache miss per array and neighbour).
+  // addresses become known (entry record -> cover, cell record and neighbours' entries ->
+  // vertices). Processing waits on memory without it (a cache miss per array and neighbour). A
+  // cell over finished pixels needs only its neighbours' entries.
   const int32_t* queue = this->TS.Queue.data();
+  uint8_t* cover = this->TS.QueueCover.data();
   const int64_t far = this->Head + 12, mid = this->Head + 6, near = this->Head + 2;
   if (far < this->Tail)
   {
@@ -1079,7 +1113,12 @@ TETSPAN_STEP_INLINE void TileMelter::PrefetchQueued()
   if (mid < this->Tail)
   {
     const EntryInfo& info = this->Info[queue[mid]];
-    __builtin_prefetch(&this->Cells[info.Cell]);
+    const bool open = this->Sec || this->AnyOpenPixel(info.Cell, info);
+    cover[mid] = open ? CoverOpen : CoverClosed;
+    if (open)
+    {
+      __builtin_prefetch(&this->Cells[info.Cell]);
+    }
     for (int q = 0; q < 4; ++q)
     {
       if (const int32_t e = info.Behind[q]; e >= 0)
@@ -1088,7 +1127,7 @@ TETSPAN_STEP_INLINE void TileMelter::PrefetchQueued()
       }
     }
   }
-  if (near < this->Tail)
+  if (near < this->Tail && cover[near] != CoverClosed)
   {
     const CellRecord& rec = this->Cells[this->Info[queue[near]].Cell];
     for (int q = 0; q < 4; ++q)
@@ -1114,17 +1153,19 @@ TileMelter::ProcessFunction TileMelter::ProcessFor(const BandContext& ctx)
 }
 
 template <typename Frames>
-void TileMelter::Process(int32_t cell, int32_t e)
+void TileMelter::Process(int32_t cell, int32_t e, bool knownOpen)
 {
+  const EntryInfo& info = this->Info[e];
+  if (!this->Sec && !knownOpen && !this->AnyOpenPixel(cell, info))
+  {
+    this->ReleaseBehind(e);
+    return;
+  }
   this->Deg[e] = Taken;
   ++this->ProcessedCells;
-  const EntryInfo& info = this->Info[e];
   const uint8_t mask = info.Mask;
   const CellRecord& rec = this->Cells[cell];
   const bool degenerate = (info.Flags & EntryInfo::Degenerate) != 0;
-  // Over finished pixels only (early termination, mostly) the back faces have nothing to add.
-  const bool open = this->Sec || this->AnyOpenPixel(cell, info);
-  this->Cnt.SkippedOpaqueCells += !open;
   for (int f = 0; f < 4; ++f)
   {
     if (!(mask & (0x10 << f)))
@@ -1134,10 +1175,6 @@ void TileMelter::Process(int32_t cell, int32_t e)
     if (info.Behind[f] >= 0)
     {
       this->Release(info.Behind[f]); // the neighbour behind this internal back face
-    }
-    if (!open)
-    {
-      continue;
     }
     const int* fv = TetFaceVertices[f];
     if constexpr (std::is_same<Frames, UsualFrame<SamplingMode::MidPoint>>::value)
@@ -1672,6 +1709,7 @@ bool TileMelter::Run()
   const int32_t cb = img.TileStart[this->Tile], ce = img.TileStart[this->Tile + 1];
   this->TileCount = ce - cb;
   ts.Queue.resize(std::max<int64_t>(1, this->TileCount));
+  ts.QueueCover.resize(ts.Queue.size());
   ts.ForceOrder.clear();
   this->Head = this->Tail = 0;
   // The CellQueue seeded with the unobstructed cells (the frame copied the in-degrees).
@@ -1758,7 +1796,9 @@ bool TileMelter::Run()
   {
     while (this->Tail > this->Head && (this->Sec || this->OpenTotal > 0))
     {
-      const int32_t e = this->Lifo ? ts.Queue[--this->Tail] : ts.Queue[this->Head++];
+      const int64_t slot = this->Lifo ? --this->Tail : this->Head++;
+      const int32_t e = ts.Queue[slot];
+      const uint8_t cover = ts.QueueCover[slot];
       if (this->Lifo && this->Tail == this->Head)
       {
         this->Head = this->Tail = 0;
@@ -1767,7 +1807,14 @@ bool TileMelter::Run()
       {
         this->PrefetchQueued();
       }
-      this->ProcessCell(this->Info[e].Cell, e);
+      if (cover == CoverClosed)
+      {
+        this->ReleaseBehind(e);
+      }
+      else
+      {
+        this->ProcessCell(this->Info[e].Cell, e, cover == CoverOpen);
+      }
       if (!this->Sec && this->OpenTotal * StragglerCells < this->TileCount - this->ProcessedCells)
       {
         stragglers = true;
