@@ -549,13 +549,8 @@ TETSPAN_AVX2 int MeltFaceMidPoint(PixelState* tilePixels, const FacePixels& face
 /// Tiles [T0, T1] whose rows meet the cell's pixel bounding box; its entries start at Base.
 struct CellTiles
 {
-  int32_t Base;
+  int32_t Base;   // the cell's entries in ImageCache::EntryOf, one per tile from T0
   int32_t T0, T1; // T1 < T0: the bounding box holds no pixel centre
-  /// The cell's entry (in-degree, state) in tile `tile`, or -1 when it does not meet the tile.
-  int32_t EntryIn(int tile) const
-  {
-    return (tile >= this->T0 && tile <= this->T1) ? this->Base + (tile - this->T0) : -1;
-  }
 };
 
 /// What melting a cell in a tile reads, in one record per entry instead of a lookup per array
@@ -647,8 +642,13 @@ struct ImageCache
   std::vector<int32_t> RowBegin, RowEnd;
   std::vector<Frag> Frags;
   std::vector<CellTiles> Tiles;   // per cell
+  // The entries (in-degree, entry record) tile by tile: tile t's are [TileStart[t],
+  // TileStart[t + 1]), entry e being cell TileCells[e] (in cell order), so that a tile's
+  // in-degrees and records are its own cache lines (two threads' tiles shared the lines of
+  // their in-degrees when entries went cell by cell).
   std::vector<int32_t> TileStart; // NumTiles + 1
-  std::vector<int32_t> TileCells; // cells of each tile, in cell order
+  std::vector<int32_t> TileCells;
+  std::vector<int32_t> EntryOf; // per cell (CellTiles::Base) and tile T0..T1: its entry
   std::vector<int32_t> InitDeg;   // per entry: internal + external in-degree in that tile
   std::vector<EntryInfo> Info;    // per entry
   // Per tile (SeedStart: NumTiles + 1): its cells with in-degree 0, in cell order, that seed the
@@ -658,13 +658,20 @@ struct ImageCache
   // first and the small ones fill the gaps at the end (the tiles take from 0 to a seventh of a
   // frame, and a thread left with the last large one idled while the other waited).
   std::vector<int32_t> TileOrder;
+  /// The cell's entry in tile `tile`, or -1 when it does not meet the tile.
+  int32_t EntryIn(int32_t cell, int tile) const
+  {
+    const CellTiles& t = this->Tiles[cell];
+    return (tile >= t.T0 && tile <= t.T1) ? this->EntryOf[t.Base + (tile - t.T0)] : -1;
+  }
   bool Sec = false;       // built for the 3.6.2 variant: no Screen, internal in-degrees only
   bool SecFailed = false; // 3.6.2 was asked for but fell back to the ray lists for this image
   int64_t Bytes() const
   {
     return static_cast<int64_t>(this->Tiles.capacity() * sizeof(CellTiles) +
       this->Info.capacity() * sizeof(EntryInfo) +
-      (this->TileStart.capacity() + this->TileCells.capacity() + this->InitDeg.capacity() +
+      (this->TileStart.capacity() + this->TileCells.capacity() + this->EntryOf.capacity() +
+        this->InitDeg.capacity() +
         this->SeedStart.capacity() + this->Seeds.capacity() + this->TileOrder.capacity()) *
         sizeof(int32_t));
   }
@@ -774,7 +781,7 @@ public:
   bool Run();
 
 private:
-  int32_t Entry(int32_t cell) const { return this->Img.Tiles[cell].EntryIn(this->Tile); }
+  int32_t Entry(int32_t cell) const { return this->Img.EntryIn(cell, this->Tile); }
   PixelState& Pixel(int i, int j)
   {
     return this->TS.Pixels[static_cast<size_t>(j - this->Y0) * this->W + i];
@@ -1712,7 +1719,9 @@ bool TileMelter::Run()
   ts.QueueCover.resize(ts.Queue.size());
   ts.ForceOrder.clear();
   this->Head = this->Tail = 0;
-  // The CellQueue seeded with the unobstructed cells (the frame copied the in-degrees).
+  // The tile's in-degrees, into this core's cache just before they are counted down.
+  std::copy(img.InitDeg.begin() + cb, img.InitDeg.begin() + ce, this->Deg + cb);
+  // The CellQueue seeded with the unobstructed cells.
   for (int32_t k = img.SeedStart[this->Tile]; k < img.SeedStart[this->Tile + 1]; ++k)
   {
     this->Push(this->Entry(img.Seeds[k]));
@@ -2140,6 +2149,7 @@ void BuildDependencies(FrameContext& fc, const ViewCache& view, ImageCache& img)
     img.TileStart[q + 1] += img.TileStart[q];
   }
   img.TileCells.resize(entries);
+  img.EntryOf.resize(entries);
   {
     std::vector<int32_t> fill(img.TileStart.begin(), img.TileStart.end() - 1);
     for (int64_t c = 0; c < mesh.NumTets; ++c)
@@ -2147,6 +2157,7 @@ void BuildDependencies(FrameContext& fc, const ViewCache& view, ImageCache& img)
       const CellTiles& t = img.Tiles[c];
       for (int32_t q = t.T0; q <= t.T1; ++q)
       {
+        img.EntryOf[t.Base + (q - t.T0)] = fill[q];
         img.TileCells[fill[q]++] = static_cast<int32_t>(c);
       }
     }
@@ -2159,7 +2170,7 @@ void BuildDependencies(FrameContext& fc, const ViewCache& view, ImageCache& img)
   std::vector<std::vector<int32_t>> seeds(img.NumTiles);
   fc.Pool.ParallelFor(img.NumTiles, [&](int64_t tile, int) {
     const int T = static_cast<int>(tile);
-    auto entry = [&](int32_t cell) { return img.Tiles[cell].EntryIn(T); };
+    auto entry = [&](int32_t cell) { return img.EntryIn(cell, T); };
     // Internal: one per front internal face whose neighbour also meets the tile.
     for (int32_t k = img.TileStart[T]; k < img.TileStart[T + 1]; ++k)
     {
@@ -2402,14 +2413,7 @@ void RenderFrameMeltingCells(FrameContext& fc)
   // Rendering: each tile melts its cells with its own queue; the in-degrees are copied.
   cache->Threads.resize(numThreads);
   auto melt = [&]() {
-    // Each entry belongs to one tile: one copy for all of them, by all threads (a few MB: on
-    // the LOX Post's end-on views one thread's copy took 2% of the frame).
-    const int64_t numEntries = static_cast<int64_t>(img.InitDeg.size()), chunk = 1 << 16;
-    cache->Deg.resize(numEntries);
-    fc.Pool.ParallelFor((numEntries + chunk - 1) / chunk, [&](int64_t item, int) {
-      const int64_t b = item * chunk, e = std::min(numEntries, b + chunk);
-      std::copy(img.InitDeg.begin() + b, img.InitDeg.begin() + e, cache->Deg.begin() + b);
-    });
+    cache->Deg.resize(img.InitDeg.size()); // each tile copies its own entries' in-degrees
     cache->NodeOf.resize(img.InitDeg.size());
     for (ThreadScratch& ts : cache->Threads)
     {
