@@ -1921,27 +1921,20 @@ bool TileMelter::Run()
     this->Force(forced, this->Entry(forced));
   }
 
-  // Pixels still active (cycles broken late, degenerate input): finish them by ray casting.
-  // Uncovered pixels keep PixelDone throughout (nothing starts a segment there).
+  // Pixels still active (stragglers, cycles broken late, degenerate input): finished by ray
+  // casting, each in the pass that stores it. Uncovered pixels keep PixelDone throughout
+  // (nothing starts a segment there).
   int64_t walked = 0;
-  for (int j = this->Y0; j < this->Y1 && !aborted; ++j)
-  {
-    for (int i = this->ColumnBegin(j); i < this->ColumnEnd(j); ++i)
-    {
-      PixelState& P = this->Pixel(i, j);
-      if (P.Code >= 0)
-      {
-        ++walked;
-        this->Walk(P, i, j, -1);
-      }
-    }
-  }
-  gWalkedPixels.fetch_add(walked, std::memory_order_relaxed);
   for (int j = this->Y0; j < this->Y1; ++j)
   {
     for (int i = this->ColumnBegin(j); i < this->ColumnEnd(j); ++i)
     {
       PixelState& P = this->Pixel(i, j);
+      if (!aborted && P.Code >= 0)
+      {
+        ++walked;
+        this->Walk(P, i, j, -1);
+      }
       const size_t p = this->ImagePixel(i, j);
       if (this->Sec ? P.Code != PixelEmpty : img.FragStart[p] != img.FragStart[p + 1])
       {
@@ -1950,6 +1943,7 @@ bool TileMelter::Run()
       P.Code = PixelDone;
     }
   }
+  gWalkedPixels.fetch_add(walked, std::memory_order_relaxed);
   ts.Dirty = false;
   return true;
 }

@@ -390,17 +390,6 @@ bool Mesh::Build(const double* worldPoints, int64_t numPoints, const int64_t* te
   return true;
 }
 
-double Camera::LengthPerDepth(double px, double py) const
-{
-  if (!this->Perspective)
-  {
-    return 1.0;
-  }
-  const double dx = (px - this->Cx) / this->Fx;
-  const double dy = (py - this->Cy) / this->Fy;
-  return std::sqrt(1.0 + dx * dx + dy * dy);
-}
-
 void Camera::PixelRay(double px, double py, double origin[3], double direction[3]) const
 {
   const double* m = this->EyeFromWorld;

@@ -18,6 +18,7 @@
 #ifndef TetSpanScene_h
 #define TetSpanScene_h
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -83,8 +84,17 @@ struct Camera
   /// Rays start at this depth (perspective: the near plane; parallel: any plane in front).
   double NearDepth = 0.0;
 
-  /// World distance along the ray of pixel (px, py) per unit of depth.
-  double LengthPerDepth(double px, double py) const;
+  /// World distance along the ray of pixel (px, py) per unit of depth (inline: once per ray).
+  double LengthPerDepth(double px, double py) const
+  {
+    if (!this->Perspective)
+    {
+      return 1.0;
+    }
+    const double dx = (px - this->Cx) / this->Fx;
+    const double dy = (py - this->Cy) / this->Fy;
+    return std::sqrt(1.0 + dx * dx + dy * dy);
+  }
 
   /// World-space ray of the pixel-plane point (px, py): origin on the eye plane (parallel) or at
   /// the eye (perspective), unit direction.
