@@ -996,9 +996,10 @@ private:
       }
     });
   }
-  /// Steps the pixels in cell through its back face f of plane `plane` (MeltFaceMidPoint), then
-  /// terminates or advances those whose ray does not go on into the neighbour.
-  void MeltFace(int32_t cell, int f, const FaceInterpolator::AffineTerms& plane);
+  /// Steps the pixels in cell through its back face f (MeltFaceMidPoint, on the face's plane),
+  /// then terminates or advances those whose ray does not go on into the neighbour. False, with
+  /// nothing done, for a face with pixels but no plane (FaceInterpolator::ComputePlane).
+  bool MeltFace(int32_t cell, int f);
 
   const BandContext& Ctx;
   const CellRecord* Cells;
@@ -1186,12 +1187,8 @@ void TileMelter::Process(int32_t cell, int32_t e, bool knownOpen)
     const int* fv = TetFaceVertices[f];
     if constexpr (std::is_same<Frames, UsualFrame<SamplingMode::MidPoint>>::value)
     {
-      FaceInterpolator::AffineTerms plane;
-      if (this->SpanKernel && !degenerate &&
-        FaceInterpolator::ComputePlane(
-          this->Ctx.F, rec.Vertex[fv[0]], rec.Vertex[fv[1]], rec.Vertex[fv[2]], plane))
+      if (this->SpanKernel && !degenerate && this->MeltFace(cell, f))
       {
-        this->MeltFace(cell, f, plane);
         continue;
       }
     }
@@ -1229,7 +1226,7 @@ void TileMelter::Process(int32_t cell, int32_t e, bool knownOpen)
   }
 }
 
-void TileMelter::MeltFace(int32_t cell, int f, const FaceInterpolator::AffineTerms& plane)
+bool TileMelter::MeltFace(int32_t cell, int f)
 {
 #if TETSPAN_MC_AVX2
   FacePixels& face = this->TS.Face; // Run reserved a tile's pixels
@@ -1267,7 +1264,14 @@ void TileMelter::MeltFace(int32_t cell, int f, const FaceInterpolator::AffineTer
   face.Count = count;
   if (face.Count == 0)
   {
-    return;
+    return true; // no pixel centre in the tile (a quarter of the LOX Post's end-on faces)
+  }
+  const int32_t* tv = this->Cells[cell].Vertex;
+  const int* fv = TetFaceVertices[f];
+  FaceInterpolator::AffineTerms plane;
+  if (!FaceInterpolator::ComputePlane(this->Ctx.F, tv[fv[0]], tv[fv[1]], tv[fv[2]], plane))
+  {
+    return false;
   }
   std::fill_n(face.Offset.begin() + face.Count, 3, face.Offset[face.Count - 1]);
   std::vector<StoppedPixel>& ends = this->TS.StoppedPixels; // as many as the tile's pixels
@@ -1294,8 +1298,10 @@ void TileMelter::MeltFace(int32_t cell, int f, const FaceInterpolator::AffineTer
       this->Advance(P, i, j, ends[k].Z1);
     }
   }
+  return true;
 #else
-  (void)cell, (void)f, (void)plane;
+  (void)cell, (void)f;
+  return false;
 #endif
 }
 
