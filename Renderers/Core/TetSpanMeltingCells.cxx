@@ -546,10 +546,11 @@ TETSPAN_AVX2 int MeltFaceMidPoint(PixelState* tilePixels, const FacePixels& face
 }
 #endif
 
-/// Tiles [T0, T1] whose rows meet the cell's pixel bounding box; its entries start at Base.
+/// Tiles [T0, T1] whose rows meet the cell's pixel bounding box; ImageCache::EntryOf[Base + t -
+/// T0] is its entry in tile t.
 struct CellTiles
 {
-  int32_t Base;   // the cell's entries in ImageCache::EntryOf, one per tile from T0
+  int32_t Base;
   int32_t T0, T1; // T1 < T0: the bounding box holds no pixel centre
 };
 
@@ -648,7 +649,7 @@ struct ImageCache
   // their in-degrees when entries went cell by cell).
   std::vector<int32_t> TileStart; // NumTiles + 1
   std::vector<int32_t> TileCells;
-  std::vector<int32_t> EntryOf; // per cell (CellTiles::Base) and tile T0..T1: its entry
+  std::vector<int32_t> EntryOf; // per cell and tile it meets (CellTiles): the entry
   std::vector<int32_t> InitDeg;   // per entry: internal + external in-degree in that tile
   std::vector<EntryInfo> Info;    // per entry
   // Per tile (SeedStart: NumTiles + 1): its cells with in-degree 0, in cell order, that seed the
@@ -671,8 +672,8 @@ struct ImageCache
     return static_cast<int64_t>(this->Tiles.capacity() * sizeof(CellTiles) +
       this->Info.capacity() * sizeof(EntryInfo) +
       (this->TileStart.capacity() + this->TileCells.capacity() + this->EntryOf.capacity() +
-        this->InitDeg.capacity() +
-        this->SeedStart.capacity() + this->Seeds.capacity() + this->TileOrder.capacity()) *
+        this->InitDeg.capacity() + this->SeedStart.capacity() + this->Seeds.capacity() +
+        this->TileOrder.capacity()) *
         sizeof(int32_t));
   }
   int64_t ScreenBytes() const
