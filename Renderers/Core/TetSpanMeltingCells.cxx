@@ -1385,14 +1385,12 @@ void TileMelter::ComputeComponents()
   const ImageCache& img = this->Img;
   const int32_t b = img.TileStart[this->Tile], end = img.TileStart[this->Tile + 1];
   ts.NodeCell.clear();
-  for (int32_t k = b; k < end; ++k)
+  for (int32_t e = b; e < end; ++e) // the tile's entries
   {
-    const int32_t cell = img.TileCells[k];
-    const int32_t e = this->Entry(cell);
     if (Waiting(this->Deg[e]))
     {
       this->NodeOf[e] = static_cast<int32_t>(ts.NodeCell.size());
-      ts.NodeCell.push_back(cell);
+      ts.NodeCell.push_back(img.TileCells[e]);
     }
     else
     {
@@ -1908,10 +1906,10 @@ bool TileMelter::Run()
     }
     if (forced < 0)
     {
-      for (int32_t k = cb; k < ce && forced < 0; ++k)
+      for (int32_t e = cb; e < ce && forced < 0; ++e) // the tile's entries
       {
-        const int32_t cell = img.TileCells[k];
-        if (Waiting(this->Deg[this->Entry(cell)]) && !this->IsSecCell(cell))
+        const int32_t cell = img.TileCells[e];
+        if (Waiting(this->Deg[e]) && !this->IsSecCell(cell))
         {
           forced = cell;
         }
@@ -2173,12 +2171,12 @@ void BuildDependencies(FrameContext& fc, const ViewCache& view, ImageCache& img)
     const int T = static_cast<int>(tile);
     auto entry = [&](int32_t cell) { return img.EntryIn(cell, T); };
     // Internal: one per front internal face whose neighbour also meets the tile.
-    for (int32_t k = img.TileStart[T]; k < img.TileStart[T + 1]; ++k)
+    for (int32_t e = img.TileStart[T]; e < img.TileStart[T + 1]; ++e) // the tile's entries
     {
-      const int32_t c = img.TileCells[k];
+      const int32_t c = img.TileCells[e];
       const CellRecord& rec = mesh.Cells[c];
       int32_t deg = 0;
-      EntryInfo& info = img.Info[entry(c)];
+      EntryInfo& info = img.Info[e];
       for (int f = 0; f < 4; ++f)
       {
         if ((mask[c] & (1u << f)) && rec.Next[f] >= 0 && entry(rec.Next[f] >> 2) >= 0)
@@ -2188,7 +2186,7 @@ void BuildDependencies(FrameContext& fc, const ViewCache& view, ImageCache& img)
         info.Behind[f] =
           (mask[c] & (0x10u << f)) && rec.Next[f] >= 0 ? entry(rec.Next[f] >> 2) : -1;
       }
-      img.InitDeg[entry(c)] = deg;
+      img.InitDeg[e] = deg;
       info.Cell = c;
       info.Mask = mask[c];
       info.Flags = view.Degenerate[c] ? EntryInfo::Degenerate : 0;
@@ -2224,10 +2222,10 @@ void BuildDependencies(FrameContext& fc, const ViewCache& view, ImageCache& img)
         }
       }
     }
-    for (int32_t k = img.TileStart[T]; k < img.TileStart[T + 1]; ++k)
+    for (int32_t e = img.TileStart[T]; e < img.TileStart[T + 1]; ++e)
     {
-      const int32_t c = img.TileCells[k];
-      if (img.InitDeg[entry(c)] == 0 && !(img.Sec && view.FrontBoundary[c]))
+      const int32_t c = img.TileCells[e];
+      if (img.InitDeg[e] == 0 && !(img.Sec && view.FrontBoundary[c]))
       {
         seeds[T].push_back(c);
       }

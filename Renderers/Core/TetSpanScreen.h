@@ -71,7 +71,6 @@ public:
     }
     return this->Bins;
   }
-  bool IsBuilt() const { return this->Built; }
   int BandHeight() const { return this->Height; } ///< FaceBins::BandHeight, before building
   /// FaceBins::FrontFaces: the built bins', else what a cache of the same view recalls; -1 if
   /// neither.
