@@ -11,6 +11,10 @@ namespace tetspan
 
 namespace detail
 {
+/// Narrow frames: a triangle whose box has fewer columns tests its pixels (ScanConvertSpansClipped)
+/// instead of stepping bounds (ScanConvertSpansStepped), whose setup divides.
+constexpr int64_t NarrowTriangleColumns = 5;
+
 /// Incremental edge function of a directed edge: inside when E > 0, or E == 0 and the tie-break
 /// (TieSign) favours this side. Int: see EdgeFunction (the values over a narrow frame's pixels
 /// stay below 2^62).
@@ -378,6 +382,11 @@ TETSPAN_STEP_INLINE void ScanConvertFrontTriangleSpans(const ProjectedVertex* pv
   }
   if constexpr (std::is_same<Int, int64_t>::value)
   {
+    if (i1 - i0 + 1 < detail::NarrowTriangleColumns) // slivers: a few pixel tests a row
+    {
+      detail::ScanConvertSpansClipped<Int>(pv, u, v, w, i0, i1, j0, j1, emitSpan);
+      return;
+    }
     const int32_t vertex[3] = { u, v, w };
     detail::ScanConvertSpansStepped(pv, vertex, i0, i1, j0, j1, emitSpan);
   }
