@@ -66,13 +66,8 @@ double Seconds(Clock::time_point a, Clock::time_point b)
   return std::chrono::duration<double>(b - a).count();
 }
 
-/// The pixels [I0, I1] x [J0, J1] whose centres a cell's faces can cover (the bounding box's
-/// rounding of ScanConvertFrontTriangle), clipped to columns [0, width) and rows [y0, y1).
-struct PixelBox
-{
-  int64_t I0, I1, J0, J1;
-  bool Empty() const { return this->I0 > this->I1 || this->J0 > this->J1; }
-};
+/// The pixels whose centres a cell's faces can cover (the bounding box's rounding of
+/// ScanConvertFrontTriangle), clipped to columns [0, width) and rows [y0, y1).
 inline PixelBox CellPixelBox(
   const ProjectedVertex* pv, const int32_t* tv, int width, int y0, int y1)
 {
@@ -405,6 +400,63 @@ TETSPAN_AVX2 inline void EvaluateMidPoints(const TransferFunction& tf, const Lan
     g = _mm256_load_pd(v[1]);
     b = _mm256_load_pd(v[2]);
     tau = _mm256_load_pd(v[3]);
+  }
+}
+
+/// Columns a row of NarrowTriangleSpans tests at once: two vectors of four.
+constexpr int64_t NarrowSpanColumns = 8;
+
+/**
+ * ScanConvertFrontTriangleSpans's spans of the counter-clockwise triangle (u, v, w) in a narrow
+ * frame, over its box (FrontTriangleBox) when that is at most NarrowSpanColumns wide: the same
+ * exact int64 edge functions and tie-break (DirectedEdge::Inside: e > -1 or e > 0), each row's
+ * columns tested at once, so the span of a row is the lowest and the highest column inside (a
+ * row of a triangle is an interval). No division and no data-dependent loop, which the stepped
+ * bounds' setup and the per-pixel tests cost on the many small back faces.
+ */
+template <typename EmitSpan>
+TETSPAN_AVX2 inline void NarrowTriangleSpans(
+  const ProjectedVertex* pv, int32_t u, int32_t v, int32_t w, const PixelBox& box, EmitSpan emitSpan)
+{
+  const int64_t px0 = PixelCenterFixed(static_cast<int>(box.I0));
+  const int64_t py0 = PixelCenterFixed(static_cast<int>(box.J0));
+  const int32_t from[3] = { u, v, w }, to[3] = { v, w, u };
+  __m256i low[3], high[3], stepY[3], threshold[3];
+  for (int k = 0; k < 3; ++k)
+  {
+    const int64_t e = EdgeFunction<int64_t>(pv, from[k], to[k], px0, py0);
+    const int64_t stepX = -(pv[to[k]].FY - pv[from[k]].FY) * Frame::SubPixel;
+    // Vector adds: columns past the box may leave the frame's exact range, harmlessly (masked),
+    // but a scalar overflow would be undefined.
+    low[k] = _mm256_add_epi64(
+      _mm256_set1_epi64x(e), _mm256_setr_epi64x(0, stepX, 2 * stepX, 3 * stepX));
+    high[k] = _mm256_add_epi64(low[k], _mm256_set1_epi64x(4 * stepX));
+    stepY[k] = _mm256_set1_epi64x((pv[to[k]].FX - pv[from[k]].FX) * Frame::SubPixel);
+    threshold[k] = _mm256_set1_epi64x(TieSign(pv, from[k], to[k]) > 0 ? -1 : 0);
+  }
+  const unsigned columns = (1u << (box.I1 - box.I0 + 1)) - 1;
+  for (int64_t j = box.J0; j <= box.J1; ++j)
+  {
+    __m256i inLow = _mm256_cmpgt_epi64(low[0], threshold[0]);
+    __m256i inHigh = _mm256_cmpgt_epi64(high[0], threshold[0]);
+    for (int k = 1; k < 3; ++k)
+    {
+      inLow = _mm256_and_si256(inLow, _mm256_cmpgt_epi64(low[k], threshold[k]));
+      inHigh = _mm256_and_si256(inHigh, _mm256_cmpgt_epi64(high[k], threshold[k]));
+    }
+    const unsigned inside = columns &
+      static_cast<unsigned>(_mm256_movemask_pd(_mm256_castsi256_pd(inLow)) |
+        (_mm256_movemask_pd(_mm256_castsi256_pd(inHigh)) << 4));
+    if (inside)
+    {
+      emitSpan(static_cast<int>(j), static_cast<int>(box.I0 + __builtin_ctz(inside)),
+        static_cast<int>(box.I0 + 31 - __builtin_clz(inside)));
+    }
+    for (int k = 0; k < 3; ++k)
+    {
+      low[k] = _mm256_add_epi64(low[k], stepY[k]);
+      high[k] = _mm256_add_epi64(high[k], stepY[k]);
+    }
   }
 }
 
@@ -1235,7 +1287,7 @@ bool TileMelter::MeltFace(int32_t cell, int f)
   int32_t* const rowList = face.Row.data();
   int32_t* const offsetList = face.Offset.data();
   int count = 0;
-  this->ForEachBackFaceSpan(cell, f, [&](int j, int first, int last) TETSPAN_LAMBDA_INLINE {
+  auto appendSpan = [&](int j, int first, int last) TETSPAN_LAMBDA_INLINE {
     const int n = last - first + 1;
     const int32_t rowOffset = (j - this->Y0) * this->W;
     int32_t* columns = columnList + count;
@@ -1261,14 +1313,33 @@ bool TileMelter::MeltFace(int32_t cell, int f)
       k += 8;
     } while (k < n);
     count += n;
-  });
+  };
+  const int32_t* tv = this->Cells[cell].Vertex;
+  const int* fv = TetFaceVertices[f];
+  // Reversed, the clockwise back face is counter-clockwise (as ForEachBackFaceSpan).
+  const int32_t u = tv[fv[2]], v = tv[fv[1]], w = tv[fv[0]];
+  PixelBox box;
+  if (!this->Ctx.F.Narrow)
+  {
+    this->ForEachBackFaceSpan(cell, f, appendSpan);
+  }
+  else if (FrontTriangleBox<int64_t>(this->PV, u, v, w, this->W, this->Y0, this->Y1, box))
+  {
+    if (box.I1 - box.I0 < NarrowSpanColumns)
+    {
+      NarrowTriangleSpans(this->PV, u, v, w, box, appendSpan);
+    }
+    else
+    {
+      ScanConvertFrontTriangleSpans<int64_t>(this->PV, u, v, w, this->W, this->Y0, this->Y1,
+        appendSpan);
+    }
+  }
   face.Count = count;
   if (face.Count == 0)
   {
     return true; // no pixel centre in the tile (a quarter of the LOX Post's end-on faces)
   }
-  const int32_t* tv = this->Cells[cell].Vertex;
-  const int* fv = TetFaceVertices[f];
   FaceInterpolator::AffineTerms plane;
   if (!FaceInterpolator::ComputePlane(this->Ctx.F, tv[fv[0]], tv[fv[1]], tv[fv[2]], plane))
   {

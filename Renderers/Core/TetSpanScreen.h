@@ -147,6 +147,20 @@ private:
   std::vector<int32_t> RowFaces;
 };
 
+/// Pixel columns [I0, I1] and rows [J0, J1].
+struct PixelBox
+{
+  int64_t I0, I1, J0, J1;
+  bool Empty() const { return this->I0 > this->I1 || this->J0 > this->J1; }
+};
+
+/// The pixels whose centres the front-facing (counter-clockwise) triangle (u, v, w) can cover,
+/// the rows restricted to [y0, y1) and the columns to [0, width): false when there are none or the
+/// triangle is back-facing or degenerate (ScanConvertFrontTriangle's box).
+template <typename Int = WideInt>
+bool FrontTriangleBox(const ProjectedVertex* pv, int32_t u, int32_t v, int32_t w, int width,
+  int y0, int y1, PixelBox& box);
+
 /// Calls emit(i, j) for every pixel centre inside the front-facing (counter-clockwise) triangle
 /// (u, v, w), rows restricted to [y0, y1) and columns to [0, width). Back-facing or degenerate
 /// triangles cover nothing. Int: WideInt always, int64_t when the frame is narrow (EdgeFunction).

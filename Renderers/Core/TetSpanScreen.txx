@@ -359,27 +359,36 @@ TETSPAN_STEP_INLINE void ScanConvertSpansStepped(const ProjectedVertex* pv, cons
 }
 }
 
+template <typename Int>
+TETSPAN_STEP_INLINE bool FrontTriangleBox(const ProjectedVertex* pv, int32_t u, int32_t v,
+  int32_t w, int width, int y0, int y1, PixelBox& box)
+{
+  if (TriangleArea2<Int>(pv, u, v, w) <= 0)
+  {
+    return false;
+  }
+  const int64_t ux = pv[u].FX, uy = pv[u].FY;
+  const int64_t vx = pv[v].FX, vy = pv[v].FY;
+  const int64_t wx = pv[w].FX, wy = pv[w].FY;
+  const int64_t minX = std::min({ ux, vx, wx }), maxX = std::max({ ux, vx, wx });
+  const int64_t minY = std::min({ uy, vy, wy }), maxY = std::max({ uy, vy, wy });
+  box.I0 = std::max<int64_t>(0, FirstPixelFrom(minX));
+  box.I1 = std::min<int64_t>(width - 1, LastPixelTo(maxX));
+  box.J0 = std::max<int64_t>(y0, FirstPixelFrom(minY));
+  box.J1 = std::min<int64_t>(y1 - 1, LastPixelTo(maxY));
+  return !box.Empty();
+}
+
 template <typename Int, typename EmitSpan>
 TETSPAN_STEP_INLINE void ScanConvertFrontTriangleSpans(const ProjectedVertex* pv, int32_t u,
   int32_t v, int32_t w, int width, int y0, int y1, EmitSpan emitSpan)
 {
-  const int64_t ux = pv[u].FX, uy = pv[u].FY;
-  const int64_t vx = pv[v].FX, vy = pv[v].FY;
-  const int64_t wx = pv[w].FX, wy = pv[w].FY;
-  if (TriangleArea2<Int>(pv, u, v, w) <= 0)
+  PixelBox box;
+  if (!FrontTriangleBox<Int>(pv, u, v, w, width, y0, y1, box))
   {
     return;
   }
-  const int64_t minX = std::min({ ux, vx, wx }), maxX = std::max({ ux, vx, wx });
-  const int64_t minY = std::min({ uy, vy, wy }), maxY = std::max({ uy, vy, wy });
-  const int64_t i0 = std::max<int64_t>(0, FirstPixelFrom(minX));
-  const int64_t i1 = std::min<int64_t>(width - 1, LastPixelTo(maxX));
-  const int64_t j0 = std::max<int64_t>(y0, FirstPixelFrom(minY));
-  const int64_t j1 = std::min<int64_t>(y1 - 1, LastPixelTo(maxY));
-  if (i0 > i1 || j0 > j1)
-  {
-    return;
-  }
+  const int64_t i0 = box.I0, i1 = box.I1, j0 = box.J0, j1 = box.J1;
   if constexpr (std::is_same<Int, int64_t>::value)
   {
     if (i1 - i0 + 1 < detail::NarrowTriangleColumns) // slivers: a few pixel tests a row
