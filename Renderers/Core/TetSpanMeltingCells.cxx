@@ -415,8 +415,8 @@ constexpr int64_t NarrowSpanColumns = 8;
  * bounds' setup and the per-pixel tests cost on the many small back faces.
  */
 template <typename EmitSpan>
-TETSPAN_AVX2 inline void NarrowTriangleSpans(
-  const ProjectedVertex* pv, int32_t u, int32_t v, int32_t w, const PixelBox& box, EmitSpan emitSpan)
+TETSPAN_AVX2 inline void NarrowTriangleSpans(const ProjectedVertex* pv, int32_t u, int32_t v,
+  int32_t w, const PixelBox& box, EmitSpan emitSpan)
 {
   const int64_t px0 = PixelCenterFixed(static_cast<int>(box.I0));
   const int64_t py0 = PixelCenterFixed(static_cast<int>(box.J0));
@@ -1331,8 +1331,7 @@ bool TileMelter::MeltFace(int32_t cell, int f)
     }
     else
     {
-      ScanConvertFrontTriangleSpans<int64_t>(this->PV, u, v, w, this->W, this->Y0, this->Y1,
-        appendSpan);
+      ScanConvertFrontTriangleBoxSpans<int64_t>(this->PV, u, v, w, box, appendSpan);
     }
   }
   face.Count = count;

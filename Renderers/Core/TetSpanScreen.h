@@ -161,6 +161,11 @@ template <typename Int = WideInt>
 bool FrontTriangleBox(const ProjectedVertex* pv, int32_t u, int32_t v, int32_t w, int width,
   int y0, int y1, PixelBox& box);
 
+/// ScanConvertFrontTriangleSpans over the triangle's box (FrontTriangleBox, true).
+template <typename Int = WideInt, typename EmitSpan>
+void ScanConvertFrontTriangleBoxSpans(const ProjectedVertex* pv, int32_t u, int32_t v, int32_t w,
+  const PixelBox& box, EmitSpan emitSpan);
+
 /// Calls emit(i, j) for every pixel centre inside the front-facing (counter-clockwise) triangle
 /// (u, v, w), rows restricted to [y0, y1) and columns to [0, width). Back-facing or degenerate
 /// triangles cover nothing. Int: WideInt always, int64_t when the frame is narrow (EdgeFunction).

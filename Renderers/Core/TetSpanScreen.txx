@@ -380,14 +380,9 @@ TETSPAN_STEP_INLINE bool FrontTriangleBox(const ProjectedVertex* pv, int32_t u, 
 }
 
 template <typename Int, typename EmitSpan>
-TETSPAN_STEP_INLINE void ScanConvertFrontTriangleSpans(const ProjectedVertex* pv, int32_t u,
-  int32_t v, int32_t w, int width, int y0, int y1, EmitSpan emitSpan)
+TETSPAN_STEP_INLINE void ScanConvertFrontTriangleBoxSpans(const ProjectedVertex* pv, int32_t u,
+  int32_t v, int32_t w, const PixelBox& box, EmitSpan emitSpan)
 {
-  PixelBox box;
-  if (!FrontTriangleBox<Int>(pv, u, v, w, width, y0, y1, box))
-  {
-    return;
-  }
   const int64_t i0 = box.I0, i1 = box.I1, j0 = box.J0, j1 = box.J1;
   if constexpr (std::is_same<Int, int64_t>::value)
   {
@@ -402,6 +397,17 @@ TETSPAN_STEP_INLINE void ScanConvertFrontTriangleSpans(const ProjectedVertex* pv
   else
   {
     detail::ScanConvertSpansClipped<Int>(pv, u, v, w, i0, i1, j0, j1, emitSpan);
+  }
+}
+
+template <typename Int, typename EmitSpan>
+TETSPAN_STEP_INLINE void ScanConvertFrontTriangleSpans(const ProjectedVertex* pv, int32_t u,
+  int32_t v, int32_t w, int width, int y0, int y1, EmitSpan emitSpan)
+{
+  PixelBox box;
+  if (FrontTriangleBox<Int>(pv, u, v, w, width, y0, y1, box))
+  {
+    ScanConvertFrontTriangleBoxSpans<Int>(pv, u, v, w, box, emitSpan);
   }
 }
 
