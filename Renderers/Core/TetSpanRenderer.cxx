@@ -513,6 +513,7 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
       if (!walked)
       {
         stats.Aborted = true;
+        stats.FrontBoundaryFaces = std::max<int64_t>(0, bins.FrontFaces);
         stats.TimeTotal = Seconds(tStart, Clock::now());
         return true;
       }
