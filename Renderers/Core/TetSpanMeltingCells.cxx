@@ -403,15 +403,18 @@ TETSPAN_AVX2 inline void EvaluateMidPoints(const TransferFunction& tf, const Lan
   }
 }
 
-/// Columns a row of NarrowTriangleSpans tests at once: two vectors of four.
-constexpr int64_t NarrowSpanColumns = 8;
+/// The widest box (columns) NarrowTriangleSpans takes: eight vectors of four a row.
+constexpr int64_t NarrowSpanColumns = 32;
+/// And its most vector tests (vectors a row times rows): beyond, the stepped bounds' setup costs
+/// less (A/B on the three datasets: 40 against 24 and against no limit).
+constexpr int64_t NarrowSpanTests = 40;
 
 /**
  * ScanConvertFrontTriangleSpans's spans of the counter-clockwise triangle (u, v, w) in a narrow
  * frame, over its box (FrontTriangleBox) when that is at most NarrowSpanColumns wide: the same
  * exact int64 edge functions and tie-break (DirectedEdge::Inside: e > -1 or e > 0), each row's
- * columns tested at once, so the span of a row is the lowest and the highest column inside (a
- * row of a triangle is an interval). No division and no data-dependent loop, which the stepped
+ * columns tested four at a time, so the span of a row is the lowest and the highest column inside
+ * (a row of a triangle is an interval). No division and no data-dependent loop, which the stepped
  * bounds' setup and the per-pixel tests cost on the many small back faces.
  */
 template <typename EmitSpan>
@@ -421,41 +424,43 @@ TETSPAN_AVX2 inline void NarrowTriangleSpans(const ProjectedVertex* pv, int32_t 
   const int64_t px0 = PixelCenterFixed(static_cast<int>(box.I0));
   const int64_t py0 = PixelCenterFixed(static_cast<int>(box.J0));
   const int32_t from[3] = { u, v, w }, to[3] = { v, w, u };
-  __m256i low[3], high[3], stepY[3], threshold[3];
+  const int vectors = static_cast<int>((box.I1 - box.I0) / 4 + 1);
+  __m256i value[3][NarrowSpanColumns / 4], stepY[3], threshold[3];
   for (int k = 0; k < 3; ++k)
   {
     const int64_t e = EdgeFunction<int64_t>(pv, from[k], to[k], px0, py0);
     const int64_t stepX = -(pv[to[k]].FY - pv[from[k]].FY) * Frame::SubPixel;
     // Vector adds: columns past the box may leave the frame's exact range, harmlessly (masked),
     // but a scalar overflow would be undefined.
-    low[k] = _mm256_add_epi64(
+    value[k][0] = _mm256_add_epi64(
       _mm256_set1_epi64x(e), _mm256_setr_epi64x(0, stepX, 2 * stepX, 3 * stepX));
-    high[k] = _mm256_add_epi64(low[k], _mm256_set1_epi64x(4 * stepX));
+    for (int c = 1; c < vectors; ++c)
+    {
+      value[k][c] = _mm256_add_epi64(value[k][c - 1], _mm256_set1_epi64x(4 * stepX));
+    }
     stepY[k] = _mm256_set1_epi64x((pv[to[k]].FX - pv[from[k]].FX) * Frame::SubPixel);
     threshold[k] = _mm256_set1_epi64x(TieSign(pv, from[k], to[k]) > 0 ? -1 : 0);
   }
-  const unsigned columns = (1u << (box.I1 - box.I0 + 1)) - 1;
+  const uint32_t columns = box.I1 - box.I0 >= 31 ? ~0u : (1u << (box.I1 - box.I0 + 1)) - 1;
   for (int64_t j = box.J0; j <= box.J1; ++j)
   {
-    __m256i inLow = _mm256_cmpgt_epi64(low[0], threshold[0]);
-    __m256i inHigh = _mm256_cmpgt_epi64(high[0], threshold[0]);
-    for (int k = 1; k < 3; ++k)
+    uint32_t inside = 0;
+    for (int c = 0; c < vectors; ++c)
     {
-      inLow = _mm256_and_si256(inLow, _mm256_cmpgt_epi64(low[k], threshold[k]));
-      inHigh = _mm256_and_si256(inHigh, _mm256_cmpgt_epi64(high[k], threshold[k]));
+      const __m256i in = _mm256_and_si256(_mm256_cmpgt_epi64(value[0][c], threshold[0]),
+        _mm256_and_si256(_mm256_cmpgt_epi64(value[1][c], threshold[1]),
+          _mm256_cmpgt_epi64(value[2][c], threshold[2])));
+      inside |= static_cast<uint32_t>(_mm256_movemask_pd(_mm256_castsi256_pd(in))) << (4 * c);
+      for (int k = 0; k < 3; ++k)
+      {
+        value[k][c] = _mm256_add_epi64(value[k][c], stepY[k]);
+      }
     }
-    const unsigned inside = columns &
-      static_cast<unsigned>(_mm256_movemask_pd(_mm256_castsi256_pd(inLow)) |
-        (_mm256_movemask_pd(_mm256_castsi256_pd(inHigh)) << 4));
+    inside &= columns;
     if (inside)
     {
       emitSpan(static_cast<int>(j), static_cast<int>(box.I0 + __builtin_ctz(inside)),
         static_cast<int>(box.I0 + 31 - __builtin_clz(inside)));
-    }
-    for (int k = 0; k < 3; ++k)
-    {
-      low[k] = _mm256_add_epi64(low[k], stepY[k]);
-      high[k] = _mm256_add_epi64(high[k], stepY[k]);
     }
   }
 }
@@ -1325,7 +1330,8 @@ bool TileMelter::MeltFace(int32_t cell, int f)
   }
   else if (FrontTriangleBox<int64_t>(this->PV, u, v, w, this->W, this->Y0, this->Y1, box))
   {
-    if (box.I1 - box.I0 < NarrowSpanColumns)
+    const int64_t vectors = (box.I1 - box.I0) / 4 + 1;
+    if (box.I1 - box.I0 < NarrowSpanColumns && vectors * (box.J1 - box.J0 + 1) <= NarrowSpanTests)
     {
       NarrowTriangleSpans(this->PV, u, v, w, box, appendSpan);
     }

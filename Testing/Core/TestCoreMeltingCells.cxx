@@ -703,36 +703,39 @@ int main()
     }
     TS_CHECK(terminated > 0);
 
-    // A lattice whose vertices project onto pixel centres (sheared, seen along z): its edges pass
-    // through pixel centres, so the fill rule's ties decide the spans of most faces, narrow ones
-    // included (their rows are tested a vector at a time).
-    const double lo[3] = { 0, 0, 0 }, hi[3] = { 4, 4, 4 };
-    RawMesh lattice = MakeBoxGrid(lo, hi, 4, 4, 4, [](int, int, int) { return true; });
-    for (size_t p = 0; p < lattice.Points.size(); p += 3)
+    // Lattices whose vertices project onto pixel centres (sheared, seen along z): their edges
+    // pass through pixel centres, so the fill rule's ties decide the spans of most faces, in
+    // boxes of one to three vectors of four columns (spacing 1 and 3: 4 and 12 pixels).
+    for (int spacing : { 1, 3 })
     {
-      lattice.Points[p] += 0.25 * lattice.Points[p + 2];
-      lattice.Points[p + 1] += 0.5 * lattice.Points[p + 2];
+      const double lo[3] = { 0, 0, 0 }, hi[3] = { 4.0 * spacing, 4.0 * spacing, 4.0 * spacing };
+      RawMesh lattice = MakeBoxGrid(lo, hi, 4, 4, 4, [](int, int, int) { return true; });
+      for (size_t p = 0; p < lattice.Points.size(); p += 3)
+      {
+        lattice.Points[p] += 0.25 * lattice.Points[p + 2];
+        lattice.Points[p + 1] += 0.5 * lattice.Points[p + 2];
+      }
+      Renderer onLattice;
+      Load(onLattice, MakeScene(lattice, 0));
+      Camera aligned;
+      aligned.Width = 20 * spacing + 2;
+      aligned.Height = 24 * spacing + 2;
+      aligned.Fx = aligned.Fy = 4.0; // pixels per unit: world (x, y) at centre (4x, 4y)
+      aligned.Cx = aligned.Cy = 0.5;
+      aligned.EyeFromWorld[11] = -10.0 * spacing;
+      RenderOptions opt = Options(SamplingMode::MidPoint, 2.0, 1);
+      opt.Method = Algorithm::MeltingCells;
+      RenderStatistics sv, ss;
+      settings.Vectorized = true;
+      const Image vec = Render(onLattice, aligned, ThreeNodeTF(), opt, &sv);
+      settings.Vectorized = false;
+      const Image one = Render(onLattice, aligned, ThreeNodeTF(), opt, &ss);
+      TS_CHECK(MaxDiff(vec, one) == 0.0);
+      TS_CHECK(sv.Intersections == ss.Intersections && sv.Intersections > 0);
+      TS_CHECK(sv.KoyamadaCells == ss.KoyamadaCells && sv.PeakQueue == ss.PeakQueue);
+      opt.Method = Algorithm::Koyamada;
+      TS_CHECK(MaxDiff(vec, Render(onLattice, aligned, ThreeNodeTF(), opt)) <= 1e-6);
     }
-    Renderer onLattice;
-    Load(onLattice, MakeScene(lattice, 0));
-    Camera aligned;
-    aligned.Width = 22;
-    aligned.Height = 26;
-    aligned.Fx = aligned.Fy = 4.0; // pixels per unit: vertex (x, y) at centre (4x, 4y)
-    aligned.Cx = aligned.Cy = 0.5;
-    aligned.EyeFromWorld[11] = -10.0;
-    RenderOptions opt = Options(SamplingMode::MidPoint, 2.0, 1);
-    opt.Method = Algorithm::MeltingCells;
-    RenderStatistics sv, ss;
-    settings.Vectorized = true;
-    const Image vec = Render(onLattice, aligned, ThreeNodeTF(), opt, &sv);
-    settings.Vectorized = false;
-    const Image one = Render(onLattice, aligned, ThreeNodeTF(), opt, &ss);
-    TS_CHECK(MaxDiff(vec, one) == 0.0);
-    TS_CHECK(sv.Intersections == ss.Intersections && sv.Intersections > 0);
-    TS_CHECK(sv.KoyamadaCells == ss.KoyamadaCells && sv.PeakQueue == ss.PeakQueue);
-    opt.Method = Algorithm::Koyamada;
-    TS_CHECK(MaxDiff(vec, Render(onLattice, aligned, ThreeNodeTF(), opt)) <= 1e-6);
     settings = saved;
   }
 
