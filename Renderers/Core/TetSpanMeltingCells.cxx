@@ -412,9 +412,9 @@ constexpr int64_t NarrowSpanTests = 40;
 /**
  * ScanConvertFrontTriangleSpans's spans of the counter-clockwise triangle (u, v, w) in a narrow
  * frame, over its box (FrontTriangleBox) when that is at most NarrowSpanColumns wide: the same
- * exact int64 edge functions and tie-break (DirectedEdge::Inside: e > -1 or e > 0), each row's
- * columns tested four at a time, so the span of a row is the lowest and the highest column inside
- * (a row of a triangle is an interval). No division and no data-dependent loop, which the stepped
+ * exact int64 edges and tie-break (detail::DirectedEdge), each row's columns tested four at a
+ * time, so the span of a row is the lowest and the highest column inside (a row of a triangle is
+ * an interval). No division and no data-dependent loop, which the stepped
  * bounds' setup and the per-pixel tests cost on the many small back faces.
  */
 template <typename EmitSpan>
@@ -428,18 +428,20 @@ TETSPAN_AVX2 inline void NarrowTriangleSpans(const ProjectedVertex* pv, int32_t 
   __m256i value[3][NarrowSpanColumns / 4], stepY[3], threshold[3];
   for (int k = 0; k < 3; ++k)
   {
-    const int64_t e = EdgeFunction<int64_t>(pv, from[k], to[k], px0, py0);
-    const int64_t stepX = -(pv[to[k]].FY - pv[from[k]].FY) * Frame::SubPixel;
+    // The scan conversion's own edge (value at the box's first pixel, steps, tie-break).
+    detail::DirectedEdge<int64_t> edge;
+    edge.Setup(pv, from[k], to[k], px0, py0);
+    const int64_t stepX = edge.StepX;
     // Vector adds: columns past the box may leave the frame's exact range, harmlessly (masked),
     // but a scalar overflow would be undefined.
     value[k][0] = _mm256_add_epi64(
-      _mm256_set1_epi64x(e), _mm256_setr_epi64x(0, stepX, 2 * stepX, 3 * stepX));
+      _mm256_set1_epi64x(edge.E), _mm256_setr_epi64x(0, stepX, 2 * stepX, 3 * stepX));
     for (int c = 1; c < vectors; ++c)
     {
       value[k][c] = _mm256_add_epi64(value[k][c - 1], _mm256_set1_epi64x(4 * stepX));
     }
-    stepY[k] = _mm256_set1_epi64x((pv[to[k]].FX - pv[from[k]].FX) * Frame::SubPixel);
-    threshold[k] = _mm256_set1_epi64x(TieSign(pv, from[k], to[k]) > 0 ? -1 : 0);
+    stepY[k] = _mm256_set1_epi64x(edge.StepY);
+    threshold[k] = _mm256_set1_epi64x(edge.TieInside ? -1 : 0); // Inside: e > threshold
   }
   const uint32_t columns = box.I1 - box.I0 >= 31 ? ~0u : (1u << (box.I1 - box.I0 + 1)) - 1;
   for (int64_t j = box.J0; j <= box.J1; ++j)
