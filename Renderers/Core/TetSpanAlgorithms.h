@@ -121,6 +121,8 @@ struct FrameContext
   std::shared_ptr<void>* Cache = nullptr;
   /// Melting Cells: RenderOptions::MeltingCellsSortedExternalCells.
   bool MeltingCellsSortedExternalCells = false;
+  /// The renderer's count of mesh and scalar changes (caches of interpolated scalars check it).
+  uint64_t SceneGeneration = 0;
 };
 
 /// Prepares each band's ray segments and calls walk(rays, counters, thread) on them, bands in

@@ -87,7 +87,7 @@ inline PixelBox CellPixelBox(
 // ---- Data ----
 struct Frag
 {
-  double Depth;
+  double Depth, Scalar; // the Screen's InterpolateOnFace at the pixel centre: the segment's entry
   int32_t Face;  // tet * 4 + local face of the front boundary face
   int32_t Entry; // the tet's entry in the tile of the fragment's pixel (BuildDependencies)
 };
@@ -695,6 +695,7 @@ struct ImageCache
   MeshKey Mesh_;
   std::vector<double> Key;
   uint64_t ViewGeneration = 0;
+  uint64_t SceneGeneration = 0; // FrameContext's: the scalars of the fragments' entries
   int Width = 0, Height = 0, TileRows = 0, NumTiles = 0;
   int64_t FrontFaces = 0; // the face bins' count when the Screen was built
   std::vector<int32_t> FragStart; // per image pixel (row-major) + 1
@@ -920,22 +921,14 @@ private:
       this->Release(this->Img.Frags[k].Entry);
     }
   }
-  void StartSegment(PixelState& P, int i, int j, int32_t k)
+  void StartSegment(PixelState& P, int32_t k)
   {
-    const int32_t face = this->Img.Frags[k].Face;
-    const int32_t* tv = this->Cells[face >> 2].Vertex;
-    const int* fv = TetFaceVertices[face & 3];
-    double z, s;
-    if (!InterpolateOnFace(this->Ctx.F, tv[fv[0]], tv[fv[1]], tv[fv[2]], i + 0.5, j + 0.5, z, s))
-    {
-      z = this->Img.Frags[k].Depth;
-      s = 0.0; // cannot happen: the Screen drops such fragments
-    }
+    const Frag& f = this->Img.Frags[k];
     ++this->Cnt.RaySegments;
     P.Frag = k;
-    P.Code = face;
-    P.Z = z;
-    P.S = s;
+    P.Code = f.Face;
+    P.Z = f.Depth;
+    P.S = f.Scalar;
   }
   /// The ray left the volume at depth lastExit: continue with the next fragment (Koyamada's
   /// overlap and depth-limit rules), releasing the cells of the fragments passed.
@@ -967,7 +960,7 @@ private:
         this->Close(P, i, j, PixelStopped);
         return;
       }
-      this->StartSegment(P, i, j, k);
+      this->StartSegment(P, k);
       return;
     }
     this->Close(P, i, j, PixelDone);
@@ -1871,7 +1864,7 @@ bool TileMelter::Run()
         this->ReleaseFrom(p, first + 1);
         continue;
       }
-      this->StartSegment(P, i, j, first);
+      this->StartSegment(P, first);
       ++this->OpenPixels(i, j);
       ++this->OpenTotal;
     }
@@ -2131,6 +2124,7 @@ bool BuildScreen(FrameContext& fc, ImageCache& img)
     for (size_t k = 0; k < screen.Sorted.size(); ++k)
     {
       out[k].Depth = screen.Sorted[k].Depth;
+      out[k].Scalar = screen.Sorted[k].Scalar;
       out[k].Face = screen.Sorted[k].Face;
     }
     bandStart[band] = screen.Start;
@@ -2183,6 +2177,32 @@ bool BuildScreen(FrameContext& fc, ImageCache& img)
 
 /// Tiles of each cell (pixel bounding box) and the per-tile in-degrees; the external ones only
 /// when the image has a Screen (not in the 3.6.2 variant).
+/// The fragments' entry scalars for the frame's scalars, as the Screen interpolates them.
+void RefreshEntryScalars(FrameContext& fc, ImageCache& img)
+{
+  const BandContext& ctx = fc.Band;
+  img.SceneGeneration = fc.SceneGeneration;
+  if (img.Sec)
+  {
+    return; // no fragments
+  }
+  fc.Pool.ParallelFor(img.Height, [&](int64_t j, int) {
+    for (int i = img.RowBegin[j]; i < img.RowEnd[j]; ++i)
+    {
+      const size_t p = static_cast<size_t>(j) * img.Width + i;
+      for (int32_t k = img.FragStart[p]; k < img.FragStart[p + 1]; ++k)
+      {
+        Frag& f = img.Frags[k];
+        const int32_t* tv = ctx.M.Cells[f.Face >> 2].Vertex;
+        const int* fv = TetFaceVertices[f.Face & 3];
+        double depth; // unchanged
+        InterpolateOnFace(
+          ctx.F, tv[fv[0]], tv[fv[1]], tv[fv[2]], i + 0.5, j + 0.5, depth, f.Scalar);
+      }
+    }
+  });
+}
+
 void BuildDependencies(FrameContext& fc, const ViewCache& view, ImageCache& img)
 {
   const BandContext& ctx = fc.Band;
@@ -2415,6 +2435,10 @@ void RenderFrameMeltingCells(FrameContext& fc)
   if (imageCached)
   {
     fc.Bins.FrontFaces = img.FrontFaces;
+    if (img.SceneGeneration != fc.SceneGeneration)
+    {
+      RefreshEntryScalars(fc, img); // new scalars, same geometry
+    }
   }
   else
   {
@@ -2477,6 +2501,7 @@ void RenderFrameMeltingCells(FrameContext& fc)
     img.Mesh_ = meshKey;
     img.Key = imageKey;
     img.ViewGeneration = view.Generation;
+    img.SceneGeneration = fc.SceneGeneration;
     gImageBuilds.fetch_add(1, std::memory_order_relaxed);
     return true;
   };

@@ -487,6 +487,7 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
     work.Counters, rayGenSeconds, walkSeconds, options.Progress, abort };
   fc.Cache = work.AlgorithmCache;
   fc.MeltingCellsSortedExternalCells = options.MeltingCellsSortedExternalCells;
+  fc.SceneGeneration = this->SceneGeneration;
   if (recordCrossings && !inside)
   {
     // The first frame after a transfer-function change: record the view's crossings with a

@@ -177,7 +177,7 @@ private:
   std::shared_ptr<const Mesh> MeshPtr;
   std::vector<double> Scalars;
   bool CellScalars = false;
-  uint64_t SceneGeneration = 0; ///< bumped by SetMesh and SetScalars (the crossing cache's key)
+  uint64_t SceneGeneration = 0; ///< bumped by SetMesh and SetScalars (keys of the caches)
   std::unique_ptr<ThreadPool> Pool;
   Frame CurrentFrame;
   /// What CurrentFrame was projected for: a frame of the same scene and camera (a transfer

@@ -769,7 +769,7 @@ int main()
     RenderOptions k = opt;
     k.Method = Algorithm::Koyamada;
     TS_CHECK(MaxDiff(img2, Render(r, cam, tf2, k)) <= 1e-6);
-    // New scalars: still nothing rebuilt (the Screen keeps geometry only).
+    // New scalars: still nothing rebuilt (the fragments' entry scalars are refreshed).
     std::vector<double> other(scene.Scalars.size());
     for (size_t i = 0; i < other.size(); ++i)
     {
