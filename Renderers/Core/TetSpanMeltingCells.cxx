@@ -673,6 +673,16 @@ MeshKey MakeMeshKey(const Mesh& m)
   return k;
 }
 
+/// What depends on the mesh alone.
+struct MeshCache
+{
+  bool Valid = false;
+  MeshKey Mesh_;
+  /// Per cell: zero volume (relative to the mesh size, as OrientTetsPositive counts it). Its
+  /// faces' orientations say nothing reliable, so each pixel is checked with the exit test.
+  std::vector<uint8_t> Degenerate;
+};
+
 struct ViewCache
 {
   bool Valid = false;
@@ -681,9 +691,6 @@ struct ViewCache
   uint64_t Generation = 0;
   /// Per cell: bit f = face f front (counter-clockwise), bit 4 + f = back (clockwise).
   std::vector<uint8_t> Mask;
-  /// Per cell: zero volume (relative to the mesh size, as OrientTetsPositive counts it). Its
-  /// faces' orientations say nothing reliable, so each pixel is checked with the exit test.
-  std::vector<uint8_t> Degenerate;
   /// Per cell: bit f = face f is a front boundary face the Screen would scan (3.6.2's front
   /// external cells are the cells with a bit set).
   std::vector<uint8_t> FrontBoundary;
@@ -774,6 +781,7 @@ struct ThreadScratch
 
 struct MeltingCellsCache
 {
+  MeshCache Mesh; // kept by --mc-no-cache too: a new view's frame does not redo it
   ViewCache View;
   ImageCache Image;
   uint64_t NextGeneration = 1;
@@ -2058,10 +2066,9 @@ bool SameKey(const std::vector<double>& a, const std::vector<double>& b)
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
 }
 
-void BuildView(const Mesh& mesh, const Frame& frame, ThreadPool& pool, ViewCache& view)
+void BuildMesh(const Mesh& mesh, ThreadPool& pool, MeshCache& cache)
 {
-  view.Mask.resize(mesh.NumTets);
-  view.Degenerate.resize(mesh.NumTets);
+  cache.Degenerate.resize(mesh.NumTets);
   double diag2 = 0.0;
   for (int d = 0; d < 3; ++d)
   {
@@ -2070,6 +2077,22 @@ void BuildView(const Mesh& mesh, const Frame& frame, ThreadPool& pool, ViewCache
   }
   const double threshold = 1e-12 * diag2 * std::sqrt(diag2);
   const double* pts = mesh.Points.data();
+  const int64_t chunk = 16384;
+  pool.ParallelFor((mesh.NumTets + chunk - 1) / chunk, [&](int64_t item, int) {
+    const int64_t b = item * chunk, e = std::min<int64_t>(mesh.NumTets, b + chunk);
+    for (int64_t c = b; c < e; ++c)
+    {
+      const int32_t* tv = mesh.Cells[c].Vertex;
+      const double vol = TetSignedVolume(
+        pts + 3 * tv[0], pts + 3 * tv[1], pts + 3 * tv[2], pts + 3 * tv[3]);
+      cache.Degenerate[c] = !(std::fabs(vol) > threshold);
+    }
+  });
+}
+
+void BuildView(const Mesh& mesh, const Frame& frame, ThreadPool& pool, ViewCache& view)
+{
+  view.Mask.resize(mesh.NumTets);
   const ProjectedVertex* pv = frame.Vertices.data();
   const int64_t chunk = 16384;
   pool.ParallelFor((mesh.NumTets + chunk - 1) / chunk, [&](int64_t item, int) {
@@ -2085,9 +2108,6 @@ void BuildView(const Mesh& mesh, const Frame& frame, ThreadPool& pool, ViewCache
         m |= a > 0 ? uint8_t(1u << f) : (a < 0 ? uint8_t(0x10u << f) : uint8_t(0));
       }
       view.Mask[c] = m;
-      const double vol = TetSignedVolume(
-        pts + 3 * tv[0], pts + 3 * tv[1], pts + 3 * tv[2], pts + 3 * tv[3]);
-      view.Degenerate[c] = !(std::fabs(vol) > threshold);
     }
   });
   // The faces FaceBins gives the Screen: boundary, counter-clockwise, wholly in front of the eye.
@@ -2203,7 +2223,8 @@ void RefreshEntryScalars(FrameContext& fc, ImageCache& img)
   });
 }
 
-void BuildDependencies(FrameContext& fc, const ViewCache& view, ImageCache& img)
+void BuildDependencies(FrameContext& fc, const std::vector<uint8_t>& degenerate,
+  const ViewCache& view, ImageCache& img)
 {
   const BandContext& ctx = fc.Band;
   const Mesh& mesh = ctx.M;
@@ -2287,7 +2308,7 @@ void BuildDependencies(FrameContext& fc, const ViewCache& view, ImageCache& img)
       img.InitDeg[e] = deg;
       info.Cell = c;
       info.Mask = mask[c];
-      info.Flags = view.Degenerate[c] ? EntryInfo::Degenerate : 0;
+      info.Flags = degenerate[c] ? EntryInfo::Degenerate : 0;
       bool projectable = narrowImage;
       for (int q = 0; q < 4; ++q)
       {
@@ -2407,6 +2428,15 @@ void RenderFrameMeltingCells(FrameContext& fc)
   const MeshKey meshKey = MakeMeshKey(ctx.M);
   uint64_t prepTicks = 0;
 
+  if (!(cache->Mesh.Valid && cache->Mesh.Mesh_ == meshKey))
+  {
+    const uint64_t t0 = TETSPAN_MC_TICKS();
+    BuildMesh(ctx.M, fc.Pool, cache->Mesh);
+    prepTicks += TETSPAN_MC_TICKS() - t0;
+    cache->Mesh.Valid = true;
+    cache->Mesh.Mesh_ = meshKey;
+  }
+
   // Visibility preprocessing, step 1: face orientations (the internal dependencies). Independent
   // of the transfer function and of the image size.
   ViewCache& view = cache->View;
@@ -2495,7 +2525,7 @@ void RenderFrameMeltingCells(FrameContext& fc)
       return false;
     }
     const uint64_t t0 = TETSPAN_MC_TICKS();
-    BuildDependencies(fc, view, img);
+    BuildDependencies(fc, cache->Mesh.Degenerate, view, img);
     prepTicks += TETSPAN_MC_TICKS() - t0;
     img.Valid = true;
     img.Mesh_ = meshKey;
@@ -2568,7 +2598,7 @@ void RenderFrameMeltingCells(FrameContext& fc)
   int64_t bytes = img.Bytes() +
     static_cast<int64_t>(cache->Deg.capacity() * sizeof(int32_t) +
       cache->NodeOf.capacity() * sizeof(int32_t) + view.Mask.capacity() +
-      view.Degenerate.capacity() + view.FrontBoundary.capacity());
+      cache->Mesh.Degenerate.capacity() + view.FrontBoundary.capacity());
   for (const ThreadScratch& ts : cache->Threads)
   {
     bytes += ts.Bytes();
