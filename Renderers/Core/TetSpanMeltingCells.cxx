@@ -2231,23 +2231,37 @@ void BuildDependencies(FrameContext& fc, const std::vector<uint8_t>& degenerate,
   const ProjectedVertex* pv = ctx.F.Vertices.data();
   const int W = img.Width, H = img.Height, R = img.TileRows;
   img.Tiles.resize(mesh.NumTets);
+  // Boxes in 16 bits: larger images leave them out (AnyOpenPixel then projects the vertices).
+  const bool narrowImage = W <= 65536 && H <= 65536;
+  struct CellBox
+  {
+    uint16_t I0, I1, J0, J1;
+    bool Projectable; // all four vertices (else the box is not to be trusted)
+  };
+  std::vector<CellBox> boxes(mesh.NumTets); // each cell's, for all of its entries
   const int64_t chunk = 16384;
   fc.Pool.ParallelFor((mesh.NumTets + chunk - 1) / chunk, [&](int64_t item, int) {
     const int64_t b = item * chunk, e = std::min<int64_t>(mesh.NumTets, b + chunk);
     for (int64_t c = b; c < e; ++c)
     {
-      const PixelBox box = CellPixelBox(pv, mesh.Cells[c].Vertex, W, 0, H);
+      const int32_t* tv = mesh.Cells[c].Vertex;
+      const PixelBox box = CellPixelBox(pv, tv, W, 0, H);
       CellTiles& t = img.Tiles[c];
       if (box.Empty())
       {
         t.T0 = 0;
         t.T1 = -1;
+        continue;
       }
-      else
-      {
-        t.T0 = static_cast<int32_t>(box.J0 / R);
-        t.T1 = static_cast<int32_t>(box.J1 / R);
-      }
+      t.T0 = static_cast<int32_t>(box.J0 / R);
+      t.T1 = static_cast<int32_t>(box.J1 / R);
+      CellBox& cb = boxes[c];
+      cb.Projectable = narrowImage && pv[tv[0]].Projectable && pv[tv[1]].Projectable &&
+        pv[tv[2]].Projectable && pv[tv[3]].Projectable;
+      cb.I0 = static_cast<uint16_t>(box.I0);
+      cb.I1 = static_cast<uint16_t>(box.I1);
+      cb.J0 = static_cast<uint16_t>(box.J0);
+      cb.J1 = static_cast<uint16_t>(box.J1);
     }
   });
   img.TileStart.assign(static_cast<size_t>(img.NumTiles) + 1, 0);
@@ -2283,15 +2297,21 @@ void BuildDependencies(FrameContext& fc, const std::vector<uint8_t>& degenerate,
   img.InitDeg.assign(entries, 0);
   img.Info.resize(entries);
   const uint8_t* mask = view.Mask.data();
-  // Boxes in 16 bits: larger images leave them out (AnyOpenPixel then projects the vertices).
-  const bool narrowImage = W <= 65536 && H <= 65536;
-  std::vector<std::vector<int32_t>> seeds(img.NumTiles);
-  fc.Pool.ParallelFor(img.NumTiles, [&](int64_t tile, int) {
-    const int T = static_cast<int>(tile);
+  // The entries in chunks, whatever their tiles (one tile can hold half of them: the LOX Post
+  // seen end-on).
+  fc.Pool.ParallelFor((entries + chunk - 1) / chunk, [&](int64_t item, int) {
+    const int32_t b = static_cast<int32_t>(item * chunk);
+    const int32_t end = static_cast<int32_t>(std::min<int64_t>(entries, b + chunk));
+    int T = static_cast<int>(
+      std::upper_bound(img.TileStart.begin(), img.TileStart.end(), b) - img.TileStart.begin() - 1);
     auto entry = [&](int32_t cell) { return img.EntryIn(cell, T); };
     // Internal: one per front internal face whose neighbour also meets the tile.
-    for (int32_t e = img.TileStart[T]; e < img.TileStart[T + 1]; ++e) // the tile's entries
+    for (int32_t e = b; e < end; ++e)
     {
+      while (e >= img.TileStart[T + 1])
+      {
+        ++T;
+      }
       const int32_t c = img.TileCells[e];
       const CellRecord& rec = mesh.Cells[c];
       int32_t deg = 0;
@@ -2309,24 +2329,25 @@ void BuildDependencies(FrameContext& fc, const std::vector<uint8_t>& degenerate,
       info.Cell = c;
       info.Mask = mask[c];
       info.Flags = degenerate[c] ? EntryInfo::Degenerate : 0;
-      bool projectable = narrowImage;
-      for (int q = 0; q < 4; ++q)
+      const CellBox& box = boxes[c]; // not empty: in the tile
+      if (box.Projectable)
       {
-        projectable = projectable && pv[rec.Vertex[q]].Projectable;
-      }
-      if (projectable)
-      {
-        const PixelBox box = CellPixelBox(pv, rec.Vertex, W, 0, H); // not empty: in the tile
-        info.I0 = static_cast<uint16_t>(box.I0);
-        info.I1 = static_cast<uint16_t>(box.I1);
-        info.J0 = static_cast<uint16_t>(box.J0);
-        info.J1 = static_cast<uint16_t>(box.J1);
+        info.I0 = box.I0;
+        info.I1 = box.I1;
+        info.J0 = box.J0;
+        info.J1 = box.J1;
       }
       else
       {
         info.Flags |= EntryInfo::NoBox;
       }
     }
+  });
+  std::vector<CellBox>().swap(boxes);
+  std::vector<std::vector<int32_t>> seeds(img.NumTiles);
+  fc.Pool.ParallelFor(img.NumTiles, [&](int64_t tile, int) {
+    const int T = static_cast<int>(tile);
+    auto entry = [&](int32_t cell) { return img.EntryIn(cell, T); };
     // External: one per ray segment that is not the first of its pixel.
     const int y0 = T * R, y1 = std::min(H, y0 + R);
     for (size_t p = static_cast<size_t>(y0) * W; p < static_cast<size_t>(y1) * W && !img.Sec; ++p)
