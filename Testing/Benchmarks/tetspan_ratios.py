@@ -15,6 +15,8 @@ by up to 30%; a VTK mapper's pair runs as two processes.
   bunyk-lin  VTK Bunyk (linear integrator) / Koyamada Exact         issue 3: at least 15
   mc         Melting Cells / Koyamada, MidPoint                     issue 5: at most 0.5 at 900²,
                                                                     averaged over the views
+  mc-full    the same, Melting Cells redoing its visibility         for reference (no target)
+             preprocessing every frame (--mc-no-cache)
 
 Usage (VTK's mappers need an X display, e.g. under xvfb-run):
   tetspan_ratios.py [--pairs bunyk,bunyk-lin,mc] [--datasets bf,cc,op] [--sizes 600,900]
@@ -37,11 +39,15 @@ PAIRS = {
     "bunyk": (("vtk-bunyk", "midpoint"), ("koyamada", "midpoint"), 8.0, "min", "600", "V1"),
     "bunyk-lin": (("vtk-bunyk-linear", "exact"), ("koyamada", "exact"), 15.0, "min", "600", "V1"),
     "mc": (("mc", "midpoint"), ("koyamada", "midpoint"), 0.5, "max", "900", "V1,V2,V3,V4"),
+    "mc-full": (("mc", "midpoint"), ("koyamada", "midpoint"), None, "max", "900", "V1,V2,V3,V4"),
 }
+# Options of the numerator's runs.
+EXTRA = {"mc-full": ("--mc-no-cache",)}
 LABEL = {
     "bunyk": "VTK Bunyk default / Koyamada MidPoint",
     "bunyk-lin": "VTK Bunyk linear / Koyamada Exact",
     "mc": "Melting Cells / Koyamada (MidPoint)",
+    "mc-full": "Melting Cells full frames / Koyamada (MidPoint)",
 }
 
 
@@ -52,11 +58,11 @@ def run(runner, ds, size, view, method, sampling, repeat, tag):
     return t["median"], t["min"]
 
 
-def run_interleaved(runner, ds, size, view, a, b, sampling, repeat, tag):
+def run_interleaved(runner, ds, size, view, a, b, sampling, repeat, tag, extra=()):
     """Core algorithms a and b frame by frame in one process (the first pair is the warm-up):
     the median of the per-frame ratios a / b, the ratio of the minima, and both medians."""
     job = tb.Job(ds, size, view, a, sampling=sampling, repeat=repeat + 1,
-                 extra=("--interleave", b))
+                 extra=("--interleave", b) + tuple(extra))
     stats = runner.render(tag, job.args({}))
     ta, tb_ = stats["times"][1:], stats["interleave"]["times"][1:]
     ratios = [x / y for x, y in zip(ta, tb_)]
@@ -92,6 +98,9 @@ def main():
     for name in pairs:
         (na, sa), (nb, sb), target, kind, own_sizes, own_views = PAIRS[name]
         interleaved = not na.startswith("vtk") and not nb.startswith("vtk") and sa == sb
+        extra = EXTRA.get(name, ())
+        if extra and not interleaved:
+            sys.exit("pair %s: options only for interleaved pairs" % name)
         sizes = [bl.parse_size(x) for x in (o.sizes or own_sizes).split(",")]
         views = (o.views or own_views).split(",")
         for ds in datasets:
@@ -101,10 +110,10 @@ def main():
                     per_view, per_view_min = [], []
                     for r in range(o.rounds):
                         if interleaved:
-                            tag = "%s_%s_%s_%s_%s_%s_r%d" % (ds, bl.size_text(size), view, na,
-                                                             nb, sa, r)
+                            tag = "%s_%s_%s_%s%s_%s_%s_r%d" % (
+                                ds, bl.size_text(size), view, na, "".join(extra), nb, sa, r)
                             ratio, ratio_min, ma, mb = run_interleaved(
-                                runner, ds, size, view, na, nb, sa, o.repeat, tag)
+                                runner, ds, size, view, na, nb, sa, o.repeat, tag, extra)
                             per_view.append(ratio)
                             per_view_min.append(ratio_min)
                             times_a.append(ma)
@@ -135,14 +144,16 @@ def main():
                 flat = [x for v in ratios for x in v]
                 mean = statistics.mean(view_medians)
                 mean_min = statistics.mean(statistics.median(v) for v in min_ratios)
-                met = mean >= target if kind == "min" else mean <= target
+                met = None if target is None else (
+                    mean >= target if kind == "min" else mean <= target)
                 rows.append([LABEL[name], tb.dataset(ds)["label"], bl.size_label(size),
                              ",".join(views), "%.2f" % mean,
                              "%.2f-%.2f" % (min(flat), max(flat)), "%.2f" % mean_min,
                              " ".join("%.2f" % m for m in view_medians),
                              bl.ms(statistics.median(times_a)), bl.ms(statistics.median(times_b)),
+                             "-" if target is None else
                              ("%s %g" % ("≥" if kind == "min" else "≤", target)),
-                             "yes" if met else "no"])
+                             "-" if met is None else ("yes" if met else "no")])
     info = bl.machine_info(runner)
     header = ["ratio", "dataset", "image", "views", "ratio (mean of the views' medians)",
               "per-round range", "same from each run's fastest frame", "median per view",
@@ -165,7 +176,11 @@ def main():
              "ratios. The column from the fastest frames divides the two minima instead (noise "
              "only ever adds time). A view's figure is the median over the rounds, and views "
              "are averaged. All cores, parallel projection, early termination 0.99, "
-             "tetspan-render's default transfer function; \"met\" judges the medians."
+             "tetspan-render's default transfer function; \"met\" judges the medians. "
+             "Melting Cells' timed frames reuse the visibility preprocessing its warm-up frame "
+             "built (face orientations, Screen, tiles, dependencies), as frames of an unchanged "
+             "view do (a transfer-function edit, a still camera); the mc-full pair "
+             "(--mc-no-cache) redoes it every frame, as a new view (a rotating camera) does."
              % (o.repeat, o.repeat), ""]
     lines += bl.table(header, rows)
     text = "\n".join(lines) + "\n"
