@@ -2066,6 +2066,7 @@ bool SameKey(const std::vector<double>& a, const std::vector<double>& b)
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
 }
 
+/// MeshCache: what the cells are, whatever the view.
 void BuildMesh(const Mesh& mesh, ThreadPool& pool, MeshCache& cache)
 {
   cache.Degenerate.resize(mesh.NumTets);
@@ -2195,8 +2196,6 @@ bool BuildScreen(FrameContext& fc, ImageCache& img)
   return true;
 }
 
-/// Tiles of each cell (pixel bounding box) and the per-tile in-degrees; the external ones only
-/// when the image has a Screen (not in the 3.6.2 variant).
 /// The fragments' entry scalars for the frame's scalars, as the Screen interpolates them.
 void RefreshEntryScalars(FrameContext& fc, ImageCache& img)
 {
@@ -2223,6 +2222,8 @@ void RefreshEntryScalars(FrameContext& fc, ImageCache& img)
   });
 }
 
+/// Tiles of each cell (pixel bounding box) and the per-tile in-degrees; the external ones only
+/// when the image has a Screen (not in the 3.6.2 variant).
 void BuildDependencies(FrameContext& fc, const std::vector<uint8_t>& degenerate,
   const ViewCache& view, ImageCache& img)
 {
