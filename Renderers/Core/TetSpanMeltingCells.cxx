@@ -425,40 +425,39 @@ TETSPAN_AVX2 inline void NarrowTriangleSpans(const ProjectedVertex* pv, int32_t 
   const int64_t py0 = PixelCenterFixed(static_cast<int>(box.J0));
   const int32_t from[3] = { u, v, w }, to[3] = { v, w, u };
   const int vectors = static_cast<int>((box.I1 - box.I0) / 4 + 1);
-  __m256i value[3][NarrowSpanColumns / 4], stepY[3], threshold[3];
+  __m256i value[3][NarrowSpanColumns / 4], stepY[3];
   for (int k = 0; k < 3; ++k)
   {
-    // The scan conversion's own edge (value at the box's first pixel, steps, tie-break).
+    // The scan conversion's own edge (value at the box's first pixel, steps, tie-break), less
+    // one where the tie is outside: a pixel is inside where all three are >= 0, so the sign bit
+    // of their OR is the test.
     detail::DirectedEdge<int64_t> edge;
     edge.Setup(pv, from[k], to[k], px0, py0);
     const int64_t stepX = edge.StepX;
     // Vector adds: columns past the box may leave the frame's exact range, harmlessly (masked),
     // but a scalar overflow would be undefined.
-    value[k][0] = _mm256_add_epi64(
-      _mm256_set1_epi64x(edge.E), _mm256_setr_epi64x(0, stepX, 2 * stepX, 3 * stepX));
+    value[k][0] = _mm256_add_epi64(_mm256_set1_epi64x(edge.TieInside ? edge.E : edge.E - 1),
+      _mm256_setr_epi64x(0, stepX, 2 * stepX, 3 * stepX));
     for (int c = 1; c < vectors; ++c)
     {
       value[k][c] = _mm256_add_epi64(value[k][c - 1], _mm256_set1_epi64x(4 * stepX));
     }
     stepY[k] = _mm256_set1_epi64x(edge.StepY);
-    threshold[k] = _mm256_set1_epi64x(edge.TieInside ? -1 : 0); // Inside: e > threshold
   }
   const uint32_t columns = box.I1 - box.I0 >= 31 ? ~0u : (1u << (box.I1 - box.I0 + 1)) - 1;
   for (int64_t j = box.J0; j <= box.J1; ++j)
   {
-    uint32_t inside = 0;
+    uint32_t outside = 0;
     for (int c = 0; c < vectors; ++c)
     {
-      const __m256i in = _mm256_and_si256(_mm256_cmpgt_epi64(value[0][c], threshold[0]),
-        _mm256_and_si256(_mm256_cmpgt_epi64(value[1][c], threshold[1]),
-          _mm256_cmpgt_epi64(value[2][c], threshold[2])));
-      inside |= static_cast<uint32_t>(_mm256_movemask_pd(_mm256_castsi256_pd(in))) << (4 * c);
+      const __m256i any = _mm256_or_si256(value[0][c], _mm256_or_si256(value[1][c], value[2][c]));
+      outside |= static_cast<uint32_t>(_mm256_movemask_pd(_mm256_castsi256_pd(any))) << (4 * c);
       for (int k = 0; k < 3; ++k)
       {
         value[k][c] = _mm256_add_epi64(value[k][c], stepY[k]);
       }
     }
-    inside &= columns;
+    const uint32_t inside = ~outside & columns;
     if (inside)
     {
       emitSpan(static_cast<int>(j), static_cast<int>(box.I0 + __builtin_ctz(inside)),
