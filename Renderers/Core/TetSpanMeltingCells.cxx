@@ -718,8 +718,9 @@ struct ImageCache
   std::vector<int32_t> EntryOf; // per cell and tile it meets (CellTiles): the entry
   std::vector<int32_t> InitDeg;   // per entry: internal + external in-degree in that tile
   std::vector<EntryInfo> Info;    // per entry
-  // Per tile (SeedStart: NumTiles + 1): its cells with in-degree 0, in cell order, that seed the
-  // CellQueue (3.6.2: not the front external ones, they come through SortedExternalCells).
+  // Per tile (SeedStart: NumTiles + 1): the entries of its cells with in-degree 0, in cell order,
+  // that seed the CellQueue (3.6.2: not the front external ones, they come through
+  // SortedExternalCells).
   std::vector<int32_t> SeedStart, Seeds;
   // The tiles by decreasing cell count, the order the threads take them in: the largest go
   // first and the small ones fill the gaps at the end (the tiles take from 0 to a seventh of a
@@ -1807,7 +1808,7 @@ bool TileMelter::Run()
   // The CellQueue seeded with the unobstructed cells.
   for (int32_t k = img.SeedStart[this->Tile]; k < img.SeedStart[this->Tile + 1]; ++k)
   {
-    this->Push(this->Entry(img.Seeds[k]));
+    this->Push(img.Seeds[k]); // an entry: no lookup of the cell's tiles, a cache miss each
   }
 
   ts.Pixels.resize(static_cast<size_t>(this->Y1 - this->Y0) * this->W);
@@ -2367,7 +2368,7 @@ void BuildDependencies(FrameContext& fc, const std::vector<uint8_t>& degenerate,
       const int32_t c = img.TileCells[e];
       if (img.InitDeg[e] == 0 && !(img.Sec && view.FrontBoundary[c]))
       {
-        seeds[T].push_back(c);
+        seeds[T].push_back(e);
       }
     }
   });
