@@ -77,7 +77,7 @@ int main()
   RawMesh raw;
   std::vector<double> scalars;
   int nx = 1, ny = 1, nz = 1;
-  int64_t rss10 = 0, rssMax = 0, rssHalf = 0, heap10 = 0;
+  int64_t rss10 = 0, rssMax = 0, rssHalf = 0, heap10 = 0, heapHalf = 0;
   int64_t mismatches = 0, failures = 0, bad = 0;
   const int frames = 1000;
   const auto t0 = std::chrono::steady_clock::now();
@@ -148,6 +148,7 @@ int main()
     if (frame == frames / 2 - 1)
     {
       rssHalf = rss;
+      heapHalf = HeapInUse();
     }
     if (frame >= 9)
     {
@@ -164,27 +165,32 @@ int main()
   const double growth = rss10 > 0 ? double(rssEnd - rss10) / double(rss10) : 0.0;
   // Measured (Release, glibc, 2 cores): the process is only ~4.4 MiB, so 1% is 11 pages, below the
   // allocator's noise: RSS rises by ~400 KiB over the first ~300 frames as glibc's arenas (one per
-  // worker thread) and free lists settle, then stays flat; the heap in use stays within
-  // tens of KiB. Bounds: (1) RSS at the end within max(1%, 512 KiB) of after the first 10 frames; (2) no
-  // growth in the second half (a leak grows linearly): RSS(1000) - RSS(500) <= max(1%, 256 KiB);
-  // (3) heap bytes in use (mallinfo2) at the end within max(1%, 128 KiB) of after 10 frames.
+  // worker thread) and free lists settle, then stays flat. The heap in use (mallinfo2) rises by
+  // 20-155 KiB over the first half as the renderer's scratch buffers reach the largest scenes'
+  // sizes (high-water marks, not leaks: one bound of 128 KiB from frame 10 failed under load),
+  // then moves by -20..+35 KiB. Bounds: (1) RSS at the end within max(1%, 512 KiB) of after the
+  // first 10 frames; (2) no growth in the second half (a leak grows linearly): RSS(1000) -
+  // RSS(500) <= max(1%, 256 KiB); (3) heap in use at the end within max(1%, 256 KiB) of after 10
+  // frames and within max(1%, 64 KiB) of after 500.
   // Under ASan the quarantine holds up to 256 MiB of freed memory by design and mallinfo is not
   // ASan's allocator: only LeakSanitizer (at exit) checks there.
   const int64_t allowance = std::max<int64_t>(rss10 / 100, 512 * 1024);
   const int64_t halfAllowance = std::max<int64_t>(rss10 / 100, 256 * 1024);
-  const int64_t heapAllowance = std::max<int64_t>(heap10 / 100, 128 * 1024);
+  const int64_t heapAllowance = std::max<int64_t>(heap10 / 100, 256 * 1024);
+  const int64_t heapHalfAllowance = std::max<int64_t>(heapHalf / 100, 64 * 1024);
 #ifdef TETSPAN_HARDCASES_SANITIZED
   const bool memoryOk = true;
 #else
   const bool memoryOk = rssEnd - rss10 <= allowance && rssEnd - rssHalf <= halfAllowance &&
-    (heap10 < 0 || heapEnd - heap10 <= heapAllowance);
+    (heap10 < 0 ||
+      (heapEnd - heap10 <= heapAllowance && heapEnd - heapHalf <= heapHalfAllowance));
 #endif
   std::printf("soak: %d renders in %.2f s; RSS after 10: %lld KiB, after %d: %lld KiB, max %lld KiB, "
-              "end %lld KiB (%+.3f%%); heap in use after 10: %lld KiB, end %lld KiB%s\n",
+              "end %lld KiB (%+.3f%%); heap in use after 10: %lld KiB, after %d: %lld KiB, end %lld KiB%s\n",
     frames, secs, static_cast<long long>(rss10 / 1024), frames / 2,
     static_cast<long long>(rssHalf / 1024), static_cast<long long>(rssMax / 1024),
     static_cast<long long>(rssEnd / 1024), 100.0 * growth, static_cast<long long>(heap10 / 1024),
-    static_cast<long long>(heapEnd / 1024),
+    frames / 2, static_cast<long long>(heapHalf / 1024), static_cast<long long>(heapEnd / 1024),
 #ifdef TETSPAN_HARDCASES_SANITIZED
     " [sanitizer build: memory bounds not checked, LeakSanitizer is]"
 #else
