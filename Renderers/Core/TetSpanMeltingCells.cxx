@@ -1908,7 +1908,7 @@ bool TileMelter::Run()
           // Over finished pixels only (early ray termination): it adds nothing to the image and
           // only unblocks the cells behind it, so it waits until no cell over open pixels is
           // ready. Most never come back: by then so few rays go on that they are walked (the
-          // LOX Post seen from the side: 98k such cells of 115k, and a 20% faster frame). The
+          // LOX Post seen from the side: 98k of the 116k cells taken, a 20% faster frame). The
           // FIFO's slots before Head are free: they hold these, as a stack.
           ts.Queue[this->Deferred++] = e;
           continue;
