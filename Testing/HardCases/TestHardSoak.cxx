@@ -186,7 +186,8 @@ int main()
       (heapEnd - heap10 <= heapAllowance && heapEnd - heapHalf <= heapHalfAllowance));
 #endif
   std::printf("soak: %d renders in %.2f s; RSS after 10: %lld KiB, after %d: %lld KiB, max %lld KiB, "
-              "end %lld KiB (%+.3f%%); heap in use after 10: %lld KiB, after %d: %lld KiB, end %lld KiB%s\n",
+              "end %lld KiB (%+.3f%%); heap in use after 10: %lld KiB, after %d: %lld KiB, "
+              "end %lld KiB%s\n",
     frames, secs, static_cast<long long>(rss10 / 1024), frames / 2,
     static_cast<long long>(rssHalf / 1024), static_cast<long long>(rssMax / 1024),
     static_cast<long long>(rssEnd / 1024), 100.0 * growth, static_cast<long long>(heap10 / 1024),
