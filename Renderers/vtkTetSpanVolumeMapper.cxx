@@ -47,12 +47,18 @@ struct vtkTetSpanVolumeMapper::Internals
   std::string StatsJSON;
   tetspan::HybridCost Cost;
   std::string CostFileLoaded;
+  std::string DefaultCostFile; ///< TETSPAN_HYBRID_COST at construction
 };
 
 vtkTetSpanVolumeMapper::vtkTetSpanVolumeMapper()
   : Internal(new Internals)
 {
   this->ImageDisplayHelper = vtkOpenGLRayCastImageDisplayHelper::New();
+  // The environment names the default cost model, read once, at construction.
+  if (const char* env = std::getenv("TETSPAN_HYBRID_COST"))
+  {
+    this->Internal->DefaultCostFile = env;
+  }
 }
 
 vtkTetSpanVolumeMapper::~vtkTetSpanVolumeMapper()
@@ -203,27 +209,20 @@ void vtkTetSpanVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 
   tetspan::RenderOptions options;
   options.Method = static_cast<tetspan::Algorithm>(this->Algorithm);
-  if (!tetspan::IsAlgorithmAvailable(options.Method))
-  {
-    vtkWarningMacro(<< this->GetAlgorithmAsString()
-                    << " is not available yet; rendering with Koyamada (same image).");
-  }
   options.Sampling = static_cast<tetspan::SamplingMode>(this->SamplingMode);
-  double sampleDistance = this->SampleDistance;
-  if (!(sampleDistance > 0.0))
-  {
-    sampleDistance = grid->GetLength() / 200.0;
-  }
-  options.SampleDistance = sampleDistance > 0.0 ? sampleDistance : 1.0;
+  options.SampleDistance = this->SampleDistance > 0.0
+    ? this->SampleDistance
+    : tetspan::DefaultSampleDistance(grid->GetLength());
   options.EarlyRayTermination = this->EarlyRayTerminationOpacity;
-  options.MeltingCellsSortedExternalCells = this->MeltingCellsSortedExternalCells != 0;
+  options.MeltingCells.SortedExternalCells = this->MeltingCellsSortedExternalCells != 0;
   options.NumberOfThreads = threads;
   options.ScanlineScreen = this->ScanlineScreen != 0;
   options.CrossingCacheBytes = static_cast<int64_t>(this->TransferFunctionCacheSize) << 20;
   {
-    const char* env = std::getenv("TETSPAN_HYBRID_COST");
-    const std::string costFile =
-      this->HybridCostFile && *this->HybridCostFile ? this->HybridCostFile : (env ? env : "");
+    // The file is read when its name changes (not every frame).
+    const std::string costFile = this->HybridCostFile && *this->HybridCostFile
+      ? this->HybridCostFile
+      : in.DefaultCostFile;
     if (costFile != in.CostFileLoaded)
     {
       in.Cost = tetspan::HybridCost();
@@ -380,23 +379,10 @@ const char* vtkTetSpanVolumeMapper::GetLastAlgorithmUsed()
 
 const char* vtkTetSpanVolumeMapper::GetLastStatisticsAsJSON()
 {
-  const tetspan::RenderStatistics& s = this->Internal->Stats;
   std::ostringstream o;
-  o << "{\"Algorithm\": \"" << s.AlgorithmUsed << "\", \"Threads\": " << s.Threads
-    << ", \"TimeTotal\": " << s.TimeTotal << ", \"TimeProjection\": " << s.TimeProjection
-    << ", \"TimeRayGeneration\": " << s.TimeRayGeneration << ", \"TimeWalk\": " << s.TimeWalk
-    << ", \"Pixels\": " << s.Pixels << ", \"RaySegments\": " << s.RaySegments
-    << ", \"Intersections\": " << s.Intersections << ", \"EdgeTests\": " << s.EdgeTests
-    << ", \"Samples\": " << s.Samples << ", \"TerminatedRays\": " << s.TerminatedRays
-    << ", \"DepthClippedRays\": " << s.DepthClippedRays << ", \"CoreBytes\": " << s.CoreBytes
-    << ", \"FrameBytes\": " << s.FrameBytes << ", \"ScreenBytes\": " << s.ScreenBytes
-    << ", \"CellsActivated\": " << s.CellsActivated << ", \"SpansCreated\": " << s.SpansCreated
-    << ", \"KoyamadaCells\": " << s.KoyamadaCells << ", \"SpanCells\": " << s.SpanCells
-    << ", \"CellsInCycles\": " << s.CellsInCycles
-    << ", \"TimePreprocessing\": " << s.TimePreprocessing << ", \"PeakQueue\": " << s.PeakQueue
-    << ", \"SkippedOpaqueSamples\": " << s.SkippedOpaqueSamples
-    << ", \"SkippedOpaqueCells\": " << s.SkippedOpaqueCells
-    << ", \"MeltingCellsBytes\": " << s.MeltingCellsBytes << ", \"Aborted\": " << (s.Aborted ? "true" : "false") << "}";
+  o << "{\n";
+  tetspan::WriteStatisticsJSON(o, this->Internal->Stats, "  ");
+  o << "}";
   this->Internal->StatsJSON = o.str();
   return this->Internal->StatsJSON.c_str();
 }

@@ -76,8 +76,8 @@ def main():
         Render(view)
         s = common.statistics(disp)
         text.Text = "%s\n%.3f s  (ran: %s, %d threads)\n%d ray segments" % (
-            algorithm, s["TimeTotal"], s["Algorithm"], s["Threads"], s["RaySegments"])
-        results.append({"Algorithm": algorithm, "Used": s["Algorithm"],
+            algorithm, s["TimeTotal"], s["AlgorithmUsed"], s["Threads"], s["RaySegments"])
+        results.append({"Algorithm": algorithm, "Used": s["AlgorithmUsed"],
                         "TimeTotal": s["TimeTotal"], "RaySegments": s["RaySegments"],
                         "Intersections": s["Intersections"]})
     # The text change re-renders each view; the volume frame is redrawn with it.

@@ -1,19 +1,27 @@
 # TetSpanCore: the VTK-free heart of TetSpan (flat arrays in, image out). Linked into the VTK
 # modules and into the core tests and benchmarks, which need no window and no ParaView.
+# include/ holds the public API (the vocabulary, the mesh, the camera, the transfer function and
+# the renderer); everything else here is private to the core.
 add_library(TetSpanCore STATIC
+  TetSpanTypes.cxx
   TetSpanTopology.cxx
   TetSpanTransferFunction.cxx
   TetSpanIntegrator.cxx
   TetSpanScene.cxx
   TetSpanScreen.cxx
   TetSpanRenderer.cxx
+  TetSpanCalibrate.cxx
+  TetSpanFrameDriver.cxx
+  TetSpanAlgorithmRegistry.cxx
   TetSpanKoyamada.cxx
   TetSpanCrossingCache.cxx
   TetSpanInside.cxx
   TetSpanSBRC.cxx
   TetSpanMeltingCells.cxx
   TetSpanThreadPool.cxx)
-target_include_directories(TetSpanCore PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_include_directories(TetSpanCore
+  PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include"
+  PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_compile_features(TetSpanCore PUBLIC cxx_std_17)
 set_target_properties(TetSpanCore PROPERTIES POSITION_INDEPENDENT_CODE ON)
 find_package(Threads REQUIRED)
@@ -21,3 +29,9 @@ target_link_libraries(TetSpanCore PUBLIC Threads::Threads)
 if (CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(TetSpanCore PRIVATE -Wall -Wextra $<$<CONFIG:Release>:-O3>)
 endif ()
+
+# The core's private headers, for its own tests and benchmarks only (white-box tests of the
+# Screen, the fill rule and the walk).
+add_library(TetSpanCoreInternal INTERFACE)
+target_include_directories(TetSpanCoreInternal INTERFACE "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(TetSpanCoreInternal INTERFACE TetSpanCore)

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "TetSpanCrossingCache.h"
 
-#include "TetSpanAlgorithms.h"
+#include "TetSpanFrameAlgorithm.h"
 
 #include <cmath>
 #include <cstring>
@@ -138,7 +138,7 @@ bool CrossingCache::Replay(const BandContext& ctx, ThreadPool& pool,
           }
           if (acc.Alpha() >= ctx.TerminationAlpha)
           {
-            ++cnt.Terminated;
+            ++cnt.TerminatedRays;
             done = true;
             break;
           }
@@ -155,6 +155,34 @@ bool CrossingCache::Replay(const BandContext& ctx, ThreadPool& pool,
     }
   });
   return !abort.load();
+}
+
+CrossingCacheController::Plan CrossingCacheController::Begin(
+  CrossingCache::Key view, const TransferFunction& tf, const RenderOptions& options)
+{
+  if (options.CrossingCacheBytes <= 0 || options.Dissect || options.CountTouchedCells)
+  {
+    this->Crossings.Clear();
+    this->LastView = CrossingCache::Key();
+    return Plan::Render;
+  }
+  if (this->Crossings.Holds(view))
+  {
+    return Plan::Replay;
+  }
+  this->Crossings.Clear(); // another view: give the memory back
+  const bool sameView = view == this->LastView;
+  this->LastViewOverLimit = sameView && this->LastViewOverLimit;
+  const auto& nodes = tf.GetNodes();
+  const bool sameTF = tf.GetClamping() == this->LastClamping &&
+    nodes.size() == this->LastNodes.size() &&
+    (nodes.empty() ||
+      std::memcmp(nodes.data(), this->LastNodes.data(), nodes.size() * sizeof(nodes[0])) == 0);
+  const bool record = sameView && !this->LastViewOverLimit && !sameTF;
+  this->LastView = std::move(view);
+  this->LastNodes = nodes;
+  this->LastClamping = tf.GetClamping();
+  return record ? Plan::Record : Plan::Render;
 }
 
 } // namespace tetspan

@@ -20,7 +20,9 @@
 #ifndef TetSpanCrossingCache_h
 #define TetSpanCrossingCache_h
 
-#include "TetSpanRenderer.h"
+#include "TetSpanScene.h"
+#include "TetSpanTransferFunction.h"
+#include "TetSpanTypes.h"
 
 #include <atomic>
 #include <cstdint>
@@ -32,6 +34,7 @@ namespace tetspan
 
 struct BandContext;
 struct WalkCounters;
+class ThreadPool;
 
 struct Crossing
 {
@@ -68,8 +71,8 @@ struct CrossingRow
 };
 
 /**
- * The recorded crossings of one view. The renderer decides when to record and replay
- * (Renderer::Render); recording itself is RecordFrameKoyamada.
+ * The recorded crossings of one view. CrossingCacheController decides when to record and replay;
+ * recording itself is RecordFrameKoyamada.
  */
 class CrossingCache
 {
@@ -114,6 +117,38 @@ private:
   std::atomic<bool> OverLimit{ false };
   int64_t Limit = 0;
   bool Ready = false;
+};
+
+
+/**
+ * When a frame records, replays or ignores the crossing cache: a transfer-function change is a
+ * frame of the previous frame's view with other transfer-function nodes; the frame after it
+ * records, and later frames of that view replay. A view whose recording went over the memory
+ * limit is not tried again.
+ */
+class CrossingCacheController
+{
+public:
+  enum class Plan
+  {
+    Render, ///< a full frame; the cache is not involved
+    Replay, ///< the cache holds this view: integrate it
+    Record  ///< record this view, then integrate it
+  };
+
+  /// The plan for a frame of `view` with `tf` (the cache is cleared unless it is replayed).
+  Plan Begin(CrossingCache::Key view, const TransferFunction& tf, const RenderOptions& options);
+  /// After Plan::Record: the recording did not become the cache (aborted or over the limit).
+  void RecordingFailed(bool aborted) { this->LastViewOverLimit = !aborted; }
+  CrossingCache& Cache() { return this->Crossings; }
+  const CrossingCache::Key& View() const { return this->LastView; }
+
+private:
+  CrossingCache Crossings;
+  CrossingCache::Key LastView;
+  std::vector<TransferFunction::Node> LastNodes;
+  bool LastClamping = true;
+  bool LastViewOverLimit = false;
 };
 
 } // namespace tetspan

@@ -202,4 +202,11 @@ void RenderBandKoyamadaInside(const BandContext& ctx, BandRays& rays,
   counters.Add(cnt);
 }
 
+void RenderFrameInside(FrameContext& fc, const InsideStart& start)
+{
+  ForEachBand(fc, [&](BandRays& rays, WalkCounters& counters, int) {
+    RenderBandKoyamadaInside(fc.Band, rays, start, counters);
+  });
+}
+
 } // namespace tetspan

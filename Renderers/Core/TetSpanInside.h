@@ -6,7 +6,7 @@
 #ifndef TetSpanInside_h
 #define TetSpanInside_h
 
-#include "TetSpanAlgorithms.h"
+#include "TetSpanFrameAlgorithm.h"
 
 namespace tetspan
 {
@@ -25,6 +25,10 @@ bool LocateEye(const Mesh& mesh, const Frame& frame, const double eyeLocal[3], I
 /// The walk of one band: from the eye, then through the Screen's re-entries, in 3D.
 void RenderBandKoyamadaInside(const BandContext& ctx, BandRays& rays,
   const InsideStart& start, WalkCounters& counters);
+
+/// A frame with the eye inside (or at) the mesh, whatever the algorithm: every band walked by
+/// RenderBandKoyamadaInside (the image is the same for any algorithm).
+void RenderFrameInside(FrameContext& frame, const InsideStart& start);
 
 } // namespace tetspan
 

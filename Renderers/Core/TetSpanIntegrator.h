@@ -30,6 +30,7 @@
 #include "TetSpanExp.h"
 #include "TetSpanInline.h"
 #include "TetSpanTransferFunction.h"
+#include "TetSpanTypes.h"
 
 #include <algorithm>
 #include <cmath>
@@ -37,12 +38,16 @@
 namespace tetspan
 {
 
-enum class SamplingMode : int
+/**
+ * Whether a segment's exit must be interpolated on the exit face per pixel, as Koyamada's test
+ * does, rather than from a face plane stepped along a span: Equidistant samples sit at fixed ray
+ * distances, so an exit moved by rounding can move a whole sample into the neighbour (visible
+ * with cell scalars). The other modes integrate the same segment either way.
+ */
+inline bool ExitOnExactFace(SamplingMode mode)
 {
-  MidPoint = 0,
-  Equidistant = 1,
-  Exact = 2
-};
+  return mode == SamplingMode::Equidistant;
+}
 
 /// Front-to-back accumulator of one ray (premultiplied colour, transmittance).
 struct RayAccumulator

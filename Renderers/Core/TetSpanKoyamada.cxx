@@ -134,4 +134,25 @@ void RenderBandKoyamada(const BandContext& ctx, BandRays& rays, WalkCounters& co
   }
 }
 
+void RenderFrameKoyamada(FrameContext& fc)
+{
+  ForEachBand(fc, [&](BandRays& rays, WalkCounters& counters, int) {
+    RenderBandKoyamada(fc.Band, rays, counters);
+  });
+}
+
+namespace
+{
+class KoyamadaAlgorithm final : public FrameAlgorithm
+{
+public:
+  void RenderFrame(FrameContext& fc) override { RenderFrameKoyamada(fc); }
+};
+}
+
+std::unique_ptr<FrameAlgorithm> CreateKoyamadaAlgorithm()
+{
+  return std::unique_ptr<FrameAlgorithm>(new KoyamadaAlgorithm);
+}
+
 } // namespace tetspan

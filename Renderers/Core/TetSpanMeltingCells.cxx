@@ -17,31 +17,21 @@
 // exactly like Koyamada does, so whatever order the cells come in, every pixel's integration is
 // Koyamada's; any pixel left active when all cells are done is walked to its end.
 //
-// The memory variant of thesis 3.6.2 (RenderOptions::MeltingCellsSortedExternalCells) keeps that
+// The memory variant of thesis 3.6.2 (MeltingCellsOptions::SortedExternalCells) keeps that
 // invariant with one entry per pixel and no ray lists; see Admit for the order it needs and how a
 // mesh that defeats it is detected.
-#include "TetSpanMeltingCells.h"
-
-#include "TetSpanAlgorithms.h"
+#include "TetSpanFrameAlgorithm.h"
 #include "TetSpanRaster.h"
 #include "TetSpanTopology.h"
 #include "TetSpanWalk.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <cstring>
 #include <limits>
 #include <memory>
 #include <numeric>
-
-#if defined(__x86_64__) || defined(_M_X64)
-#include <x86intrin.h>
-#define TETSPAN_MC_TICKS() __rdtsc()
-#else
-#define TETSPAN_MC_TICKS() 0ull
-#endif
 
 #if defined(__x86_64__) && defined(__GNUC__)
 // Back-face spans four pixels at a time, compiled for AVX2 and chosen at run time.
@@ -57,15 +47,6 @@ namespace tetspan
 
 namespace
 {
-std::atomic<int64_t> gFrames(0), gViewBuilds(0), gImageBuilds(0), gStalls(0), gForced(0),
-  gWalkedPixels(0), gWalkSteps(0), gStragglerTiles(0);
-
-using Clock = std::chrono::steady_clock;
-double Seconds(Clock::time_point a, Clock::time_point b)
-{
-  return std::chrono::duration<double>(b - a).count();
-}
-
 /// The pixels whose centres a cell's faces can cover (the bounding box's rounding of
 /// ScanConvertFrontTriangle), clipped to columns [0, width) and rows [y0, y1).
 inline PixelBox CellPixelBox(
@@ -837,7 +818,7 @@ public:
     this->ProcessFn = ProcessFor(ctx);
     this->WalkFn = WalkFor(ctx);
 #if TETSPAN_MC_AVX2
-    this->SpanKernel = GetMeltingCellsSettings().Vectorized &&
+    this->SpanKernel = fc.Options.MeltingCells.Vectorized &&
       UsualFrame<SamplingMode::MidPoint>::Fits(ctx) && !ctx.MaxDepth && CpuHasAvx2();
     if (this->SpanKernel)
     {
@@ -958,12 +939,12 @@ private:
       this->Release(f.Entry);
       if (EntryBehindExit(f.Depth, lastExit, this->Ctx.OverlapTolerance))
       {
-        ++this->Cnt.Overlaps;
+        ++this->Cnt.SkippedOverlaps;
         continue;
       }
       if (f.Depth >= maxDepth)
       {
-        ++this->Cnt.DepthClipped;
+        ++this->Cnt.DepthClippedRays;
         this->ReleaseFrom(p, k + 1);
         this->Close(P, i, j, PixelStopped);
         return;
@@ -1103,7 +1084,7 @@ TETSPAN_STEP_INLINE void TileMelter::Step(
   {
     touched[cell] = 1;
   }
-  const uint64_t t0 = Frames::Dissect(ctx) ? TETSPAN_MC_TICKS() : 0;
+  const uint64_t t0 = Frames::Dissect(ctx) ? TETSPAN_TICKS() : 0;
   // The same integration step (clamps, depth limit, NaN and cell scalars) as Koyamada's walk.
   const StepRay ray(ctx, i, j, P.LengthPerDepth);
   double z1, s1;
@@ -1111,7 +1092,7 @@ TETSPAN_STEP_INLINE void TileMelter::Step(
     ctx, ray, cell, P.Z, P.S, zExit, sExit, z1, s1, P.Acc, this->Cnt);
   if (Frames::Dissect(ctx))
   {
-    this->Cnt.TicksSampling += TETSPAN_MC_TICKS() - t0;
+    this->Cnt.TicksSampling += TETSPAN_TICKS() - t0;
   }
   if (end != StepEnd::Continue)
   {
@@ -1143,7 +1124,7 @@ void TileMelter::WalkAs(PixelState& P, int i, int j, int32_t target)
   {
     if (++steps > maxSteps)
     {
-      ++this->Cnt.Failures;
+      ++this->Cnt.WalkFailures;
       this->ReleaseFrom(this->ImagePixel(i, j), P.Frag + 1);
       this->Close(P, i, j, PixelStopped);
       break;
@@ -1156,14 +1137,14 @@ void TileMelter::WalkAs(PixelState& P, int i, int j, int32_t target)
     if (exitFace < 0)
     {
       ++this->Cnt.Intersections;
-      ++this->Cnt.Failures;
+      ++this->Cnt.WalkFailures;
       this->Advance(P, i, j, P.Z);
       continue;
     }
     this->Step<Frames>(P, i, j, cell, exitFace, zExit, sExit);
   }
   this->Cnt.KoyamadaCells += steps;
-  gWalkSteps.fetch_add(steps, std::memory_order_relaxed);
+  this->Cnt.WalkSteps += steps;
 }
 
 TETSPAN_STEP_INLINE void TileMelter::PrefetchQueued()
@@ -1255,7 +1236,7 @@ void TileMelter::Process(int32_t cell, int32_t e, bool knownOpen)
       }
     }
     const FaceInterpolator exitOnFace(this->Ctx.F, rec.Vertex[fv[0]], rec.Vertex[fv[1]],
-      rec.Vertex[fv[2]], Frames::Mode(this->Ctx) != SamplingMode::Equidistant);
+      rec.Vertex[fv[2]], !ExitOnExactFace(Frames::Mode(this->Ctx)));
     this->ForEachBackFacePixel(cell, f, [&](int i, int j) TETSPAN_LAMBDA_INLINE {
       PixelState& P = this->Pixel(i, j);
       if (P.Code < 0)
@@ -1362,7 +1343,7 @@ bool TileMelter::MeltFace(int32_t cell, int f)
     this->Ctx.TerminationAlpha, ends.data(), counts);
   this->Cnt.Intersections += counts.Intersections;
   this->Cnt.Samples += counts.Samples;
-  this->Cnt.Terminated += counts.Terminated;
+  this->Cnt.TerminatedRays += counts.Terminated;
   this->Cnt.SkippedOpaqueSamples += counts.SkippedOpaque;
   for (int k = 0; k < numEnds; ++k)
   {
@@ -1427,7 +1408,7 @@ bool TileMelter::AnyOpenPixel(int32_t cell, const EntryInfo& info)
 
 void TileMelter::Force(int32_t cell, int32_t e)
 {
-  gForced.fetch_add(1, std::memory_order_relaxed);
+  ++this->Cnt.ForcedCells;
   const uint8_t mask = this->Mask[cell];
   const int32_t* tv = this->Cells[cell].Vertex;
   int64_t walked = 0;
@@ -1455,7 +1436,7 @@ void TileMelter::Force(int32_t cell, int32_t e)
       this->Walk(P, i, j, cell);
     });
   }
-  gWalkedPixels.fetch_add(walked, std::memory_order_relaxed);
+  this->Cnt.WalkedPixels += walked;
   this->ProcessCell(cell, e);
 }
 
@@ -1708,12 +1689,12 @@ bool TileMelter::Admit(int32_t cell, int32_t e)
       // Koyamada's rules for the next fragment of the list (P.Z is the last exit).
       if (EntryBehindExit(z, P.Z, this->Ctx.OverlapTolerance))
       {
-        ++this->Cnt.Overlaps;
+        ++this->Cnt.SkippedOverlaps;
         return;
       }
       if (z >= this->MaxDepthAt(this->ImagePixel(i, j)))
       {
-        ++this->Cnt.DepthClipped;
+        ++this->Cnt.DepthClippedRays;
         P.Code = PixelStopped;
         return;
       }
@@ -1869,7 +1850,7 @@ bool TileMelter::Run()
       P.Frag = first;
       if (img.Frags[first].Depth >= this->MaxDepthAt(p))
       {
-        ++this->Cnt.DepthClipped;
+        ++this->Cnt.DepthClippedRays;
         this->ReleaseFrom(p, first + 1);
         continue;
       }
@@ -1954,7 +1935,7 @@ bool TileMelter::Run()
       this->Cnt.SkippedOpaqueCells += this->TileCount - this->ProcessedCells;
       if (stragglers)
       {
-        gStragglerTiles.fetch_add(1, std::memory_order_relaxed);
+        ++this->Cnt.StragglerTiles;
       }
       break;
     }
@@ -1975,7 +1956,7 @@ bool TileMelter::Run()
       }
     }
     // The queue ran dry with cells left: a visibility cycle (or cells behind one).
-    gStalls.fetch_add(1, std::memory_order_relaxed);
+    ++this->Cnt.Stalls;
     if (!this->ComponentsDone)
     {
       this->ComputeComponents();
@@ -2038,7 +2019,7 @@ bool TileMelter::Run()
       P.Code = PixelDone;
     }
   }
-  gWalkedPixels.fetch_add(walked, std::memory_order_relaxed);
+  this->Cnt.WalkedPixels += walked;
   ts.Dirty = false;
   return true;
 }
@@ -2402,12 +2383,6 @@ void BuildDependencies(FrameContext& fc, const std::vector<uint8_t>& degenerate,
 }
 } // namespace
 
-MeltingCellsSettings& GetMeltingCellsSettings()
-{
-  static MeltingCellsSettings settings;
-  return settings;
-}
-
 bool MeltingCellsHasVectorSteps()
 {
 #if TETSPAN_MC_AVX2
@@ -2417,43 +2392,33 @@ bool MeltingCellsHasVectorSteps()
 #endif
 }
 
-MeltingCellsCounters GetMeltingCellsCounters()
+namespace
 {
-  MeltingCellsCounters c;
-  c.Frames = gFrames.load();
-  c.ViewBuilds = gViewBuilds.load();
-  c.ImageBuilds = gImageBuilds.load();
-  c.Stalls = gStalls.load();
-  c.ForcedCells = gForced.load();
-  c.WalkedPixels = gWalkedPixels.load();
-  c.StragglerTiles = gStragglerTiles.load();
-  c.WalkSteps = gWalkSteps.load();
-  return c;
+/// Melting Cells' frame: the visibility preprocessing (kept between frames in Cache while the
+/// mesh, the view and the image stay), then the tiles melted in parallel.
+class MeltingCellsAlgorithm final : public FrameAlgorithm
+{
+public:
+  void RenderFrame(FrameContext& fc) override;
+
+private:
+  MeltingCellsCache Cache;
+};
 }
 
-void RenderFrameMeltingCells(FrameContext& fc)
+std::unique_ptr<FrameAlgorithm> CreateMeltingCellsAlgorithm()
+{
+  return std::unique_ptr<FrameAlgorithm>(new MeltingCellsAlgorithm);
+}
+
+void MeltingCellsAlgorithm::RenderFrame(FrameContext& fc)
 {
   const BandContext& ctx = fc.Band;
-  const MeltingCellsSettings settings = GetMeltingCellsSettings();
+  const MeltingCellsOptions& settings = fc.Options.MeltingCells;
   const int numThreads = fc.Pool.GetNumberOfThreads();
   const int W = ctx.C.Width, H = ctx.C.Height;
-  gFrames.fetch_add(1, std::memory_order_relaxed);
-
-  std::shared_ptr<MeltingCellsCache> cache;
-  if (fc.Cache)
-  {
-    std::shared_ptr<void>& slot = fc.Cache[static_cast<int>(Algorithm::MeltingCells)];
-    if (!slot)
-    {
-      slot = std::make_shared<MeltingCellsCache>();
-    }
-    cache = std::static_pointer_cast<MeltingCellsCache>(slot);
-  }
-  else
-  {
-    cache = std::make_shared<MeltingCellsCache>();
-  }
-  if (!settings.Cache)
+  MeltingCellsCache* cache = &this->Cache;
+  if (!settings.CachePreprocessing)
   {
     cache->View.Valid = false;
     cache->Image.Valid = false;
@@ -2463,9 +2428,9 @@ void RenderFrameMeltingCells(FrameContext& fc)
 
   if (!(cache->Mesh.Valid && cache->Mesh.Mesh_ == meshKey))
   {
-    const uint64_t t0 = TETSPAN_MC_TICKS();
+    const uint64_t t0 = TETSPAN_TICKS();
     BuildMesh(ctx.M, fc.Pool, cache->Mesh);
-    prepTicks += TETSPAN_MC_TICKS() - t0;
+    prepTicks += TETSPAN_TICKS() - t0;
     cache->Mesh.Valid = true;
     cache->Mesh.Mesh_ = meshKey;
   }
@@ -2476,20 +2441,20 @@ void RenderFrameMeltingCells(FrameContext& fc)
   const std::vector<double> viewKey = ViewKey(ctx.C);
   if (!(view.Valid && view.Mesh_ == meshKey && SameKey(view.Key, viewKey)))
   {
-    const uint64_t t0 = TETSPAN_MC_TICKS();
+    const uint64_t t0 = TETSPAN_TICKS();
     BuildView(ctx.M, ctx.F, fc.Pool, view);
-    prepTicks += TETSPAN_MC_TICKS() - t0;
+    prepTicks += TETSPAN_TICKS() - t0;
     view.Valid = true;
     view.Mesh_ = meshKey;
     view.Key = viewKey;
     view.Generation = cache->NextGeneration++;
-    gViewBuilds.fetch_add(1, std::memory_order_relaxed);
+    ++fc.Counters[0].ViewBuilds;
   }
 
   // Step 2: the Screen, the tiles and the external dependencies (3.6.2: the tiles and the
   // internal in-degrees only). Independent of the transfer function.
   ImageCache& img = cache->Image;
-  const bool secWanted = fc.MeltingCellsSortedExternalCells;
+  const bool secWanted = settings.SortedExternalCells;
   const std::vector<double> imageKey =
     ImageKey(ctx.C, settings.TileRows, numThreads, fc.Bins.BandHeight(), secWanted);
   const bool imageCached = img.Valid && img.Mesh_ == meshKey &&
@@ -2557,15 +2522,15 @@ void RenderFrameMeltingCells(FrameContext& fc)
     {
       return false;
     }
-    const uint64_t t0 = TETSPAN_MC_TICKS();
+    const uint64_t t0 = TETSPAN_TICKS();
     BuildDependencies(fc, cache->Mesh.Degenerate, view, img);
-    prepTicks += TETSPAN_MC_TICKS() - t0;
+    prepTicks += TETSPAN_TICKS() - t0;
     img.Valid = true;
     img.Mesh_ = meshKey;
     img.Key = imageKey;
     img.ViewGeneration = view.Generation;
     img.SceneGeneration = fc.SceneGeneration;
-    gImageBuilds.fetch_add(1, std::memory_order_relaxed);
+    ++fc.Counters[0].ImageBuilds;
     return true;
   };
   if (!imageCached && !buildImage(secWanted))
@@ -2636,8 +2601,8 @@ void RenderFrameMeltingCells(FrameContext& fc)
   {
     bytes += ts.Bytes();
   }
-  fc.Counters[0].MeltingBytes = bytes;
-  fc.Counters[0].MeltingScreenBytes = img.ScreenBytes();
+  fc.Counters[0].MeltingCellsBytes = bytes;
+  fc.Counters[0].MeltingCellsScreenBytes = img.ScreenBytes();
 
   // Distinct cells found in cycles (a cell can be in a cycle of several tiles).
   std::vector<int32_t> cycle;
@@ -2648,7 +2613,7 @@ void RenderFrameMeltingCells(FrameContext& fc)
   std::sort(cycle.begin(), cycle.end());
   fc.Counters[0].CellsInCycles +=
     static_cast<int64_t>(std::unique(cycle.begin(), cycle.end()) - cycle.begin());
-  if (!settings.Cache)
+  if (!settings.CachePreprocessing)
   {
     cache->View = ViewCache();
     cache->Image = ImageCache();

@@ -1,12 +1,11 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /**
  * @file TetSpanMeltingCells.h
- * @brief Developer knobs and process-wide counters of the Melting Cells renderer (thesis 3.5).
+ * @brief The Melting Cells renderer (thesis 3.5), private to the core: its outline.
  *
- * The algorithm itself is reached through Renderer::Render with Algorithm::MeltingCells (entry
- * point RenderFrameMeltingCells in TetSpanAlgorithms.h). What is here exists for the tests and the
- * benchmarks: the queue discipline and the tiling are not RenderOptions, and the counters say
- * which cached parts of the preprocessing were rebuilt and how often the cycle fallback ran.
+ * Reached through Renderer::Render with Algorithm::MeltingCells (the frame algorithm made by
+ * CreateMeltingCellsAlgorithm); its settings are RenderOptions::MeltingCells, its counters part
+ * of RenderStatistics (ViewBuilds, ImageBuilds, Stalls, ForcedCells, WalkedPixels, ...).
  *
  * Summary of the implementation (TetSpanMeltingCells.cxx):
  * - the Screen (every front boundary face scan-converted, per-pixel lists sorted by depth) is the
@@ -34,7 +33,7 @@
  *   the scalar steps' operations in the same order: the image is the same to the bit;
  * - tiles (row bands) are independent (own pixels, own in-degrees, own queue) and run in
  *   parallel; the image does not depend on the tiling or the number of threads;
- * - RenderOptions::MeltingCellsSortedExternalCells selects the memory variant of thesis 3.6.2:
+ * - MeltingCellsOptions::SortedExternalCells selects the memory variant of thesis 3.6.2:
  *   no Screen and no external dependencies; each pixel holds one entry (ZDepth, SValue, Sample)
  *   and, between segments, the first front boundary face still waiting over it. A front external
  *   cell of in-degree 0 is admitted from the tile's SortedExternalCells only where it is that
@@ -47,44 +46,5 @@
 #ifndef TetSpanMeltingCells_h
 #define TetSpanMeltingCells_h
 
-#include <cstdint>
-
-namespace tetspan
-{
-
-/// Process-wide developer settings, read once per frame.
-struct MeltingCellsSettings
-{
-  /// CellQueue discipline: false = FIFO (breadth first), true = LIFO (depth first).
-  bool Lifo = false;
-  /// Rows per screen tile; 0 = automatic (as many rows as keep the tile's pixel states within
-  /// about 2 MB, and at least four tiles per thread over the rows the mesh covers).
-  int TileRows = 0;
-  /// Reuse the visibility preprocessing between frames (see the counters below).
-  bool Cache = true;
-  /// Step the rows of a back face four pixels at a time with AVX2, where the CPU has it and the
-  /// frame is the usual MidPoint one (parallel, point scalars, no opaque geometry): the same
-  /// operations as the per-pixel steps, so the image is bit-identical either way.
-  bool Vectorized = true;
-};
-MeltingCellsSettings& GetMeltingCellsSettings();
-/// Whether MeltingCellsSettings::Vectorized can take effect here (an x86-64 build, AVX2 CPU).
-bool MeltingCellsHasVectorSteps();
-
-/// Process-wide counters (monotonic; tests compare differences).
-struct MeltingCellsCounters
-{
-  int64_t Frames = 0;
-  int64_t ViewBuilds = 0;   ///< face orientations (internal dependencies) recomputed
-  int64_t ImageBuilds = 0;  ///< Screen, tiles and external dependencies recomputed
-  int64_t Stalls = 0;       ///< queue ran empty with cells left (per tile)
-  int64_t ForcedCells = 0;  ///< cells processed out of order to break a cycle
-  int64_t WalkedPixels = 0; ///< pixels advanced by Koyamada's walk (cycles, stragglers)
-  int64_t WalkSteps = 0;    ///< cell steps done by that walk
-  int64_t StragglerTiles = 0; ///< tiles that walked their last rays instead of melting on
-};
-MeltingCellsCounters GetMeltingCellsCounters();
-
-} // namespace tetspan
 
 #endif

@@ -16,7 +16,7 @@
 #ifndef TetSpanRaster_h
 #define TetSpanRaster_h
 
-#include "TetSpanScene.h"
+#include "TetSpanFrame.h"
 
 #include <cmath>
 #include <cstdint>

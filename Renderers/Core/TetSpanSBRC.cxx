@@ -23,7 +23,7 @@
 //
 // H-SBRC chooses per cell, when a ray first reaches it, between Koyamada's test and SBRC with the
 // cost model of HybridCost, the area from the Exact Area or the Bounding Box Area heuristic.
-#include "TetSpanSBRC.h"
+#include "TetSpanFrameAlgorithm.h"
 
 #include "TetSpanTopology.h"
 #include "TetSpanWalk.h"
@@ -38,6 +38,14 @@ namespace tetspan
 
 namespace
 {
+
+enum class SBRCVariant
+{
+  SBRC,                  ///< every touched cell is activated
+  HybridExactArea,       ///< H-SBRC, area = half the sum of the projected face areas
+  HybridBoundingBoxArea  ///< H-SBRC, area = half the projected bounding box
+};
+
 constexpr int32_t Inactive = -1;
 constexpr int32_t UseKoyamada = -2;
 
@@ -295,11 +303,6 @@ struct SBRCThreadState
     this->MainUsed = 0;
     this->LiveCells = 0;
   }
-};
-
-struct SBRCCache
-{
-  std::vector<SBRCThreadState> Threads;
 };
 
 /// The cell's projected area in pixels by the Exact Area or Bounding Box Area heuristic, and the
@@ -610,12 +613,11 @@ private:
       const int32_t x0 = iv[k].Lo, x1 = iv[k].Hi;
       const ProjectedVertex* pv = frame.Vertices.data();
       const bool finite = std::isfinite(pv[u].Scalar + pv[v].Scalar + pv[w].Scalar);
-      // Equidistant samples sit at fixed ray distances, so a cell boundary moved by rounding can
-      // move a whole sample into the neighbour (visible with cell scalars): there, and where depth
-      // is not affine (perspective) or a scalar is infinite, interpolate every pixel exactly as
-      // Koyamada's test does, for bit-identical exits.
+      // Where the sampling needs it (ExitOnExactFace), where depth is not affine (perspective)
+      // or a scalar is infinite, interpolate every pixel exactly as Koyamada's test does, for
+      // bit-identical exits.
       const bool exactPerPixel = frame.Perspective || !finite ||
-        this->Ctx.Integrator.GetMode() == SamplingMode::Equidistant;
+        ExitOnExactFace(this->Ctx.Integrator.GetMode());
       if (exactPerPixel)
       {
         for (int32_t x = x0; x < x1; ++x)
@@ -681,19 +683,52 @@ private:
 };
 }
 
-void RenderFrameSBRC(FrameContext& fc, SBRCVariant variant, const HybridCost& cost)
+namespace
 {
-  std::shared_ptr<void>& slot = fc.Cache[static_cast<int>(Algorithm::SBRC)];
-  if (!slot)
+/// SBRC and H-SBRC's frame; the per-thread span structures stay between frames.
+class SBRCAlgorithm final : public FrameAlgorithm
+{
+public:
+  explicit SBRCAlgorithm(SBRCVariant variant)
+    : Variant(variant)
   {
-    slot = std::make_shared<SBRCCache>();
   }
-  SBRCCache& cache = *static_cast<SBRCCache*>(slot.get());
-  cache.Threads.resize(fc.Pool.GetNumberOfThreads());
-  ForEachBand(fc, [&](BandRays& rays, WalkCounters& counters, int thread) {
-    SBRCBand band(fc.Band, rays, cache.Threads[thread], variant, cost, counters);
-    band.Run();
-  });
+
+  /// Spans and activations pay off over many rows of a cell: taller bands than the ray casters'
+  /// (still several per thread for load balance).
+  int BandHeight(const RenderOptions& options, int imageHeight, int threads) const override
+  {
+    return std::max(options.BandHeight, std::min(128, imageHeight / (8 * threads)));
+  }
+
+  void RenderFrame(FrameContext& fc) override
+  {
+    this->Threads.resize(fc.Pool.GetNumberOfThreads());
+    ForEachBand(fc, [&](BandRays& rays, WalkCounters& counters, int thread) {
+      SBRCBand band(fc.Band, rays, this->Threads[thread], this->Variant, fc.Options.Cost, counters);
+      band.Run();
+    });
+  }
+
+private:
+  SBRCVariant Variant;
+  std::vector<SBRCThreadState> Threads;
+};
+}
+
+std::unique_ptr<FrameAlgorithm> CreateSBRCAlgorithm()
+{
+  return std::unique_ptr<FrameAlgorithm>(new SBRCAlgorithm(SBRCVariant::SBRC));
+}
+
+std::unique_ptr<FrameAlgorithm> CreateHSBRC_EAAlgorithm()
+{
+  return std::unique_ptr<FrameAlgorithm>(new SBRCAlgorithm(SBRCVariant::HybridExactArea));
+}
+
+std::unique_ptr<FrameAlgorithm> CreateHSBRC_BBAAlgorithm()
+{
+  return std::unique_ptr<FrameAlgorithm>(new SBRCAlgorithm(SBRCVariant::HybridBoundingBoxArea));
 }
 
 } // namespace tetspan

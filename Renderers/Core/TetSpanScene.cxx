@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
+#include "TetSpanFrame.h"
 #include "TetSpanScene.h"
 
 #include "TetSpanThreadPool.h"
@@ -600,6 +601,20 @@ bool Frame::Project(
   }
   this->Narrow = maxExtent < NarrowLimit;
   return this->VerticesOutsideGuardBand == 0;
+}
+
+const Frame& ProjectionCache::Update(const Mesh& mesh, const Camera& camera,
+  const double* pointScalars, uint64_t sceneGeneration, ThreadPool& pool, bool& projected)
+{
+  if (!(this->Valid && this->Generation == sceneGeneration && SameCamera(this->View, camera)))
+  {
+    this->Projected = this->Current.Project(mesh, camera, pointScalars, pool);
+    this->Valid = true;
+    this->Generation = sceneGeneration;
+    this->View = camera;
+  }
+  projected = this->Projected;
+  return this->Current;
 }
 
 } // namespace tetspan

@@ -13,7 +13,7 @@
 #define TetSpanScreen_h
 
 #include "TetSpanRaster.h"
-#include "TetSpanScene.h"
+#include "TetSpanFrame.h"
 
 #include <algorithm>
 #include <cstdint>

@@ -9,7 +9,7 @@
 #ifndef TetSpanWalk_h
 #define TetSpanWalk_h
 
-#include "TetSpanAlgorithms.h"
+#include "TetSpanFrameAlgorithm.h"
 #include "TetSpanRaster.h"
 #include "TetSpanTopology.h"
 
@@ -280,12 +280,12 @@ TETSPAN_STEP_INLINE StepEnd IntegrateToExit(const BandContext& ctx, const StepRa
   }
   if (acc.Alpha() >= ctx.TerminationAlpha)
   {
-    ++cnt.Terminated;
+    ++cnt.TerminatedRays;
     return StepEnd::Terminated;
   }
   if (clipped)
   {
-    ++cnt.DepthClipped;
+    ++cnt.DepthClippedRays;
     return StepEnd::Clipped;
   }
   return StepEnd::Continue;
@@ -329,7 +329,7 @@ TETSPAN_STEP_INLINE int KoyamadaExit(const BandContext& ctx, const PixelCentre& 
     sExit = s0;
     return -1;
   }
-  if (Frames::Mode(ctx) == SamplingMode::Equidistant ||
+  if (ExitOnExactFace(Frames::Mode(ctx)) ||
     !InterpolateExit(ctx.F, Frames::Perspective(ctx), tri, ray.X, ray.Y, zExit, sExit))
   {
     ExitOnFace(ctx, ray.X, ray.Y, c, exitFace, z0, s0, zExit, sExit);
@@ -390,12 +390,12 @@ inline void WalkPixel(const BandContext& ctx, const BandScreen& screen, int i, i
       const Fragment& frag = screen.Sorted[k];
       if (EntryBehindExit(frag.Depth, lastExit, ctx.OverlapTolerance))
       {
-        ++cnt.Overlaps;
+        ++cnt.SkippedOverlaps;
         continue;
       }
       if (frag.Depth >= ray.MaxDepth)
       {
-        ++cnt.DepthClipped;
+        ++cnt.DepthClippedRays;
         break;
       }
       s = SegmentStart{ frag.Face >> 2, frag.Face & 3, frag.Depth, frag.Scalar };
@@ -411,7 +411,7 @@ inline void WalkPixel(const BandContext& ctx, const BandScreen& screen, int i, i
     {
       if (--stepsLeft < 0)
       {
-        ++cnt.Failures;
+        ++cnt.WalkFailures;
         break;
       }
       ++cnt.Intersections;
@@ -424,7 +424,7 @@ inline void WalkPixel(const BandContext& ctx, const BandScreen& screen, int i, i
       const StepEnd end = step(ray, cell, fin, z0, s0, exitFace, z1, s1, acc);
       if (exitFace < 0)
       {
-        ++cnt.Failures;
+        ++cnt.WalkFailures;
         lastExit = z0;
         break;
       }

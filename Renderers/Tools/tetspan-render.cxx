@@ -3,7 +3,6 @@
 // core directly (no window, no X), or with VTK's own unstructured-grid volume mappers offscreen
 // for comparison, with the same mesh, scalars, transfer function and camera. See Usage() for the
 // options and the default transfer function.
-#include "TetSpanMeltingCells.h"
 #include "TetSpanRenderer.h"
 #include "TetSpanScene.h"
 #include "TetSpanToolsImage.h"
@@ -1200,12 +1199,12 @@ bool RenderWithCore(const Options& o, std::shared_ptr<tetspan::Mesh> mesh,
   options.EarlyRayTermination = o.Ert;
   options.NumberOfThreads = o.Threads;
   options.ScanlineScreen = o.ScanlineScreen;
-  options.MeltingCellsSortedExternalCells = o.MeltingCellsSec;
+  options.MeltingCells.SortedExternalCells = o.MeltingCellsSec;
   options.CrossingCacheBytes = static_cast<int64_t>(o.CrossingCacheMB * 1048576.0);
-  tetspan::GetMeltingCellsSettings().Cache = !o.MeltingCellsNoCache;
-  tetspan::GetMeltingCellsSettings().Lifo = o.MeltingCellsLifo;
-  tetspan::GetMeltingCellsSettings().Vectorized = !o.MeltingCellsScalar;
-  tetspan::GetMeltingCellsSettings().TileRows = o.MeltingCellsTileRows;
+  options.MeltingCells.CachePreprocessing = !o.MeltingCellsNoCache;
+  options.MeltingCells.Lifo = o.MeltingCellsLifo;
+  options.MeltingCells.Vectorized = !o.MeltingCellsScalar;
+  options.MeltingCells.TileRows = o.MeltingCellsTileRows;
   if (!o.CostFile.empty() && !options.Cost.Load(o.CostFile))
   {
     *error = "cannot read the H-SBRC cost model " + o.CostFile;
@@ -1499,56 +1498,6 @@ Summary Summarize(std::vector<double> t)
 }
 
 /// One RenderStatistics as a JSON object body (the fields of tetspan::RenderStatistics).
-void WriteStatistics(std::ostringstream& j, const tetspan::RenderStatistics& st,
-  const std::string& indent)
-{
-  j << indent << "  \"AlgorithmUsed\": " << JsonString(st.AlgorithmUsed) << ",\n";
-  j << indent << "  \"TimeTotal\": " << JsonNumber(st.TimeTotal) << ",\n";
-  j << indent << "  \"TimeProjection\": " << JsonNumber(st.TimeProjection) << ",\n";
-  j << indent << "  \"TimeRayGeneration\": " << JsonNumber(st.TimeRayGeneration) << ",\n";
-  j << indent << "  \"TimeWalk\": " << JsonNumber(st.TimeWalk) << ",\n";
-  j << indent << "  \"TimeIntersection\": " << JsonNumber(st.TimeIntersection) << ",\n";
-  j << indent << "  \"TimeSampling\": " << JsonNumber(st.TimeSampling) << ",\n";
-  j << indent << "  \"Pixels\": " << st.Pixels << ",\n";
-  j << indent << "  \"RaySegments\": " << st.RaySegments << ",\n";
-  j << indent << "  \"Intersections\": " << st.Intersections << ",\n";
-  j << indent << "  \"EdgeTests\": " << st.EdgeTests << ",\n";
-  j << indent << "  \"Samples\": " << st.Samples << ",\n";
-  j << indent << "  \"CellsTouched\": " << st.CellsTouched << ",\n";
-  j << indent << "  \"TerminatedRays\": " << st.TerminatedRays << ",\n";
-  j << indent << "  \"DepthClippedRays\": " << st.DepthClippedRays << ",\n";
-  j << indent << "  \"SkippedOverlaps\": " << st.SkippedOverlaps << ",\n";
-  j << indent << "  \"WalkFailures\": " << st.WalkFailures << ",\n";
-  j << indent << "  \"FrontBoundaryFaces\": " << st.FrontBoundaryFaces << ",\n";
-  j << indent << "  \"TimeSpanLookup\": " << JsonNumber(st.TimeSpanLookup) << ",\n";
-  j << indent << "  \"TimeCellActivation\": " << JsonNumber(st.TimeCellActivation) << ",\n";
-  j << indent << "  \"TimeSpanCreation\": " << JsonNumber(st.TimeSpanCreation) << ",\n";
-  j << indent << "  \"CellsActivated\": " << st.CellsActivated << ",\n";
-  j << indent << "  \"SpansCreated\": " << st.SpansCreated << ",\n";
-  j << indent << "  \"SpanLookups\": " << st.SpanLookups << ",\n";
-  j << indent << "  \"EdgesInserted\": " << st.EdgesInserted << ",\n";
-  j << indent << "  \"EdgeLookups\": " << st.EdgeLookups << ",\n";
-  j << indent << "  \"KoyamadaCells\": " << st.KoyamadaCells << ",\n";
-  j << indent << "  \"SpanCells\": " << st.SpanCells << ",\n";
-  j << indent << "  \"PeakHashEntries\": " << st.PeakHashEntries << ",\n";
-  j << indent << "  \"PeakMainBuffer\": " << st.PeakMainBuffer << ",\n";
-  j << indent << "  \"PeakActiveCells\": " << st.PeakActiveCells << ",\n";
-  j << indent << "  \"TimePreprocessing\": " << JsonNumber(st.TimePreprocessing) << ",\n";
-  j << indent << "  \"CellsInCycles\": " << st.CellsInCycles << ",\n";
-  j << indent << "  \"SkippedOpaqueSamples\": " << st.SkippedOpaqueSamples << ",\n";
-  j << indent << "  \"SkippedOpaqueCells\": " << st.SkippedOpaqueCells << ",\n";
-  j << indent << "  \"PeakQueue\": " << st.PeakQueue << ",\n";
-  j << indent << "  \"MeltingCellsBytes\": " << st.MeltingCellsBytes << ",\n";
-  j << indent << "  \"SecPasses\": " << st.SecPasses << ",\n";
-  j << indent << "  \"SecRecomputes\": " << st.SecRecomputes << ",\n";
-  j << indent << "  \"SecFallbacks\": " << st.SecFallbacks << ",\n";
-  j << indent << "  \"CoreBytes\": " << st.CoreBytes << ",\n";
-  j << indent << "  \"FrameBytes\": " << st.FrameBytes << ",\n";
-  j << indent << "  \"ScreenBytes\": " << st.ScreenBytes << ",\n";
-  j << indent << "  \"Threads\": " << st.Threads << ",\n";
-  j << indent << "  \"Aborted\": " << (st.Aborted ? "true" : "false") << "\n";
-}
-
 bool WriteStats(const std::string& path, const Options& o, const ScalarField& scalars,
   const tetspan::Mesh& mesh, const double worldBounds[6], const std::string& tfDescription,
   const tetspan::TransferFunction& tf, double loadSeconds, double meshSeconds,
@@ -1627,7 +1576,7 @@ bool WriteStats(const std::string& path, const Options& o, const ScalarField& sc
   if (r.HaveStats)
   {
     j << "  \"statistics\": {\n";
-    WriteStatistics(j, st, "  ");
+    tetspan::WriteStatisticsJSON(j, st, "    ");
     j << "  },\n";
   }
   else
@@ -1652,7 +1601,7 @@ bool WriteStats(const std::string& path, const Options& o, const ScalarField& sc
   if (r.HaveDissect)
   {
     j << "  \"dissection\": {\n";
-    WriteStatistics(j, r.DissectStats, "  ");
+    tetspan::WriteStatisticsJSON(j, r.DissectStats, "    ");
     j << "  },\n";
   }
   // Bytes; -1 where /proc/self/status is not available. render_peak_rss is the high-water mark

@@ -5,15 +5,15 @@
 On a shared machine whose speed drifts by 2x within minutes, two medians taken minutes apart do
 not compare. Here every round runs both renderers of a pair back to back (A B, then B A in the
 next round, so that a steady drift cancels), the ratio is taken within each round, and the
-report gives the median and the range of the per-round ratios next to the issues' targets. A pair
+report gives the median and the range of the per-round ratios next to the pairs' targets. A pair
 of two TetSpan core algorithms runs in one process per round, frame by frame (tetspan-render
 --interleave: A B, B A, ...), and its round's ratio is the median of the per-frame ratios: the
 load changes within a second here, so frames seconds apart, in separate processes, still differ
 by up to 30%; a VTK mapper's pair runs as two processes.
 
-  bunyk      VTK Bunyk (default integrator) / Koyamada MidPoint     issue 3: at least 8
-  bunyk-lin  VTK Bunyk (linear integrator) / Koyamada Exact         issue 3: at least 15
-  mc         Melting Cells / Koyamada, MidPoint                     issue 5: at most 0.5 at 900²,
+  bunyk      VTK Bunyk (default integrator) / Koyamada MidPoint     target: at least 8
+  bunyk-lin  VTK Bunyk (linear integrator) / Koyamada Exact         target: at least 15
+  mc         Melting Cells / Koyamada, MidPoint                     target: at most 0.5 at 900²,
                                                                     averaged over the views
   mc-full    the same, Melting Cells redoing its visibility         for reference (no target)
              preprocessing every frame (--mc-no-cache)
@@ -21,7 +21,7 @@ by up to 30%; a VTK mapper's pair runs as two processes.
 Usage (VTK's mappers need an X display, e.g. under xvfb-run):
   tetspan_ratios.py [--pairs bunyk,bunyk-lin,mc] [--datasets bf,cc,op] [--sizes 600,900]
                     [--views V1,V2] [--rounds 5] [--repeat 3] [--results FILE.md]
---sizes and --views replace each pair's own scenes (the issue's: 600x600 V1 for the Bunyk pairs,
+--sizes and --views replace each pair's own scenes (600x600 V1 for the Bunyk pairs,
 900x900 V1-V4 for Melting Cells).
 """
 import argparse
@@ -34,7 +34,7 @@ import benchlib as bl
 import tetspan_bench as tb
 
 # name: (numerator (method, sampling), denominator (method, sampling), target, "min"/"max",
-# the issue's image size and views)
+# the pair's own image size and views)
 PAIRS = {
     "bunyk": (("vtk-bunyk", "midpoint"), ("koyamada", "midpoint"), 8.0, "min", "600", "V1"),
     "bunyk-lin": (("vtk-bunyk-linear", "exact"), ("koyamada", "exact"), 15.0, "min", "600", "V1"),

@@ -11,7 +11,7 @@ set(core_tests
 
 foreach (test IN LISTS core_tests)
   add_executable(${test} ${test}.cxx)
-  target_link_libraries(${test} PRIVATE TetSpanCore)
+  target_link_libraries(${test} PRIVATE TetSpanCoreInternal)
   target_include_directories(${test} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
   add_test(NAME ${test} COMMAND ${test})
   set_tests_properties(${test} PROPERTIES LABELS "core")

@@ -9,7 +9,9 @@
 // right; an abort leaves nothing behind.
 #include "TetSpanCoreMeshes.h"
 #include "TetSpanCoreTest.h"
+#include "TetSpanFrame.h"
 #include "TetSpanRenderer.h"
+#include "TetSpanThreadPool.h"
 
 #include <cstdio>
 #include <string>

@@ -27,7 +27,6 @@
 // Also prints MC and Koyamada timings on a 40^3 box grid at 600x600 (TETSPAN_MC_BENCH=1).
 #include "TetSpanCoreMeshes.h"
 #include "TetSpanCoreTest.h"
-#include "TetSpanMeltingCells.h"
 #include "TetSpanRenderer.h"
 
 #include <array>
@@ -109,7 +108,7 @@ Comparison Compare(const Scene& scene, const Camera& cam, const TransferFunction
   TS_CHECK(c.MC.AlgorithmUsed == "MeltingCells");
   c.MaxDiff = MaxDiff(a, b, &c.Differing);
   TS_CHECK(c.MC.SecPasses == 0 && c.MC.SecFallbacks == 0);
-  opt.MeltingCellsSortedExternalCells = true;
+  opt.MeltingCells.SortedExternalCells = true;
   const Image d = Render(rs, cam, tf, opt, &c.Sec);
   TS_CHECK(c.Sec.AlgorithmUsed == "MeltingCells");
   c.SecMaxDiff = MaxDiff(a, d, &c.SecDiffering);
@@ -457,11 +456,12 @@ int main()
     const Scene scene = MakeScene(tets, 1);
     double b[6];
     Bounds(tets, b);
-    const MeltingCellsCounters before = GetMeltingCellsCounters();
+    int64_t forced = 0;
     for (SamplingMode mode : AllModes)
     {
       const Camera cam = Camera::Orbit(b, 0, 0, 0, 120, 120, 0.0, 0.05);
       const Comparison c = Compare(scene, cam, tf, Options(mode));
+      forced += c.MC.ForcedCells + c.Sec.ForcedCells;
       CheckEqual("interlocking tets", c, true);
       TS_CHECK(c.MC.CellsInCycles == 3);
       TS_CHECK(c.Sec.SecFallbacks == 1); // the three front faces overlap cyclically
@@ -472,8 +472,7 @@ int main()
           static_cast<long long>(c.MC.Pixels));
       }
     }
-    const MeltingCellsCounters after = GetMeltingCellsCounters();
-    TS_CHECK(after.ForcedCells > before.ForcedCells);
+    TS_CHECK(forced > 0);
 
     // Twisted curvilinear grid (0.75 rad per layer, no inverted tet) seen across its axis and
     // from views where its face dependencies are cyclic.
@@ -552,8 +551,6 @@ int main()
     opt.Method = Algorithm::Koyamada;
     const Image ref = Render(r, cam, tf, opt);
     opt.Method = Algorithm::MeltingCells;
-    MeltingCellsSettings& settings = GetMeltingCellsSettings();
-    const MeltingCellsSettings saved = settings;
     for (int sec = 0; sec < 2; ++sec)
     {
       for (int lifo = 0; lifo < 2; ++lifo)
@@ -562,10 +559,10 @@ int main()
         {
           for (int threads : { 1, 2, 3 })
           {
-            settings.Lifo = lifo != 0;
-            settings.TileRows = rows;
+            opt.MeltingCells.Lifo = lifo != 0;
+            opt.MeltingCells.TileRows = rows;
             opt.NumberOfThreads = threads;
-            opt.MeltingCellsSortedExternalCells = sec != 0;
+            opt.MeltingCells.SortedExternalCells = sec != 0;
             RenderStatistics st;
             const Image img = Render(r, cam, tf, opt, &st);
             const double d = MaxDiff(ref, img);
@@ -580,7 +577,6 @@ int main()
         }
       }
     }
-    settings = saved;
   }
 
   // Stragglers: early termination ends every ray but those through a transparent column, and
@@ -601,7 +597,7 @@ int main()
     tf.Finalize();
     double b[6];
     Bounds(raw, b);
-    const MeltingCellsCounters before = GetMeltingCellsCounters();
+    int64_t stragglers = 0;
     for (SamplingMode mode : AllModes)
     {
       for (int threads : { 1, 2 })
@@ -609,15 +605,15 @@ int main()
         // Looking down the column (along z), slightly tilted.
         const Camera cam = Camera::Orbit(b, 3, 4, 0, 96, 80);
         const Comparison c = Compare(scene, cam, tf, Options(mode, 0.99, threads));
+        stragglers += c.MC.StragglerTiles + c.Sec.StragglerTiles;
         CheckEqual("stragglers", c, false);
         TS_CHECK(c.MC.TerminatedRays == c.Koy.TerminatedRays && c.MC.TerminatedRays > 0);
         TS_CHECK(c.MC.SkippedOpaqueCells > 0);
       }
     }
-    const MeltingCellsCounters after = GetMeltingCellsCounters();
     std::printf("stragglers: %lld tiles walked their last rays\n",
-      static_cast<long long>(after.StragglerTiles - before.StragglerTiles));
-    TS_CHECK(after.StragglerTiles > before.StragglerTiles);
+      static_cast<long long>(stragglers));
+    TS_CHECK(stragglers > 0);
   }
 
   // An aborted frame (inside a tile: its pixel states are left mid-ray) and the frames after
@@ -657,8 +653,6 @@ int main()
     Bounds(raw, b);
     Renderer r;
     Load(r, scene);
-    MeltingCellsSettings& settings = GetMeltingCellsSettings();
-    const MeltingCellsSettings saved = settings;
     // Nodes inside the scalar range (scalars outside them), and depths past the series' range.
     TransferFunction narrow;
     narrow.AddNode(-0.6, 0.1, 0.5, 1.0, 4.0);
@@ -685,9 +679,9 @@ int main()
           RenderOptions opt = Options(SamplingMode::MidPoint, ert, threads);
           opt.Method = Algorithm::MeltingCells;
           RenderStatistics sv, ss;
-          settings.Vectorized = true;
+          opt.MeltingCells.Vectorized = true;
           const Image vec = Render(r, cam, tf, opt, &sv);
-          settings.Vectorized = false;
+          opt.MeltingCells.Vectorized = false;
           const Image one = Render(r, cam, tf, opt, &ss);
           TS_CHECK(MaxDiff(vec, one) == 0.0);
           TS_CHECK(sv.Intersections == ss.Intersections && sv.Samples == ss.Samples);
@@ -726,9 +720,9 @@ int main()
       RenderOptions opt = Options(SamplingMode::MidPoint, 2.0, 1);
       opt.Method = Algorithm::MeltingCells;
       RenderStatistics sv, ss;
-      settings.Vectorized = true;
+      opt.MeltingCells.Vectorized = true;
       const Image vec = Render(onLattice, aligned, ThreeNodeTF(), opt, &sv);
-      settings.Vectorized = false;
+      opt.MeltingCells.Vectorized = false;
       const Image one = Render(onLattice, aligned, ThreeNodeTF(), opt, &ss);
       TS_CHECK(MaxDiff(vec, one) == 0.0);
       TS_CHECK(sv.Intersections == ss.Intersections && sv.Intersections > 0);
@@ -736,7 +730,6 @@ int main()
       opt.Method = Algorithm::Koyamada;
       TS_CHECK(MaxDiff(vec, Render(onLattice, aligned, ThreeNodeTF(), opt)) <= 1e-6);
     }
-    settings = saved;
   }
 
   // Caching of the visibility preprocessing.
@@ -753,17 +746,14 @@ int main()
     opt.Method = Algorithm::MeltingCells;
     opt.CrossingCacheBytes = 0; // MC's own caches: the crossing cache would take the TF change
     const Camera cam = Camera::Orbit(b, 20, 30, 40, 64, 48);
-    RenderStatistics s1, s2, s3, s4;
-    const MeltingCellsCounters c0 = GetMeltingCellsCounters();
+    RenderStatistics s1, s2, s3, s4, s5;
     Render(r, cam, ThreeNodeTF(), opt, &s1);
-    const MeltingCellsCounters c1 = GetMeltingCellsCounters();
-    TS_CHECK(c1.ViewBuilds == c0.ViewBuilds + 1 && c1.ImageBuilds == c0.ImageBuilds + 1);
+    TS_CHECK(s1.ViewBuilds == 1 && s1.ImageBuilds == 1);
     TS_CHECK(s1.TimePreprocessing > 0);
     // Transfer function only: nothing rebuilt, no preprocessing time.
     const TransferFunction tf2 = ThreeNodeTF(3.0);
     const Image img2 = Render(r, cam, tf2, opt, &s2);
-    const MeltingCellsCounters c2 = GetMeltingCellsCounters();
-    TS_CHECK(c2.ViewBuilds == c1.ViewBuilds && c2.ImageBuilds == c1.ImageBuilds);
+    TS_CHECK(s2.ViewBuilds == 0 && s2.ImageBuilds == 0);
     TS_CHECK(s2.TimePreprocessing == 0.0 && s2.TimeRayGeneration == 0.0);
     // The cached frame is still exact.
     RenderOptions k = opt;
@@ -777,77 +767,23 @@ int main()
     }
     std::string error;
     TS_CHECK(r.SetScalars(other.data(), static_cast<int64_t>(other.size()), false, &error));
-    const Image img3 = Render(r, cam, tf2, opt);
-    TS_CHECK(GetMeltingCellsCounters().ImageBuilds == c2.ImageBuilds);
+    const Image img3 = Render(r, cam, tf2, opt, &s5);
+    TS_CHECK(s5.ViewBuilds == 0 && s5.ImageBuilds == 0);
     TS_CHECK(MaxDiff(img3, Render(r, cam, tf2, k)) <= 1e-6);
     // Image size only: the face orientations are kept, the image part is rebuilt.
-    const MeltingCellsCounters c3 = GetMeltingCellsCounters();
     const Camera big = Camera::Orbit(b, 20, 30, 40, 97, 71);
     const Image img4 = Render(r, big, tf2, opt, &s3);
-    const MeltingCellsCounters c4 = GetMeltingCellsCounters();
-    TS_CHECK(c4.ViewBuilds == c3.ViewBuilds && c4.ImageBuilds == c3.ImageBuilds + 1);
+    TS_CHECK(s3.ViewBuilds == 0 && s3.ImageBuilds == 1);
     TS_CHECK(MaxDiff(img4, Render(r, big, tf2, k)) <= 1e-6);
     // New view: everything rebuilt.
     const Camera turned = Camera::Orbit(b, 21, 30, 40, 97, 71);
     Render(r, turned, tf2, opt, &s4);
-    const MeltingCellsCounters c5 = GetMeltingCellsCounters();
-    TS_CHECK(c5.ViewBuilds == c4.ViewBuilds + 1 && c5.ImageBuilds == c4.ImageBuilds + 1);
+    TS_CHECK(s4.ViewBuilds == 1 && s4.ImageBuilds == 1);
     std::printf("cache: T_Pre first frame %.3g ms, TF change %.3g ms, resize %.3g ms, new view "
                 "%.3g ms\n",
       1e3 * s1.TimePreprocessing, 1e3 * s2.TimePreprocessing, 1e3 * s3.TimePreprocessing,
       1e3 * s4.TimePreprocessing);
   }
 
-  // Timing (not a check): a 40^3 box grid at 600x600.
-  if (std::getenv("TETSPAN_MC_BENCH"))
-  {
-    const int n = std::atoi(std::getenv("TETSPAN_MC_BENCH")) > 1
-      ? std::atoi(std::getenv("TETSPAN_MC_BENCH"))
-      : 40;
-    const char* sizeText = std::getenv("TETSPAN_MC_SIZE");
-    const int size = sizeText ? std::atoi(sizeText) : 600;
-    const double lo[3] = { -1, -1, -1 }, hi[3] = { 1, 1, 1 };
-    const RawMesh raw = MakeBox(lo, hi, n, n, n);
-    const Scene scene = MakeScene(raw, 0);
-    double b[6];
-    Bounds(raw, b);
-    const Camera cam = Camera::Orbit(b, 20, 30, 10, size, size);
-    Renderer r;
-    Load(r, scene);
-    const TransferFunction tf = ThreeNodeTF(0.3);
-    std::printf("bench: %d^3 box (%lld tets), %dx%d\n", n,
-      static_cast<long long>(scene.M->NumTets), size, size);
-    for (SamplingMode mode : { SamplingMode::MidPoint, SamplingMode::Exact })
-    {
-      for (int threads : { 1, 2 })
-      {
-        for (Algorithm a : { Algorithm::Koyamada, Algorithm::MeltingCells })
-        {
-          RenderOptions opt = Options(mode, 1.0, threads);
-          opt.Method = a;
-          opt.CrossingCacheBytes = 0; // MC's own caches
-          RenderStatistics st;
-          Render(r, cam, tf, opt, &st); // warm-up, fills the MC caches
-          double best = 1e9, bestTf = 1e9;
-          RenderStatistics first;
-          for (int rep = 0; rep < 3; ++rep)
-          {
-            GetMeltingCellsSettings().Cache = false; // full frame: preprocessing included
-            Render(r, cam, tf, opt, &first);
-            best = std::min(best, first.TimeTotal);
-            GetMeltingCellsSettings().Cache = true;
-            Render(r, cam, tf, opt, &st); // repopulate
-            Render(r, cam, ThreeNodeTF(0.31 + 0.01 * rep), opt, &st); // TF change only
-            bestTf = std::min(bestTf, st.TimeTotal);
-          }
-          std::printf("  %-12s %-8s threads %d: full frame %.3f s (T_R %.3f, T_Pre %.3f, walk "
-                      "%.3f), TF change %.3f s; I=%lld PeakQueue=%lld\n",
-            AlgorithmName(a), SamplingModeName(mode), threads, best, first.TimeRayGeneration,
-            first.TimePreprocessing, first.TimeWalk, bestTf,
-            static_cast<long long>(first.Intersections), static_cast<long long>(first.PeakQueue));
-        }
-      }
-    }
-  }
   return TS_TEST_RESULT();
 }

@@ -4,7 +4,7 @@
 # - TetSpanFuzzRenderer (clang only): the libFuzzer binary, with the core sources compiled into it
 #   so that libFuzzer's coverage instrumentation sees them; scripts/run-sanitizers.sh runs it.
 add_executable(TetSpanFuzzReplay TetSpanFuzzRenderer.cxx TetSpanFuzzReplay.cxx)
-target_link_libraries(TetSpanFuzzReplay PRIVATE TetSpanCore)
+target_link_libraries(TetSpanFuzzReplay PRIVATE TetSpanCoreInternal)
 target_include_directories(TetSpanFuzzReplay PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/../Core")
 add_test(NAME Fuzz.replay_corpus
   COMMAND TetSpanFuzzReplay "${CMAKE_CURRENT_SOURCE_DIR}/corpus")
@@ -41,6 +41,7 @@ if (CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   endforeach ()
   add_executable(TetSpanFuzzRenderer TetSpanFuzzRenderer.cxx ${tetspan_fuzz_core_sources})
   target_include_directories(TetSpanFuzzRenderer PRIVATE "${tetspan_core_dir}"
+    "${tetspan_core_dir}/include"
     "${CMAKE_CURRENT_SOURCE_DIR}/../Core")
   find_package(Threads REQUIRED)
   target_link_libraries(TetSpanFuzzRenderer PRIVATE Threads::Threads)

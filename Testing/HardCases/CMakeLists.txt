@@ -3,7 +3,7 @@
 add_executable(TestHardCases TestHardCases.cxx)
 add_executable(TestHardSoak TestHardSoak.cxx)
 foreach (target IN ITEMS TestHardCases TestHardSoak)
-  target_link_libraries(${target} PRIVATE TetSpanCore)
+  target_link_libraries(${target} PRIVATE TetSpanCoreInternal)
   target_include_directories(${target} PRIVATE
     "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}/../Core")
   if (TETSPAN_ENABLE_SANITIZERS)

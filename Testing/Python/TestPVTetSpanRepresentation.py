@@ -132,7 +132,7 @@ for index, name in enumerate(ALGORITHMS):
     check(rep.GetActiveVolumeMapper() is mapper or
           rep.GetActiveVolumeMapper().GetClassName() == "vtkTetSpanVolumeMapper",
           "%s: the active volume mapper is TetSpan's" % name)
-    used = s["Algorithm"]
+    used = s["AlgorithmUsed"]
     # An algorithm that is not implemented yet renders with Koyamada (and says so); Auto reports
     # the algorithm it chose.
     ok_used = used in CORE_NAMES if name == "Auto" else used in (CORE_NAMES[index], "Koyamada")

@@ -22,7 +22,7 @@ def main():
     scalars = reader.GetOutput().GetPointData().GetScalars()
     lit = sum(1 for i in range(scalars.GetNumberOfTuples()) if max(scalars.GetTuple(i)[:3]) > 10)
     print("lit pixels:", lit, "intersections:", stats["Intersections"])
-    ok = stats["Intersections"] > 1000 and lit > 2000 and stats["Algorithm"] == "Koyamada"
+    ok = stats["Intersections"] > 1000 and lit > 2000 and stats["AlgorithmUsed"] == "Koyamada"
     return 0 if ok else 1
 
 
