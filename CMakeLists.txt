@@ -67,7 +67,7 @@ if (NOT TETSPAN_CORE_ONLY)
       "\"\"\"TetSpan VTK modules (Python wrapping).\"\"\"\n")
   endif ()
 
-  add_subdirectory(Renderers/Tools)
+  add_subdirectory(Tools)
   add_subdirectory(Examples)
 endif ()
 

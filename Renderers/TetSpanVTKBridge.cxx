@@ -3,17 +3,21 @@
 
 #include "TetSpanScene.h"
 #include "TetSpanTransferFunction.h"
+#include "TetSpanTypes.h"
 
+#include "vtkArrayDispatch.h"
 #include "vtkCamera.h"
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
 #include "vtkCellType.h"
 #include "vtkColorTransferFunction.h"
 #include "vtkDataArray.h"
+#include "vtkDataArrayRange.h"
 #include "vtkIdTypeArray.h"
 #include "vtkMatrix4x4.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkPoints.h"
+#include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
 #include "vtkUnsignedCharArray.h"
 #include "vtkUnstructuredGrid.h"
@@ -22,6 +26,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <vector>
 
@@ -93,12 +98,48 @@ std::shared_ptr<Mesh> BuildMesh(vtkUnstructuredGrid* grid, int numThreads, std::
   }
   auto mesh = std::make_shared<Mesh>();
   std::string why;
-  if (!mesh->Build(points.data(), numPoints, tets.data(), numCells, nb.empty() ? nullptr : nb.data(),
-        nbf.empty() ? nullptr : nbf.data(), numThreads, &why))
+  if (!mesh->Build(points.data(), numPoints, tets.data(), numCells,
+        nb.empty() ? nullptr : nb.data(), nbf.empty() ? nullptr : nbf.data(), numThreads, &why))
   {
     return fail(why);
   }
   return mesh;
+}
+
+namespace
+{
+/// vtkArrayDispatch worker: one component of every tuple, converted to double.
+struct CopyComponentWorker
+{
+  int Component;
+  double* Out;
+
+  template <class ArrayT>
+  void operator()(ArrayT* array) const
+  {
+    double* out = this->Out;
+    for (const auto tuple : vtk::DataArrayTupleRange(array))
+    {
+      *out++ = static_cast<double>(tuple[this->Component]);
+    }
+  }
+};
+}
+
+bool CopyScalars(vtkDataArray* array, int component, std::vector<double>& out)
+{
+  if (!array || component < 0 || component >= array->GetNumberOfComponents())
+  {
+    return false;
+  }
+  out.resize(static_cast<size_t>(array->GetNumberOfTuples()));
+  CopyComponentWorker worker{ component, out.data() };
+  // Arrays outside the dispatch list (e.g. implicit arrays) go through the generic range.
+  if (!vtkArrayDispatch::Dispatch::Execute(array, worker))
+  {
+    worker(array);
+  }
+  return true;
 }
 
 namespace
@@ -282,6 +323,91 @@ bool CameraFromVTK(vtkRenderer* renderer, vtkVolume* volume, int width, int heig
     return false;
   }
   return true;
+}
+
+namespace
+{
+/// Window depth in [0, 1] -> depth along the view direction (world units).
+double WindowDepthToViewDepth(double zb, vtkCamera* cam)
+{
+  const double* range = cam->GetClippingRange();
+  const double n = range[0], f = range[1];
+  if (cam->GetParallelProjection())
+  {
+    return n + zb * (f - n);
+  }
+  const double ndc = 2.0 * zb - 1.0;
+  return 2.0 * f * n / ((f + n) - ndc * (f - n));
+}
+}
+
+void DepthLimitsFromWindowDepth(const float* zbuffer, int bufferWidth, int bufferHeight,
+  float raySpacing, vtkCamera* camera, int width, int height, std::vector<float>& out)
+{
+  out.resize(static_cast<size_t>(width) * height);
+  for (int j = 0; j < height; ++j)
+  {
+    // float products, as the ray caster takes its z-buffer samples.
+    const int zy = std::min(bufferHeight - 1, static_cast<int>(j * raySpacing));
+    for (int i = 0; i < width; ++i)
+    {
+      const int zx = std::min(bufferWidth - 1, static_cast<int>(i * raySpacing));
+      const float zb = zbuffer[static_cast<size_t>(zy) * bufferWidth + zx];
+      out[static_cast<size_t>(j) * width + i] = zb >= 1.0f
+        ? std::numeric_limits<float>::infinity()
+        : static_cast<float>(WindowDepthToViewDepth(zb, camera));
+    }
+  }
+}
+
+bool DepthLimitsFromRenderer(
+  vtkRenderer* renderer, float raySpacing, int width, int height, std::vector<float>& out)
+{
+  vtkRenderWindow* window = renderer ? renderer->GetRenderWindow() : nullptr;
+  if (!window || width <= 0 || height <= 0)
+  {
+    return false;
+  }
+  int vw, vh;
+  renderer->GetTiledSize(&vw, &vh);
+  const double* vp = renderer->GetViewport();
+  const int* winSize = window->GetActualSize();
+  const int x0 = static_cast<int>(vp[0] * winSize[0]);
+  const int y0 = static_cast<int>(vp[1] * winSize[1]);
+  std::unique_ptr<float[]> zbuffer(window->GetZbufferData(x0, y0, x0 + vw - 1, y0 + vh - 1));
+  if (!zbuffer)
+  {
+    return false;
+  }
+  DepthLimitsFromWindowDepth(
+    zbuffer.get(), vw, vh, raySpacing, renderer->GetActiveCamera(), width, height, out);
+  return true;
+}
+
+void PackTextureRGBA8(const Image& image, std::vector<unsigned char>& texture, int textureSize[2])
+{
+  const int w = image.Width, h = image.Height;
+  textureSize[0] = textureSize[1] = 32;
+  while (textureSize[0] < w)
+  {
+    textureSize[0] *= 2;
+  }
+  while (textureSize[1] < h)
+  {
+    textureSize[1] *= 2;
+  }
+  texture.assign(static_cast<size_t>(textureSize[0]) * textureSize[1] * 4, 0);
+  for (int j = 0; j < h; ++j)
+  {
+    const float* src = &image.RGBA[4 * static_cast<size_t>(j) * w];
+    unsigned char* dst = &texture[4 * static_cast<size_t>(j) * textureSize[0]];
+    for (int k = 0; k < 4 * w; ++k)
+    {
+      const float v = src[k];
+      // Truncation, as the baselines were made (rounding would change them).
+      dst[k] = static_cast<unsigned char>(v >= 1.0f ? 255 : (v > 0.0f ? int(v * 255.0f) : 0));
+    }
+  }
 }
 
 } // namespace bridge

@@ -4,7 +4,9 @@
  * @brief Conversions between VTK objects and the VTK-free TetSpan core. Used by
  * vtkTetSpanVolumeMapper and by the command-line tools, so both render the same scene.
  *
- * Not wrapped for Python (plain functions on core types).
+ * Mesh, scalars and transfer function in; camera and depth limits for a renderer; the core's
+ * float image out as the RGBA8 texture vtkRayCastImageDisplayHelper draws. Not wrapped for
+ * Python (plain functions on core types).
  */
 #ifndef TetSpanVTKBridge_h
 #define TetSpanVTKBridge_h
@@ -13,7 +15,9 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
+class vtkCamera;
 class vtkColorTransferFunction;
 class vtkDataArray;
 class vtkPiecewiseFunction;
@@ -25,6 +29,7 @@ class vtkVolumeProperty;
 namespace tetspan
 {
 struct Camera;
+struct Image;
 struct Mesh;
 class TransferFunction;
 
@@ -39,6 +44,14 @@ namespace bridge
  */
 TETSPANRENDERERS_EXPORT std::shared_ptr<Mesh> BuildMesh(
   vtkUnstructuredGrid* grid, int numThreads, std::string* error);
+
+/**
+ * Copies one component of every tuple of `array` to `out` as doubles (the values
+ * vtkDataArray::GetComponent gives), through the typed arrays of vtkArrayDispatch. Returns false
+ * for a null array or a component it does not have.
+ */
+TETSPANRENDERERS_EXPORT bool CopyScalars(
+  vtkDataArray* array, int component, std::vector<double>& out);
 
 /**
  * Converts a colour function and an opacity function (values per ScalarOpacityUnitDistance) to
@@ -65,6 +78,31 @@ TETSPANRENDERERS_EXPORT void BuildTransferFunction(
  */
 TETSPANRENDERERS_EXPORT bool CameraFromVTK(vtkRenderer* renderer, vtkVolume* volume, int width,
   int height, bool vtkPixelCorners, Camera& out, std::string* error);
+
+/**
+ * Depth limits (RenderOptions::MaxDepth) of a width x height ray image from window depths
+ * (0..1, bufferWidth x bufferHeight, row-major from the bottom) of the same viewport. Ray (i, j)
+ * takes the depth of buffer pixel (i, j) * raySpacing, clamped to the buffer, as
+ * vtkUnstructuredGridVolumeRayCastMapper samples it, converted to the distance along the view
+ * direction of `camera`; the far plane (depth 1, nothing drawn) becomes +infinity.
+ */
+TETSPANRENDERERS_EXPORT void DepthLimitsFromWindowDepth(const float* zbuffer, int bufferWidth,
+  int bufferHeight, float raySpacing, vtkCamera* camera, int width, int height,
+  std::vector<float>& out);
+
+/// Same, from the z-buffer of the renderer's viewport; false if the window gives none.
+TETSPANRENDERERS_EXPORT bool DepthLimitsFromRenderer(vtkRenderer* renderer, float raySpacing,
+  int width, int height, std::vector<float>& out);
+
+/**
+ * Packs the core's premultiplied float image into the RGBA8 texture that
+ * vtkRayCastImageDisplayHelper::RenderTexture takes, as vtkUnstructuredGridVolumeRayCastMapper
+ * lays it out: the smallest power-of-two size of at least 32 x 32 (textureSize), image rows at
+ * the texture's row pitch from the bottom, the rest zero. Values are clamped to [0, 1] and
+ * truncated to 8 bits.
+ */
+TETSPANRENDERERS_EXPORT void PackTextureRGBA8(
+  const Image& image, std::vector<unsigned char>& texture, int textureSize[2]);
 
 } // namespace bridge
 } // namespace tetspan

@@ -5,12 +5,10 @@
 #include "TetSpanVTKBridge.h"
 
 #include "vtkCamera.h"
-#include "vtkCellData.h"
 #include "vtkDataArray.h"
 #include "vtkMatrix4x4.h"
 #include "vtkObjectFactory.h"
 #include "vtkOpenGLRayCastImageDisplayHelper.h"
-#include "vtkPointData.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
 #include "vtkTimerLog.h"
@@ -20,41 +18,78 @@
 
 #include <algorithm>
 #include <cstdlib>
-#include <cmath>
 #include <sstream>
 #include <vector>
+
+// The wrapped header cannot include the core, so its enums repeat the core's values.
+#define TETSPAN_COUNT(id, value, key, label, help) +1
+static_assert(vtkTetSpanVolumeMapper::KOYAMADA == int(tetspan::Algorithm::Koyamada), "KOYAMADA");
+static_assert(vtkTetSpanVolumeMapper::SBRC == int(tetspan::Algorithm::SBRC), "SBRC");
+static_assert(vtkTetSpanVolumeMapper::HSBRC_EA == int(tetspan::Algorithm::HSBRC_EA), "HSBRC_EA");
+static_assert(
+  vtkTetSpanVolumeMapper::HSBRC_BBA == int(tetspan::Algorithm::HSBRC_BBA), "HSBRC_BBA");
+static_assert(vtkTetSpanVolumeMapper::MELTING_CELLS == int(tetspan::Algorithm::MeltingCells),
+  "MELTING_CELLS");
+static_assert(vtkTetSpanVolumeMapper::AUTO == int(tetspan::Algorithm::Auto), "AUTO");
+static_assert(vtkTetSpanVolumeMapper::AUTO + 1 ==
+    0 TETSPAN_FRAME_ALGORITHMS(TETSPAN_COUNT) TETSPAN_AUTO_ALGORITHM(TETSPAN_COUNT),
+  "AlgorithmType must list every algorithm of the core, AUTO last (SetAlgorithm's clamp)");
+static_assert(
+  vtkTetSpanVolumeMapper::MIDPOINT == int(tetspan::SamplingMode::MidPoint), "MIDPOINT");
+static_assert(
+  vtkTetSpanVolumeMapper::EQUIDISTANT == int(tetspan::SamplingMode::Equidistant), "EQUIDISTANT");
+static_assert(vtkTetSpanVolumeMapper::EXACT == int(tetspan::SamplingMode::Exact), "EXACT");
+static_assert(vtkTetSpanVolumeMapper::EXACT + 1 == 0 TETSPAN_SAMPLING_MODES(TETSPAN_COUNT),
+  "SamplingModeType must list every sampling mode of the core, EXACT last");
+#undef TETSPAN_COUNT
 
 vtkStandardNewMacro(vtkTetSpanVolumeMapper);
 
 struct vtkTetSpanVolumeMapper::Internals
 {
   tetspan::Renderer Renderer;
+
+  // Mesh cache: kept while the input's points and cells are unchanged.
   std::shared_ptr<tetspan::Mesh> Mesh;
   vtkMTimeType MeshTime = 0;
   vtkDataSet* MeshInput = nullptr;
+
+  // Scalar cache: kept while the array, its MTime and its association are unchanged.
   vtkDataArray* ScalarArray = nullptr;
   vtkMTimeType ScalarTime = 0;
   int ScalarComponent = -1;
   int ScalarCellFlag = -1;
+
+  // Transfer-function cache: kept while the volume property is unchanged.
   tetspan::TransferFunction TF;
   vtkMTimeType TFTime = 0;
   vtkVolumeProperty* TFProperty = nullptr;
-  tetspan::Image Image;
-  std::vector<unsigned char> Bytes;
-  int MemorySize[2] = { 0, 0 };
-  std::vector<float> MaxDepth;
-  tetspan::RenderStatistics Stats;
-  std::string StatsJSON;
+
+  // H-SBRC's cost model, read when the file's name changes.
   tetspan::HybridCost Cost;
   std::string CostFileLoaded;
   std::string DefaultCostFile; ///< TETSPAN_HYBRID_COST at construction
+
+  // The last frame.
+  tetspan::Image Image;
+  std::vector<unsigned char> Texture;
+  int TextureSize[2] = { 0, 0 };
+  std::vector<float> MaxDepth;
+  tetspan::RenderStatistics Stats;
+  std::string StatsJSON;
+};
+
+struct vtkTetSpanVolumeMapper::Frame
+{
+  tetspan::Camera Camera;
+  tetspan::RenderOptions Options;
 };
 
 vtkTetSpanVolumeMapper::vtkTetSpanVolumeMapper()
   : Internal(new Internals)
 {
   this->ImageDisplayHelper = vtkOpenGLRayCastImageDisplayHelper::New();
-  // The environment names the default cost model, read once, at construction.
+  // Read once: a mapper's default cost model does not change with the environment later.
   if (const char* env = std::getenv("TETSPAN_HYBRID_COST"))
   {
     this->Internal->DefaultCostFile = env;
@@ -67,14 +102,45 @@ vtkTetSpanVolumeMapper::~vtkTetSpanVolumeMapper()
   this->SetHybridCostFile(nullptr);
 }
 
+void vtkTetSpanVolumeMapper::SetAlgorithm(const char* algorithm)
+{
+  const tetspan::Vocabulary& words = tetspan::AlgorithmVocabulary();
+  const tetspan::VocabularyEntry* entry = algorithm ? words.Parse(algorithm) : nullptr;
+  if (!entry)
+  {
+    vtkErrorMacro("Unknown algorithm \"" << (algorithm ? algorithm : "(null)")
+                                         << "\"; expected a name, a label or a key ("
+                                         << words.Keys() << ")");
+    return;
+  }
+  this->SetAlgorithm(entry->Value);
+}
+
+void vtkTetSpanVolumeMapper::SetSamplingMode(const char* mode)
+{
+  const tetspan::Vocabulary& words = tetspan::SamplingModeVocabulary();
+  const tetspan::VocabularyEntry* entry = mode ? words.Parse(mode) : nullptr;
+  if (!entry)
+  {
+    vtkErrorMacro("Unknown sampling mode \"" << (mode ? mode : "(null)")
+                                             << "\"; expected a name, a label or a key ("
+                                             << words.Keys() << ")");
+    return;
+  }
+  this->SetSamplingMode(entry->Value);
+}
+
 const char* vtkTetSpanVolumeMapper::GetAlgorithmAsString()
 {
-  return tetspan::AlgorithmName(static_cast<tetspan::Algorithm>(this->Algorithm));
+  const tetspan::VocabularyEntry* entry = tetspan::AlgorithmVocabulary().Find(this->Algorithm);
+  return entry ? entry->Name : "Unknown";
 }
 
 const char* vtkTetSpanVolumeMapper::GetSamplingModeAsString()
 {
-  return tetspan::SamplingModeName(static_cast<tetspan::SamplingMode>(this->SamplingMode));
+  const tetspan::VocabularyEntry* entry =
+    tetspan::SamplingModeVocabulary().Find(this->SamplingMode);
+  return entry ? entry->Name : "Unknown";
 }
 
 void vtkTetSpanVolumeMapper::ReleaseGraphicsResources(vtkWindow* win)
@@ -82,31 +148,10 @@ void vtkTetSpanVolumeMapper::ReleaseGraphicsResources(vtkWindow* win)
   this->ImageDisplayHelper->ReleaseGraphicsResources(win);
 }
 
-namespace
-{
-/// Window depth in [0, 1] -> depth along the view direction (world units).
-double WindowDepthToViewDepth(double zb, vtkCamera* cam)
-{
-  const double* range = cam->GetClippingRange();
-  const double n = range[0], f = range[1];
-  if (zb >= 1.0)
-  {
-    return VTK_DOUBLE_MAX;
-  }
-  if (cam->GetParallelProjection())
-  {
-    return n + zb * (f - n);
-  }
-  const double ndc = 2.0 * zb - 1.0;
-  return 2.0 * f * n / ((f + n) - ndc * (f - n));
-}
-}
-
 void vtkTetSpanVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 {
   vtkNew<vtkTimerLog> timer;
   timer->StartTimer();
-  Internals& in = *this->Internal;
   if (!ren || !vol)
   {
     return;
@@ -125,89 +170,146 @@ void vtkTetSpanVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   {
     return; // nothing to draw is not an error
   }
-  std::string error;
-  const int threads = this->NumberOfThreads;
+  if (!this->UpdateMesh(grid) || !this->UpdateScalars(grid))
+  {
+    return;
+  }
+  this->UpdateTransferFunction(vol->GetProperty());
 
-  // Topology cache: geometry and connectivity only.
+  Frame frame;
+  if (!this->SetUpCamera(ren, vol, frame))
+  {
+    return;
+  }
+  this->SetUpOptions(grid, frame);
+  this->ReadDepthLimits(ren, frame);
+  if (!this->RenderImage(ren, frame))
+  {
+    return;
+  }
+  this->DisplayImage(ren, vol, frame);
+
+  timer->StopTimer();
+  this->TimeToDraw = timer->GetElapsedTime();
+  this->UpdateProgress(1.0);
+}
+
+bool vtkTetSpanVolumeMapper::UpdateMesh(vtkUnstructuredGrid* grid)
+{
+  Internals& in = *this->Internal;
+  // Geometry and connectivity only: new point or cell data keeps the mesh.
   const vtkMTimeType geomTime =
     std::max(grid->GetPoints() ? grid->GetPoints()->GetMTime() : 0, grid->GetCells()->GetMTime());
-  if (!in.Mesh || in.MeshInput != grid || in.MeshTime != geomTime)
+  if (in.Mesh && in.MeshInput == grid && in.MeshTime == geomTime)
   {
-    in.Mesh = tetspan::bridge::BuildMesh(grid, threads, &error);
-    in.MeshInput = grid;
-    in.MeshTime = geomTime;
-    in.ScalarArray = nullptr;
-    if (!in.Mesh)
-    {
-      vtkErrorMacro("Cannot render the input: " << error);
-      return;
-    }
-    if (in.Mesh->NonManifoldFaces > 0)
-    {
-      vtkWarningMacro(<< in.Mesh->NonManifoldFaces
-                      << " non-manifold faces (shared by more than two tetrahedra) are treated "
-                         "as boundary faces.");
-    }
-    in.Renderer.SetMesh(in.Mesh);
+    return true;
   }
+  std::string error;
+  in.Mesh = tetspan::bridge::BuildMesh(grid, this->NumberOfThreads, &error);
+  in.MeshInput = grid;
+  in.MeshTime = geomTime;
+  in.ScalarArray = nullptr; // the renderer drops its scalars with the mesh
+  if (!in.Mesh)
+  {
+    vtkErrorMacro("Cannot render the input: " << error);
+    return false;
+  }
+  if (in.Mesh->NonManifoldFaces > 0)
+  {
+    vtkWarningMacro(<< in.Mesh->NonManifoldFaces
+                    << " non-manifold faces (shared by more than two tetrahedra) are treated as "
+                       "boundary faces.");
+  }
+  in.Renderer.SetMesh(in.Mesh);
+  return true;
+}
 
-  // Scalar cache.
+bool vtkTetSpanVolumeMapper::UpdateScalars(vtkUnstructuredGrid* grid)
+{
+  Internals& in = *this->Internal;
   int cellFlag = 0;
   vtkDataArray* scalars = this->GetScalars(
     grid, this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
   if (!scalars)
   {
     vtkErrorMacro("No scalars to render.");
-    return;
+    return false;
   }
-  const bool cellScalars = cellFlag != 0;
   const int component = 0;
-  if (in.ScalarArray != scalars || in.ScalarTime != scalars->GetMTime() ||
-    in.ScalarCellFlag != cellFlag || in.ScalarComponent != component)
+  if (in.ScalarArray == scalars && in.ScalarTime == scalars->GetMTime() &&
+    in.ScalarCellFlag == cellFlag && in.ScalarComponent == component)
   {
-    std::vector<double> values(scalars->GetNumberOfTuples());
-    for (vtkIdType i = 0; i < scalars->GetNumberOfTuples(); ++i)
-    {
-      values[i] = scalars->GetComponent(i, component);
-    }
-    if (!in.Renderer.SetScalars(
-          values.data(), static_cast<int64_t>(values.size()), cellScalars, &error))
-    {
-      vtkErrorMacro("Scalars do not match the input: " << error);
-      in.ScalarArray = nullptr;
-      return;
-    }
+    return true;
+  }
+  // The renderer keeps its own copy of the values.
+  std::vector<double> values;
+  std::string error;
+  if (!tetspan::bridge::CopyScalars(scalars, component, values))
+  {
+    error = "the array has no component " + std::to_string(component);
+  }
+  else if (in.Renderer.SetScalars(
+             values.data(), static_cast<int64_t>(values.size()), cellFlag != 0, &error))
+  {
     in.ScalarArray = scalars;
     in.ScalarTime = scalars->GetMTime();
     in.ScalarCellFlag = cellFlag;
     in.ScalarComponent = component;
+    return true;
   }
+  vtkErrorMacro("Scalars do not match the input: " << error);
+  in.ScalarArray = nullptr;
+  return false;
+}
 
-  // Transfer function cache (only the property's MTime matters).
-  vtkVolumeProperty* property = vol->GetProperty();
+void vtkTetSpanVolumeMapper::UpdateTransferFunction(vtkVolumeProperty* property)
+{
+  Internals& in = *this->Internal;
+  // The property's MTime covers its colour and opacity functions.
   if (in.TFProperty != property || in.TFTime != property->GetMTime())
   {
     tetspan::bridge::BuildTransferFunction(property, in.TF);
     in.TFProperty = property;
     in.TFTime = property->GetMTime();
   }
+}
 
-  // Ray image.
+void vtkTetSpanVolumeMapper::UpdateHybridCost()
+{
+  Internals& in = *this->Internal;
+  const std::string costFile =
+    this->HybridCostFile && *this->HybridCostFile ? this->HybridCostFile : in.DefaultCostFile;
+  // Not every frame: only a new name reads the file (an unreadable one is not retried).
+  if (costFile != in.CostFileLoaded)
+  {
+    in.Cost = tetspan::HybridCost();
+    if (!costFile.empty() && !in.Cost.Load(costFile))
+    {
+      vtkWarningMacro("Cannot read the H-SBRC cost model " << costFile << "; using defaults.");
+    }
+    in.CostFileLoaded = costFile;
+  }
+}
+
+bool vtkTetSpanVolumeMapper::SetUpCamera(vtkRenderer* ren, vtkVolume* vol, Frame& frame)
+{
   int viewport[2];
   ren->GetTiledSize(&viewport[0], &viewport[1]);
-  const int w = std::max(1, static_cast<int>(viewport[0] / this->ImageSampleDistance));
-  const int h = std::max(1, static_cast<int>(viewport[1] / this->ImageSampleDistance));
-  this->ImageInUseSize[0] = w;
-  this->ImageInUseSize[1] = h;
-  tetspan::Camera camera;
-  if (!tetspan::bridge::CameraFromVTK(ren, vol, w, h, this->VTKPixelConvention != 0, camera,
-        &error))
+  this->ImageInUseSize[0] = std::max(1, static_cast<int>(viewport[0] / this->ImageSampleDistance));
+  this->ImageInUseSize[1] = std::max(1, static_cast<int>(viewport[1] / this->ImageSampleDistance));
+  std::string error;
+  if (!tetspan::bridge::CameraFromVTK(ren, vol, this->ImageInUseSize[0], this->ImageInUseSize[1],
+        this->VTKPixelConvention != 0, frame.Camera, &error))
   {
     vtkErrorMacro("Unsupported camera: " << error);
-    return;
+    return false;
   }
+  return true;
+}
 
-  tetspan::RenderOptions options;
+void vtkTetSpanVolumeMapper::SetUpOptions(vtkUnstructuredGrid* grid, Frame& frame)
+{
+  tetspan::RenderOptions& options = frame.Options;
   options.Method = static_cast<tetspan::Algorithm>(this->Algorithm);
   options.Sampling = static_cast<tetspan::SamplingMode>(this->SamplingMode);
   options.SampleDistance = this->SampleDistance > 0.0
@@ -215,104 +317,59 @@ void vtkTetSpanVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     : tetspan::DefaultSampleDistance(grid->GetLength());
   options.EarlyRayTermination = this->EarlyRayTerminationOpacity;
   options.MeltingCells.SortedExternalCells = this->MeltingCellsSortedExternalCells != 0;
-  options.NumberOfThreads = threads;
+  options.NumberOfThreads = this->NumberOfThreads;
   options.ScanlineScreen = this->ScanlineScreen != 0;
   options.CrossingCacheBytes = static_cast<int64_t>(this->TransferFunctionCacheSize) << 20;
-  {
-    // The file is read when its name changes (not every frame).
-    const std::string costFile = this->HybridCostFile && *this->HybridCostFile
-      ? this->HybridCostFile
-      : in.DefaultCostFile;
-    if (costFile != in.CostFileLoaded)
-    {
-      in.Cost = tetspan::HybridCost();
-      if (!costFile.empty() && !in.Cost.Load(costFile))
-      {
-        vtkWarningMacro("Cannot read the H-SBRC cost model " << costFile << "; using defaults.");
-      }
-      in.CostFileLoaded = costFile;
-    }
-    options.Cost = in.Cost;
-  }
+  this->UpdateHybridCost();
+  options.Cost = this->Internal->Cost;
+}
 
-  // Opaque geometry: sample the z-buffer at each ray, as the VTK ray caster does.
-  vtkRenderWindow* renWin = ren->GetRenderWindow();
-  if (this->IntermixIntersectingGeometry && ren->GetNumberOfPropsRendered() > 0 && renWin)
+void vtkTetSpanVolumeMapper::ReadDepthLimits(vtkRenderer* ren, Frame& frame)
+{
+  // Only opaque geometry drawn before the volume can hide it.
+  if (this->IntermixIntersectingGeometry && ren->GetNumberOfPropsRendered() > 0 &&
+    tetspan::bridge::DepthLimitsFromRenderer(ren, this->ImageSampleDistance,
+      this->ImageInUseSize[0], this->ImageInUseSize[1], this->Internal->MaxDepth))
   {
-    const double* vp = ren->GetViewport();
-    int* winSize = renWin->GetActualSize();
-    const int x0 = static_cast<int>(vp[0] * winSize[0]);
-    const int y0 = static_cast<int>(vp[1] * winSize[1]);
-    float* zbuffer = renWin->GetZbufferData(x0, y0, x0 + viewport[0] - 1, y0 + viewport[1] - 1);
-    if (zbuffer)
-    {
-      in.MaxDepth.resize(static_cast<size_t>(w) * h);
-      vtkCamera* cam = ren->GetActiveCamera();
-      for (int j = 0; j < h; ++j)
-      {
-        const int zy = std::min(viewport[1] - 1, static_cast<int>(j * this->ImageSampleDistance));
-        for (int i = 0; i < w; ++i)
-        {
-          const int zx =
-            std::min(viewport[0] - 1, static_cast<int>(i * this->ImageSampleDistance));
-          in.MaxDepth[static_cast<size_t>(j) * w + i] =
-            static_cast<float>(WindowDepthToViewDepth(zbuffer[zy * viewport[0] + zx], cam));
-        }
-      }
-      delete[] zbuffer;
-      options.MaxDepth = in.MaxDepth.data();
-    }
+    frame.Options.MaxDepth = this->Internal->MaxDepth.data();
   }
-  options.Progress = [this, renWin](double fraction) {
+}
+
+bool vtkTetSpanVolumeMapper::RenderImage(vtkRenderer* ren, Frame& frame)
+{
+  Internals& in = *this->Internal;
+  vtkRenderWindow* renWin = ren->GetRenderWindow();
+  // Progress events, and the window's abort check (a new interaction) between work items.
+  frame.Options.Progress = [this, renWin](double fraction) {
     this->UpdateProgress(fraction);
     return renWin && renWin->CheckAbortStatus();
   };
-
-  if (!in.Renderer.Render(camera, in.TF, options, in.Image, in.Stats, &error))
+  std::string error;
+  if (!in.Renderer.Render(frame.Camera, in.TF, frame.Options, in.Image, in.Stats, &error))
   {
     vtkErrorMacro("Rendering failed: " << error);
-    return;
+    return false;
   }
   if (in.Stats.Aborted)
   {
     this->UpdateProgress(1.0);
-    return;
+    return false;
   }
+  return true;
+}
 
-  // Premultiplied RGBA8 in a power-of-two texture, as vtkUnstructuredGridVolumeRayCastMapper.
-  int memory[2] = { 32, 32 };
-  while (memory[0] < w)
-  {
-    memory[0] *= 2;
-  }
-  while (memory[1] < h)
-  {
-    memory[1] *= 2;
-  }
-  in.MemorySize[0] = memory[0];
-  in.MemorySize[1] = memory[1];
-  in.Bytes.assign(static_cast<size_t>(memory[0]) * memory[1] * 4, 0);
-  for (int j = 0; j < h; ++j)
-  {
-    const float* src = &in.Image.RGBA[4 * static_cast<size_t>(j) * w];
-    unsigned char* dst = &in.Bytes[4 * static_cast<size_t>(j) * memory[0]];
-    for (int k = 0; k < 4 * w; ++k)
-    {
-      const float v = src[k];
-      dst[k] = static_cast<unsigned char>(v >= 1.0f ? 255 : (v > 0.0f ? int(v * 255.0f) : 0));
-    }
-  }
+void vtkTetSpanVolumeMapper::DisplayImage(vtkRenderer* ren, vtkVolume* vol, const Frame& frame)
+{
+  Internals& in = *this->Internal;
+  tetspan::bridge::PackTextureRGBA8(in.Image, in.Texture, in.TextureSize);
   int origin[2] = { 0, 0 };
-  int inUse[2] = { w, h };
+  int inUse[2] = { in.Image.Width, in.Image.Height };
   // With opaque geometry, draw the image at the depth of the volume's nearest bounding-box
   // corner (as VTK's ray caster does), so geometry inside the volume does not hide it.
-  const float depth = options.MaxDepth ? static_cast<float>(this->MinimumBoundsDepth(ren, vol)) : -1.0f;
+  const float depth =
+    frame.Options.MaxDepth ? static_cast<float>(this->MinimumBoundsDepth(ren, vol)) : -1.0f;
   this->ImageDisplayHelper->RenderTexture(
-    vol, ren, in.MemorySize, inUse, inUse, origin, depth, in.Bytes.data());
-  timer->StopTimer();
-  this->TimeToDraw = timer->GetElapsedTime();
-  this->UpdateProgress(1.0);
-  in.StatsJSON.clear();
+    vol, ren, in.TextureSize, inUse, inUse, origin, depth, in.Texture.data());
 }
 
 double vtkTetSpanVolumeMapper::MinimumBoundsDepth(vtkRenderer* ren, vtkVolume* vol)
@@ -390,20 +447,28 @@ const char* vtkTetSpanVolumeMapper::GetLastStatisticsAsJSON()
 void vtkTetSpanVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "Algorithm: " << this->GetAlgorithmAsString() << "\n";
-  os << indent << "SamplingMode: " << this->GetSamplingModeAsString() << "\n";
-  os << indent << "SampleDistance: " << this->SampleDistance << "\n";
+  const auto onOff = [](vtkTypeBool v) { return v ? "On" : "Off"; };
+  os << indent << "Algorithm: " << this->Algorithm << " (" << this->GetAlgorithmAsString()
+     << ")\n";
+  os << indent << "SamplingMode: " << this->SamplingMode << " ("
+     << this->GetSamplingModeAsString() << ")\n";
+  os << indent << "SampleDistance: " << this->SampleDistance
+     << (this->SampleDistance > 0.0 ? "\n" : " (1/200 of the bounding-box diagonal)\n");
   os << indent << "EarlyRayTerminationOpacity: " << this->EarlyRayTerminationOpacity << "\n";
-  os << indent << "MeltingCellsSortedExternalCells: " << this->MeltingCellsSortedExternalCells
+  os << indent << "MeltingCellsSortedExternalCells: "
+     << onOff(this->MeltingCellsSortedExternalCells) << "\n";
+  os << indent << "HybridCostFile: " << (this->HybridCostFile ? this->HybridCostFile : "(none)")
+     << "\n";
+  os << indent << "HybridCostFile default (TETSPAN_HYBRID_COST): "
+     << (this->Internal->DefaultCostFile.empty() ? "(none)" : this->Internal->DefaultCostFile)
      << "\n";
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
   os << indent << "ImageSampleDistance: " << this->ImageSampleDistance << "\n";
-  os << indent << "ScanlineScreen: " << (this->ScanlineScreen ? "On" : "Off") << "\n";
+  os << indent << "ScanlineScreen: " << onOff(this->ScanlineScreen) << "\n";
   os << indent << "TransferFunctionCacheSize: " << this->TransferFunctionCacheSize << " MB\n";
-  os << indent << "IntermixIntersectingGeometry: " << this->IntermixIntersectingGeometry << "\n";
-  os << indent << "VTKPixelConvention: " << this->VTKPixelConvention << "\n";
-  os << indent << "HybridCostFile: " << (this->HybridCostFile ? this->HybridCostFile : "(none)")
+  os << indent << "IntermixIntersectingGeometry: " << onOff(this->IntermixIntersectingGeometry)
      << "\n";
+  os << indent << "VTKPixelConvention: " << onOff(this->VTKPixelConvention) << "\n";
   os << indent << "ImageInUseSize: " << this->ImageInUseSize[0] << " " << this->ImageInUseSize[1]
      << "\n";
   os << indent << "ImageDisplayHelper: " << this->ImageDisplayHelper << "\n";

@@ -22,10 +22,13 @@
  * Algorithm chooses the traversal: Koyamada's ray caster, Span-Buffer Ray Casting (SBRC), Hybrid
  * SBRC with the Exact Area or Bounding Box Area heuristic, Melting Cells, or Auto (the first
  * frames of a scene, i.e. mesh, image size and sampling, try Koyamada, H-SBRC BBA and Melting
- * Cells; later frames use the fastest: Testing/Benchmarks/RESULTS.md). All give the same image;
- * an algorithm the core does not provide falls back to Koyamada with a warning. H-SBRC's cost
- * model is read from HybridCostFile (written by `tetspan-render --calibrate FILE`), or from the
- * file named by the environment variable TETSPAN_HYBRID_COST, else built-in defaults are used.
+ * Cells; later frames use the fastest: Testing/Benchmarks/RESULTS.md). All give the same image.
+ * The algorithms and sampling modes are the core's vocabulary (TetSpanTypes.h): the enum values
+ * below are the core's, and SetAlgorithm(const char*) and SetSamplingMode(const char*) take its
+ * names, keys or labels (e.g. "HSBRC_BBA", "hsbrc-bba" or "H-SBRC BBA"). H-SBRC's cost model is
+ * read from HybridCostFile (written by `tetspan-render --calibrate FILE`), else from the file
+ * named by the environment variable TETSPAN_HYBRID_COST when the mapper was constructed, else
+ * built-in defaults are used; the file is read again only when that name changes.
  *
  * Point scalars are interpolated linearly in each tetrahedron; cell scalars are constant per
  * cell. Scalar selection follows vtkAbstractMapper (SetScalarMode, SelectScalarArray). NaN
@@ -48,6 +51,8 @@
 #include <memory> // for std::unique_ptr
 
 class vtkRayCastImageDisplayHelper;
+class vtkUnstructuredGrid;
+class vtkVolumeProperty;
 
 class TETSPANRENDERERS_EXPORT vtkTetSpanVolumeMapper : public vtkUnstructuredGridVolumeMapper
 {
@@ -56,6 +61,7 @@ public:
   vtkTypeMacro(vtkTetSpanVolumeMapper, vtkUnstructuredGridVolumeMapper);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
+  /// The core's tetspan::Algorithm values (checked at compile time).
   enum AlgorithmType
   {
     KOYAMADA = 0,
@@ -66,6 +72,7 @@ public:
     AUTO = 5
   };
 
+  /// The core's tetspan::SamplingMode values (checked at compile time).
   enum SamplingModeType
   {
     MIDPOINT = 0,
@@ -74,8 +81,13 @@ public:
   };
 
   ///@{
-  /// Traversal algorithm (default KOYAMADA).
+  /**
+   * Traversal algorithm (default KOYAMADA). The string form takes the core's name, key or label
+   * of an algorithm, ignoring case; an unknown one is an error and leaves the algorithm as it is.
+   * GetAlgorithmAsString gives the name ("HSBRC_BBA").
+   */
   vtkSetClampMacro(Algorithm, int, KOYAMADA, AUTO);
+  void SetAlgorithm(const char* algorithm);
   vtkGetMacro(Algorithm, int);
   void SetAlgorithmToKoyamada() { this->SetAlgorithm(KOYAMADA); }
   void SetAlgorithmToSBRC() { this->SetAlgorithm(SBRC); }
@@ -87,8 +99,10 @@ public:
   ///@}
 
   ///@{
-  /// How a ray segment is integrated (default EXACT).
+  /// How a ray segment is integrated (default EXACT). The string form takes the core's name, key
+  /// or label of a sampling mode, ignoring case, as SetAlgorithm(const char*) does.
   vtkSetClampMacro(SamplingMode, int, MIDPOINT, EXACT);
+  void SetSamplingMode(const char* mode);
   vtkGetMacro(SamplingMode, int);
   void SetSamplingModeToMidPoint() { this->SetSamplingMode(MIDPOINT); }
   void SetSamplingModeToEquidistant() { this->SetSamplingMode(EQUIDISTANT); }
@@ -121,8 +135,8 @@ public:
   ///@}
 
   ///@{
-  /// H-SBRC cost model file (see class documentation); empty (default): TETSPAN_HYBRID_COST or
-  /// the built-in coefficients.
+  /// H-SBRC cost model file (see class documentation); empty (default): the file named by
+  /// TETSPAN_HYBRID_COST at construction, or the built-in coefficients.
   vtkSetStringMacro(HybridCostFile);
   vtkGetStringMacro(HybridCostFile);
   ///@}
@@ -232,6 +246,18 @@ private:
 
   struct Internals;
   std::unique_ptr<Internals> Internal;
+
+  // The steps of Render. Those returning bool stop the frame on false (an error or an abort).
+  struct Frame; // one frame's camera, options and depth limits
+  bool UpdateMesh(vtkUnstructuredGrid* grid);
+  bool UpdateScalars(vtkUnstructuredGrid* grid);
+  void UpdateTransferFunction(vtkVolumeProperty* property);
+  void UpdateHybridCost();
+  bool SetUpCamera(vtkRenderer* ren, vtkVolume* vol, Frame& frame);
+  void SetUpOptions(vtkUnstructuredGrid* grid, Frame& frame);
+  void ReadDepthLimits(vtkRenderer* ren, Frame& frame);
+  bool RenderImage(vtkRenderer* ren, Frame& frame);
+  void DisplayImage(vtkRenderer* ren, vtkVolume* vol, const Frame& frame);
 };
 
 #endif

@@ -5,7 +5,7 @@ file(MAKE_DIRECTORY "${TETSPAN_TEST_OUTPUT_DIR}")
 
 # Core tests: plain C++ on flat arrays, no VTK, no window.
 add_subdirectory(Core)
-# Hard cases, soak test and fuzz-harness replay (issue 8): core only, no VTK.
+# Hard cases, soak test and fuzz-harness replay: core only, no VTK.
 add_subdirectory(HardCases)
 add_subdirectory(Fuzz)
 
@@ -14,4 +14,5 @@ if (NOT TETSPAN_CORE_ONLY)
   add_subdirectory(Python)
   add_subdirectory(Benchmarks)
   add_subdirectory(Tools)
+  add_subdirectory(Regression)
 endif ()

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Sanitizer and fuzz job (issue 8): configures a second, core-only build (no VTK) with
+# Sanitizer and fuzz job: configures a second, core-only build (no VTK) with
 # AddressSanitizer + UndefinedBehaviorSanitizer, builds it, runs its ctest (core tests, the
 # hard-case suite, the soak test, the fuzz-corpus replay) and then the libFuzzer harness for a
 # bounded time. Exits non-zero on any failure, sanitizer report or fuzzer finding.
@@ -23,12 +23,14 @@ if command -v clang++ >/dev/null 2>&1 && command -v clang >/dev/null 2>&1; then
   have_clang=1
   compiler_args=(-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++)
   # A cache made with another compiler cannot be switched in place.
-  if [ -f "$build/CMakeCache.txt" ] && ! grep -q '^CMAKE_CXX_COMPILER:[A-Z]*=.*clang++' "$build/CMakeCache.txt"; then
+  if [ -f "$build/CMakeCache.txt" ] &&
+    ! grep -q '^CMAKE_CXX_COMPILER:[A-Z]*=.*clang++' "$build/CMakeCache.txt"; then
     echo "[sanitizers] $build was configured with another compiler: starting afresh"
     rm -rf "$build"
   fi
 else
-  echo "[sanitizers] WARNING: clang++ not found: sanitizer build with the default compiler, no fuzzing" >&2
+  echo "[sanitizers] WARNING: clang++ not found: sanitizer build with the default compiler," \
+    "no fuzzing" >&2
 fi
 
 echo "[sanitizers] configuring $build (core only, ASan + UBSan)"
@@ -37,7 +39,9 @@ cmake -S "$root" -B "$build" -G Ninja \
   "${compiler_args[@]}"
 cmake --build "$build" -j "$jobs"
 
-export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=1:strict_init_order=1:check_initialization_order=1}"
+asan_defaults=detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=1
+asan_defaults=$asan_defaults:strict_init_order=1:check_initialization_order=1
+export ASAN_OPTIONS="${ASAN_OPTIONS:-$asan_defaults}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 
 echo "[sanitizers] running ctest"
@@ -68,7 +72,8 @@ rc=$?
 set -e
 if [ "$rc" -ne 0 ]; then
   echo "[sanitizers] the fuzzer found a failing input (rc $rc): see $artifacts;" \
-    "reproduce with $build/bin/TetSpanFuzzReplay <file> (TETSPAN_FUZZ_VERBOSE=1 prints the case)" >&2
+    "reproduce with $build/bin/TetSpanFuzzReplay <file>" \
+    "(TETSPAN_FUZZ_VERBOSE=1 prints the case)" >&2
   exit "$rc"
 fi
 echo "[sanitizers] clean"

@@ -18,6 +18,10 @@ add_library(TetSpanCore STATIC
   TetSpanInside.cxx
   TetSpanSBRC.cxx
   TetSpanMeltingCells.cxx
+  TetSpanMeltingCellsPreprocess.cxx
+  TetSpanMeltingCellsTile.cxx
+  TetSpanMeltingCellsSec.cxx
+  TetSpanMeltingCellsKernels.cxx
   TetSpanThreadPool.cxx)
 target_include_directories(TetSpanCore
   PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include"
@@ -28,6 +32,15 @@ find_package(Threads REQUIRED)
 target_link_libraries(TetSpanCore PUBLIC Threads::Threads)
 if (CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(TetSpanCore PRIVATE -Wall -Wextra $<$<CONFIG:Release>:-O3>)
+endif ()
+# Melting Cells' span kernels: their file alone is compiled for AVX2 and chosen at run time by the
+# CPU check (elsewhere the melter steps pixels one by one). Without FMA and without contraction:
+# each operation must round as the scalar step's does, or the image would change.
+if (CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND CMAKE_SIZEOF_VOID_P EQUAL 8 AND
+    CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  set_source_files_properties(TetSpanMeltingCellsKernels.cxx
+    PROPERTIES COMPILE_OPTIONS "-mavx2;-ffp-contract=off")
+  target_compile_definitions(TetSpanCore PRIVATE TETSPAN_MC_AVX2=1)
 endif ()
 
 # The core's private headers, for its own tests and benchmarks only (white-box tests of the

@@ -46,106 +46,112 @@ bool NeighborsConsistent(
 }
 }
 
-bool Mesh::Build(const double* worldPoints, int64_t numPoints, const int64_t* tets,
-  int64_t numTets, const int64_t* neighbors, const uint8_t* neighborFaces, int numThreads,
-  std::string* error)
+namespace
 {
-  auto fail = [&](const std::string& why) {
-    if (error)
-    {
-      *error = why;
-    }
-    *this = Mesh();
-    return false;
-  };
-  if (numPoints <= 0 || numTets <= 0)
+/// Mesh::Build's steps, in order; the temporaries of the topology pass are its members.
+struct MeshBuilder
+{
+  MeshBuilder(Mesh& m, const double* worldPoints, int64_t numPoints, int64_t numTets)
+    : M(m)
+    , WorldPoints(worldPoints)
+    , NumPoints(numPoints)
+    , NumTets(numTets)
   {
-    return fail("the mesh has no points or no tetrahedra");
   }
-  // Next[] packs 4 * cell + face into an int32.
-  if (numPoints >= std::numeric_limits<int32_t>::max() ||
-    numTets >= std::numeric_limits<int32_t>::max() / 4)
-  {
-    return fail("the mesh is too large for 32-bit cell ids");
-  }
-  this->NumPoints = numPoints;
-  this->NumTets = numTets;
-  // Re-centre on the bounding box of the finite points.
-  double lo[3] = { std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
-    std::numeric_limits<double>::max() };
-  double hi[3] = { -lo[0], -lo[1], -lo[2] };
-  for (int64_t i = 0; i < numPoints; ++i)
-  {
-    for (int k = 0; k < 3; ++k)
-    {
-      const double v = worldPoints[3 * i + k];
-      if (std::isfinite(v))
-      {
-        lo[k] = std::min(lo[k], v);
-        hi[k] = std::max(hi[k], v);
-      }
-    }
-  }
-  if (!(lo[0] <= hi[0]))
-  {
-    return fail("no point has finite coordinates");
-  }
-  for (int k = 0; k < 3; ++k)
-  {
-    this->Origin[k] = 0.5 * (lo[k] + hi[k]);
-    this->Bounds[2 * k] = lo[k] - this->Origin[k];
-    this->Bounds[2 * k + 1] = hi[k] - this->Origin[k];
-  }
-  this->Points.resize(3 * numPoints);
-  for (int64_t i = 0; i < numPoints; ++i)
-  {
-    for (int k = 0; k < 3; ++k)
-    {
-      this->Points[3 * i + k] = worldPoints[3 * i + k] - this->Origin[k];
-    }
-  }
-  // Tets: reject invalid ids; a tet touching a non-finite point is dropped from rendering by
-  // collapsing it onto its first vertex (zero volume, never entered).
-  std::vector<int32_t> tetIds(4 * numTets);
-  int64_t nonFinite = 0;
-  for (int64_t t = 0; t < numTets; ++t)
-  {
-    bool finite = true;
-    for (int k = 0; k < 4; ++k)
-    {
-      const int64_t id = tets[4 * t + k];
-      if (id < 0 || id >= numPoints)
-      {
-        return fail("tetrahedron " + std::to_string(t) + " refers to point id " +
-          std::to_string(id) + " outside [0, " + std::to_string(numPoints) + ")");
-      }
-      tetIds[4 * t + k] = static_cast<int32_t>(id);
-      const double* p = &worldPoints[3 * id];
-      finite = finite && std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
-    }
-    if (!finite)
-    {
-      ++nonFinite;
-    }
-  }
-  const OrientationReport orient =
-    OrientTetsPositive(this->Points.data(), numPoints, tetIds.data(), numTets);
-  this->FlippedTets = orient.Flipped;
-  this->DegenerateTets = orient.Degenerate;
-  this->NonFiniteTets = nonFinite;
 
-  // Coincident points (collapsed edges of curvilinear grids, duplicated seams) are one vertex for
-  // the topology: the tets between copies have no volume and would separate real neighbours
-  // with inconsistently oriented faces, so they are left out and their neighbours meet directly.
-  std::vector<int32_t> canonical(numPoints);
+  Mesh& M;
+  const double* WorldPoints;
+  int64_t NumPoints, NumTets;
+  std::vector<int32_t> TetIds;    ///< 4 per tet, as given (oriented positive)
+  std::vector<int32_t> Canonical; ///< per point: its first coincident copy
+  std::vector<uint8_t> Bad;       ///< per tet: left out of the topology and of rendering
+  std::vector<int32_t> TopoIds;   ///< 4 per kept tet, canonical point ids
+  std::vector<int32_t> Compact;   ///< kept tet index -> tet
+  std::vector<int32_t> NbIds;     ///< 4 per tet: neighbour across each face, or -1
+  std::vector<uint8_t> NbFaces;   ///< 4 per tet: the face in the neighbour
+  int64_t NonFinite = 0;
+
+  /// Re-centres on the bounding box of the finite points; false if there are none.
+  bool Recenter()
   {
-    // Only finite points take part (NaN breaks the ordering); the others stay unique.
-    const double* pts = this->Points.data();
-    std::vector<int32_t> order;
-    order.reserve(numPoints);
-    for (int64_t i = 0; i < numPoints; ++i)
+    double lo[3] = { std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
+      std::numeric_limits<double>::max() };
+    double hi[3] = { -lo[0], -lo[1], -lo[2] };
+    for (int64_t i = 0; i < this->NumPoints; ++i)
     {
-      canonical[i] = static_cast<int32_t>(i);
+      for (int k = 0; k < 3; ++k)
+      {
+        const double v = this->WorldPoints[3 * i + k];
+        if (std::isfinite(v))
+        {
+          lo[k] = std::min(lo[k], v);
+          hi[k] = std::max(hi[k], v);
+        }
+      }
+    }
+    if (!(lo[0] <= hi[0]))
+    {
+      return false;
+    }
+    for (int k = 0; k < 3; ++k)
+    {
+      this->M.Origin[k] = 0.5 * (lo[k] + hi[k]);
+      this->M.Bounds[2 * k] = lo[k] - this->M.Origin[k];
+      this->M.Bounds[2 * k + 1] = hi[k] - this->M.Origin[k];
+    }
+    this->M.Points.resize(3 * this->NumPoints);
+    for (int64_t i = 0; i < this->NumPoints; ++i)
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        this->M.Points[3 * i + k] = this->WorldPoints[3 * i + k] - this->M.Origin[k];
+      }
+    }
+    return true;
+  }
+
+  /// Copies the tets, rejecting invalid ids (the message, or empty); a tet touching a
+  /// non-finite point is counted here and kept out of rendering later.
+  std::string CopyTets(const int64_t* tets)
+  {
+    this->TetIds.resize(4 * this->NumTets);
+    for (int64_t t = 0; t < this->NumTets; ++t)
+    {
+      bool finite = true;
+      for (int k = 0; k < 4; ++k)
+      {
+        const int64_t id = tets[4 * t + k];
+        if (id < 0 || id >= this->NumPoints)
+        {
+          return "tetrahedron " + std::to_string(t) + " refers to point id " +
+            std::to_string(id) + " outside [0, " + std::to_string(this->NumPoints) + ")";
+        }
+        this->TetIds[4 * t + k] = static_cast<int32_t>(id);
+        const double* p = &this->WorldPoints[3 * id];
+        finite = finite && std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
+      }
+      if (!finite)
+      {
+        ++this->NonFinite;
+      }
+    }
+    return std::string();
+  }
+
+  /// Coincident points (collapsed edges of curvilinear grids, duplicated seams) are one vertex
+  /// for the topology: the tets between copies have no volume and would separate real
+  /// neighbours with inconsistently oriented faces, so they are left out (CollapsedTets) and
+  /// their neighbours meet directly.
+  void MergeCoincidentPoints()
+  {
+    this->Canonical.resize(this->NumPoints);
+    // Only finite points take part (NaN breaks the ordering); the others stay unique.
+    const double* pts = this->M.Points.data();
+    std::vector<int32_t> order;
+    order.reserve(this->NumPoints);
+    for (int64_t i = 0; i < this->NumPoints; ++i)
+    {
+      this->Canonical[i] = static_cast<int32_t>(i);
       const double* p = pts + 3 * i;
       if (std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]))
       {
@@ -154,9 +160,11 @@ bool Mesh::Build(const double* worldPoints, int64_t numPoints, const int64_t* te
     }
     std::sort(order.begin(), order.end(), [pts](int32_t a, int32_t b) {
       const double *pa = pts + 3 * a, *pb = pts + 3 * b;
-      return pa[0] < pb[0] || (pa[0] == pb[0] && (pa[1] < pb[1] || (pa[1] == pb[1] && (pa[2] < pb[2] || (pa[2] == pb[2] && a < b)))));
+      return pa[0] < pb[0] ||
+        (pa[0] == pb[0] &&
+          (pa[1] < pb[1] || (pa[1] == pb[1] && (pa[2] < pb[2] || (pa[2] == pb[2] && a < b)))));
     });
-    this->DuplicatePoints = 0;
+    this->M.DuplicatePoints = 0;
     for (size_t k = 0; k < order.size(); ++k)
     {
       const int32_t i = order[k];
@@ -166,116 +174,129 @@ bool Mesh::Build(const double* worldPoints, int64_t numPoints, const int64_t* te
         const double* q = pts + 3 * order[k - 1];
         if (p[0] == q[0] && p[1] == q[1] && p[2] == q[2])
         {
-          canonical[i] = canonical[order[k - 1]];
-          ++this->DuplicatePoints;
+          this->Canonical[i] = this->Canonical[order[k - 1]];
+          ++this->M.DuplicatePoints;
           continue;
         }
       }
-      canonical[i] = i;
+      this->Canonical[i] = i;
     }
   }
-  std::vector<uint8_t> bad(numTets, 0);
-  std::vector<int32_t> topoIds(4 * numTets);
-  std::vector<int32_t> compact; // good tet index -> tet
-  compact.reserve(numTets);
-  int64_t collapsed = 0;
-  for (int64_t t = 0; t < numTets; ++t)
+
+  /// The tets the topology keeps: not collapsed by merged points, and one copy of a tet listed
+  /// twice (it would be glued to its copy through all four faces and never entered).
+  void KeepTopologicalTets()
   {
-    int32_t v[4];
-    for (int k = 0; k < 4; ++k)
+    this->Bad.assign(this->NumTets, 0);
+    this->TopoIds.resize(4 * this->NumTets);
+    this->Compact.reserve(this->NumTets);
+    int64_t collapsed = 0;
+    for (int64_t t = 0; t < this->NumTets; ++t)
     {
-      v[k] = canonical[tetIds[4 * t + k]];
+      int32_t v[4];
+      for (int k = 0; k < 4; ++k)
+      {
+        v[k] = this->Canonical[this->TetIds[4 * t + k]];
+      }
+      const bool repeated = v[0] == v[1] || v[0] == v[2] || v[0] == v[3] || v[1] == v[2] ||
+        v[1] == v[3] || v[2] == v[3];
+      if (repeated)
+      {
+        this->Bad[t] = 1;
+        ++collapsed;
+        continue;
+      }
+      std::copy(v, v + 4, &this->TopoIds[4 * this->Compact.size()]);
+      this->Compact.push_back(static_cast<int32_t>(t));
     }
-    const bool repeated = v[0] == v[1] || v[0] == v[2] || v[0] == v[3] || v[1] == v[2] ||
-      v[1] == v[3] || v[2] == v[3];
-    if (repeated)
-    {
-      bad[t] = 1;
-      ++collapsed;
-      continue;
-    }
-    std::copy(v, v + 4, &topoIds[4 * compact.size()]);
-    compact.push_back(static_cast<int32_t>(t));
-  }
-  // A tet listed twice would be glued to its copy through all four faces and never entered:
-  // keep one copy.
-  {
-    std::vector<std::array<int32_t, 5>> keys(compact.size());
-    for (size_t g = 0; g < compact.size(); ++g)
+    std::vector<std::array<int32_t, 5>> keys(this->Compact.size());
+    for (size_t g = 0; g < this->Compact.size(); ++g)
     {
       std::array<int32_t, 5>& k = keys[g];
-      std::copy(&topoIds[4 * g], &topoIds[4 * g] + 4, k.begin());
+      std::copy(&this->TopoIds[4 * g], &this->TopoIds[4 * g] + 4, k.begin());
       std::sort(k.begin(), k.begin() + 4);
       k[4] = static_cast<int32_t>(g);
     }
     std::sort(keys.begin(), keys.end());
-    std::vector<uint8_t> drop(compact.size(), 0);
-    this->DuplicateTets = 0;
+    std::vector<uint8_t> drop(this->Compact.size(), 0);
+    this->M.DuplicateTets = 0;
     for (size_t k = 1; k < keys.size(); ++k)
     {
       if (std::equal(keys[k].begin(), keys[k].begin() + 4, keys[k - 1].begin()))
       {
         drop[keys[k][4]] = 1;
-        ++this->DuplicateTets;
+        ++this->M.DuplicateTets;
       }
     }
-    if (this->DuplicateTets)
+    if (this->M.DuplicateTets)
     {
       size_t kept = 0;
-      for (size_t g = 0; g < compact.size(); ++g)
+      for (size_t g = 0; g < this->Compact.size(); ++g)
       {
         if (drop[g])
         {
-          bad[compact[g]] = 1;
+          this->Bad[this->Compact[g]] = 1;
           continue;
         }
-        std::copy(&topoIds[4 * g], &topoIds[4 * g] + 4, &topoIds[4 * kept]);
-        compact[kept++] = compact[g];
+        std::copy(&this->TopoIds[4 * g], &this->TopoIds[4 * g] + 4, &this->TopoIds[4 * kept]);
+        this->Compact[kept++] = this->Compact[g];
       }
-      compact.resize(kept);
+      this->Compact.resize(kept);
     }
+    this->M.CollapsedTets = collapsed;
   }
-  this->CollapsedTets = collapsed;
 
-  std::vector<int32_t> nbIds(4 * numTets, -1);
-  std::vector<uint8_t> nbFaces(4 * numTets, 255);
-  bool haveAdjacency = false;
-  if (neighbors && neighborFaces && orient.Flipped == 0 && this->DuplicatePoints == 0)
+  /// Face neighbours: the caller's when given and consistent with the kept tets, else built.
+  void Connect(const int64_t* neighbors, const uint8_t* neighborFaces, bool flipped, int threads)
   {
-    for (int64_t i = 0; i < 4 * numTets; ++i)
+    const int64_t numTets = this->NumTets;
+    this->NbIds.assign(4 * numTets, -1);
+    this->NbFaces.assign(4 * numTets, 255);
+    bool haveAdjacency = false;
+    if (neighbors && neighborFaces && !flipped && this->M.DuplicatePoints == 0)
     {
-      nbIds[i] = static_cast<int32_t>(neighbors[i] < 0 ? -1 : neighbors[i]);
-      nbFaces[i] = neighborFaces[i];
+      for (int64_t i = 0; i < 4 * numTets; ++i)
+      {
+        this->NbIds[i] = static_cast<int32_t>(neighbors[i] < 0 ? -1 : neighbors[i]);
+        this->NbFaces[i] = neighborFaces[i];
+      }
+      haveAdjacency = NeighborsConsistent(this->NbIds, this->NbFaces, numTets);
     }
-    haveAdjacency = NeighborsConsistent(nbIds, nbFaces, numTets);
-  }
-  if (!haveAdjacency)
-  {
-    const int64_t numGood = static_cast<int64_t>(compact.size());
+    if (haveAdjacency)
+    {
+      return;
+    }
+    const int64_t numGood = static_cast<int64_t>(this->Compact.size());
     std::vector<int32_t> nbCompact(4 * numGood);
     std::vector<uint8_t> nbfCompact(4 * numGood);
-    const AdjacencyReport adj = BuildTetAdjacency(
-      topoIds.data(), numGood, numPoints, nbCompact.data(), nbfCompact.data(), numThreads);
-    this->NonManifoldFaces = adj.NonManifoldFaces;
-    std::fill(nbIds.begin(), nbIds.end(), -1);
+    const AdjacencyReport adj = BuildTetAdjacency(this->TopoIds.data(), numGood,
+      this->NumPoints, nbCompact.data(), nbfCompact.data(), threads);
+    this->M.NonManifoldFaces = adj.NonManifoldFaces;
+    std::fill(this->NbIds.begin(), this->NbIds.end(), -1);
     for (int64_t g = 0; g < numGood; ++g)
     {
-      const int32_t t = compact[g];
+      const int32_t t = this->Compact[g];
       for (int f = 0; f < 4; ++f)
       {
         const int32_t n = nbCompact[4 * g + f];
-        nbIds[4 * t + f] = n < 0 ? -1 : compact[n];
-        nbFaces[4 * t + f] = nbfCompact[4 * g + f];
+        this->NbIds[4 * t + f] = n < 0 ? -1 : this->Compact[n];
+        this->NbFaces[4 * t + f] = nbfCompact[4 * g + f];
       }
     }
   }
-  // An exactly flat tet has no orientation of its own: give it the one that makes its faces
-  // opposite to those of its non-flat neighbours, so that a ray entering it sees a front face.
+
+  /// An exactly flat tet has no orientation of its own: give it the one that makes its faces
+  /// opposite to those of its non-flat neighbours, so that a ray entering it sees a front face.
+  void OrientFlatTets()
   {
+    std::vector<int32_t>& tetIds = this->TetIds;
+    std::vector<int32_t>& nbIds = this->NbIds;
+    std::vector<uint8_t>& nbFaces = this->NbFaces;
     auto flat = [&](int64_t t) {
       const int32_t* v = &tetIds[4 * t];
-      const double* pts = this->Points.data();
-      return TetSignedVolume(pts + 3 * v[0], pts + 3 * v[1], pts + 3 * v[2], pts + 3 * v[3]) == 0.0;
+      const double* pts = this->M.Points.data();
+      return TetSignedVolume(pts + 3 * v[0], pts + 3 * v[1], pts + 3 * v[2], pts + 3 * v[3]) ==
+        0.0;
     };
     auto faceIds = [&](int64_t t, int f, int32_t out[3]) {
       for (int k = 0; k < 3; ++k)
@@ -283,9 +304,9 @@ bool Mesh::Build(const double* worldPoints, int64_t numPoints, const int64_t* te
         out[k] = tetIds[4 * t + TetFaceVertices[f][k]];
       }
     };
-    for (int64_t t = 0; t < numTets; ++t)
+    for (int64_t t = 0; t < this->NumTets; ++t)
     {
-      if (bad[t] || !flat(t))
+      if (this->Bad[t] || !flat(t))
       {
         continue;
       }
@@ -321,73 +342,130 @@ bool Mesh::Build(const double* worldPoints, int64_t numPoints, const int64_t* te
               nbFaces[4 * m + nbFaces[4 * t + g]] = static_cast<uint8_t>(g);
             }
           }
-          ++this->FlippedTets;
+          ++this->M.FlippedTets;
         }
         break;
       }
     }
   }
 
-  // Tets with a non-finite point must never be walked into: make their faces boundary on both
-  // sides and skip them as boundary faces.
-  if (nonFinite)
+  /// Tets with a non-finite point must never be walked into: their faces become boundary on
+  /// both sides and they are skipped as boundary faces.
+  void IsolateNonFiniteTets()
   {
-    for (int64_t t = 0; t < numTets; ++t)
+    for (int64_t t = 0; t < this->NumTets; ++t)
     {
       for (int k = 0; k < 4; ++k)
       {
-        const double* p = &this->Points[3 * tetIds[4 * t + k]];
+        const double* p = &this->M.Points[3 * this->TetIds[4 * t + k]];
         if (!(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2])))
         {
-          bad[t] = 1;
+          this->Bad[t] = 1;
         }
       }
-      if (bad[t])
+      if (this->Bad[t])
       {
         for (int f = 0; f < 4; ++f)
         {
-          const int32_t n = nbIds[4 * t + f];
+          const int32_t n = this->NbIds[4 * t + f];
           if (n >= 0)
           {
-            nbIds[4 * n + nbFaces[4 * t + f]] = -1;
-            nbIds[4 * t + f] = -1;
+            this->NbIds[4 * n + this->NbFaces[4 * t + f]] = -1;
+            this->NbIds[4 * t + f] = -1;
           }
         }
       }
     }
   }
-  this->PointUsed.assign(numPoints, 0);
-  for (int64_t t = 0; t < numTets; ++t)
+
+  /// The cell records, the used points and the boundary faces of the rendered tets.
+  void StoreCells()
   {
-    if (!bad[t])
+    Mesh& m = this->M;
+    m.PointUsed.assign(this->NumPoints, 0);
+    for (int64_t t = 0; t < this->NumTets; ++t)
     {
-      for (int k = 0; k < 4; ++k)
+      if (!this->Bad[t])
       {
-        this->PointUsed[tetIds[4 * t + k]] = 1;
+        for (int k = 0; k < 4; ++k)
+        {
+          m.PointUsed[this->TetIds[4 * t + k]] = 1;
+        }
+      }
+    }
+    m.UsedPoints = 0;
+    for (const uint8_t u : m.PointUsed)
+    {
+      m.UsedPoints += u;
+    }
+    m.Cells.resize(this->NumTets);
+    m.BoundaryFaces.clear();
+    for (int64_t t = 0; t < this->NumTets; ++t)
+    {
+      CellRecord& cell = m.Cells[t];
+      for (int f = 0; f < 4; ++f)
+      {
+        cell.Vertex[f] = this->TetIds[4 * t + f];
+        const int32_t n = this->NbIds[4 * t + f];
+        cell.Next[f] = n < 0 ? -1 : 4 * n + this->NbFaces[4 * t + f];
+        if (n < 0 && !this->Bad[t])
+        {
+          m.BoundaryFaces.push_back(static_cast<int32_t>(4 * t + f));
+        }
       }
     }
   }
-  this->UsedPoints = 0;
-  for (const uint8_t u : this->PointUsed)
-  {
-    this->UsedPoints += u;
-  }
-  this->Cells.resize(numTets);
-  this->BoundaryFaces.clear();
-  for (int64_t t = 0; t < numTets; ++t)
-  {
-    CellRecord& cell = this->Cells[t];
-    for (int f = 0; f < 4; ++f)
+};
+}
+
+bool Mesh::Build(const double* worldPoints, int64_t numPoints, const int64_t* tets,
+  int64_t numTets, const int64_t* neighbors, const uint8_t* neighborFaces, int numThreads,
+  std::string* error)
+{
+  auto fail = [&](const std::string& why) {
+    if (error)
     {
-      cell.Vertex[f] = tetIds[4 * t + f];
-      const int32_t n = nbIds[4 * t + f];
-      cell.Next[f] = n < 0 ? -1 : 4 * n + nbFaces[4 * t + f];
-      if (n < 0 && !bad[t])
-      {
-        this->BoundaryFaces.push_back(static_cast<int32_t>(4 * t + f));
-      }
+      *error = why;
     }
+    *this = Mesh();
+    return false;
+  };
+  if (numPoints <= 0 || numTets <= 0)
+  {
+    return fail("the mesh has no points or no tetrahedra");
   }
+  // Next[] packs 4 * cell + face into an int32.
+  if (numPoints >= std::numeric_limits<int32_t>::max() ||
+    numTets >= std::numeric_limits<int32_t>::max() / 4)
+  {
+    return fail("the mesh is too large for 32-bit cell ids");
+  }
+  this->NumPoints = numPoints;
+  this->NumTets = numTets;
+  MeshBuilder b(*this, worldPoints, numPoints, numTets);
+  if (!b.Recenter())
+  {
+    return fail("no point has finite coordinates");
+  }
+  const std::string invalid = b.CopyTets(tets);
+  if (!invalid.empty())
+  {
+    return fail(invalid);
+  }
+  const OrientationReport orient =
+    OrientTetsPositive(this->Points.data(), numPoints, b.TetIds.data(), numTets);
+  this->FlippedTets = orient.Flipped;
+  this->DegenerateTets = orient.Degenerate;
+  this->NonFiniteTets = b.NonFinite;
+  b.MergeCoincidentPoints();
+  b.KeepTopologicalTets();
+  b.Connect(neighbors, neighborFaces, orient.Flipped != 0, numThreads);
+  b.OrientFlatTets();
+  if (b.NonFinite)
+  {
+    b.IsolateNonFiniteTets();
+  }
+  b.StoreCells();
   return true;
 }
 

@@ -50,21 +50,6 @@ bool ParseInto(const Vocabulary& v, const std::string& text, Enum& out)
   return e != nullptr;
 }
 
-std::string JSONNumber(double v)
-{
-  if (!std::isfinite(v))
-  {
-    return "null";
-  }
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.15g", v);
-  if (std::strtod(buf, nullptr) != v)
-  {
-    std::snprintf(buf, sizeof(buf), "%.17g", v);
-  }
-  return buf;
-}
-
 /// Writes one member; the visitor of WriteStatisticsJSON.
 struct JSONMemberWriter
 {
@@ -80,19 +65,7 @@ struct JSONMemberWriter
   void operator()(const char* name, const std::string& v, const char*)
   {
     this->Begin(name);
-    this->Out << "\"";
-    for (const char c : v)
-    {
-      if (c == '"' || c == '\\')
-      {
-        this->Out << '\\' << c;
-      }
-      else if (static_cast<unsigned char>(c) >= 0x20)
-      {
-        this->Out << c;
-      }
-    }
-    this->Out << "\"";
+    this->Out << JSONString(v);
   }
   void operator()(const char* name, double v, const char*)
   {
@@ -210,6 +183,45 @@ void FrameCounters::Add(const FrameCounters& o)
 #undef TETSPAN_MERGE_COUNTER
 #undef TETSPAN_MERGE_Max
 #undef TETSPAN_MERGE_Sum
+}
+
+std::string JSONNumber(double v)
+{
+  if (!std::isfinite(v))
+  {
+    return "null";
+  }
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.15g", v);
+  if (std::strtod(buf, nullptr) != v)
+  {
+    std::snprintf(buf, sizeof(buf), "%.17g", v);
+  }
+  return buf;
+}
+
+std::string JSONString(const std::string& s)
+{
+  std::string out = "\"";
+  for (const char c : s)
+  {
+    if (c == '"' || c == '\\')
+    {
+      out += '\\';
+      out += c;
+    }
+    else if (static_cast<unsigned char>(c) < 0x20)
+    {
+      char buf[8];
+      std::snprintf(buf, sizeof(buf), "\\u%04x", c);
+      out += buf;
+    }
+    else
+    {
+      out += c;
+    }
+  }
+  return out + "\"";
 }
 
 void WriteStatisticsJSON(std::ostream& out, const RenderStatistics& s, const std::string& indent)

@@ -146,10 +146,26 @@ def fit_exponent(xs, ys):
     return sum((a - mx) * (b - my) for a, b in pts) / sum((a - mx) ** 2 for a, _ in pts)
 
 
+def source_commit():
+    """The commit of the source tree that measures ("-modified" when it has local changes)."""
+    try:
+        head = subprocess.run(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"],
+                              stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True,
+                              check=True).stdout.strip()
+        dirty = subprocess.run(["git", "-C", ROOT, "status", "--porcelain", "--untracked-files=no"],
+                               stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
+                               text=True).stdout.strip()
+        return head + ("-modified" if dirty else "")
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
 def machine_info(runner):
-    """CPU model, logical CPUs, memory, OS, and the tool's VTK/ParaView/compiler versions."""
+    """CPU model, logical CPUs, memory, OS, the source commit, and the tool's VTK/ParaView/compiler
+    versions."""
     info = {"cpu": platform.processor() or "unknown", "cpus": os.cpu_count() or 1,
-            "os": platform.platform(), "memory_gb": None, "cores": None, "gl": None}
+            "os": platform.platform(), "memory_gb": None, "cores": None, "gl": None,
+            "commit": source_commit()}
     try:
         lscpu = subprocess.run(["lscpu"], stdout=subprocess.PIPE, text=True).stdout
         m = re.search(r"^Model name:\s*(.+)$", lscpu, re.M)

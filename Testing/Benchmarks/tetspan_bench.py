@@ -424,6 +424,7 @@ def write_report(R, cfg, info, opts, elapsed, loads, out_dir, results_path, keep
     L.append("- Machine: %s; %d logical CPUs%s; %s RAM; %s" % (
         info["cpu"], info["cpus"], "" if not info["cores"] else " (%d cores)" % info["cores"],
         "?" if not info["memory_gb"] else "%.0f GB" % info["memory_gb"], info["os"]))
+    L.append("- Commit: %s" % info["commit"])
     L.append("- Software: %s%s" % (info["software"], "" if not info["gl"] else
                                    "; OpenGL (VTK's mappers): " + info["gl"]))
     L.append("- Run: `%s`, %s, %s in all (%d tetspan-render processes); load average "

@@ -160,6 +160,7 @@ def main():
               "numerator ms (median)", "denominator ms (median)", "target", "met"]
     lines = ["# TetSpan: time ratios in interleaved rounds", "",
              "- Machine: %s; %d logical CPUs; %s" % (info["cpu"], info["cpus"], info["os"]),
+             "- Commit: %s" % info["commit"],
              "- Software: %s" % info["software"],
              ("- Report rewritten by `tetspan_ratios.py %s` at %s from the runs kept in the "
               "work folder (their times are those of the invocation that made them)." % (

@@ -8,9 +8,9 @@
 // mesh or scalars invalidate it; over the memory limit nothing is kept and the frame is still
 // right; an abort leaves nothing behind.
 #include "TetSpanCoreMeshes.h"
-#include "TetSpanCoreTest.h"
 #include "TetSpanFrame.h"
 #include "TetSpanRenderer.h"
+#include "TetSpanTestChecks.h"
 #include "TetSpanThreadPool.h"
 
 #include <cstdio>
@@ -73,7 +73,7 @@ bool Setup(Renderer& r, const Scene& s)
 Image Reference(const Scene& s, const Camera& cam, const TransferFunction& tf, RenderOptions opt)
 {
   Renderer r;
-  TS_CHECK(Setup(r, s));
+  TETSPAN_CHECK(Setup(r, s));
   opt.Method = Algorithm::Koyamada;
   opt.CrossingCacheBytes = 0;
   return Render(r, cam, tf, opt);
@@ -85,7 +85,7 @@ void CheckSequence(const char* what, const Scene& s, const Camera& cam, RenderOp
   const std::vector<TransferFunction>& tfs)
 {
   Renderer r;
-  TS_CHECK(Setup(r, s));
+  TETSPAN_CHECK(Setup(r, s));
   for (size_t k = 0; k < tfs.size(); ++k)
   {
     RenderStatistics st;
@@ -97,12 +97,12 @@ void CheckSequence(const char* what, const Scene& s, const Camera& cam, RenderOp
       std::fprintf(stderr, "%s, frame %zu: crossing cache '%s' (expected '%s'), max diff %g\n",
         what, k, st.CrossingCache.c_str(), expected, d);
     }
-    TS_CHECK(st.CrossingCache == expected);
-    TS_CHECK(d == 0.0);
+    TETSPAN_CHECK(st.CrossingCache == expected);
+    TETSPAN_CHECK(d == 0.0);
     if (k > 0)
     {
-      TS_CHECK(st.CrossingCacheBytes > 0);
-      TS_CHECK(st.Intersections > 0 && st.Pixels > 0);
+      TETSPAN_CHECK(st.CrossingCacheBytes > 0);
+      TETSPAN_CHECK(st.Intersections > 0 && st.Pixels > 0);
     }
   }
 }
@@ -161,88 +161,89 @@ int main()
     clip.MaxDepth = depth.data();
     CheckSequence("opaque geometry", scene, parallel, clip, edits);
     Renderer r;
-    TS_CHECK(Setup(r, scene));
+    TETSPAN_CHECK(Setup(r, scene));
     Render(r, parallel, edits[0], clip);
     RenderStatistics s1, s2;
     Render(r, parallel, edits[1], clip, &s1);
-    TS_CHECK(s1.CrossingCache == "recorded" && s1.DepthClippedRays == 0); // counted by the walk
+    // The clipped rays are counted by the walk, not by the recording.
+    TETSPAN_CHECK(s1.CrossingCache == "recorded" && s1.DepthClippedRays == 0);
     std::vector<float> other = depth;
     other[other.size() / 2] -= 0.2f;
     clip.MaxDepth = other.data();
     const Image moved = Render(r, parallel, edits[2], clip, &s2);
-    TS_CHECK(s2.CrossingCache.empty()); // another depth buffer is another view
-    TS_CHECK(MaxDiff(moved, Reference(scene, parallel, edits[2], clip)) == 0.0);
+    TETSPAN_CHECK(s2.CrossingCache.empty()); // another depth buffer is another view
+    TETSPAN_CHECK(MaxDiff(moved, Reference(scene, parallel, edits[2], clip)) == 0.0);
   }
   // Invalidation: camera, scalars, mesh.
   {
     Renderer r;
-    TS_CHECK(Setup(r, scene));
+    TETSPAN_CHECK(Setup(r, scene));
     RenderStatistics st;
     Render(r, parallel, edits[0], opt);
     Render(r, parallel, edits[1], opt, &st);
-    TS_CHECK(st.CrossingCache == "recorded");
+    TETSPAN_CHECK(st.CrossingCache == "recorded");
     Render(r, parallel, edits[1], opt, &st); // the same scene again: replayed
-    TS_CHECK(st.CrossingCache == "replayed");
+    TETSPAN_CHECK(st.CrossingCache == "replayed");
     Camera moved = parallel;
     moved.Cx += 0.25;
     Render(r, moved, edits[2], opt, &st);
-    TS_CHECK(st.CrossingCache.empty() && st.CrossingCacheBytes == 0);
+    TETSPAN_CHECK(st.CrossingCache.empty() && st.CrossingCacheBytes == 0);
     Render(r, moved, edits[3], opt, &st);
-    TS_CHECK(st.CrossingCache == "recorded");
+    TETSPAN_CHECK(st.CrossingCache == "recorded");
     Scene shifted = scene;
     for (double& v : shifted.Scalars)
     {
       v += 0.05;
     }
     std::string error;
-    TS_CHECK(r.SetScalars(shifted.Scalars.data(), static_cast<int64_t>(shifted.Scalars.size()),
+    TETSPAN_CHECK(r.SetScalars(shifted.Scalars.data(), static_cast<int64_t>(shifted.Scalars.size()),
       false, &error));
     const Image img = Render(r, moved, edits[3], opt, &st);
-    TS_CHECK(st.CrossingCache.empty());
-    TS_CHECK(MaxDiff(img, Reference(shifted, moved, edits[3], opt)) == 0.0);
+    TETSPAN_CHECK(st.CrossingCache.empty());
+    TETSPAN_CHECK(MaxDiff(img, Reference(shifted, moved, edits[3], opt)) == 0.0);
     r.SetMesh(scene.M);
-    TS_CHECK(r.SetScalars(scene.Scalars.data(), static_cast<int64_t>(scene.Scalars.size()), false,
-      &error));
+    TETSPAN_CHECK(r.SetScalars(
+      scene.Scalars.data(), static_cast<int64_t>(scene.Scalars.size()), false, &error));
     Render(r, moved, edits[3], opt, &st);
-    TS_CHECK(st.CrossingCache.empty());
+    TETSPAN_CHECK(st.CrossingCache.empty());
   }
   // Over the memory limit: nothing kept, the frame rendered as usual; disabled: never used.
   {
     for (int64_t limit : { int64_t(64), int64_t(0) })
     {
       Renderer r;
-      TS_CHECK(Setup(r, scene));
+      TETSPAN_CHECK(Setup(r, scene));
       RenderOptions small = opt;
       small.CrossingCacheBytes = limit;
       RenderStatistics st;
       Render(r, parallel, edits[0], small);
       const Image img = Render(r, parallel, edits[1], small, &st);
-      TS_CHECK(st.CrossingCache.empty() && st.CrossingCacheBytes == 0);
-      TS_CHECK(st.Intersections > 0);
-      TS_CHECK(MaxDiff(img, Reference(scene, parallel, edits[1], opt)) == 0.0);
+      TETSPAN_CHECK(st.CrossingCache.empty() && st.CrossingCacheBytes == 0);
+      TETSPAN_CHECK(st.Intersections > 0);
+      TETSPAN_CHECK(MaxDiff(img, Reference(scene, parallel, edits[1], opt)) == 0.0);
       // The next edit of that view is still a right full frame.
       const Image again = Render(r, parallel, edits[2], small, &st);
-      TS_CHECK(st.CrossingCache.empty() && st.Intersections > 0);
-      TS_CHECK(MaxDiff(again, Reference(scene, parallel, edits[2], opt)) == 0.0);
+      TETSPAN_CHECK(st.CrossingCache.empty() && st.Intersections > 0);
+      TETSPAN_CHECK(MaxDiff(again, Reference(scene, parallel, edits[2], opt)) == 0.0);
     }
   }
   // Abort while recording or replaying: the frame reports it, nothing half-recorded is replayed.
   {
     Renderer r;
-    TS_CHECK(Setup(r, scene));
+    TETSPAN_CHECK(Setup(r, scene));
     Render(r, parallel, edits[0], opt);
     RenderOptions stop = opt;
     stop.Progress = [](double) { return true; };
     RenderStatistics st;
     Render(r, parallel, edits[1], stop, &st);
-    TS_CHECK(st.Aborted && st.CrossingCache.empty());
+    TETSPAN_CHECK(st.Aborted && st.CrossingCache.empty());
     Render(r, parallel, edits[2], opt, &st);
-    TS_CHECK(st.CrossingCache == "recorded");
+    TETSPAN_CHECK(st.CrossingCache == "recorded");
     Render(r, parallel, edits[3], stop, &st);
-    TS_CHECK(st.Aborted && st.CrossingCache == "replayed");
+    TETSPAN_CHECK(st.Aborted && st.CrossingCache == "replayed");
     const Image img = Render(r, parallel, edits[3], opt, &st);
-    TS_CHECK(st.CrossingCache == "replayed");
-    TS_CHECK(MaxDiff(img, Reference(scene, parallel, edits[3], opt)) == 0.0);
+    TETSPAN_CHECK(st.CrossingCache == "replayed");
+    TETSPAN_CHECK(MaxDiff(img, Reference(scene, parallel, edits[3], opt)) == 0.0);
   }
-  return TS_TEST_RESULT();
+  return tetspan_test::TestResult("TestCoreCrossingCache");
 }

@@ -3,8 +3,8 @@
 // over the whole range of optical depths, the Gaussian integral J(A, B) against fine Simpson
 // quadrature, a constant-colour piece against c (1 - e^-T), and a whole Exact segment that
 // crosses transfer-function nodes and a jump against fine Equidistant sampling.
-#include "TetSpanCoreTest.h"
 #include "TetSpanIntegrator.h"
+#include "TetSpanTestChecks.h"
 
 #include <algorithm>
 #include <cmath>
@@ -44,19 +44,19 @@ void TestExp()
   }
   std::printf("1 - exp(-x): max relative error %.3g (%.3g from 1/4 to 41); exp(-x): %.3g\n",
     worstOneMinus, worstReduced, worstExp);
-  TS_CHECK(worstOneMinus <= 1e-15);
-  TS_CHECK(worstReduced <= 1e-15);
-  TS_CHECK(OneMinusExpNeg(ExpOpaqueLimit) == 1.0 && OneMinusExpNeg(1e300) == 1.0);
-  TS_CHECK(RelativeError(OneMinusExpNeg(-0.5), -std::expm1(0.5)) <= 1e-15);
-  TS_CHECK(worstExp <= 5e-15);
+  TETSPAN_CHECK(worstOneMinus <= 1e-15);
+  TETSPAN_CHECK(worstReduced <= 1e-15);
+  TETSPAN_CHECK(OneMinusExpNeg(ExpOpaqueLimit) == 1.0 && OneMinusExpNeg(1e300) == 1.0);
+  TETSPAN_CHECK(RelativeError(OneMinusExpNeg(-0.5), -std::expm1(0.5)) <= 1e-15);
+  TETSPAN_CHECK(worstExp <= 5e-15);
   // Small negative arguments (rounding in the quadrature) take the series as well.
-  TS_CHECK(RelativeError(ExpNeg(-1e-3), std::exp(1e-3)) <= 5e-15);
-  TS_CHECK(OneMinusExpNeg(0.0) == 0.0);
-  TS_CHECK(ExpNeg(0.0) == 1.0);
-  TS_CHECK(OneMinusExpNeg(HUGE_VAL) == 1.0);
-  TS_CHECK(ExpNeg(HUGE_VAL) == 0.0);
-  TS_CHECK(std::isnan(OneMinusExpNeg(std::numeric_limits<double>::quiet_NaN())));
-  TS_CHECK(std::isnan(ExpNeg(std::numeric_limits<double>::quiet_NaN())));
+  TETSPAN_CHECK(RelativeError(ExpNeg(-1e-3), std::exp(1e-3)) <= 5e-15);
+  TETSPAN_CHECK(OneMinusExpNeg(0.0) == 0.0);
+  TETSPAN_CHECK(ExpNeg(0.0) == 1.0);
+  TETSPAN_CHECK(OneMinusExpNeg(HUGE_VAL) == 1.0);
+  TETSPAN_CHECK(ExpNeg(HUGE_VAL) == 0.0);
+  TETSPAN_CHECK(std::isnan(OneMinusExpNeg(std::numeric_limits<double>::quiet_NaN())));
+  TETSPAN_CHECK(std::isnan(ExpNeg(std::numeric_limits<double>::quiet_NaN())));
 }
 
 /// J(A, B) = int_0^1 exp(-(A u + B u^2)) du by composite Simpson on 20000 intervals.
@@ -109,9 +109,9 @@ void TestGaussianIntegral()
     }
   }
   std::printf("J(A, B), thin pieces: max abs error %.3g against Simpson\n", worstThin);
-  TS_CHECK(worstThin <= 1e-12);
+  TETSPAN_CHECK(worstThin <= 1e-12);
   std::printf("J(A, B): max abs error %.3g against Simpson\n", worst);
-  TS_CHECK(worst <= 1e-11);
+  TETSPAN_CHECK(worst <= 1e-11);
 }
 
 void TestConstantColourPiece()
@@ -123,10 +123,10 @@ void TestConstantColourPiece()
     double color[3], transmittance;
     SegmentIntegrator::IntegrateLinearPiece(c, c, t[0], t[1], 0.7, color, transmittance);
     const double expected = std::exp(-0.5 * (t[0] + t[1]) * 0.7);
-    TS_CHECK_NEAR(transmittance, expected, 1e-15);
+    TETSPAN_CHECK_NEAR(transmittance, expected, 1e-15);
     for (int i = 0; i < 3; ++i)
     {
-      TS_CHECK_NEAR(color[i], c[i] * (1.0 - expected), 1e-14);
+      TETSPAN_CHECK_NEAR(color[i], c[i] * (1.0 - expected), 1e-14);
     }
   }
 }
@@ -167,7 +167,7 @@ void TestIntervalLookup()
     }
   }
   std::printf("interval look-up: %d of %d queries wrong\n", wrong, queries);
-  TS_CHECK(wrong == 0);
+  TETSPAN_CHECK(wrong == 0);
 }
 
 /// The ramp of TestThinSegmentsInline and TestThickSegmentsSplit: one interval.
@@ -207,7 +207,7 @@ void TestThinSegmentsInline()
       std::max(worst, AgainstLinearPiece(tf, 0.005 * k, 1.0 - 0.004 * k, 0.0005 * (k % 21)));
   }
   std::printf("thin segments: inline path against IntegrateLinearPiece %.3g\n", worst);
-  TS_CHECK(worst <= 1e-15);
+  TETSPAN_CHECK(worst <= 1e-15);
 }
 
 void TestThickSegmentsSplit()
@@ -228,8 +228,8 @@ void TestThickSegmentsSplit()
   std::printf("thick segments (%d thin, %d split, %d by quadrature): against "
               "IntegrateLinearPiece %.3g\n",
     kinds[0], kinds[1], kinds[2], worst);
-  TS_CHECK(kinds[0] > 0 && kinds[1] > 100 && kinds[2] > 0);
-  TS_CHECK(worst <= 1e-11);
+  TETSPAN_CHECK(kinds[0] > 0 && kinds[1] > 100 && kinds[2] > 0);
+  TETSPAN_CHECK(worst <= 1e-11);
 }
 
 void TestExactAgainstFineSampling()
@@ -255,7 +255,7 @@ void TestExactAgainstFineSampling()
       std::fabs(a.T - b.T) });
     std::printf("segment s %g -> %g: |Exact - fine Equidistant| = %.3g\n", sg[0], sg[1], e);
     // Midpoint-rule sampling converges as dt^2, but a node between samples costs O(dt).
-    TS_CHECK(e <= 2e-5);
+    TETSPAN_CHECK(e <= 2e-5);
   }
 }
 }
@@ -269,5 +269,5 @@ int main()
   TestIntervalLookup();
   TestConstantColourPiece();
   TestExactAgainstFineSampling();
-  return TS_TEST_RESULT();
+  return tetspan_test::TestResult("TestCoreIntegrator");
 }

@@ -5,9 +5,9 @@
 // image: the same pixels, once each, in row order, for both integer widths. Vertices on a
 // quarter-pixel lattice put pixel centres on edges and vertices (the tie-break decides); far
 // vertices put the zero crossings of the edges far outside the rows.
-#include "TetSpanCoreTest.h"
 #include "TetSpanRaster.h"
 #include "TetSpanScreen.h"
+#include "TetSpanTestChecks.h"
 
 #include <cstdint>
 #include <cstdio>
@@ -126,10 +126,10 @@ int main()
       }
     }
   }
-  TS_CHECK(mismatches == 0);
-  TS_CHECK(pixels > 100000); // the triangles did cover pixels, ties included
+  TETSPAN_CHECK(mismatches == 0);
+  TETSPAN_CHECK(pixels > 100000); // the triangles did cover pixels, ties included
   std::printf("scan conversion: %lld triangles, %lld pixels, %lld mismatches\n",
     static_cast<long long>(triangles), static_cast<long long>(pixels),
     static_cast<long long>(mismatches));
-  return tetspan_test::Failures() == 0 ? 0 : 1;
+  return tetspan_test::TestResult("TestCoreRaster");
 }

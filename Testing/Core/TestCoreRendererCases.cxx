@@ -12,10 +12,12 @@
 //   then renders with the fastest of them, and starts again for a new image size; same image
 //   every frame;
 // - one renderer over a sequence of views, image sizes and scalar fields (its projection reused
-//   only for the same scene and camera) renders each frame as a fresh renderer does.
+//   only for the same scene and camera) renders each frame as a fresh renderer does, for
+//   Koyamada and every variant of the equivalence harness (TetSpanSameImage.h).
 #include "TetSpanCoreMeshes.h"
-#include "TetSpanCoreTest.h"
 #include "TetSpanRenderer.h"
+#include "TetSpanSameImage.h"
+#include "TetSpanTestChecks.h"
 
 #include <algorithm>
 #include <array>
@@ -127,7 +129,7 @@ int main()
       }
       std::printf("linear field, view (%g,%g,%g): max |Exact - quadrature| = %.3g\n", view[0],
         view[1], view[2], worst);
-      TS_CHECK(worst < 2e-6);
+      TETSPAN_CHECK(worst < 2e-6);
     }
   }
 
@@ -157,9 +159,10 @@ int main()
     {
       RawMesh raw = MakeBox(lo, hi, n, n, n);
       const std::vector<double> s = field(raw);
-      const double e = MaxDiff(RenderWith(raw, s, cam, tf, mid), RenderWith(raw, s, cam, tf, exact));
+      const double e =
+        MaxDiff(RenderWith(raw, s, cam, tf, mid), RenderWith(raw, s, cam, tf, exact));
       std::printf("MidPoint vs Exact, %d^3 cells: %.4g\n", n, e);
-      TS_CHECK(e < prevMid);
+      TETSPAN_CHECK(e < prevMid);
       prevMid = e;
     }
     RawMesh raw = MakeBox(lo, hi, 4, 4, 4);
@@ -173,10 +176,10 @@ int main()
       eq.SampleDistance = dt;
       const double e = MaxDiff(RenderWith(raw, s, cam, tf, eq), ref);
       std::printf("Equidistant dt=%g vs Exact: %.4g\n", dt, e);
-      TS_CHECK(e < prevEq);
+      TETSPAN_CHECK(e < prevEq);
       prevEq = e;
     }
-    TS_CHECK(prevEq < 0.02); // first order: partial slabs at the mesh boundary
+    TETSPAN_CHECK(prevEq < 0.02); // first order: partial slabs at the mesh boundary
 
     // Threads: identical images.
     RenderOptions t1 = mid, t2 = mid, t3 = mid;
@@ -184,8 +187,8 @@ int main()
     t2.NumberOfThreads = 2;
     t3.NumberOfThreads = 3;
     const Image a = RenderWith(raw, s, cam, tf, t1);
-    TS_CHECK(MaxDiff(a, RenderWith(raw, s, cam, tf, t2)) == 0.0);
-    TS_CHECK(MaxDiff(a, RenderWith(raw, s, cam, tf, t3)) == 0.0);
+    TETSPAN_CHECK(MaxDiff(a, RenderWith(raw, s, cam, tf, t2)) == 0.0);
+    TETSPAN_CHECK(MaxDiff(a, RenderWith(raw, s, cam, tf, t3)) == 0.0);
 
     // Far from the origin: the same image after translating by 1e7.
     RawMesh far = raw;
@@ -197,7 +200,7 @@ int main()
     const Camera farCam = Camera::Orbit(fb, 20, 35, 0, 31, 31);
     const double dFar = MaxDiff(a, RenderWith(far, s, farCam, tf, mid));
     std::printf("translated by 1e7: max difference %.3g\n", dFar);
-    TS_CHECK(dFar < 1e-6);
+    TETSPAN_CHECK(dFar < 1e-6);
 
     // Fully transparent: nothing done, nothing drawn.
     TransferFunction none;
@@ -206,8 +209,8 @@ int main()
     none.Finalize();
     RenderStatistics st;
     const Image empty = RenderWith(raw, s, cam, none, mid, &st);
-    TS_CHECK(st.Intersections == 0 && st.Samples == 0 && st.RaySegments == 0);
-    TS_CHECK(*std::max_element(empty.RGBA.begin(), empty.RGBA.end()) == 0.0f);
+    TETSPAN_CHECK(st.Intersections == 0 && st.Samples == 0 && st.RaySegments == 0);
+    TETSPAN_CHECK(*std::max_element(empty.RGBA.begin(), empty.RGBA.end()) == 0.0f);
   }
 
   // Non-convex: a U (hole through the middle column) and a ring; chord = sum over kept cells.
@@ -272,8 +275,8 @@ int main()
       }
       std::printf("%s: worst alpha error %.3g, %lld extra ray segments (re-entries)\n",
         shape == 0 ? "U shape" : "ring", worst, static_cast<long long>(multiSegment));
-      TS_CHECK(worst < 1e-5);
-      TS_CHECK(multiSegment > 0);
+      TETSPAN_CHECK(worst < 1e-5);
+      TETSPAN_CHECK(multiSegment > 0);
     }
   }
   // Auto: exploration, then the measured fastest; a new image size is a new scene.
@@ -291,7 +294,7 @@ int main()
     Renderer renderer;
     renderer.SetMesh(BuildMesh(raw));
     std::string error;
-    TS_CHECK(renderer.SetScalars(s.data(), static_cast<int64_t>(s.size()), false, &error));
+    TETSPAN_CHECK(renderer.SetScalars(s.data(), static_cast<int64_t>(s.size()), false, &error));
     RenderOptions opt;
     opt.Method = Algorithm::Auto;
     for (int size : { 40, 50 })
@@ -304,32 +307,27 @@ int main()
       {
         Image img;
         RenderStatistics st;
-        TS_CHECK(renderer.Render(cam, tf, opt, img, st, &error));
+        TETSPAN_CHECK(renderer.Render(cam, tf, opt, img, st, &error));
         if (frame < 4)
         {
-          TS_CHECK(st.AlgorithmUsed == expected[frame]);
+          TETSPAN_CHECK(st.AlgorithmUsed == expected[frame]);
           times[frame % 3] = frame == 3 ? std::min(times[0], st.TimeTotal) : st.TimeTotal;
         }
         else
         {
           const int fastest = static_cast<int>(std::min_element(times, times + 3) - times);
-          TS_CHECK(st.AlgorithmUsed == expected[fastest]);
+          TETSPAN_CHECK(st.AlgorithmUsed == expected[fastest]);
         }
         if (frame == 0)
         {
-          first = img;
+          first = img; // Koyamada's
         }
-        double diff = 0.0;
-        for (size_t k = 0; k < img.RGBA.size(); ++k)
-        {
-          diff = std::max(diff, static_cast<double>(std::fabs(img.RGBA[k] - first.RGBA[k])));
-        }
-        TS_CHECK(diff <= 1e-6);
+        CheckAgainstKoyamada("Auto, frame " + std::to_string(frame), first, img);
       }
     }
   }
   // A frame reuses the previous frame's projection only for the same scene and camera: each
-  // frame of a sequence equals a fresh renderer's, for every algorithm.
+  // frame of a sequence equals a fresh renderer's, for every algorithm and variant.
   {
     RawMesh raw = MakeBox(lo, hi, 4, 3, 3);
     std::vector<double> sx(raw.Points.size() / 3), sy(sx.size());
@@ -353,33 +351,40 @@ int main()
     };
     const Step steps[] = { { &a, &sx, &sx }, { &a, nullptr, &sx }, { &b, nullptr, &sx },
       { &a, nullptr, &sx }, { &a, &sy, &sy }, { &wide, nullptr, &sy }, { &a, nullptr, &sy } };
-    for (const Algorithm method : { Algorithm::Koyamada, Algorithm::SBRC,
-           Algorithm::MeltingCells })
+    std::vector<Variant> variants = { { "Koyamada", Algorithm::Koyamada, nullptr } };
+    variants.insert(variants.end(), Variants().begin(), Variants().end());
+    for (const Variant& variant : variants)
     {
       Renderer renderer;
       renderer.SetMesh(BuildMesh(raw));
       RenderOptions opt;
-      opt.Method = method;
+      opt.Method = variant.Method;
+      if (variant.Configure)
+      {
+        variant.Configure(opt);
+      }
       std::string error;
       double worst = 0.0;
       for (const Step& step : steps)
       {
         if (step.Scalars)
         {
-          TS_CHECK(renderer.SetScalars(step.Scalars->data(),
+          TETSPAN_CHECK(renderer.SetScalars(step.Scalars->data(),
             static_cast<int64_t>(step.Scalars->size()), false, &error));
         }
         Image img;
         RenderStatistics st;
-        TS_CHECK(renderer.Render(*step.Cam, tf, opt, img, st, &error));
+        TETSPAN_CHECK(renderer.Render(*step.Cam, tf, opt, img, st, &error));
         const Image fresh = RenderWith(raw, *step.Field, *step.Cam, tf, opt);
-        TS_CHECK(!img.RGBA.empty());
+        TETSPAN_CHECK(!img.RGBA.empty());
         worst = std::max(worst, MaxDiff(img, fresh));
       }
-      std::printf("frame sequence, %s: max |renderer - fresh renderer| = %.3g\n",
-        AlgorithmName(method), worst);
-      TS_CHECK(worst == 0.0);
+      std::printf("frame sequence, %s: max |renderer - fresh renderer| = %.3g\n", variant.Name,
+        worst);
+      // Auto's fresh renderer starts its exploration with Koyamada while the sequence's has
+      // moved on: there the frames are only the same image as Koyamada's.
+      TETSPAN_CHECK(variant.Method == Algorithm::Auto ? worst <= SameImageTolerance : worst == 0.0);
     }
   }
-  return TS_TEST_RESULT();
+  return tetspan_test::TestResult("TestCoreRendererCases");
 }

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Unit test of TetSpanTopology: adjacency (shared face, hex grid, non-manifold), orientation,
 // degeneracy, non-finite points, for int32 and int64 indices.
-#include "TetSpanCoreTest.h"
+#include "TetSpanTestChecks.h"
 #include "TetSpanTopology.h"
 
 #include <algorithm>
@@ -65,10 +65,10 @@ void CheckAgainstMap(const std::vector<IndexT>& tets, const Adjacency<IndexT>& a
     if (u.size() == 2)
     {
       ++interior;
-      TS_CHECK(a.Nb[u[0]] == static_cast<IndexT>(u[1] / 4));
-      TS_CHECK(a.NbFace[u[0]] == u[1] % 4);
-      TS_CHECK(a.Nb[u[1]] == static_cast<IndexT>(u[0] / 4));
-      TS_CHECK(a.NbFace[u[1]] == u[0] % 4);
+      TETSPAN_CHECK(a.Nb[u[0]] == static_cast<IndexT>(u[1] / 4));
+      TETSPAN_CHECK(a.NbFace[u[0]] == u[1] % 4);
+      TETSPAN_CHECK(a.Nb[u[1]] == static_cast<IndexT>(u[0] / 4));
+      TETSPAN_CHECK(a.NbFace[u[1]] == u[0] % 4);
     }
     else
     {
@@ -76,14 +76,14 @@ void CheckAgainstMap(const std::vector<IndexT>& tets, const Adjacency<IndexT>& a
       nonManifold += u.size() > 2 ? 1 : 0;
       for (int64_t f : u)
       {
-        TS_CHECK(a.Nb[f] == IndexT(-1));
-        TS_CHECK(a.NbFace[f] == 255);
+        TETSPAN_CHECK(a.Nb[f] == IndexT(-1));
+        TETSPAN_CHECK(a.NbFace[f] == 255);
       }
     }
   }
-  TS_CHECK(a.Report.InteriorFaces == interior);
-  TS_CHECK(a.Report.BoundaryFaces == boundary);
-  TS_CHECK(a.Report.NonManifoldFaces == nonManifold);
+  TETSPAN_CHECK(a.Report.InteriorFaces == interior);
+  TETSPAN_CHECK(a.Report.BoundaryFaces == boundary);
+  TETSPAN_CHECK(a.Report.NonManifoldFaces == nonManifold);
 }
 
 template <typename IndexT>
@@ -97,13 +97,13 @@ void CheckSymmetric(const Adjacency<IndexT>& a)
       const IndexT nb = a.Nb[4 * t + f];
       if (nb < 0)
       {
-        TS_CHECK(a.NbFace[4 * t + f] == 255);
+        TETSPAN_CHECK(a.NbFace[4 * t + f] == 255);
         continue;
       }
       const int g = a.NbFace[4 * t + f];
-      TS_CHECK(g < 4);
-      TS_CHECK(a.Nb[4 * static_cast<int64_t>(nb) + g] == static_cast<IndexT>(t));
-      TS_CHECK(a.NbFace[4 * static_cast<int64_t>(nb) + g] == f);
+      TETSPAN_CHECK(g < 4);
+      TETSPAN_CHECK(a.Nb[4 * static_cast<int64_t>(nb) + g] == static_cast<IndexT>(t));
+      TETSPAN_CHECK(a.NbFace[4 * static_cast<int64_t>(nb) + g] == f);
     }
   }
 }
@@ -115,22 +115,22 @@ void TestTwoTets()
   // Point 4 is the mirror image of point 0 through the plane x + y + z = 1.
   const std::vector<IndexT> tets = { 0, 1, 2, 3, 4, 1, 3, 2 };
   const double pts[] = { 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 2.0 / 3, 2.0 / 3, 2.0 / 3 };
-  TS_CHECK(tetspan::TetSignedVolume(pts + 0, pts + 3, pts + 6, pts + 9) > 0);
-  TS_CHECK(tetspan::TetSignedVolume(pts + 12, pts + 3, pts + 9, pts + 6) > 0);
+  TETSPAN_CHECK(tetspan::TetSignedVolume(pts + 0, pts + 3, pts + 6, pts + 9) > 0);
+  TETSPAN_CHECK(tetspan::TetSignedVolume(pts + 12, pts + 3, pts + 9, pts + 6) > 0);
 
   for (int threads : { 1, 2, 0 })
   {
     const Adjacency<IndexT> a = Build(tets, 5, threads);
-    TS_CHECK(a.Report.InteriorFaces == 1);
-    TS_CHECK(a.Report.BoundaryFaces == 6);
-    TS_CHECK(a.Report.NonManifoldFaces == 0);
+    TETSPAN_CHECK(a.Report.InteriorFaces == 1);
+    TETSPAN_CHECK(a.Report.BoundaryFaces == 6);
+    TETSPAN_CHECK(a.Report.NonManifoldFaces == 0);
     // Face 0 of tet 0 is {1,2,3}; in tet 1 the vertex opposite that face is local 0 as well.
-    TS_CHECK(a.Nb[0] == 1 && a.NbFace[0] == 0);
-    TS_CHECK(a.Nb[4] == 0 && a.NbFace[4] == 0);
+    TETSPAN_CHECK(a.Nb[0] == 1 && a.NbFace[0] == 0);
+    TETSPAN_CHECK(a.Nb[4] == 0 && a.NbFace[4] == 0);
     for (int f = 1; f < 4; ++f)
     {
-      TS_CHECK(a.Nb[f] == IndexT(-1) && a.NbFace[f] == 255);
-      TS_CHECK(a.Nb[4 + f] == IndexT(-1) && a.NbFace[4 + f] == 255);
+      TETSPAN_CHECK(a.Nb[f] == IndexT(-1) && a.NbFace[f] == 255);
+      TETSPAN_CHECK(a.Nb[4 + f] == IndexT(-1) && a.NbFace[4 + f] == 255);
     }
   }
 }
@@ -140,18 +140,18 @@ void TestFaceOrientation()
 {
   const double p[4][3] = { { 0.1, 0.2, 0.0 }, { 1.3, 0.1, 0.2 }, { 0.2, 1.1, 0.1 },
     { 0.3, 0.2, 0.9 } };
-  TS_CHECK(tetspan::TetSignedVolume(p[0], p[1], p[2], p[3]) > 0);
+  TETSPAN_CHECK(tetspan::TetSignedVolume(p[0], p[1], p[2], p[3]) > 0);
   for (int f = 0; f < 4; ++f)
   {
     const int* fv = tetspan::TetFaceVertices[f];
-    TS_CHECK(fv[0] != f && fv[1] != f && fv[2] != f);
+    TETSPAN_CHECK(fv[0] != f && fv[1] != f && fv[2] != f);
     // Opposite vertex seen from the oriented face: negative volume means it is behind it.
-    TS_CHECK(tetspan::TetSignedVolume(p[fv[0]], p[fv[1]], p[fv[2]], p[f]) < 0);
+    TETSPAN_CHECK(tetspan::TetSignedVolume(p[fv[0]], p[fv[1]], p[fv[2]], p[f]) < 0);
   }
-  TS_CHECK_NEAR(tetspan::TetSignedVolume(p[0], p[1], p[2], p[3]),
+  TETSPAN_CHECK_NEAR(tetspan::TetSignedVolume(p[0], p[1], p[2], p[3]),
     -tetspan::TetSignedVolume(p[0], p[1], p[3], p[2]), 1e-15);
   const double o[3] = { 0, 0, 0 }, x[3] = { 1, 0, 0 }, y[3] = { 0, 1, 0 }, z[3] = { 0, 0, 1 };
-  TS_CHECK_NEAR(tetspan::TetSignedVolume(o, x, y, z), 1.0 / 6.0, 1e-15);
+  TETSPAN_CHECK_NEAR(tetspan::TetSignedVolume(o, x, y, z), 1.0 / 6.0, 1e-15);
 }
 
 // n x n x n hexes, each split into the 6 Kuhn tets (conforming by construction).
@@ -196,30 +196,30 @@ void TestHexGrid()
   MakeKuhnGrid<IndexT>(2, pts, tets);
   const int64_t numTets = static_cast<int64_t>(tets.size() / 4);
   const int64_t numPoints = static_cast<int64_t>(pts.size() / 3);
-  TS_CHECK(numTets == 48 && numPoints == 27);
+  TETSPAN_CHECK(numTets == 48 && numPoints == 27);
 
   // Half of the Kuhn tets are left-handed; orientation fixes exactly those and keeps the volume.
   const tetspan::OrientationReport o =
     tetspan::OrientTetsPositive<IndexT>(pts.data(), numPoints, tets.data(), numTets);
-  TS_CHECK(o.Flipped == 24);
-  TS_CHECK(o.Degenerate == 0 && o.NonFinite == 0);
+  TETSPAN_CHECK(o.Flipped == 24);
+  TETSPAN_CHECK(o.Degenerate == 0 && o.NonFinite == 0);
   double volume = 0.0;
   for (int64_t t = 0; t < numTets; ++t)
   {
     const double v = tetspan::TetSignedVolume(&pts[3 * tets[4 * t]], &pts[3 * tets[4 * t + 1]],
       &pts[3 * tets[4 * t + 2]], &pts[3 * tets[4 * t + 3]]);
-    TS_CHECK_NEAR(v, 1.0 / 6.0, 1e-14);
+    TETSPAN_CHECK_NEAR(v, 1.0 / 6.0, 1e-14);
     volume += v;
   }
-  TS_CHECK_NEAR(volume, 8.0, 1e-12);
+  TETSPAN_CHECK_NEAR(volume, 8.0, 1e-12);
 
   for (int threads : { 1, 2, 4 })
   {
     const Adjacency<IndexT> a = Build(tets, numPoints, threads);
     // The boundary is 6 sides x 4 quads x 2 triangles; 4 * 48 = 192 face slots in all.
-    TS_CHECK(a.Report.BoundaryFaces == 48);
-    TS_CHECK(a.Report.InteriorFaces == (192 - 48) / 2);
-    TS_CHECK(a.Report.NonManifoldFaces == 0);
+    TETSPAN_CHECK(a.Report.BoundaryFaces == 48);
+    TETSPAN_CHECK(a.Report.InteriorFaces == (192 - 48) / 2);
+    TETSPAN_CHECK(a.Report.NonManifoldFaces == 0);
     CheckSymmetric(a);
     CheckAgainstMap(tets, a);
   }
@@ -229,10 +229,10 @@ void TestHexGrid()
   const int64_t bigPoints = static_cast<int64_t>(pts.size() / 3);
   const Adjacency<IndexT> serial = Build(tets, bigPoints, 1);
   const Adjacency<IndexT> threaded = Build(tets, bigPoints, 4);
-  TS_CHECK(serial.Nb == threaded.Nb);
-  TS_CHECK(serial.NbFace == threaded.NbFace);
-  TS_CHECK(serial.Report.BoundaryFaces == 6 * 24 * 24 * 2);
-  TS_CHECK(threaded.Report.InteriorFaces == serial.Report.InteriorFaces);
+  TETSPAN_CHECK(serial.Nb == threaded.Nb);
+  TETSPAN_CHECK(serial.NbFace == threaded.NbFace);
+  TETSPAN_CHECK(serial.Report.BoundaryFaces == 6 * 24 * 24 * 2);
+  TETSPAN_CHECK(threaded.Report.InteriorFaces == serial.Report.InteriorFaces);
   CheckSymmetric(threaded);
   CheckAgainstMap(tets, threaded);
 }
@@ -243,24 +243,24 @@ void TestNonManifold()
 {
   const std::vector<IndexT> tets = { 0, 1, 2, 3, 0, 2, 1, 4, 0, 1, 2, 5, 3, 1, 2, 6 };
   const Adjacency<IndexT> a = Build(tets, 7, 0);
-  TS_CHECK(a.Report.NonManifoldFaces == 1);
+  TETSPAN_CHECK(a.Report.NonManifoldFaces == 1);
   // Tet 0 face 0 {1,2,3} is tet 3's face 3 {3,2,1}: an ordinary interior face.
-  TS_CHECK(a.Nb[0] == 3 && a.NbFace[0] == 3);
-  TS_CHECK(a.Nb[12 + 3] == 0 && a.NbFace[12 + 3] == 0);
+  TETSPAN_CHECK(a.Nb[0] == 3 && a.NbFace[0] == 3);
+  TETSPAN_CHECK(a.Nb[12 + 3] == 0 && a.NbFace[12 + 3] == 0);
   // The face {0,1,2} is face 3 of tets 0, 1 and 2.
-  TS_CHECK(a.Nb[3] == IndexT(-1) && a.Nb[4 + 3] == IndexT(-1) && a.Nb[8 + 3] == IndexT(-1));
-  TS_CHECK(a.Report.InteriorFaces == 1);
-  TS_CHECK(a.Report.BoundaryFaces == 16 - 2);
+  TETSPAN_CHECK(a.Nb[3] == IndexT(-1) && a.Nb[4 + 3] == IndexT(-1) && a.Nb[8 + 3] == IndexT(-1));
+  TETSPAN_CHECK(a.Report.InteriorFaces == 1);
+  TETSPAN_CHECK(a.Report.BoundaryFaces == 16 - 2);
   CheckSymmetric(a);
   CheckAgainstMap(tets, a);
 
   // Out-of-range ids: the tet is isolated instead of corrupting memory.
   const std::vector<IndexT> bad = { 0, 1, 2, 3, 1, 2, 3, 99 };
   const Adjacency<IndexT> b = Build(bad, 5, 1);
-  TS_CHECK(b.Report.BoundaryFaces == 8 && b.Report.InteriorFaces == 0);
+  TETSPAN_CHECK(b.Report.BoundaryFaces == 8 && b.Report.InteriorFaces == 0);
   for (IndexT nb : b.Nb)
   {
-    TS_CHECK(nb == IndexT(-1));
+    TETSPAN_CHECK(nb == IndexT(-1));
   }
 }
 
@@ -274,24 +274,24 @@ void TestOrientation()
   std::vector<IndexT> tets = { 0, 1, 2, 3, 0, 1, 3, 2, 0, 1, 2, 4, 0, 1, 2, 5, 0, 1, 2, 9 };
   const tetspan::OrientationReport r =
     tetspan::OrientTetsPositive<IndexT>(pts, 6, tets.data(), 5);
-  TS_CHECK(r.Flipped == 1);
-  TS_CHECK(r.Degenerate == 1);
-  TS_CHECK(r.NonFinite == 2);
-  TS_CHECK(tets[4] == 0 && tets[5] == 1 && tets[6] == 2 && tets[7] == 3);
-  TS_CHECK(tets[8] == 0 && tets[11] == 4);  // degenerate left as it was
-  TS_CHECK(tets[12] == 0 && tets[15] == 5); // non-finite left as it was
+  TETSPAN_CHECK(r.Flipped == 1);
+  TETSPAN_CHECK(r.Degenerate == 1);
+  TETSPAN_CHECK(r.NonFinite == 2);
+  TETSPAN_CHECK(tets[4] == 0 && tets[5] == 1 && tets[6] == 2 && tets[7] == 3);
+  TETSPAN_CHECK(tets[8] == 0 && tets[11] == 4);  // degenerate left as it was
+  TETSPAN_CHECK(tets[12] == 0 && tets[15] == 5); // non-finite left as it was
 
   // The threshold is relative to the bounding box: a tiny but well-shaped tet on its own is
   // not degenerate, a sliver 1e-14 of the box is.
   const double small[] = { 0, 0, 0, 1e-9, 0, 0, 0, 1e-9, 0, 0, 0, -1e-9 };
   std::vector<IndexT> one = { 0, 1, 2, 3 };
   const tetspan::OrientationReport s = tetspan::OrientTetsPositive<IndexT>(small, 4, one.data(), 1);
-  TS_CHECK(s.Flipped == 1 && s.Degenerate == 0);
+  TETSPAN_CHECK(s.Flipped == 1 && s.Degenerate == 0);
   const double sliver[] = { 0, 0, 0, 1, 0, 0, 0, 1, 0, 0.3, 0.3, 1e-15 };
   std::vector<IndexT> two = { 0, 1, 2, 3 };
   const tetspan::OrientationReport d =
     tetspan::OrientTetsPositive<IndexT>(sliver, 4, two.data(), 1);
-  TS_CHECK(d.Degenerate == 1 && d.Flipped == 0);
+  TETSPAN_CHECK(d.Degenerate == 1 && d.Flipped == 0);
 }
 
 template <typename IndexT>
@@ -313,10 +313,6 @@ int main()
   // Empty input is a no-op, not a crash.
   const tetspan::AdjacencyReport e =
     tetspan::BuildTetAdjacency<int32_t>(nullptr, 0, 0, nullptr, nullptr, 0);
-  TS_CHECK(e.BoundaryFaces == 0 && e.InteriorFaces == 0 && e.NonManifoldFaces == 0);
-  if (TS_TEST_RESULT() == 0)
-  {
-    std::printf("TestCoreTopology passed\n");
-  }
-  return TS_TEST_RESULT();
+  TETSPAN_CHECK(e.BoundaryFaces == 0 && e.InteriorFaces == 0 && e.NonManifoldFaces == 0);
+  return tetspan_test::TestResult("TestCoreTopology");
 }

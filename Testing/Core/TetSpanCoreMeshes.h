@@ -1,12 +1,14 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Meshes and oracles for the core tests: tetrahedralized boxes (Kuhn split, conforming), unions of
-// boxes (non-convex), and the exact chord length of a ray through axis-aligned boxes.
+// boxes (non-convex), and the exact chord length of a ray through axis-aligned boxes. Image
+// comparison (MaxDiff) and the equivalence harness are TetSpanSameImage.h.
 #ifndef TetSpanCoreMeshes_h
 #define TetSpanCoreMeshes_h
 
-#include "TetSpanCoreTest.h"
 #include "TetSpanRenderer.h"
+#include "TetSpanSameImage.h"
 #include "TetSpanScene.h"
+#include "TetSpanTestChecks.h"
 
 #include <algorithm>
 #include <cmath>
@@ -133,33 +135,6 @@ inline tetspan::TransferFunction ConstantTF(double tau, double r = 1, double g =
   tf.AddNode(1e30, r, g, b, tau);
   tf.Finalize();
   return tf;
-}
-
-/// Largest per-channel difference of two images (infinite for different sizes or a NaN);
-/// `differing` counts the values that differ at all.
-inline double MaxDiff(
-  const tetspan::Image& a, const tetspan::Image& b, int64_t* differing = nullptr)
-{
-  if (a.RGBA.size() != b.RGBA.size())
-  {
-    return std::numeric_limits<double>::infinity();
-  }
-  double m = 0;
-  int64_t n = 0;
-  for (size_t i = 0; i < a.RGBA.size(); ++i)
-  {
-    const double d = std::fabs(double(a.RGBA[i]) - double(b.RGBA[i]));
-    n += d != 0.0;
-    if (!(d <= m))
-    {
-      m = std::isnan(d) ? std::numeric_limits<double>::infinity() : d;
-    }
-  }
-  if (differing)
-  {
-    *differing = n;
-  }
-  return m;
 }
 
 /// Renders one frame; a failed render is reported and counted as a test failure.

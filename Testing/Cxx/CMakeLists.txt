@@ -17,12 +17,15 @@ endforeach ()
 create_test_sourcelist(driver_sources TetSpanCxxTests.cxx ${test_sources})
 add_executable(TetSpanCxxTests ${driver_sources} TetSpanTestUtilities.cxx
   TetSpanRenderTestScenes.cxx)
-target_include_directories(TetSpanCxxTests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+# Testing/Core: the check macros and the equivalence harness (VTK-free, shared with the core tests).
+target_include_directories(TetSpanCxxTests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}"
+  "${CMAKE_CURRENT_SOURCE_DIR}/../Core")
 target_link_libraries(TetSpanCxxTests PRIVATE
   TetSpan::Filters TetSpan::Renderers TetSpanCore
   VTK::CommonCore VTK::CommonDataModel VTK::IOLegacy VTK::IOXML VTK::IOParallel
-  VTK::FiltersGeneral VTK::FiltersSources VTK::RenderingCore VTK::RenderingVolume VTK::RenderingVolumeOpenGL2
-  VTK::RenderingOpenGL2 VTK::TestingRendering VTK::InteractionStyle VTK::ImagingCore)
+  VTK::FiltersGeneral VTK::FiltersSources VTK::RenderingCore VTK::RenderingVolume
+  VTK::RenderingVolumeOpenGL2 VTK::RenderingOpenGL2 VTK::TestingRendering VTK::InteractionStyle
+  VTK::ImagingCore)
 vtk_module_autoinit(TARGETS TetSpanCxxTests MODULES
   VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle)
 

@@ -549,7 +549,7 @@ int TestTetSpanStructuredToTetrahedra(int argc, char* argv[])
   TETSPAN_CHECK(fin && comb && post);
   if (!fin || !comb || !post)
   {
-    return TestResult("TestTetSpanStructuredToTetrahedra");
+    return tetspan_test::TestResult("TestTetSpanStructuredToTetrahedra");
   }
   TETSPAN_CHECK_EQUAL(fin->GetNumberOfPoints(), 40960);
 
@@ -566,5 +566,5 @@ int TestTetSpanStructuredToTetrahedra(int argc, char* argv[])
   TestMultiBlock(fin, comb);
   TestProgressAndAbort(fin);
   TestBadInput();
-  return TestResult("TestTetSpanStructuredToTetrahedra");
+  return tetspan_test::TestResult("TestTetSpanStructuredToTetrahedra");
 }

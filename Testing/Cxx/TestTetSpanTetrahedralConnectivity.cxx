@@ -349,5 +349,5 @@ int TestTetSpanTetrahedralConnectivity(int argc, char* argv[])
   TestSplitMeshes(argc, argv);
   TestQuadraticAndCellData();
   TestBadInput(argc, argv);
-  return TestResult("TestTetSpanTetrahedralConnectivity");
+  return tetspan_test::TestResult("TestTetSpanTetrahedralConnectivity");
 }

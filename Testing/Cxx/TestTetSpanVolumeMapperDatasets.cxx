@@ -78,5 +78,5 @@ int TestTetSpanVolumeMapperDatasets(int argc, char* argv[])
       TETSPAN_CHECK(result == vtkTesting::PASSED);
     }
   }
-  return TestResult("TestTetSpanVolumeMapperDatasets");
+  return tetspan_test::TestResult("TestTetSpanVolumeMapperDatasets");
 }

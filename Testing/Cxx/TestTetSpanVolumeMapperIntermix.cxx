@@ -34,7 +34,7 @@ int TestTetSpanVolumeMapperIntermix(int argc, char* argv[])
   TETSPAN_CHECK(grid != nullptr);
   if (!grid)
   {
-    return TestResult("TestTetSpanVolumeMapperIntermix");
+    return tetspan_test::TestResult("TestTetSpanVolumeMapperIntermix");
   }
   vtkNew<vtkColorTransferFunction> color;
   color->AddRGBPoint(range[0], 0.2, 0.0, 1.0);
@@ -117,5 +117,5 @@ int TestTetSpanVolumeMapperIntermix(int argc, char* argv[])
   {
     TETSPAN_CHECK(channel(volumeOnly, i, 100, 0) == channel(inside, i, 100, 0));
   }
-  return TestResult("TestTetSpanVolumeMapperIntermix");
+  return tetspan_test::TestResult("TestTetSpanVolumeMapperIntermix");
 }

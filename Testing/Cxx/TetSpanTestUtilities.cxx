@@ -80,23 +80,6 @@ vtkSmartPointer<vtkStructuredGrid> ReadPlot3D(
   return vtkStructuredGrid::SafeDownCast(mb->GetBlock(0));
 }
 
-int& Failures()
-{
-  static int failures = 0;
-  return failures;
-}
-
-int TestResult(const char* testName)
-{
-  if (Failures() == 0)
-  {
-    std::printf("%s: all checks passed\n", testName);
-    return EXIT_SUCCESS;
-  }
-  std::fprintf(stderr, "%s: %d check(s) failed\n", testName, Failures());
-  return EXIT_FAILURE;
-}
-
 void ErrorCounter::Execute(vtkObject*, unsigned long event, void* callData)
 {
   if (event == vtkCommand::ErrorEvent)

@@ -1,21 +1,20 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /**
  * @file TetSpanTestUtilities.h
- * @brief Shared helpers of the VTK-level tests: arguments, Plot3D reading, failure counting,
- * error capture and tet-mesh measurements.
+ * @brief Shared helpers of the VTK-level tests: arguments, Plot3D reading, error capture and
+ * tet-mesh measurements. The check macros are TetSpanTestChecks.h (Testing/Core).
  *
  * The tests are run as `TetSpanCxxTests <Name> -D <data dir> -T <temp dir> -V <baseline>`.
  */
 #ifndef TetSpanTestUtilities_h
 #define TetSpanTestUtilities_h
 
+#include "TetSpanTestChecks.h" // the check macros of every C++ test
+
 #include "vtkCommand.h"
 #include "vtkSmartPointer.h"
 #include "vtkType.h"
 
-#include <algorithm> // for the CHECK macros
-#include <cmath>
-#include <cstdio>
 #include <string>
 
 class vtkObject;
@@ -41,11 +40,6 @@ std::string GetBaselinePath(int argc, char* argv[]);
  */
 vtkSmartPointer<vtkStructuredGrid> ReadPlot3D(
   const std::string& xyz, const std::string& q, bool iblanking);
-
-/// Global failure counter used by the TETSPAN_CHECK macros.
-int& Failures();
-/// EXIT_SUCCESS when no check failed, else EXIT_FAILURE.
-int TestResult(const char* testName);
 
 /// Counts the ErrorEvent / WarningEvent invocations of the objects it observes.
 class ErrorCounter : public vtkCommand
@@ -90,40 +84,5 @@ vtkIdType CountMismatchesWithMap(vtkUnstructuredGrid* grid);
 vtkIdType GetFieldCount(vtkUnstructuredGrid* grid, const char* name);
 
 } // namespace tetspan_testing
-
-#define TETSPAN_CHECK(cond)                                                                        \
-  do                                                                                               \
-  {                                                                                                \
-    if (!(cond))                                                                                   \
-    {                                                                                              \
-      std::fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond);                \
-      ++tetspan_testing::Failures();                                                               \
-    }                                                                                              \
-  } while (0)
-
-#define TETSPAN_CHECK_EQUAL(a, b)                                                                  \
-  do                                                                                               \
-  {                                                                                                \
-    const long long ts_a_ = static_cast<long long>(a), ts_b_ = static_cast<long long>(b);          \
-    if (ts_a_ != ts_b_)                                                                            \
-    {                                                                                              \
-      std::fprintf(stderr, "%s:%d: CHECK_EQUAL failed: %s = %lld, %s = %lld\n", __FILE__,          \
-        __LINE__, #a, ts_a_, #b, ts_b_);                                                           \
-      ++tetspan_testing::Failures();                                                               \
-    }                                                                                              \
-  } while (0)
-
-#define TETSPAN_CHECK_REL(a, b, rel)                                                               \
-  do                                                                                               \
-  {                                                                                                \
-    const double ts_a_ = (a), ts_b_ = (b);                                                         \
-    const double ts_s_ = std::max(std::fabs(ts_a_), std::fabs(ts_b_));                            \
-    if (!(std::fabs(ts_a_ - ts_b_) <= (rel)*ts_s_))                                                \
-    {                                                                                              \
-      std::fprintf(stderr, "%s:%d: CHECK_REL failed: %s = %.15g, %s = %.15g (rel %g)\n",          \
-        __FILE__, __LINE__, #a, ts_a_, #b, ts_b_, static_cast<double>(rel));                       \
-      ++tetspan_testing::Failures();                                                               \
-    }                                                                                              \
-  } while (0)
 
 #endif

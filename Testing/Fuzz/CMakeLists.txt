@@ -1,4 +1,4 @@
-# Fuzzing the renderer core (issue 8).
+# Fuzzing the renderer core.
 # - TetSpanFuzzReplay (any compiler): replays the seed corpus and a deterministic batch of random
 #   inputs through the harness under ctest, so every build checks the invariants.
 # - TetSpanFuzzRenderer (clang only): the libFuzzer binary, with the core sources compiled into it
@@ -9,23 +9,9 @@ target_include_directories(TetSpanFuzzReplay PRIVATE "${CMAKE_CURRENT_SOURCE_DIR
 add_test(NAME Fuzz.replay_corpus
   COMMAND TetSpanFuzzReplay "${CMAKE_CURRENT_SOURCE_DIR}/corpus")
 add_test(NAME Fuzz.random_inputs COMMAND TetSpanFuzzReplay --random 300)
-set_tests_properties(Fuzz.replay_corpus Fuzz.random_inputs PROPERTIES LABELS "core;fuzz" TIMEOUT 600)
-# Inputs the fuzzer found that still fail because of a core bug (one file per bug, named after
-# it); DISABLED while fuzz_known_failing is in TETSPAN_KNOWN_FAILING_HARDCASES. When a bug is
-# fixed, move its file into corpus/ (it becomes a regression seed).
-add_test(NAME Fuzz.known_failing
-  COMMAND TetSpanFuzzReplay --keep-going "${CMAKE_CURRENT_SOURCE_DIR}/known-failing")
-set_tests_properties(Fuzz.known_failing PROPERTIES LABELS "core;fuzz")
-if ("fuzz_known_failing" IN_LIST TETSPAN_KNOWN_FAILING_HARDCASES)
-  set_tests_properties(Fuzz.known_failing PROPERTIES DISABLED TRUE)
-endif ()
-
-if ("fuzz_inf_scalars" IN_LIST TETSPAN_KNOWN_FAILING_HARDCASES)
-  # Known core bug (+-Inf point scalars give NaN pixels): until fixed the harness makes NaN, not
-  # Inf, non-finite scalars. Remove fuzz_inf_scalars from the list in Testing/HardCases.
-  target_compile_definitions(TetSpanFuzzReplay PRIVATE TETSPAN_FUZZ_SKIP_INF_SCALARS=1)
-endif ()
-
+set_tests_properties(Fuzz.replay_corpus Fuzz.random_inputs PROPERTIES
+  LABELS "core;fuzz" TIMEOUT 600)
+# An input the fuzzer finds goes into corpus/ once the core is fixed (a regression seed).
 if (CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   get_target_property(tetspan_core_sources TetSpanCore SOURCES)
   get_target_property(tetspan_core_dir TetSpanCore SOURCE_DIR)
@@ -47,7 +33,4 @@ if (CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   target_link_libraries(TetSpanFuzzRenderer PRIVATE Threads::Threads)
   target_compile_options(TetSpanFuzzRenderer PRIVATE -fsanitize=fuzzer,address,undefined -g)
   target_link_options(TetSpanFuzzRenderer PRIVATE -fsanitize=fuzzer,address,undefined)
-  if ("fuzz_inf_scalars" IN_LIST TETSPAN_KNOWN_FAILING_HARDCASES)
-    target_compile_definitions(TetSpanFuzzRenderer PRIVATE TETSPAN_FUZZ_SKIP_INF_SCALARS=1)
-  endif ()
 endif ()

@@ -1,19 +1,21 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// libFuzzer harness over the VTK-free renderer core (issue 8). The input bytes are decoded into a
+// libFuzzer harness over the VTK-free renderer core. The input bytes are decoded into a
 // small tet mesh (a Kuhn-split box grid of 1-3 cells per axis with jittered interior points,
 // optionally with cells removed, tets flipped or a point / scalar made non-finite), point or
 // cell scalars, a camera (random angles or exact axis views, parallel or perspective, 1..32
-// pixels), a transfer function (2-5 nodes) and render options. Invariants, for every Algorithm:
-// no crash (ASan/UBSan), Render succeeds (or fails with a message for all algorithms alike),
-// alpha in [0, 1], no NaN/Inf, colour >= 0, and the image equals Koyamada's within 1e-6.
+// pixels), a transfer function (2-5 nodes) and render options. Invariants, for every algorithm
+// and memory variant of the equivalence harness (TetSpanSameImage.h): no crash (ASan/UBSan),
+// Render succeeds (or fails with a message for all of them alike), alpha in [0, 1], no NaN/Inf,
+// colour >= 0, and the image equals Koyamada's within 1e-6.
 // A violated invariant calls abort(), which libFuzzer reports with the input that caused it.
 //
 // Built two ways: with clang -fsanitize=fuzzer as TetSpanFuzzRenderer (scripts/run-sanitizers.sh
 // runs it for a bounded time), and with any compiler as TetSpanFuzzReplay (TetSpanFuzzReplay.cxx),
 // which replays the corpus and a deterministic batch of random inputs under ctest.
-#include "TetSpanRenderer.h"
-#include "TetSpanScene.h"
 #include "TetSpanCoreMeshes.h"
+#include "TetSpanRenderer.h"
+#include "TetSpanSameImage.h"
+#include "TetSpanScene.h"
 
 #include <algorithm>
 #include <cmath>
@@ -120,7 +122,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
     // A non-finite point coordinate.
     const int64_t p = in.U8() % numPoints;
     points[3 * p + in.Int(0, 2)] =
-      (flags & 8) ? std::numeric_limits<double>::quiet_NaN() : std::numeric_limits<double>::infinity();
+      (flags & 8) ? std::numeric_limits<double>::quiet_NaN()
+                  : std::numeric_limits<double>::infinity();
   }
   const double scale = (flags & 16) ? std::pow(10.0, in.Real(-4.0, 4.0)) : 1.0;
   const double shift = (flags & 32) ? std::pow(10.0, in.Real(0.0, 7.0)) : 0.0;
@@ -148,19 +151,15 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
   if (flags & 128)
   {
     const uint8_t which = in.U8();
-#ifdef TETSPAN_FUZZ_SKIP_INF_SCALARS
-    // Known core bug, listed as fuzz_inf_scalars in TETSPAN_KNOWN_FAILING_HARDCASES.
-    const bool nan = true;
-#else
     const bool nan = (which & 1) != 0;
-#endif
     scalars[which % scalars.size()] = nan ? std::numeric_limits<double>::quiet_NaN()
                                                   : ((which & 2) ? 1 : -1) *
         std::numeric_limits<double>::infinity();
   }
   Renderer renderer;
   renderer.SetMesh(mesh);
-  if (!renderer.SetScalars(scalars.data(), static_cast<int64_t>(scalars.size()), cellScalars, &error))
+  if (!renderer.SetScalars(
+        scalars.data(), static_cast<int64_t>(scalars.size()), cellScalars, &error))
   {
     Fail("SetScalars refused matching scalars", Algorithm::Koyamada, 0);
   }
@@ -211,12 +210,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
   if (std::getenv("TETSPAN_FUZZ_VERBOSE"))
   {
     std::fprintf(stderr,
-      "grid %dx%dx%d jitter %.3g flags 0x%02x (remove %d mask 0x%04x, flip %d, non-finite point %d, "
-      "scale %.3g, shift %.3g, cell scalars %d, non-finite scalar %d), %lld tets\n",
+      "grid %dx%dx%d jitter %.3g flags 0x%02x (remove %d mask 0x%04x, flip %d, non-finite "
+      "point %d, scale %.3g, shift %.3g, cell scalars %d, non-finite scalar %d), %lld tets\n",
       nx, ny, nz, jitter, flags, flags & 1, removeMask, (flags >> 1) & 1, (flags >> 2) & 1, scale,
       shift, (flags >> 6) & 1, (flags >> 7) & 1, static_cast<long long>(numTets));
-    std::fprintf(stderr, "camera %dx%d angles (%.6g, %.6g, %.6g) fov %.3g flags 0x%02x; %s, dt %.3g, "
-      "ERT %.2f, %d threads; TF:", width, height, angles[0], angles[1], angles[2], fov, camFlags,
+    std::fprintf(stderr,
+      "camera %dx%d angles (%.6g, %.6g, %.6g) fov %.3g flags 0x%02x; %s, dt %.3g, ERT %.2f, "
+      "%d threads; TF:",
+      width, height, angles[0], angles[1], angles[2], fov, camFlags,
       SamplingModeName(base.Sampling), base.SampleDistance, base.EarlyRayTermination,
       base.NumberOfThreads);
     for (const auto& node : tf.GetNodes())
@@ -233,30 +234,21 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
       }
     }
   }
-  const Algorithm algorithms[] = { Algorithm::Koyamada, Algorithm::SBRC, Algorithm::HSBRC_EA,
-    Algorithm::HSBRC_BBA, Algorithm::MeltingCells, Algorithm::Auto };
-  Image reference;
-  bool referenceOk = false;
-  for (Algorithm a : algorithms)
+  // Every algorithm and memory variant against Koyamada (TetSpanSameImage.h); Render succeeds or
+  // fails alike for all of them.
+  tetspan_test::SameImageSpec spec;
+  spec.Expect = tetspan_test::Outcome::Either;
+  const tetspan_test::SameImageResult result =
+    tetspan_test::CheckSameImage("fuzz input", renderer, cam, tf, base, spec);
+  std::vector<const tetspan_test::VariantRun*> runs = { &result.Reference };
+  for (const tetspan_test::VariantRun& run : result.Runs)
   {
-    RenderOptions opt = base;
-    opt.Method = a;
-    Image img;
-    RenderStatistics stats;
-    std::string err;
-    const bool ok = renderer.Render(cam, tf, opt, img, stats, &err);
-    if (!ok && err.empty())
-    {
-      Fail("Render failed without a message", a, 0);
-    }
-    if (a == Algorithm::Koyamada)
-    {
-      referenceOk = ok;
-    }
-    else if (ok != referenceOk)
-    {
-      Fail("Render succeeded for one algorithm and failed for another", a, ok);
-    }
+    runs.push_back(&run);
+  }
+  for (const tetspan_test::VariantRun* run : runs)
+  {
+    const Algorithm a = run->Which ? run->Which->Method : Algorithm::Koyamada;
+    const Image& img = run->Img;
     if (img.RGBA.size() != static_cast<size_t>(width) * height * 4)
     {
       Fail("image has the wrong size", a, static_cast<double>(img.RGBA.size()));
@@ -276,31 +268,20 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
         Fail("alpha above 1", a, img.RGBA[p + 3]);
       }
     }
-    if (a == Algorithm::Koyamada)
-    {
-      reference = std::move(img);
-      continue;
-    }
     if (std::getenv("TETSPAN_FUZZ_VERBOSE"))
     {
-      std::fprintf(stderr, "%s: P %lld R %lld I %lld failures %lld overlaps %lld terminated %lld\n",
-        AlgorithmName(a), (long long)stats.Pixels, (long long)stats.RaySegments,
+      const RenderStatistics& stats = run->Stats;
+      std::fprintf(stderr,
+        "%s: P %lld R %lld I %lld failures %lld overlaps %lld terminated %lld, diff %.3g\n",
+        run->Name.c_str(), (long long)stats.Pixels, (long long)stats.RaySegments,
         (long long)stats.Intersections, (long long)stats.WalkFailures,
-        (long long)stats.SkippedOverlaps, (long long)stats.TerminatedRays);
+        (long long)stats.SkippedOverlaps, (long long)stats.TerminatedRays, run->Diff);
     }
-    for (size_t i = 0; i < img.RGBA.size(); ++i)
-    {
-      const double d = std::fabs(double(img.RGBA[i]) - double(reference.RGBA[i]));
-      if (std::getenv("TETSPAN_FUZZ_VERBOSE") && !(d <= 1e-6))
-      {
-        std::fprintf(stderr, "  pixel %zu channel %zu: %.9g vs Koyamada %.9g\n", i / 4 / width,
-          (i / 4) % width, img.RGBA[i], reference.RGBA[i]);
-      }
-      if (!(d <= 1e-6))
-      {
-        Fail("image differs from Koyamada's by more than 1e-6", a, d);
-      }
-    }
+  }
+  if (!result.Pass)
+  {
+    Fail("a variant differs from Koyamada's image or outcome (see above)", Algorithm::Koyamada,
+      result.Worst);
   }
   return 0;
 }

@@ -66,8 +66,9 @@ void RunOne(const std::vector<uint8_t>& data, const std::string& name)
     if (!SaveDir.empty())
     {
       std::filesystem::create_directories(SaveDir);
-      std::ofstream(std::filesystem::path(SaveDir) / name, std::ios::binary)
-        .write(reinterpret_cast<const char*>(data.data()), static_cast<std::streamsize>(data.size()));
+      std::ofstream out(std::filesystem::path(SaveDir) / name, std::ios::binary);
+      out.write(
+        reinterpret_cast<const char*>(data.data()), static_cast<std::streamsize>(data.size()));
     }
   }
 }

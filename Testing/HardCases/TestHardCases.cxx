@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The hard-case suite of issue 8: every case is generated here with an oracle and rendered with
-// every Algorithm value (Koyamada, SBRC, HSBRC_EA, HSBRC_BBA, MeltingCells, Auto), compared with
-// the oracle (1e-5) and with Koyamada's image (1e-6). Run one case with `TestHardCases <case>`,
-// all with `TestHardCases all`, the names with `TestHardCases --list`. Each case prints one line
-// per sub-case and a markdown table at the end (the source of RESULTS-hardcases.md).
+// The hard-case suite: every case is generated here with an oracle and rendered with Koyamada
+// and every variant of the equivalence harness (TetSpanSameImage.h: every algorithm and memory
+// variant), compared with the oracle (1e-5) and with Koyamada's image (1e-6). Run one case with
+// `TestHardCases <case>`, all with `TestHardCases all`, the names with `TestHardCases --list`
+// (ctest registers one test per name from it). Each case prints one line per sub-case and a
+// markdown table at the end (the source of RESULTS-hardcases.md).
 #include "TetSpanHardCases.h"
 
 #include <array>
@@ -47,7 +48,7 @@ TransferFunction LinearTF()
 
 /// Renders a constant-density mesh with every algorithm and checks it against the chord oracle.
 void CheckChords(const std::string& sub, const RawMesh& raw, const Camera& cam, double tau,
-  SamplingMode mode = SamplingMode::Exact, bool cleanWalk = true)
+  SamplingMode mode = SamplingMode::Exact, bool cleanWalk = true, bool eyeInside = false)
 {
   Renderer r;
   if (!Setup(r, raw, Zeros(raw)))
@@ -58,6 +59,7 @@ void CheckChords(const std::string& sub, const RawMesh& raw, const Camera& cam, 
   CheckSpec spec;
   spec.Expected = &expected;
   spec.RequireCleanWalk = cleanWalk;
+  spec.AllowKoyamadaFallback = eyeInside;
   RenderAll(sub, r, cam, ConstantTF(tau), OracleOptions(mode), spec);
 }
 
@@ -255,7 +257,7 @@ void CheckAgainstGood(const std::string& sub, const RawMesh& good, const RawMesh
   const Camera& cam, int nx, int ny, int nz)
 {
   Mesher gm = Build(good), bm = Build(bad);
-  TS_CHECK(gm.M && bm.M);
+  TETSPAN_CHECK(gm.M && bm.M);
   if (!gm.M || !bm.M)
   {
     return;
@@ -270,7 +272,7 @@ void CheckAgainstGood(const std::string& sub, const RawMesh& good, const RawMesh
       sub.c_str(), bm.M->BoundaryFaces.size(),
       static_cast<long long>(BoxBoundaryTriangles(nx, ny, nz)));
   }
-  TS_CHECK(watertight);
+  TETSPAN_CHECK(watertight);
   // Constant density: chord oracle.
   CheckChords(sub + ", chord oracle", bad, cam, 0.9, SamplingMode::Exact, false);
   CheckChords(sub + ", chord oracle, MidPoint", bad, cam, 0.9, SamplingMode::MidPoint, false);
@@ -282,7 +284,7 @@ void CheckAgainstGood(const std::string& sub, const RawMesh& good, const RawMesh
   Image gimg;
   RenderStatistics gst;
   std::string err;
-  TS_CHECK(rg.Render(cam, tf, OracleOptions(), gimg, gst, &err));
+  TETSPAN_CHECK(rg.Render(cam, tf, OracleOptions(), gimg, gst, &err));
   std::vector<double> expected(gimg.RGBA.begin(), gimg.RGBA.end());
   CheckSpec spec;
   spec.Expected = &expected;
@@ -311,14 +313,14 @@ void CapCase(const std::vector<std::pair<double, bool>>& variants)
       for (int s = 0; s < 5; ++s)
       {
         const int64_t t = FindTetOnPlane(bad, plane, 3 * s);
-        TS_CHECK(t >= 0);
+        TETSPAN_CHECK(t >= 0);
         if (t >= 0)
         {
           InsertCap(bad, t, plane, eps, 0.2 + 0.15 * s, cv.second);
         }
       }
     }
-    TS_CHECK(std::fabs(AbsVolume(bad) - 27.0) < 1e-9);
+    TETSPAN_CHECK(std::fabs(AbsVolume(bad) - 27.0) < 1e-9);
     for (int v = 0; v < 4; ++v)
     {
       char name[128];
@@ -392,7 +394,7 @@ void CaseDegenerateQuadSliver()
     sl.Tets.insert(sl.Tets.end(), t, t + 4);
     sl.Points[3 * id(1, 1, 1)] -= eps;
     // Valid (no overlap) iff the absolute volumes add up to the box.
-    TS_CHECK(std::fabs(AbsVolume(sl) - 2.0) < 1e-14);
+    TETSPAN_CHECK(std::fabs(AbsVolume(sl) - 2.0) < 1e-14);
     const double b2[6] = { 0, 2, 0, 1, 0, 1 };
     char name[96];
     std::snprintf(name, sizeof(name), "quad sliver eps %g, oblique", eps);
@@ -423,7 +425,7 @@ void CaseInvertedTets()
       ++flipped;
     }
     Mesher m = Build(inv);
-    TS_CHECK(m.M && m.M->FlippedTets > 0);
+    TETSPAN_CHECK(m.M && m.M->FlippedTets > 0);
     // Kuhn tets come in both orientations: the flipped count is relative to the input.
     Mesher g = Build(good);
     int64_t expectedFlipped = 0;
@@ -431,7 +433,7 @@ void CaseInvertedTets()
     {
       expectedFlipped += SignedVolume(inv, t) < 0 ? 1 : 0;
     }
-    TS_CHECK(m.M && m.M->FlippedTets == expectedFlipped);
+    TETSPAN_CHECK(m.M && m.M->FlippedTets == expectedFlipped);
     char name[96];
     std::snprintf(name, sizeof(name), "%lld tets swapped (%lld negative), oblique",
       static_cast<long long>(flipped), static_cast<long long>(expectedFlipped));
@@ -556,7 +558,7 @@ void CaseNonConvex()
       // Re-entries happen in the oblique views of every shape.
       if (c == 0)
       {
-        TS_CHECK(!runs.empty() && runs[0].Stats.RaySegments > runs[0].Stats.Pixels);
+        TETSPAN_CHECK(!runs.empty() && runs[0].Stats.RaySegments > runs[0].Stats.Pixels);
       }
     }
   }
@@ -606,8 +608,9 @@ void CaseVisibilityCycles()
     const RawMesh sticks = ThreeSticks();
     double b[6];
     FiniteBounds(sticks, b);
-    const Camera cams[] = { Camera::Orbit(b, 0, 0, 0, 61, 61), Camera::Orbit(b, 0, 0, 0, 61, 61, 40.0),
-      Camera::Orbit(b, 15, 10, 0, 61, 61), Camera::Orbit(b, 180, 0, 30, 61, 61) };
+    const Camera cams[] = { Camera::Orbit(b, 0, 0, 0, 61, 61),
+      Camera::Orbit(b, 0, 0, 0, 61, 61, 40.0), Camera::Orbit(b, 15, 10, 0, 61, 61),
+      Camera::Orbit(b, 180, 0, 30, 61, 61) };
     const char* names[] = { "sticks, from above", "sticks, from above, perspective",
       "sticks, tilted", "sticks, from below" };
     for (int c = 0; c < 4; ++c)
@@ -625,13 +628,13 @@ void CaseVisibilityCycles()
       sameSigns = sameSigns && (SignedVolume(grid, t) > 0) == (SignedVolume(plain, t) > 0) &&
         SignedVolume(grid, t) != 0.0;
     }
-    TS_CHECK(sameSigns);
+    TETSPAN_CHECK(sameSigns);
     double b[6];
     FiniteBounds(grid, b);
     const Camera cams[] = { Camera::Orbit(b, 90, 0, 0, 51, 51), Camera::Orbit(b, 60, 30, 0, 51, 51),
       Camera::Orbit(b, 85, 45, 0, 51, 51, 30.0), Camera::Orbit(b, 0, 0, 0, 51, 51) };
-    const char* names[] = { "twisted grid, side", "twisted grid, oblique", "twisted grid, perspective",
-      "twisted grid, along the axis" };
+    const char* names[] = { "twisted grid, side", "twisted grid, oblique",
+      "twisted grid, perspective", "twisted grid, along the axis" };
     for (int c = 0; c < 4; ++c)
     {
       CheckChords(names[c], grid, cams[c], 1.5);
@@ -689,7 +692,8 @@ void CaseLargeCoordinates()
     const double angle = persp ? 30.0 : 0.0;
     const Camera refCam = Camera::Orbit(rb, 35, 20, 10, 51, 51, angle);
     // The untransformed grid against the chord oracle first.
-    CheckChords(std::string("Blunt-Fin-like grid, chord oracle, ") + (persp ? "perspective" : "parallel"),
+    CheckChords(
+      std::string("Blunt-Fin-like grid, chord oracle, ") + (persp ? "perspective" : "parallel"),
       ref, refCam, 1.2);
     for (SamplingMode mode : { SamplingMode::MidPoint, SamplingMode::Exact })
     {
@@ -699,7 +703,7 @@ void CaseLargeCoordinates()
       RenderStatistics st;
       std::string err;
       RenderOptions opt = OracleOptions(mode);
-      TS_CHECK(r0.Render(refCam, tf, opt, img0, st, &err));
+      TETSPAN_CHECK(r0.Render(refCam, tf, opt, img0, st, &err));
       for (const Transform& t : { Transform{ 1.0, 1e6 }, Transform{ 1.0, 1e7 },
              Transform{ 1e-4, 0.0 }, Transform{ 1e4, 0.0 }, Transform{ 1e-4, 1e6 } })
       {
@@ -770,7 +774,7 @@ void CaseTransparentTF()
     }
     idle = idle && ok;
   }
-  TS_CHECK(idle);
+  TETSPAN_CHECK(idle);
   Note("statistics: no segment, intersection or sample", idle, "all algorithms");
   TransferFunction empty;
   empty.Finalize();
@@ -820,7 +824,7 @@ void CaseOpaqueTF()
         }
         first = first && ok;
       }
-      TS_CHECK(first);
+      TETSPAN_CHECK(first);
       char note[160];
       std::snprintf(note, sizeof(note), "P=%lld, Intersections = RaySegments = TerminatedRays = P",
         runs.empty() ? 0LL : static_cast<long long>(runs[0].Stats.Pixels));
@@ -938,23 +942,49 @@ void CaseSpikeTF()
     const std::string view = persp ? "perspective" : "parallel";
     CheckSpec spec;
     spec.Expected = &expected;
-    Row exact = RenderAll("spike, Exact vs quadrature, " + view, r, cam, tf, OracleOptions(), spec);
-    // MidPoint (one sample per cell) may miss the spike: documented, not asserted.
-    Image mid;
-    RenderStatistics st;
-    std::string err;
-    TS_CHECK(r.Render(cam, tf, OracleOptions(SamplingMode::MidPoint), mid, st, &err));
-    const double midErr = MaxOracleError(mid, expected, nullptr);
+    const Row exact =
+      RenderAll("spike, Exact vs quadrature, " + view, r, cam, tf, OracleOptions(), spec);
+    // MidPoint (one sample per segment) cannot resolve a spike narrower than a cell, nor
+    // Equidistant with a step wider than the spike: no oracle for them, but every variant must
+    // still give Koyamada's image, and Equidistant must converge to the quadrature as its step
+    // shrinks below the spike's width (0.02; first order: 0.05, 0.005, 0.0005).
+    CheckSpec same;
+    std::vector<Run> midRuns;
+    same.Keep = &midRuns;
+    RenderAll("spike, MidPoint = Koyamada's, " + view, r, cam, tf,
+      OracleOptions(SamplingMode::MidPoint), same);
+    same.Keep = nullptr;
     RenderOptions eq = OracleOptions(SamplingMode::Equidistant);
     eq.SampleDistance = 0.05;
-    Image eqi;
-    TS_CHECK(r.Render(cam, tf, eq, eqi, st, &err));
-    const double eqErr = MaxOracleError(eqi, expected, nullptr);
-    char note[200];
+    RenderAll("spike, Equidistant 0.05 = Koyamada's, " + view, r, cam, tf, eq, same);
+    double eqErr[3] = { 0, 0, 0 };
+    const double steps[3] = { 0.05, 0.005, 0.0005 };
+    for (int k = 0; k < 3; ++k)
+    {
+      eq.SampleDistance = steps[k];
+      Image img;
+      RenderStatistics st;
+      std::string err;
+      TETSPAN_CHECK(r.Render(cam, tf, eq, img, st, &err));
+      eqErr[k] = MaxOracleError(img, expected, nullptr);
+    }
+    const bool converges = eqErr[0] > eqErr[1] && eqErr[1] > eqErr[2] && eqErr[2] <= 0.01;
+    TETSPAN_CHECK(converges);
+    double midAlpha = 0, midErr = -1;
+    if (!midRuns.empty())
+    {
+      midErr = MaxOracleError(midRuns[0].Img, expected, nullptr);
+      for (size_t p = 3; p < midRuns[0].Img.RGBA.size(); p += 4)
+      {
+        midAlpha = std::max(midAlpha, static_cast<double>(midRuns[0].Img.RGBA[p]));
+      }
+    }
+    char note[240];
     std::snprintf(note, sizeof(note),
-      "peak alpha %.3f; Exact error %.2g; MidPoint error %.3f; Equidistant(0.05) error %.3f",
-      maxAlpha, exact.OracleError, midErr, eqErr);
-    Note("spike, MidPoint/Equidistant (documented), " + view, true, note, midErr);
+      "Equidistant error %.3g, %.3g, %.3g at steps 0.05, 0.005, 0.0005 (<= 0.01 at the last); "
+      "peak alpha %.3f, Exact error %.2g; MidPoint error %.3f, its largest alpha %.3f",
+      eqErr[0], eqErr[1], eqErr[2], maxAlpha, exact.OracleError, midErr, midAlpha);
+    Note("spike, Equidistant converges to the quadrature, " + view, converges, note, eqErr[2]);
   }
 }
 
@@ -990,7 +1020,7 @@ void CameraInsideCheck(const std::string& sub, const double eye[3], const double
   }
   // 90 degree field of view.
   const Camera cam = LookAt(eye, target, u, 31, 31, true, 15.5, 15.5, 15.5, 15.5);
-  CheckChords(sub, raw, cam, 1.0);
+  CheckChords(sub, raw, cam, 1.0, SamplingMode::Exact, true, true);
 }
 
 void CaseCameraOnBoundaryFace()
@@ -1072,8 +1102,9 @@ void CaseImage1x1()
   {
     // The only pixel's ray runs through the centre vertex (and along the z edges).
     Camera cam = Camera::Orbit(b, 0, 0, 0, 1, 1, persp ? 30.0 : 0.0);
-    CheckChords(std::string("1x1 through the centre vertex, ") + (persp ? "perspective" : "parallel"),
-      raw, cam, 1.0);
+    CheckChords(
+      std::string("1x1 through the centre vertex, ") + (persp ? "perspective" : "parallel"), raw,
+      cam, 1.0);
     cam = Camera::Orbit(b, 33, 21, 5, 1, 1, persp ? 30.0 : 0.0);
     CheckChords(std::string("1x1 oblique, ") + (persp ? "perspective" : "parallel"), raw, cam, 1.0);
   }
@@ -1082,76 +1113,84 @@ void CaseImage1x1()
   CheckChords("1x4096", raw, Camera::Orbit(b, 33, 21, 5, 1, 4096), 1.0);
 }
 
-/// Renders one cube at size x size with algorithm a; checks invariants and the oracle on every
-/// 61st row and column. Returns the image.
-Image BigImage(Renderer& r, const RawMesh& raw, int size, Algorithm a, const Image* ref)
+/// The oracle on every 61st row and column of a big image of one cube: the largest error.
+double SampledChordError(const RawMesh& raw, const Camera& cam, double tau, const Image& img)
 {
-  const double b[6] = { 0, 1, 0, 1, 0, 1 };
-  const Camera cam = Camera::Orbit(b, 33, 21, 5, size, size);
-  const double tau = 2.0;
-  RenderOptions opt = OracleOptions();
-  opt.Method = a;
-  opt.NumberOfThreads = 0;
-  Image img;
-  RenderStatistics st;
-  std::string err;
-  const auto t0 = std::chrono::steady_clock::now();
-  const bool ok = r.Render(cam, ConstantTF(tau), opt, img, st, &err);
-  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  TS_CHECK(ok);
-  if (!ok)
+  if (img.RGBA.size() != static_cast<size_t>(cam.Width) * cam.Height * 4)
   {
-    std::fprintf(stderr, "%s: %s\n", AlgorithmName(a), err.c_str());
-    return img;
+    return Inf;
   }
-  const int64_t bad = BadPixels(img);
-  TS_CHECK(bad == 0);
   double worst = 0;
-  for (int j = 0; j < size; j += 61)
+  for (int j = 0; j < cam.Height; j += 61)
   {
-    for (int i = 0; i < size; i += 61)
+    for (int i = 0; i < cam.Width; i += 61)
     {
       double o[3], d[3], tmin;
       OracleRay(cam, i, j, o, d, &tmin);
       const double e = -std::expm1(-tau * MeshChord(raw, o, d, tmin));
-      worst = std::max(worst, std::fabs(e - img.RGBA[4 * (static_cast<size_t>(j) * size + i) + 3]));
+      const float alpha = img.RGBA[4 * (static_cast<size_t>(j) * cam.Width + i) + 3];
+      worst = std::max(worst, std::fabs(e - alpha));
     }
   }
-  TS_CHECK(worst <= OracleTolerance);
-  const double dk = ref ? MaxDiff(img, *ref) : 0.0;
-  TS_CHECK(dk <= KoyamadaTolerance);
-  char sub[64], note[160];
-  std::snprintf(sub, sizeof(sub), "%dx%d %s", size, size, AlgorithmName(a));
-  std::snprintf(note, sizeof(note), "%.2f s, %lld pixels, oracle error %.3g, vs Koyamada %.3g [%s]",
-    secs, static_cast<long long>(st.Pixels), worst, dk, st.AlgorithmUsed.c_str());
-  Note(sub, worst <= OracleTolerance && bad == 0 && dk <= KoyamadaTolerance, note, worst);
-  return img;
+  return worst;
 }
 
 void CaseImage8192()
 {
-  // One cube (6 tets). 8192 x 8192 with Koyamada (1 GiB of RGBA); every algorithm at 2048 x 2048
-  // against Koyamada at that size (8192^2 per algorithm would take minutes on two cores).
+  // One cube (6 tets). 8192 x 8192 with Koyamada (1 GiB of RGBA); every variant at 2048 x 2048
+  // against Koyamada at that size (8192^2 per variant would take minutes on two cores).
 #ifdef TETSPAN_HARDCASES_SANITIZED
   const int big = 4096, small = 1024; // the sanitizer build runs smaller sizes
 #else
   const int big = 8192, small = 2048;
 #endif
   const RawMesh raw = MakeIntGrid(1, 1, 1, 0, 0, 0);
+  const double b[6] = { 0, 1, 0, 1, 0, 1 };
+  const double tau = 2.0;
+  RenderOptions opt = OracleOptions();
+  opt.NumberOfThreads = 0;
   Renderer r;
   Setup(r, raw, Zeros(raw));
+  char sub[64], note[200];
   {
-    const Image full = BigImage(r, raw, big, Algorithm::Koyamada, nullptr);
-    (void)full;
-  }
-  const Image ref = BigImage(r, raw, small, Algorithm::Koyamada, nullptr);
-  for (Algorithm a : AllAlgorithms)
-  {
-    if (a != Algorithm::Koyamada && AlgorithmSelected(a))
+    const Camera cam = Camera::Orbit(b, 33, 21, 5, big, big);
+    Image img;
+    RenderStatistics st;
+    std::string err;
+    const auto t0 = std::chrono::steady_clock::now();
+    const bool ok = r.Render(cam, ConstantTF(tau), opt, img, st, &err);
+    const double secs =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!ok)
     {
-      BigImage(r, raw, small, a, &ref);
+      std::fprintf(stderr, "%dx%d Koyamada: %s\n", big, big, err.c_str());
     }
+    const int64_t bad = BadPixels(img);
+    const double worst = SampledChordError(raw, cam, tau, img);
+    const bool pass = ok && bad == 0 && worst <= OracleTolerance;
+    TETSPAN_CHECK(pass);
+    std::snprintf(sub, sizeof(sub), "%dx%d Koyamada", big, big);
+    std::snprintf(note, sizeof(note), "%.2f s, %lld pixels, oracle error %.3g", secs,
+      static_cast<long long>(st.Pixels), worst);
+    Note(sub, pass, note, worst);
   }
+  const Camera cam = Camera::Orbit(b, 33, 21, 5, small, small);
+  tetspan_test::SameImageSpec same;
+  same.Select = VariantSelected;
+  same.KeepImages = false;
+  same.OnRun = [&](const tetspan_test::VariantRun& run) {
+    const int64_t bad = BadPixels(run.Img);
+    const double worst = SampledChordError(raw, cam, tau, run.Img);
+    const bool pass = run.Ok && bad == 0 && worst <= OracleTolerance &&
+      run.Diff <= KoyamadaTolerance;
+    TETSPAN_CHECK(pass);
+    std::snprintf(sub, sizeof(sub), "%dx%d %s", small, small, run.Name.c_str());
+    std::snprintf(note, sizeof(note), "%.2f s, %lld pixels, oracle error %.3g, vs Koyamada %.3g "
+      "[%s]", run.Stats.TimeTotal, static_cast<long long>(run.Stats.Pixels), worst, run.Diff,
+      run.Stats.AlgorithmUsed.c_str());
+    Note(sub, pass, note, worst);
+  };
+  tetspan_test::CheckSameImage("[image_8192]", r, cam, ConstantTF(tau), opt, same);
 }
 
 void CaseViewportZoomed()
@@ -1209,7 +1248,8 @@ void CaseNaNInfScalars()
     Setup(r, raw, s);
     CheckSpec spec;
     spec.Expected = &expected;
-    for (SamplingMode mode : { SamplingMode::MidPoint, SamplingMode::Exact, SamplingMode::Equidistant })
+    for (SamplingMode mode :
+      { SamplingMode::MidPoint, SamplingMode::Exact, SamplingMode::Equidistant })
     {
       RenderOptions opt = OracleOptions(mode);
       opt.SampleDistance = 0.001;
@@ -1233,11 +1273,13 @@ void CaseNaNInfScalars()
     Setup(r, raw, cs, true);
     CheckSpec spec;
     spec.Expected = &expected;
-    RenderAll("NaN cell scalars = transparent tets", r, cam, ConstantTF(0.9), OracleOptions(), spec);
+    RenderAll(
+      "NaN cell scalars = transparent tets", r, cam, ConstantTF(0.9), OracleOptions(), spec);
   }
   // +-Inf: undocumented; the invariants (no NaN pixel, alpha in [0, 1], all algorithms equal)
   // must hold, whatever the treatment.
-  for (SamplingMode mode : { SamplingMode::MidPoint, SamplingMode::Exact, SamplingMode::Equidistant })
+  for (SamplingMode mode :
+    { SamplingMode::MidPoint, SamplingMode::Exact, SamplingMode::Equidistant })
   {
     std::vector<double> s = LinearField(raw, 0.2, 0.1, 0.0);
     s[1 + 4 * (1 + 4 * 1)] = Inf;
@@ -1295,7 +1337,7 @@ void CaseNaNInfPoints()
       touching += skip[t];
     }
     Mesher m = Build(raw);
-    TS_CHECK(m.M != nullptr);
+    TETSPAN_CHECK(m.M != nullptr);
     if (m.M)
     {
       if (m.M->NonFiniteTets != touching)
@@ -1303,7 +1345,7 @@ void CaseNaNInfPoints()
         std::fprintf(stderr, "[%s] NonFiniteTets %lld, expected %lld\n", v.Name,
           static_cast<long long>(m.M->NonFiniteTets), static_cast<long long>(touching));
       }
-      TS_CHECK(m.M->NonFiniteTets == touching);
+      TETSPAN_CHECK(m.M->NonFiniteTets == touching);
     }
     // The oracle on the good geometry without the dropped tets.
     for (int persp = 0; persp < 2; ++persp)
@@ -1342,7 +1384,7 @@ void CaseNaNInfPoints()
     std::fill(raw.Points.begin(), raw.Points.end(), NaN);
     Mesher m = Build(raw);
     const bool ok = !m.M && Contains(m.Error, "finite");
-    TS_CHECK(ok);
+    TETSPAN_CHECK(ok);
     Note("all points NaN: Mesh::Build error", ok, "\"" + m.Error + "\"");
   }
 }
@@ -1359,7 +1401,7 @@ void CaseInputErrors()
       std::fprintf(stderr, "[%s] returned %d, error \"%s\", expected a message with \"%s\"\n",
         sub.c_str(), returned, error.c_str(), part.c_str());
     }
-    TS_CHECK(ok);
+    TETSPAN_CHECK(ok);
     Note(sub, ok, "\"" + error + "\"");
   };
   const RawMesh raw = MakeIntGrid(1, 1, 1, 0, 0, 0);
@@ -1414,7 +1456,7 @@ void CaseInputErrors()
     expectError("SetScalars cell count", r.SetScalars(s.data(), 7, true, &e), e,
       "expected 6 cell scalars, got 7");
     s.resize(8);
-    TS_CHECK(r.SetScalars(s.data(), 8, false, &e));
+    TETSPAN_CHECK(r.SetScalars(s.data(), 8, false, &e));
     for (const auto& size : { std::array<int, 2>{ 0, 10 }, std::array<int, 2>{ 10, -1 },
            std::array<int, 2>{ 65537, 1 } })
     {
@@ -1431,8 +1473,9 @@ void CaseInputErrors()
       Camera c = cam;
       (k == 0 ? c.Fx : k == 1 ? c.Fy : c.Cx) = k == 2 ? NaN : 0.0;
       e.clear();
-      expectError(k == 0 ? "Render with Fx = 0" : k == 1 ? "Render with Fy = 0" : "Render with Cx = NaN",
-        r.Render(c, tf, OracleOptions(), img, st, &e), e, "invalid camera");
+      const char* names[3] = { "Render with Fx = 0", "Render with Fy = 0",
+        "Render with Cx = NaN" };
+      expectError(names[k], r.Render(c, tf, OracleOptions(), img, st, &e), e, "invalid camera");
     }
     {
       Camera c = cam;
@@ -1440,7 +1483,7 @@ void CaseInputErrors()
       e.clear();
       const bool rr = r.Render(c, tf, OracleOptions(), img, st, &e);
       const bool ok = (!rr && !e.empty()) || (rr && BadPixels(img) == 0);
-      TS_CHECK(ok);
+      TETSPAN_CHECK(ok);
       Note("Render with a NaN camera translation", ok,
         rr ? "renders (no NaN)" : "\"" + e + "\"");
     }
@@ -1451,7 +1494,7 @@ void CaseInputErrors()
       "sample distance");
     const bool cleared = BadPixels(img) == 0 && std::all_of(img.RGBA.begin(), img.RGBA.end(),
                                                    [](float v) { return v == 0.0f; });
-    TS_CHECK(cleared);
+    TETSPAN_CHECK(cleared);
     Note("image cleared after a failed Render", cleared, "");
     eq.SampleDistance = NaN;
     e.clear();
@@ -1486,7 +1529,8 @@ void CaseSingleTet()
   unit.Points = { 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1 };
   unit.Tets = { 0, 1, 2, 3 };
   const double ub[6] = { 0, 1, 0, 1, 0, 1 };
-  CheckChords("unit tet, vertices on pixel centres", unit, IntegerAxisView(ub, 0, 0, 0, 21, 8.0), 2.0);
+  CheckChords(
+    "unit tet, vertices on pixel centres", unit, IntegerAxisView(ub, 0, 0, 0, 21, 8.0), 2.0);
 }
 
 void CaseNonManifold()
@@ -1496,8 +1540,10 @@ void CaseNonManifold()
   {
     RawMesh m = MakeIntGrid(2, 2, 1, 0, 0, 0, [](int i, int j, int) { return i == j; });
     const double b[6] = { 0, 2, 0, 2, 0, 1 };
-    CheckChords("cubes sharing only an edge, oblique", m, Camera::Orbit(b, 30, 20, 10, 41, 41), 1.0);
-    CheckChords("cubes sharing only an edge, along it", m, IntegerAxisView(b, 0, 0, 0, 41, 10.0), 1.0);
+    CheckChords(
+      "cubes sharing only an edge, oblique", m, Camera::Orbit(b, 30, 20, 10, 41, 41), 1.0);
+    CheckChords(
+      "cubes sharing only an edge, along it", m, IntegerAxisView(b, 0, 0, 0, 41, 10.0), 1.0);
     RawMesh v = MakeIntGrid(2, 2, 2, 0, 0, 0, [](int i, int j, int k) { return i == j && j == k; });
     const double bv[6] = { 0, 2, 0, 2, 0, 2 };
     CheckChords("cubes sharing only a vertex", v, Camera::Orbit(bv, 30, 20, 10, 41, 41), 1.0);
@@ -1514,7 +1560,7 @@ void CaseNonManifoldFaces()
     m.Points = { 0, 0, 0, 1, 0, 0, 0, 1, 0, 0.3, 0.3, 1, 0.3, 0.3, -1, 0.2, 0.2, 0.7 };
     m.Tets = { 0, 1, 2, 3, 0, 1, 2, 4, 0, 1, 2, 5 };
     Mesher mb = Build(m);
-    TS_CHECK(mb.M && mb.M->NonManifoldFaces == 1);
+    TETSPAN_CHECK(mb.M && mb.M->NonManifoldFaces == 1);
     char note[96];
     std::snprintf(note, sizeof(note), "NonManifoldFaces = %lld",
       mb.M ? static_cast<long long>(mb.M->NonManifoldFaces) : -1LL);
@@ -1526,8 +1572,8 @@ void CaseNonManifoldFaces()
     CheckSpec spec;
     RenderAll("face shared by three tets: invariants", r, Camera::Orbit(b, 30, 20, 10, 41, 41),
       ConstantTF(1.0), OracleOptions(), spec);
-    RenderAll("face shared by three tets: invariants, edge-on", r, Camera::Orbit(b, 90, 0, 0, 41, 41),
-      ConstantTF(1.0), OracleOptions(), spec);
+    RenderAll("face shared by three tets: invariants, edge-on", r,
+      Camera::Orbit(b, 90, 0, 0, 41, 41), ConstantTF(1.0), OracleOptions(), spec);
   }
   // The same tet twice (all four faces non-manifold... shared by exactly two, but overlapping).
   {
@@ -1550,10 +1596,11 @@ void CaseNonManifoldFaces()
     const double e1 = MaxOracleError(runs[0].Img, single, nullptr);
     const double e2 = MaxOracleError(runs[0].Img, twice, nullptr);
     const bool ok = std::min(e1, e2) <= OracleTolerance;
-    TS_CHECK(ok);
+    TETSPAN_CHECK(ok);
     char note[128];
-    std::snprintf(note, sizeof(note), "error vs one copy %.3g, vs both copies %.3g (%lld pixels hit)",
-      e1, e2, static_cast<long long>(runs[0].Stats.Pixels));
+    std::snprintf(note, sizeof(note),
+      "error vs one copy %.3g, vs both copies %.3g (%lld pixels hit)", e1, e2,
+      static_cast<long long>(runs[0].Stats.Pixels));
     Note("the same tet twice: drawn once or twice", ok, note, std::min(e1, e2));
   }
 }
@@ -1567,19 +1614,25 @@ struct Case
 };
 
 const Case Cases[] = {
-  { "vertex_edge_parallel", CaseVertexEdgeParallel, "rays through vertices / along edges, parallel" },
-  { "vertex_edge_perspective", CaseVertexEdgePerspective, "rays through vertices / along edges, perspective" },
+  { "vertex_edge_parallel", CaseVertexEdgeParallel,
+    "rays through vertices / along edges, parallel" },
+  { "vertex_edge_perspective", CaseVertexEdgePerspective,
+    "rays through vertices / along edges, perspective" },
   { "edge_on_faces", CaseEdgeOnFaces, "faces seen edge-on" },
   { "degenerate_slivers", CaseDegenerateSlivers, "sliver caps (1e-9..1e-15), positive order" },
-  { "degenerate_sliver_orientation", CaseDegenerateSliverOrientation, "sliver caps, negative order" },
+  { "degenerate_sliver_orientation", CaseDegenerateSliverOrientation,
+    "sliver caps, negative order" },
   { "degenerate_flat_caps", CaseDegenerateFlatCaps, "zero-volume caps (4 coplanar points)" },
-  { "degenerate_flat_quads", CaseDegenerateFlatQuads, "zero-volume quads between mirrored Kuhn cubes" },
+  { "degenerate_flat_quads", CaseDegenerateFlatQuads,
+    "zero-volume quads between mirrored Kuhn cubes" },
   { "degenerate_quad_sliver", CaseDegenerateQuadSliver, "quad sliver between mirrored Kuhn cubes" },
   { "inverted_tets", CaseInvertedTets, "inverted tets" },
   { "duplicate_unused_points", CaseDuplicateUnusedPoints, "duplicate and unused points" },
-  { "unused_point_behind_eye", CaseUnusedPointBehindEye, "unused point behind the perspective eye" },
+  { "unused_point_behind_eye", CaseUnusedPointBehindEye,
+    "unused point behind the perspective eye" },
   { "nonconvex", CaseNonConvex, "non-convex: U, ring, disjoint components, cavity" },
-  { "visibility_cycles", CaseVisibilityCycles, "visibility cycles: interlocking sticks, twisted grid" },
+  { "visibility_cycles", CaseVisibilityCycles,
+    "visibility cycles: interlocking sticks, twisted grid" },
   { "large_coordinates", CaseLargeCoordinates, "large coordinates (Blunt-Fin-like grid)" },
   { "tf_transparent", CaseTransparentTF, "fully transparent transfer function" },
   { "tf_opaque", CaseOpaqueTF, "fully opaque transfer function" },
@@ -1588,7 +1641,8 @@ const Case Cases[] = {
   { "camera_on_boundary_face", CaseCameraOnBoundaryFace, "eye exactly on a boundary face" },
   { "camera_inside", CaseCameraInside, "eye inside the mesh" },
   { "mesh_outside_view", CaseMeshOutsideView, "mesh outside the view" },
-  { "mesh_far_outside_view", CaseMeshFarOutsideView, "mesh outside the view beyond the guard band" },
+  { "mesh_far_outside_view", CaseMeshFarOutsideView,
+    "mesh outside the view beyond the guard band" },
   { "mesh_behind_camera", CaseMeshBehindCamera, "mesh behind the perspective eye" },
   { "image_1x1", CaseImage1x1, "1x1 and 1-pixel-wide images" },
   { "image_8192", CaseImage8192, "8192x8192 image" },
@@ -1598,12 +1652,14 @@ const Case Cases[] = {
   { "input_errors", CaseInputErrors, "empty mesh and bad input: messages" },
   { "single_tet", CaseSingleTet, "a single tet" },
   { "non_manifold", CaseNonManifold, "non-manifold edges and vertices (valid meshes)" },
-  { "non_manifold_faces", CaseNonManifoldFaces, "faces shared by three tets, a tet twice (overlaps)" },
+  { "non_manifold_faces", CaseNonManifoldFaces,
+    "faces shared by three tets, a tet twice (overlaps)" },
 };
 
 void PrintTable()
 {
-  std::printf("\n| case | sub-case | algorithms | max error vs oracle | max diff vs Koyamada | result |\n");
+  std::printf("\n| case | sub-case | algorithms | max error vs oracle | max diff vs Koyamada | "
+              "result |\n");
   std::printf("| --- | --- | --- | --- | --- | --- |\n");
   for (const Row& r : Rows())
   {
@@ -1664,5 +1720,5 @@ int main(int argc, char** argv)
   {
     PrintTable();
   }
-  return TS_TEST_RESULT();
+  return tetspan_test::TestResult("TestHardCases");
 }

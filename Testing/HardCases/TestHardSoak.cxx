@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Soak test (issue 8): 1000 renders in one process with a changing camera (every frame),
-// transfer function (every frame), sampling mode, algorithm and thread count, and a new mesh every
-// 10 frames (small jittered box grids). Memory: the resident set size (/proc/self/statm) at the
-// end must be within 1% of the one after the first 10 renders (plus a small absolute allowance
-// for allocator noise, see below). Every 50th frame is compared with a fresh Renderer's image:
-// the caches kept between frames must never change a picture.
+// Soak test: 1000 renders in one process with a changing camera (every frame), transfer function
+// (every frame), sampling mode, algorithm and thread count, and a new mesh every 10 frames (small
+// jittered box grids). Memory: the heap in use may grow only by what the renderer's scratch
+// buffers explain (the allocator model below), so a leak (growth per frame) fails while scratch
+// buffers reaching their working size do not. Every 50th frame is compared with a fresh
+// Renderer's image: the caches kept between frames must never change a picture.
 #include "TetSpanHardCases.h"
 
 #include <chrono>
@@ -67,25 +67,95 @@ RawMesh JitteredGrid(std::mt19937& rng, int& nx, int& ny, int& nz, bool largest)
     (void)pz;
   });
 }
-}
 
-int main()
+/// The renderer's scratch (buffers it keeps between frames, reused and grown, never shrunk while
+/// the mesh stays) as RenderStatistics reports their capacities: each figure's high-water mark
+/// over the frames so far, the crossing cache's current bytes.
+struct Scratch
 {
+  int64_t Screen = 0, Frame = 0, MeltingCells = 0, CrossingCache = 0;
+  void Add(const RenderStatistics& st)
+  {
+    this->Screen = std::max(this->Screen, st.ScreenBytes);
+    this->Frame = std::max(this->Frame, st.FrameBytes);
+    this->MeltingCells = std::max(this->MeltingCells, st.MeltingCellsBytes);
+    this->CrossingCache = st.CrossingCacheBytes;
+  }
+  int64_t Total() const
+  {
+    return this->Screen + this->Frame + this->MeltingCells + this->CrossingCache;
+  }
+};
+
+/// The heap and the scratch model at one point of the run.
+struct Sample
+{
+  int Frame = -1;
+  int64_t Heap = -1, Rss = -1;
+  Scratch Model;
+};
+
+/// glibc's per-thread caches (tcache) keep up to 7 freed chunks of each small size per thread,
+/// which mallinfo2 counts as in use: about 230 KiB a thread at most, varying with the sizes freed
+/// last. The model needs the allocator's real use, so the test runs with them off: it starts
+/// itself again with glibc.malloc.tcache_count=0 added to GLIBC_TUNABLES (read at start-up).
+/// Returns only when the tunable is set (or cannot be).
+void RunWithoutThreadCaches(char** argv)
+{
+#if defined(__GLIBC__) && !defined(TETSPAN_HARDCASES_SANITIZED)
+  const char* tunables = std::getenv("GLIBC_TUNABLES");
+  const std::string current = tunables ? tunables : "";
+  if (current.find("glibc.malloc.tcache_count=0") != std::string::npos)
+  {
+    return;
+  }
+  const std::string value =
+    (current.empty() ? "" : current + ":") + std::string("glibc.malloc.tcache_count=0");
+  setenv("GLIBC_TUNABLES", value.c_str(), 1);
+  execv("/proc/self/exe", argv);
+  std::fprintf(stderr, "could not restart with GLIBC_TUNABLES=%s\n", value.c_str());
+  TETSPAN_CHECK(false);
+#else
+  (void)argv;
+#endif
+}
+} // namespace
+
+int main(int, char** argv)
+{
+  RunWithoutThreadCaches(argv);
   std::mt19937 rng(20240817);
   std::uniform_real_distribution<double> angle(0.0, 360.0), unit(0.0, 1.0);
   Renderer renderer;
   RawMesh raw;
   std::vector<double> scalars;
   int nx = 1, ny = 1, nz = 1;
-  int64_t rss10 = 0, rssMax = 0, rssHalf = 0, heap10 = 0, heapHalf = 0;
-  int64_t mismatches = 0, failures = 0, bad = 0;
   const int frames = 1000;
+  // The warm-up (frames 0-17) renders every algorithm with 1, 2 and 3 threads on the largest
+  // mesh (4^3 cubes) at the largest image size, so that every per-thread state exists and most
+  // buffers reach their working size. The points of the memory model come after it, half way
+  // and at the end, each at the end of a block of 18 one-thread frames (every algorithm three
+  // times, the largest mesh and image): at the three points the input (mesh, scalars, the test's
+  // own arrays) has the same size and the renderer the same per-thread states, so that heap
+  // differences are scratch growth or leaks. (Which thread renders which band is not
+  // deterministic; one-thread blocks make the heap at the points reproducible to a few KiB.)
+  const int block = 18;
+  const int points[3] = { 2 * block - 1, frames / 2 - 1, frames - 1 };
+  Sample samples[3];
+  Scratch scratch;
+  int64_t mismatches = 0, failures = 0, bad = 0, rssMax = 0;
   const auto t0 = std::chrono::steady_clock::now();
   for (int frame = 0; frame < frames; ++frame)
   {
+    int j = frame < block ? frame : -1; // the frame's place in the warm-up or a block, or -1
+    for (int point : points)
+    {
+      j = frame > point - block && frame <= point ? frame - (point - block + 1) : j;
+    }
+    const bool largest = frame < 40 || frame % (frames / 2) >= frames / 2 - 20;
     if (frame % 10 == 0)
     {
-      raw = JitteredGrid(rng, nx, ny, nz, frame == 0);
+      raw = JitteredGrid(rng, nx, ny, nz, largest);
       scalars.resize(raw.Points.size() / 3);
       for (double& s : scalars)
       {
@@ -94,11 +164,8 @@ int main()
       Setup(renderer, raw, scalars);
     }
     const double b[6] = { 0.0, double(nx), 0.0, double(ny), 0.0, double(nz) };
-    // The first 10 frames (the reference point) use the largest mesh and image and cycle through
-    // every algorithm, thread count and mode, so that caches reach their working size there.
-    const bool warmup = frame < 10;
-    const int w = warmup ? 48 : 16 + static_cast<int>(unit(rng) * 32);
-    const int h = warmup ? 48 : 16 + static_cast<int>(unit(rng) * 32);
+    const int w = j >= 0 ? 48 : 16 + static_cast<int>(unit(rng) * 32);
+    const int h = j >= 0 ? 48 : 16 + static_cast<int>(unit(rng) * 32);
     const Camera cam = Camera::Orbit(b, angle(rng), angle(rng), angle(rng), w, h,
       frame % 3 == 0 ? 20.0 + 40.0 * unit(rng) : 0.0);
     TransferFunction tf;
@@ -109,91 +176,115 @@ int main()
     }
     tf.Finalize();
     RenderOptions opt;
-    opt.Method = AllAlgorithms[frame % 6];
-    opt.Sampling = static_cast<SamplingMode>(warmup ? frame % 3 : (frame / 6) % 3);
+    const Algorithm algorithms[] = { Algorithm::Koyamada, Algorithm::SBRC, Algorithm::HSBRC_EA,
+      Algorithm::HSBRC_BBA, Algorithm::MeltingCells, Algorithm::Auto };
+    const int k = j >= 0 ? j : frame;
+    opt.Method = algorithms[k % 6];
+    opt.NumberOfThreads = j >= 0 && frame >= block ? 1 : 1 + (k / 6) % 3;
+    opt.Sampling = static_cast<SamplingMode>((k / 6 + (j >= 0 ? k : frame / 18)) % 3);
     opt.SampleDistance = 0.05;
     opt.EarlyRayTermination = frame % 2 ? 0.99 : 1.0;
-    opt.NumberOfThreads = warmup ? 3 - frame % 3 : 1 + frame % 3;
     opt.CountTouchedCells = frame % 5 == 0;
     opt.Dissect = frame % 7 == 0;
-    Image img;
-    RenderStatistics st;
-    std::string err;
-    if (!renderer.Render(cam, tf, opt, img, st, &err))
     {
-      ++failures;
-      std::fprintf(stderr, "frame %d: %s\n", frame, err.c_str());
-    }
-    bad += BadPixels(img);
-    if (frame % 50 == 49)
-    {
-      Renderer fresh;
-      Setup(fresh, raw, scalars);
-      Image ref;
-      RenderStatistics st2;
-      fresh.Render(cam, tf, opt, ref, st2, &err);
-      if (MaxDiff(img, ref) != 0.0)
+      Image img;
+      RenderStatistics st;
+      std::string err;
+      if (!renderer.Render(cam, tf, opt, img, st, &err))
       {
-        ++mismatches;
-        std::fprintf(stderr, "frame %d: differs from a fresh renderer by %.3g\n", frame,
-          MaxDiff(img, ref));
+        ++failures;
+        std::fprintf(stderr, "frame %d: %s\n", frame, err.c_str());
+      }
+      bad += BadPixels(img);
+      scratch.Add(st);
+      if (frame % 50 == 49)
+      {
+        Renderer fresh;
+        Setup(fresh, raw, scalars);
+        Image ref;
+        RenderStatistics st2;
+        fresh.Render(cam, tf, opt, ref, st2, &err);
+        if (MaxDiff(img, ref) != 0.0)
+        {
+          ++mismatches;
+          std::fprintf(stderr, "frame %d: differs from a fresh renderer by %.3g\n", frame,
+            MaxDiff(img, ref));
+        }
+      }
+    } // the frame's image (and the fresh renderer) are freed before the heap is measured
+    const int64_t rss = ResidentBytes();
+    rssMax = frame >= points[0] ? std::max(rssMax, rss) : rssMax;
+    for (int k = 0; k < 3; ++k)
+    {
+      if (frame == points[k])
+      {
+        samples[k].Frame = frame;
+        samples[k].Heap = HeapInUse();
+        samples[k].Rss = rss;
+        samples[k].Model = scratch;
       }
     }
-    const int64_t rss = ResidentBytes();
-    if (frame == 9)
+    if (std::getenv("TETSPAN_SOAK_TRACE") && (frame % 50 == 49 || frame < block))
     {
-      rss10 = rss;
-      heap10 = HeapInUse();
-    }
-    if (frame == frames / 2 - 1)
-    {
-      rssHalf = rss;
-      heapHalf = HeapInUse();
-    }
-    if (frame >= 9)
-    {
-      rssMax = std::max(rssMax, rss);
-    }
-    if (std::getenv("TETSPAN_SOAK_TRACE") && (frame % 50 == 9 || frame < 10))
-    {
-      std::printf("frame %4d: RSS %lld KiB\n", frame, static_cast<long long>(rss / 1024));
+      std::printf("frame %4d: RSS %lld KiB, heap %lld B, scratch %lld B\n", frame,
+        static_cast<long long>(rss / 1024), static_cast<long long>(HeapInUse()),
+        static_cast<long long>(scratch.Total()));
     }
   }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const int64_t rssEnd = ResidentBytes();
-  const int64_t heapEnd = HeapInUse();
-  const double growth = rss10 > 0 ? double(rssEnd - rss10) / double(rss10) : 0.0;
-  // Measured (Release, glibc, 2 cores): the process is only ~4.4 MiB, so 1% is 11 pages, below the
-  // allocator's noise: RSS rises by ~400 KiB over the first ~300 frames as glibc's arenas (one per
-  // worker thread) and free lists settle, then stays flat. The heap in use (mallinfo2) rises by
-  // 20-155 KiB over the first half as the renderer's scratch buffers reach the largest scenes'
-  // sizes (high-water marks, not leaks: one bound of 128 KiB from frame 10 failed under load),
-  // then moves by -20..+35 KiB. Bounds: (1) RSS at the end within max(1%, 512 KiB) of after the
-  // first 10 frames; (2) no growth in the second half (a leak grows linearly): RSS(1000) -
-  // RSS(500) <= max(1%, 256 KiB); (3) heap in use at the end within max(1%, 256 KiB) of after 10
-  // frames and within max(1%, 64 KiB) of after 500.
-  // Under ASan the quarantine holds up to 256 MiB of freed memory by design and mallinfo is not
-  // ASan's allocator: only LeakSanitizer (at exit) checks there.
-  const int64_t allowance = std::max<int64_t>(rss10 / 100, 512 * 1024);
-  const int64_t halfAllowance = std::max<int64_t>(rss10 / 100, 256 * 1024);
-  const int64_t heapAllowance = std::max<int64_t>(heap10 / 100, 256 * 1024);
-  const int64_t heapHalfAllowance = std::max<int64_t>(heapHalf / 100, 64 * 1024);
+
+  // The allocator model. Every buffer the renderer keeps between frames is input (the mesh and
+  // scalars, the same size at the three points) or scratch, which grows to the largest frame it
+  // has seen and stays (capacities are kept). So from one point to a later one the heap in use
+  // (glibc's mallinfo2, allocated chunks plus mmapped blocks, thread caches off) may grow by what
+  // the scratch capacities that RenderStatistics reports grew by (Scratch: the high-water marks
+  // of ScreenBytes, FrameBytes and MeltingCellsBytes, and the crossing cache's bytes), plus a
+  // slack for what those figures do not count: glibc's chunk headers and 16-byte rounding on the
+  // reported buffers, and the scratch no figure reports (SBRC's per-thread edge hash, span buffer,
+  // active cells and row buckets; the touched-cell bytes). Measured (Release, GCC 12, glibc 2.36,
+  // 2 cores, 16 runs, 10 of them beside other tests): the heap grew by 8-36 KiB from the warm-up
+  // to the end, at most 12.5 KiB more than the figures explain (at most 7 KiB in the second half,
+  // 5.3 KiB in most runs: unreported high-water growth, which flattens in longer runs).
+  // The slack is 32 KiB: a leak that grows the heap by 68 bytes a frame fails the second half's
+  // check (480 frames), one of 34 bytes a frame the whole run's.
+  // Under ASan the quarantine holds freed memory by design and mallinfo is not ASan's allocator:
+  // LeakSanitizer (at exit) checks there instead.
+  const int64_t slack = 32 * 1024;
+  bool memoryOk = true;
+  for (int k = 1; k < 3; ++k)
+  {
+    for (int r = 0; r < k; ++r)
+    {
+      const Sample& a = samples[r];
+      const Sample& e = samples[k];
+      if (a.Heap < 0 || e.Heap < 0)
+      {
+        continue; // no mallinfo2 (sanitizer build or another C library)
+      }
+      const int64_t growth = e.Heap - a.Heap;
+      const int64_t explained = e.Model.Total() - a.Model.Total();
+      const bool ok = growth <= explained + slack;
+      std::printf("soak: heap in use frame %d -> %d: %+lld B; scratch figures %+lld B (Screen "
+                  "%+lld, Frame %+lld, MeltingCells %+lld, CrossingCache %+lld); unexplained "
+                  "%+lld B of %lld allowed: %s\n",
+        a.Frame + 1, e.Frame + 1, static_cast<long long>(growth),
+        static_cast<long long>(explained),
+        static_cast<long long>(e.Model.Screen - a.Model.Screen),
+        static_cast<long long>(e.Model.Frame - a.Model.Frame),
+        static_cast<long long>(e.Model.MeltingCells - a.Model.MeltingCells),
+        static_cast<long long>(e.Model.CrossingCache - a.Model.CrossingCache),
+        static_cast<long long>(growth - explained), static_cast<long long>(slack),
+        ok ? "ok" : "FAIL");
+      memoryOk = memoryOk && ok;
+    }
+  }
+  std::printf("soak: %d renders in %.2f s; RSS after %d: %lld KiB, after %d: %lld KiB, end %lld "
+              "KiB, max %lld KiB (not asserted: the allocator keeps freed pages)%s\n",
+    frames, secs, samples[0].Frame + 1, static_cast<long long>(samples[0].Rss / 1024),
+    samples[1].Frame + 1, static_cast<long long>(samples[1].Rss / 1024),
+    static_cast<long long>(samples[2].Rss / 1024), static_cast<long long>(rssMax / 1024),
 #ifdef TETSPAN_HARDCASES_SANITIZED
-  const bool memoryOk = true;
-#else
-  const bool memoryOk = rssEnd - rss10 <= allowance && rssEnd - rssHalf <= halfAllowance &&
-    (heap10 < 0 ||
-      (heapEnd - heap10 <= heapAllowance && heapEnd - heapHalf <= heapHalfAllowance));
-#endif
-  std::printf("soak: %d renders in %.2f s; RSS after 10: %lld KiB, after %d: %lld KiB, max %lld KiB, "
-              "end %lld KiB (%+.3f%%); heap in use after 10: %lld KiB, after %d: %lld KiB, "
-              "end %lld KiB%s\n",
-    frames, secs, static_cast<long long>(rss10 / 1024), frames / 2,
-    static_cast<long long>(rssHalf / 1024), static_cast<long long>(rssMax / 1024),
-    static_cast<long long>(rssEnd / 1024), 100.0 * growth, static_cast<long long>(heap10 / 1024),
-    frames / 2, static_cast<long long>(heapHalf / 1024), static_cast<long long>(heapEnd / 1024),
-#ifdef TETSPAN_HARDCASES_SANITIZED
-    " [sanitizer build: memory bounds not checked, LeakSanitizer is]"
+    " [sanitizer build: the heap model is not checked, LeakSanitizer is]"
 #else
     ""
 #endif
@@ -201,9 +292,12 @@ int main()
   std::printf("soak: %lld failed renders, %lld bad pixels, %lld mismatches with a fresh renderer\n",
     static_cast<long long>(failures), static_cast<long long>(bad),
     static_cast<long long>(mismatches));
-  TS_CHECK(failures == 0);
-  TS_CHECK(bad == 0);
-  TS_CHECK(mismatches == 0);
-  TS_CHECK(memoryOk);
-  return TS_TEST_RESULT();
+  TETSPAN_CHECK(failures == 0);
+  TETSPAN_CHECK(bad == 0);
+  TETSPAN_CHECK(mismatches == 0);
+  TETSPAN_CHECK(memoryOk);
+#if defined(__GLIBC__) && !defined(TETSPAN_HARDCASES_SANITIZED)
+  TETSPAN_CHECK(samples[0].Heap >= 0); // the model must have been checked
+#endif
+  return tetspan_test::TestResult("TestHardSoak");
 }

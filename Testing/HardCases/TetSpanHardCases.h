@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Helpers of the hard-case suite (issue 8): plain C++ on the VTK-free core, so that the suite also
-// builds in the sanitizer configuration (TETSPAN_CORE_ONLY + TETSPAN_ENABLE_SANITIZERS).
+// Helpers of the hard-case suite: plain C++ on the VTK-free core, so that the suite also builds
+// in the sanitizer configuration (TETSPAN_CORE_ONLY + TETSPAN_ENABLE_SANITIZERS).
 //
 // - Kuhn grids with a point map (curvilinear, twisted, Blunt-Fin-like), per-cube reflection (for
 //   honest flat "quad" tets) and cell masks (non-convex shapes);
@@ -8,17 +8,19 @@
 //   of the chords through its (non-overlapping) tets, each computed by clipping the ray against the
 //   tet's four planes;
 // - the oracle ray is the pixel centre moved by (eps, eps^2) pixel, the symbolic perturbation of
-//   the fill rule (TetSpanRaster.h), so a ray through a vertex, along an edge or inside a face plane
-//   has exactly one right answer and no pixel may leak or be counted twice;
-// - RenderAll: every Algorithm value on the same Renderer, checked against the oracle (1e-5) and
-//   against Koyamada's image (1e-6), plus invariants (no NaN, alpha in [0, 1]) and a final
-//   Koyamada re-render that must be bit-identical to the first (no state leaks between algorithms).
+//   the fill rule (TetSpanRaster.h), so a ray through a vertex, along an edge or inside a face
+//   plane has exactly one right answer and no pixel may leak or be counted twice;
+// - RenderAll: Koyamada and every variant of the equivalence harness (TetSpanSameImage.h) on the
+//   same Renderer, each checked against Koyamada's image (1e-6, with a final Koyamada re-render
+//   that must be bit-identical to the first), against the oracle (1e-5) and for the invariants
+//   (no NaN, alpha in [0, 1], colour >= 0).
 #ifndef TetSpanHardCases_h
 #define TetSpanHardCases_h
 
 #include "TetSpanCoreMeshes.h"
-#include "TetSpanCoreTest.h"
 #include "TetSpanRenderer.h"
+#include "TetSpanSameImage.h"
+#include "TetSpanTestChecks.h"
 
 #include <algorithm>
 #include <cmath>
@@ -36,11 +38,8 @@ using namespace tetspan;
 using tetspan_test::RawMesh;
 using tetspan_test::MaxDiff;
 
-const Algorithm AllAlgorithms[] = { Algorithm::Koyamada, Algorithm::SBRC, Algorithm::HSBRC_EA,
-  Algorithm::HSBRC_BBA, Algorithm::MeltingCells, Algorithm::Auto };
-
 constexpr double OracleTolerance = 1e-5;
-constexpr double KoyamadaTolerance = 1e-6;
+constexpr double KoyamadaTolerance = tetspan_test::SameImageTolerance;
 
 /// The tie-break of the fill rule moves the pixel centre by (eps, eps^2); the oracle does it
 /// with eps = 1e-7 pixel (snapped vertices are 2^-18 = 3.8e-6 pixel apart).
@@ -382,7 +381,7 @@ inline bool Setup(Renderer& r, const RawMesh& raw, const std::vector<double>& sc
   if (!mb.M)
   {
     std::fprintf(stderr, "Mesh::Build failed: %s\n", mb.Error.c_str());
-    TS_CHECK(mb.M != nullptr);
+    TETSPAN_CHECK(mb.M != nullptr);
     return false;
   }
   r.SetMesh(mb.M);
@@ -393,7 +392,7 @@ inline bool Setup(Renderer& r, const RawMesh& raw, const std::vector<double>& sc
   {
     std::fprintf(stderr, "SetScalars failed: %s\n", error.c_str());
   }
-  TS_CHECK(ok);
+  TETSPAN_CHECK(ok);
   if (meshOut)
   {
     *meshOut = mb.M;
@@ -411,8 +410,10 @@ inline RenderOptions OracleOptions(SamplingMode mode = SamplingMode::Exact)
   return opt;
 }
 
+/// One render of RenderAll: the reference (Koyamada) or a variant.
 struct Run
 {
+  std::string Name; ///< "Koyamada" or the variant's name
   Algorithm Method = Algorithm::Koyamada;
   bool Ok = false;
   std::string Error;
@@ -491,142 +492,111 @@ struct CheckSpec
   double OracleTol = OracleTolerance;
   bool ExpectSuccess = true;       ///< Render must return true
   bool RequireCleanWalk = false;   ///< WalkFailures == 0 and SkippedOverlaps == 0
-  std::vector<Run>* Keep = nullptr; ///< the runs, for extra checks by the caller
+  bool AllowKoyamadaFallback = false; ///< an eye inside the mesh: every variant walks Koyamada's
+  std::vector<Run>* Keep = nullptr; ///< the runs (Koyamada first), for extra checks by the caller
 };
 
-/// TETSPAN_HARDCASES_ALGORITHMS="Koyamada,SBRC" restricts the loop (for reproductions); Koyamada
-/// always runs first as the reference.
-inline bool AlgorithmSelected(Algorithm a)
+/// TETSPAN_HARDCASES_ALGORITHMS="Koyamada,SBRC" restricts the variants to those of the named
+/// algorithms or with the given variant names (for reproductions); Koyamada always runs first as
+/// the reference.
+inline bool VariantSelected(const tetspan_test::Variant& v)
 {
   const char* env = std::getenv("TETSPAN_HARDCASES_ALGORITHMS");
-  if (!env || !*env || a == Algorithm::Koyamada)
+  if (!env || !*env)
   {
     return true;
   }
   const std::string list = std::string(",") + env + ",";
-  return list.find(std::string(",") + AlgorithmName(a) + ",") != std::string::npos;
+  return list.find(std::string(",") + AlgorithmName(v.Method) + ",") != std::string::npos ||
+    list.find(std::string(",") + v.Name + ",") != std::string::npos;
 }
 
-/// Renders every algorithm on r, checks invariants, the oracle and agreement with Koyamada.
+/// Renders Koyamada and every variant on r (TetSpanSameImage.h: the same image as Koyamada's),
+/// and checks each for the invariants, the oracle and, when asked, a clean walk.
 inline Row RenderAll(const std::string& sub, Renderer& r, const Camera& cam,
   const TransferFunction& tf, const RenderOptions& base, const CheckSpec& spec)
 {
   Row row;
   row.Case = CurrentCase();
   row.Sub = sub;
-  std::vector<Run> runs;
+  const std::string where = "[" + row.Case + "/" + sub + "]";
   const int before = tetspan_test::Failures();
-  std::string algos;
-  for (Algorithm a : AllAlgorithms)
-  {
-    if (!AlgorithmSelected(a))
+  std::string fallbacks;
+  std::vector<Run> runs;
+  tetspan_test::SameImageSpec same;
+  same.Expect =
+    spec.ExpectSuccess ? tetspan_test::Outcome::Success : tetspan_test::Outcome::Failure;
+  same.Select = VariantSelected;
+  same.AllowKoyamadaFallback = spec.AllowKoyamadaFallback;
+  same.KeepImages = false;
+  same.OnRun = [&](const tetspan_test::VariantRun& run) {
+    const char* name = run.Name.c_str();
+    if (run.Ok && run.Which && run.Stats.AlgorithmUsed != AlgorithmName(run.Which->Method))
     {
-      continue;
-    }
-    Run run;
-    run.Method = a;
-    RenderOptions opt = base;
-    opt.Method = a;
-    run.Ok = r.Render(cam, tf, opt, run.Img, run.Stats, &run.Error);
-    if (!algos.empty())
-    {
-      algos += ",";
-    }
-    algos += AlgorithmName(a);
-    if (run.Ok && run.Stats.AlgorithmUsed != AlgorithmName(a))
-    {
-      algos += "->" + run.Stats.AlgorithmUsed;
-    }
-    if (run.Ok != spec.ExpectSuccess)
-    {
-      std::fprintf(stderr, "[%s/%s] %s: Render returned %s (%s)\n", row.Case.c_str(),
-        sub.c_str(), AlgorithmName(a), run.Ok ? "true" : "false", run.Error.c_str());
-      row.Note = run.Ok ? "render succeeded unexpectedly" : "render failed: " + run.Error;
-    }
-    TS_CHECK(run.Ok == spec.ExpectSuccess);
-    if (!run.Ok)
-    {
-      TS_CHECK(!run.Error.empty());
-    }
-    if (run.Ok && run.Stats.AlgorithmUsed.empty())
-    {
-      std::fprintf(stderr, "[%s/%s] %s: AlgorithmUsed not reported\n", row.Case.c_str(),
-        sub.c_str(), AlgorithmName(a));
-      TS_CHECK(!run.Stats.AlgorithmUsed.empty());
+      fallbacks += (fallbacks.empty() ? "" : ",") + run.Name + "->" + run.Stats.AlgorithmUsed;
     }
     const int64_t bad = BadPixels(run.Img);
     if (bad)
     {
-      std::fprintf(stderr, "[%s/%s] %s: %lld pixels with NaN/Inf, negative colour or alpha > 1\n",
-        row.Case.c_str(), sub.c_str(), AlgorithmName(a), static_cast<long long>(bad));
+      std::fprintf(stderr, "%s %s: %lld pixels with NaN/Inf, negative colour or alpha > 1\n",
+        where.c_str(), name, static_cast<long long>(bad));
     }
-    TS_CHECK(bad == 0);
+    TETSPAN_CHECK(bad == 0);
     if (run.Ok && spec.RequireCleanWalk &&
       (run.Stats.WalkFailures != 0 || run.Stats.SkippedOverlaps != 0))
     {
-      std::fprintf(stderr, "[%s/%s] %s: %lld walk failures, %lld skipped overlaps\n",
-        row.Case.c_str(), sub.c_str(), AlgorithmName(a),
-        static_cast<long long>(run.Stats.WalkFailures),
+      std::fprintf(stderr, "%s %s: %lld walk failures, %lld skipped overlaps\n", where.c_str(),
+        name, static_cast<long long>(run.Stats.WalkFailures),
         static_cast<long long>(run.Stats.SkippedOverlaps));
-      TS_CHECK(run.Stats.WalkFailures == 0 && run.Stats.SkippedOverlaps == 0);
+      TETSPAN_CHECK(run.Stats.WalkFailures == 0 && run.Stats.SkippedOverlaps == 0);
     }
-    if (spec.Expected && (run.Ok || !spec.ExpectSuccess))
+    if (spec.Expected)
     {
       int worst = -1;
       const double e = MaxOracleError(run.Img, *spec.Expected, &worst);
       row.OracleError = std::max(row.OracleError, e);
       if (!(e <= spec.OracleTol))
       {
-        const int wi = worst >= 0 ? worst % cam.Width : -1, wj = worst >= 0 ? worst / cam.Width : -1;
+        const int wi = worst >= 0 ? worst % cam.Width : -1;
+        const int wj = worst >= 0 ? worst / cam.Width : -1;
         std::fprintf(stderr,
-          "[%s/%s] %s: max error vs oracle %.3g > %.1g (worst pixel (%d,%d): alpha %.9g, "
+          "%s %s: max error vs oracle %.3g > %.1g (worst pixel (%d,%d): alpha %.9g, "
           "expected %.9g)\n",
-          row.Case.c_str(), sub.c_str(), AlgorithmName(a), e, spec.OracleTol, wi, wj,
+          where.c_str(), name, e, spec.OracleTol, wi, wj,
           worst >= 0 ? run.Img.RGBA[4 * worst + 3] : -1.0f,
           worst >= 0 ? (*spec.Expected)[4 * worst + 3] : -1.0);
       }
-      TS_CHECK(e <= spec.OracleTol);
+      TETSPAN_CHECK(e <= spec.OracleTol);
     }
-    if (!runs.empty() && run.Ok && runs[0].Ok)
+    if (spec.Keep)
     {
-      const double d = MaxDiff(run.Img, runs[0].Img);
-      row.KoyamadaDiff = std::max(row.KoyamadaDiff, d);
-      if (!(d <= KoyamadaTolerance))
-      {
-        std::fprintf(stderr, "[%s/%s] %s: differs from Koyamada by %.3g\n", row.Case.c_str(),
-          sub.c_str(), AlgorithmName(a), d);
-      }
-      TS_CHECK(d <= KoyamadaTolerance);
+      Run kept;
+      kept.Name = run.Name;
+      kept.Method = run.Which ? run.Which->Method : Algorithm::Koyamada;
+      kept.Ok = run.Ok;
+      kept.Error = run.Error;
+      kept.Img = run.Img;
+      kept.Stats = run.Stats;
+      runs.push_back(std::move(kept));
     }
-    runs.push_back(std::move(run));
-  }
-  // The renderer keeps caches between frames: Koyamada again must give the very same image.
+  };
+  const tetspan_test::SameImageResult result =
+    tetspan_test::CheckSameImage(where, r, cam, tf, base, same);
+  if (!result.Reference.Ok)
   {
-    Run again;
-    RenderOptions opt = base;
-    opt.Method = Algorithm::Koyamada;
-    again.Ok = r.Render(cam, tf, opt, again.Img, again.Stats, &again.Error);
-    if (again.Ok && runs[0].Ok)
-    {
-      const double d = MaxDiff(again.Img, runs[0].Img);
-      if (d != 0.0)
-      {
-        std::fprintf(stderr, "[%s/%s] Koyamada after the other algorithms differs by %.3g\n",
-          row.Case.c_str(), sub.c_str(), d);
-      }
-      TS_CHECK(d == 0.0);
-    }
-    TS_CHECK(again.Ok == runs[0].Ok);
+    row.Note = "render failed: " + result.Reference.Error;
   }
-  row.Algorithms = algos;
+  row.KoyamadaDiff = result.Worst;
+  row.Algorithms = "Koyamada + " + std::to_string(result.Runs.size()) + " variants" +
+    (fallbacks.empty() ? "" : " (" + fallbacks + ")");
   row.Pass = tetspan_test::Failures() == before;
+  const RenderStatistics& ks = result.Reference.Stats;
   std::printf("  %-44s oracle %-10.3g vs Koyamada %-10.3g %s  [%s] (P=%lld R=%lld I=%lld "
               "fail=%lld ovl=%lld)\n",
-    sub.c_str(), row.OracleError, row.KoyamadaDiff, row.Pass ? "ok" : "FAIL", algos.c_str(),
-    static_cast<long long>(runs[0].Stats.Pixels), static_cast<long long>(runs[0].Stats.RaySegments),
-    static_cast<long long>(runs[0].Stats.Intersections),
-    static_cast<long long>(runs[0].Stats.WalkFailures),
-    static_cast<long long>(runs[0].Stats.SkippedOverlaps));
+    sub.c_str(), row.OracleError, row.KoyamadaDiff, row.Pass ? "ok" : "FAIL",
+    row.Algorithms.c_str(), static_cast<long long>(ks.Pixels),
+    static_cast<long long>(ks.RaySegments), static_cast<long long>(ks.Intersections),
+    static_cast<long long>(ks.WalkFailures), static_cast<long long>(ks.SkippedOverlaps));
   std::fflush(stdout);
   Rows().push_back(row);
   if (spec.Keep)

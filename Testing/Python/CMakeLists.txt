@@ -8,6 +8,7 @@ set(pv_tests
   TestPVStructuredToTetrahedra
   TestPVPluginLoad
   TestPVTetSpanRepresentation
+  TestPVTetSpanVocabulary
   TestPVAutoColorArray)
 foreach (t IN LISTS pv_tests)
   add_test(NAME ${t}

@@ -133,9 +133,8 @@ for index, name in enumerate(ALGORITHMS):
           rep.GetActiveVolumeMapper().GetClassName() == "vtkTetSpanVolumeMapper",
           "%s: the active volume mapper is TetSpan's" % name)
     used = s["AlgorithmUsed"]
-    # An algorithm that is not implemented yet renders with Koyamada (and says so); Auto reports
-    # the algorithm it chose.
-    ok_used = used in CORE_NAMES if name == "Auto" else used in (CORE_NAMES[index], "Koyamada")
+    # Every algorithm renders this view itself; Auto reports the algorithm it chose.
+    ok_used = used in CORE_NAMES[:-1] if name == "Auto" else used == CORE_NAMES[index]
     check(ok_used and used == mapper.GetLastAlgorithmUsed(),
           "%s: last algorithm used %s" % (name, used))
     check(s["Intersections"] > 100000 and not s["Aborted"],

@@ -266,6 +266,12 @@ void VisitStatistics(const RenderStatistics& s, Visitor&& visit)
 #undef TETSPAN_VISIT_COUNTER
 }
 
+/// JSON values as every TetSpan writer formats them: the shorter of %.15g / %.17g that reads back
+/// as the same double (null where not finite), and a quoted string with quotes, backslashes and
+/// control characters escaped.
+std::string JSONNumber(double v);
+std::string JSONString(const std::string& s);
+
 /// Writes the statistics as the members of a JSON object, one per line after `indent` (no
 /// braces), in the schema's order.
 void WriteStatisticsJSON(std::ostream& out, const RenderStatistics& s, const std::string& indent);

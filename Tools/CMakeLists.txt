@@ -19,24 +19,27 @@ foreach (oiio_target IN ITEMS OpenImageIO::OpenImageIO OpenImageIO::OpenImageIO_
   endif ()
 endforeach ()
 
-add_library(TetSpanToolsImage STATIC TetSpanToolsImage.cxx TetSpanToolsJson.cxx)
+add_library(TetSpanToolsImage STATIC TetSpanToolsImage.cxx)
 target_include_directories(TetSpanToolsImage PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(TetSpanToolsImage PRIVATE OpenImageIO::OpenImageIO)
 
 add_executable(tetspan-compare tetspan-compare.cxx)
-target_link_libraries(tetspan-compare PRIVATE TetSpanToolsImage)
+target_link_libraries(tetspan-compare PRIVATE TetSpanToolsImage TetSpanCore)
 
-add_executable(tetspan-render tetspan-render.cxx)
+add_executable(tetspan-render
+  tetspan-render.cxx
+  TetSpanRenderBackends.cxx
+  TetSpanRenderOptionTable.cxx
+  TetSpanRenderOptions.cxx
+  TetSpanRenderReport.cxx
+  TetSpanRenderScene.cxx
+  TetSpanRenderTransferFunction.cxx
+  TetSpanRenderVTKBackends.cxx)
 target_link_libraries(tetspan-render PRIVATE
-  TetSpanToolsImage TetSpan::Renderers TetSpanCore OpenImageIO::OpenImageIO
+  TetSpanToolsImage TetSpan::Renderers TetSpan::Filters TetSpanCore OpenImageIO::OpenImageIO
   VTK::CommonCore VTK::CommonDataModel VTK::IOLegacy VTK::IOXML VTK::IOParallel
   VTK::FiltersGeneral VTK::RenderingCore VTK::RenderingVolume VTK::RenderingOpenGL2
   VTK::RenderingVolumeOpenGL2 VTK::jsoncpp)
-# The TetSpan filters split hexahedra conformingly; without them VTK's triangle filter is used.
-if (TARGET TetSpan::Filters)
-  target_link_libraries(tetspan-render PRIVATE TetSpan::Filters)
-  target_compile_definitions(tetspan-render PRIVATE TETSPAN_TOOLS_HAVE_FILTERS)
-endif ()
 target_compile_definitions(tetspan-render PRIVATE
   "TETSPAN_TOOLS_PARAVIEW_VERSION=\"${ParaView_VERSION}\""
   "TETSPAN_TOOLS_COMPILER=\"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\"")

@@ -7,7 +7,7 @@
 // stored (premultiplied colour and alpha, no alpha association on read). A file without alpha
 // reads as alpha 1. Exit status: 0 compared, 2 bad usage, unreadable file or unequal sizes.
 #include "TetSpanToolsImage.h"
-#include "TetSpanToolsJson.h"
+#include "TetSpanTypes.h"
 
 #include <algorithm>
 #include <cmath>
@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
-using tetspan::tools::JsonNumber;
-using tetspan::tools::JsonString;
+using tetspan::JSONNumber;
+using tetspan::JSONString;
 
 namespace
 {
@@ -148,14 +148,14 @@ int main(int argc, char* argv[])
     std::printf("{\"a\": %s, \"b\": %s, \"width\": %d, \"height\": %d, \"channels\": %s, "
                 "\"rmse\": %s, \"psnr\": %s, \"identical\": %s, \"max_abs_error\": %s, "
                 "\"differing_pixels\": %zu, \"rmse_per_channel\": {",
-      JsonString(files[0]).c_str(), JsonString(files[1]).c_str(), w[0], h[0],
-      JsonString(channels).c_str(), JsonNumber(rmse).c_str(), JsonNumber(psnr).c_str(),
-      rmse == 0.0 ? "true" : "false", JsonNumber(maxAbs).c_str(), differing);
+      JSONString(files[0]).c_str(), JSONString(files[1]).c_str(), w[0], h[0],
+      JSONString(channels).c_str(), JSONNumber(rmse).c_str(), JSONNumber(psnr).c_str(),
+      rmse == 0.0 ? "true" : "false", JSONNumber(maxAbs).c_str(), differing);
     const char* names = "rgba";
     for (int c = first; c < last; ++c)
     {
       std::printf("%s\"%c\": %s", c == first ? "" : ", ", names[c],
-        JsonNumber(rmsePerChannel[c]).c_str());
+        JSONNumber(rmsePerChannel[c]).c_str());
     }
     std::printf("}}\n");
   }

@@ -4,6 +4,11 @@ compares two such renderings: the check that a change leaves every image as it w
 
   tetspan_image_matrix.py render --bin build/bin/tetspan-render --out DIR [--jobs N]
   tetspan_image_matrix.py compare --compare build/bin/tetspan-compare DIR_A DIR_B [--tol 1e-6]
+  tetspan_image_matrix.py check --bin tetspan-render --compare tetspan-compare --refs DIR --out D
+
+check renders every variant of each stored reference (DIR/<dataset>-<view>-<size>-<sampling>.exr)
+and fails where one differs from it by more than the tolerance (the suite's
+TestTetSpanReferenceImages).
 
 The scenes: the Blunt Fin, the Combustor, the LOX Post (the thesis's datasets) and SPX, views
 V1 (0,0,0) and V4 (45,45,45), 240x240 and 600x600; MidPoint, Equidistant (1/200 of the
@@ -63,23 +68,14 @@ def diagonal(binary, key, out):
     return math.sqrt(sum((b[2 * k + 1] - b[2 * k]) ** 2 for k in range(3)))
 
 
-def render(args):
-    os.makedirs(args.out, exist_ok=True)
-    jobs = []
-    for key in DATASETS:
-        dt = diagonal(args.bin, key, args.out) / 200.0
-        for view, angles in VIEWS.items():
-            for size in SIZES:
-                for sampling in SAMPLINGS:
-                    mode = "equidistant:%.17g" % dt if sampling == "equidistant" else sampling
-                    for name, variant in VARIANTS.items():
-                        image = os.path.join(args.out, "%s-%s-%d-%s-%s.exr" % (
-                            key, view, size, sampling, name))
-                        jobs.append([args.bin] + data_args(key) + variant + [
-                            "--sampling", mode, "--view", angles, "--size",
-                            "%dx%d" % (size, size), "--threads", str(args.threads),
-                            "--out", image])
-    print("%d renders into %s" % (len(jobs), args.out), flush=True)
+def scene_command(args, key, view, size, sampling, variant, dt, image):
+    mode = "equidistant:%.17g" % dt if sampling == "equidistant" else sampling
+    return [args.bin] + data_args(key) + VARIANTS[variant] + [
+        "--sampling", mode, "--view", VIEWS[view], "--size", "%dx%d" % (size, size),
+        "--threads", str(args.threads), "--out", image]
+
+
+def run_all(args, jobs):
     failed = 0
     with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
         for cmd, rc in zip(jobs, pool.map(lambda c: subprocess.run(
@@ -87,7 +83,65 @@ def render(args):
             if rc != 0:
                 failed += 1
                 print("failed (%d): %s" % (rc, " ".join(cmd)), file=sys.stderr)
-    return 1 if failed else 0
+    return failed
+
+
+def render(args):
+    os.makedirs(args.out, exist_ok=True)
+    jobs = []
+    for key in DATASETS:
+        dt = diagonal(args.bin, key, args.out) / 200.0
+        for view in VIEWS:
+            for size in SIZES:
+                for sampling in SAMPLINGS:
+                    for name in VARIANTS:
+                        image = os.path.join(args.out, "%s-%s-%d-%s-%s.exr" % (
+                            key, view, size, sampling, name))
+                        jobs.append(scene_command(args, key, view, size, sampling, name, dt,
+                                                  image))
+    print("%d renders into %s" % (len(jobs), args.out), flush=True)
+    return 1 if run_all(args, jobs) else 0
+
+
+def max_difference(compare, a, b):
+    r = subprocess.run([compare, "--json", a, b], capture_output=True, text=True)
+    if r.returncode != 0:
+        return None, r.stderr.strip()
+    return json.loads(r.stdout)["max_abs_error"], ""
+
+
+def check(args):
+    os.makedirs(args.out, exist_ok=True)
+    refs = sorted(n for n in os.listdir(args.refs) if n.endswith(".exr"))
+    if not refs:
+        print("no reference images in %s" % args.refs, file=sys.stderr)
+        return 1
+    diagonals, jobs, pairs = {}, [], []
+    for n in refs:
+        key, view, size, sampling = n[:-4].split("-")
+        if key not in diagonals:
+            diagonals[key] = diagonal(args.bin, key, args.out)
+        for variant in VARIANTS:
+            image = os.path.join(args.out, "%s-%s.exr" % (n[:-4], variant))
+            jobs.append(scene_command(args, key, view, int(size), sampling, variant,
+                                      diagonals[key] / 200.0, image))
+            pairs.append((os.path.join(args.refs, n), image))
+    bad = run_all(args, jobs)
+    worst = 0.0
+    for ref, image in pairs:
+        err, why = max_difference(args.compare, ref, image)
+        if err is None:
+            print("cannot compare %s: %s" % (image, why))
+            bad += 1
+            continue
+        worst = max(worst, err)
+        if err > args.tol:
+            print("%s: max abs difference %.3g from %s > %.3g" % (image, err, ref, args.tol))
+            bad += 1
+    print("%d renders of %d reference scenes, largest difference %.3g (tolerance %.3g)" % (
+        len(pairs), len(refs), worst, args.tol))
+    print("%d passed, %d failed" % (len(pairs) - bad, bad))
+    return 1 if bad else 0
 
 
 def compare(args):
@@ -102,13 +156,11 @@ def compare(args):
             print("missing in %s: %s" % (args.b, n))
             bad += 1
             continue
-        r = subprocess.run([args.compare, "--json", os.path.join(args.a, n), other],
-                           capture_output=True, text=True)
-        if r.returncode != 0:
-            print("cannot compare %s: %s" % (n, r.stderr.strip()))
+        err, why = max_difference(args.compare, os.path.join(args.a, n), other)
+        if err is None:
+            print("cannot compare %s: %s" % (n, why))
             bad += 1
             continue
-        err = json.loads(r.stdout)["max_abs_error"]
         worst = max(worst, err)
         if err > args.tol:
             print("%s: max abs difference %.3g > %.3g" % (n, err, args.tol))
@@ -132,8 +184,16 @@ def main():
     c.add_argument("--tol", type=float, default=1e-6)
     c.add_argument("a")
     c.add_argument("b")
+    k = sub.add_parser("check")
+    k.add_argument("--bin", required=True)
+    k.add_argument("--compare", required=True)
+    k.add_argument("--refs", required=True)
+    k.add_argument("--out", required=True)
+    k.add_argument("--tol", type=float, default=1e-6)
+    k.add_argument("--jobs", type=int, default=2)
+    k.add_argument("--threads", type=int, default=1)
     args = p.parse_args()
-    return render(args) if args.cmd == "render" else compare(args)
+    return {"render": render, "compare": compare, "check": check}[args.cmd](args)
 
 
 if __name__ == "__main__":

@@ -1,0 +1,123 @@
+#!/usr/bin/env python3
+"""Interleaved A/B of two tetspan-render builds: is one slower than the other?
+
+  tetspan_ab.py --a OLD/bin/tetspan-render --b NEW/bin/tetspan-render [--label-a X --label-b Y]
+                [--datasets bf,cc,op] [--variants koyamada,sbrc,...] [--rounds 4] [--repeat 5]
+                [--report FILE.md]
+
+For every dataset and algorithm both binaries render the same scene (600x600, view V1, MidPoint,
+all cores) in alternating order, A B then B A, for --rounds rounds; each run renders --repeat
+frames and keeps its fastest. The table gives each build's fastest frame over all rounds, their
+ratio B/A and the range of the per-round ratios, so drift of a shared machine shows up as spread
+rather than as a difference. Separate binaries of the same source can time a few percent apart
+(code layout): read a ratio within that spread as no difference.
+"""
+import argparse
+import json
+import os
+import platform
+import subprocess
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+DATA = os.path.join(HERE, "..", "Data")
+DATASETS = {
+    "bf": ("Blunt Fin", ["--xyz", "bluntfinxyz.bin", "--q", "bluntfinq.bin", "--scalar",
+                         "Density"]),
+    "cc": ("Combustor", ["--xyz", "combxyz.bin", "--q", "combq.bin", "--scalar", "Density"]),
+    "op": ("LOX Post", ["--xyz", "postxyz.bin", "--q", "postq.bin", "--iblanking", "--scalar",
+                        "StagnationEnergy"]),
+}
+VARIANTS = {
+    "koyamada": ["--algorithm", "koyamada"],
+    "sbrc": ["--algorithm", "sbrc"],
+    "hsbrc-ea": ["--algorithm", "hsbrc-ea"],
+    "hsbrc-bba": ["--algorithm", "hsbrc-bba"],
+    "mc": ["--algorithm", "mc"],
+    "mc-full": ["--algorithm", "mc", "--mc-no-cache"],
+    "koyamada-exact": ["--algorithm", "koyamada", "--sampling", "exact"],
+}
+
+
+def machine():
+    model = platform.processor() or platform.machine()
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    model = line.split(":", 1)[1].strip()
+                    break
+    except OSError:
+        pass
+    return "%s, %d cores" % (model, os.cpu_count() or 1)
+
+
+def fastest(binary, dataset, variant, args, work):
+    stats = os.path.join(work, "stats.json")
+    cmd = [binary] + [os.path.join(DATA, a) if a.endswith(".bin") else a
+                      for a in DATASETS[dataset][1]]
+    cmd += VARIANTS[variant] + ["--size", "%dx%d" % (args.size, args.size), "--view", args.view,
+                                "--repeat", str(args.repeat), "--stats", stats]
+    if "--sampling" not in VARIANTS[variant]:
+        cmd += ["--sampling", "midpoint"]
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    with open(stats) as f:
+        return json.load(f)["min"]
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--a", required=True)
+    p.add_argument("--b", required=True)
+    p.add_argument("--label-a", default="A")
+    p.add_argument("--label-b", default="B")
+    p.add_argument("--datasets", default="bf,cc,op")
+    p.add_argument("--variants", default="koyamada,sbrc,hsbrc-ea,hsbrc-bba,mc,mc-full")
+    p.add_argument("--rounds", type=int, default=4)
+    p.add_argument("--repeat", type=int, default=5)
+    p.add_argument("--size", type=int, default=600)
+    p.add_argument("--view", default="0,0,0")
+    p.add_argument("--report")
+    args = p.parse_args()
+    rows = []
+    with tempfile.TemporaryDirectory() as work:
+        for ds in args.datasets.split(","):
+            for variant in args.variants.split(","):
+                best = {"a": float("inf"), "b": float("inf")}
+                ratios = []
+                for r in range(args.rounds):
+                    order = ("a", "b") if r % 2 == 0 else ("b", "a")
+                    t = {}
+                    for which in order:
+                        t[which] = fastest(getattr(args, which), ds, variant, args, work)
+                        best[which] = min(best[which], t[which])
+                    ratios.append(t["b"] / t["a"])
+                rows.append((DATASETS[ds][0], variant, best["a"], best["b"], min(ratios),
+                             max(ratios)))
+                print("%-10s %-15s %s %.4f s  %s %.4f s  B/A %.3f (rounds %.3f-%.3f)" % (
+                    rows[-1][0], variant, args.label_a, best["a"], args.label_b, best["b"],
+                    best["b"] / best["a"], min(ratios), max(ratios)), flush=True)
+    lines = [
+        "Interleaved A/B: A = %s, B = %s; %s; %dx%d, view %s, MidPoint unless named, all "
+        "cores; %d rounds (A B, B A, ...) of %d frames each, fastest frame." % (
+            args.label_a, args.label_b, machine(), args.size, args.size, args.view,
+            args.rounds, args.repeat),
+        "",
+        "| dataset | algorithm | A (s) | B (s) | B / A | per-round B / A |",
+        "|---|---|---|---|---|---|",
+    ]
+    for name, variant, a, b, lo, hi in rows:
+        lines.append("| %s | %s | %.4f | %.4f | %.3f | %.3f-%.3f |" % (
+            name, variant, a, b, b / a, lo, hi))
+    text = "\n".join(lines) + "\n"
+    if args.report:
+        with open(args.report, "w") as f:
+            f.write(text)
+    print(text)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
