@@ -174,17 +174,6 @@ bool ParseSamplingMode(const std::string& text, SamplingMode& out)
   return ParseInto(SamplingModeVocabulary(), text, out);
 }
 
-void FrameCounters::Add(const FrameCounters& o)
-{
-#define TETSPAN_MERGE_Sum(name) this->name += o.name;
-#define TETSPAN_MERGE_Max(name) this->name = std::max(this->name, o.name);
-#define TETSPAN_MERGE_COUNTER(name, merge, help) TETSPAN_MERGE_##merge(name)
-  TETSPAN_FRAME_COUNTERS(TETSPAN_MERGE_COUNTER)
-#undef TETSPAN_MERGE_COUNTER
-#undef TETSPAN_MERGE_Max
-#undef TETSPAN_MERGE_Sum
-}
-
 std::string JSONNumber(double v)
 {
   if (!std::isfinite(v))

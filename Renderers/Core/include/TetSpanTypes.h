@@ -241,8 +241,19 @@ struct FrameCounters
   TETSPAN_FRAME_COUNTERS(TETSPAN_DECLARE_COUNTER)
 #undef TETSPAN_DECLARE_COUNTER
 
-  /// Merges another thread's counters (sums, or maxima for peaks).
-  void Add(const FrameCounters& o);
+  /// Merges another thread's counters (sums, or maxima for peaks). Inline: a walk's local
+  /// counters then stay in registers (an out-of-line call makes them escape to memory, which
+  /// cost Koyamada's walk 2% more instructions per frame).
+  void Add(const FrameCounters& o)
+  {
+#define TETSPAN_MERGE_Sum(name) this->name += o.name;
+#define TETSPAN_MERGE_Max(name) this->name = this->name > o.name ? this->name : o.name;
+#define TETSPAN_MERGE_COUNTER(name, merge, help) TETSPAN_MERGE_##merge(name)
+    TETSPAN_FRAME_COUNTERS(TETSPAN_MERGE_COUNTER)
+#undef TETSPAN_MERGE_COUNTER
+#undef TETSPAN_MERGE_Max
+#undef TETSPAN_MERGE_Sum
+  }
 };
 
 /// The thesis's figures for one frame: the counters summed over the threads and the figures.
