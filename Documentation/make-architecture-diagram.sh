@@ -12,7 +12,7 @@ set(GRAPHVIZ_EXTERNAL_LIBS FALSE)
 set(GRAPHVIZ_GENERATE_PER_TARGET FALSE)
 set(GRAPHVIZ_GENERATE_DEPENDERS FALSE)
 set(GRAPHVIZ_IGNORE_TARGETS "^Test" "^TetSpanFuzz" "^tetspan-bench" "Python" "CS$"
-  "_client_server" "_server_manager" "TetSpanCoreInternal")
+  "_client_server" "_server_manager" "TetSpanCoreInternal" "CxxTests")
 OPTIONS
 cmake --graphviz="$work/tetspan.dot" "$build" > /dev/null
 dot -Tsvg "$work/tetspan.dot" -o "$root/Documentation/tetspan-targets.svg"
