@@ -11,11 +11,17 @@ frames and keeps its fastest. The table gives each build's fastest frame over al
 ratio B/A and the range of the per-round ratios, so drift of a shared machine shows up as spread
 rather than as a difference. Separate binaries of the same source can time a few percent apart
 (code layout): read a ratio within that spread as no difference.
+
+--instructions counts instead of timing: each build renders one thread under valgrind's
+cachegrind, once with one frame and once with two, and the difference is one frame's
+instructions. The count does not depend on the machine's load, so it resolves the small
+differences a shared machine's clock cannot (it does not see memory stalls).
 """
 import argparse
 import json
 import os
 import platform
+import re
 import subprocess
 import sys
 import tempfile
@@ -66,6 +72,25 @@ def fastest(binary, dataset, variant, args, work):
         return json.load(f)["min"]
 
 
+def frame_instructions(binary, dataset, variant, args, work):
+    """Instructions of one frame (one thread): two frames' run minus one frame's."""
+    counts = []
+    for repeat in (1, 2):
+        cmd = ["valgrind", "--tool=cachegrind", "--cache-sim=no",
+               "--cachegrind-out-file=/dev/null", binary]
+        cmd += [os.path.join(DATA, a) if a.endswith(".bin") else a
+                for a in DATASETS[dataset][1]]
+        cmd += VARIANTS[variant] + ["--size", "%dx%d" % (args.size, args.size), "--view",
+                                    args.view, "--threads", "1", "--repeat", str(repeat)]
+        if "--sampling" not in VARIANTS[variant]:
+            cmd += ["--sampling", "midpoint"]
+        r = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                           check=True)
+        m = re.search(r"I\s+refs:\s+([\d,]+)", r.stderr)
+        counts.append(int(m.group(1).replace(",", "")))
+    return counts[1] - counts[0]
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -79,8 +104,12 @@ def main():
     p.add_argument("--repeat", type=int, default=5)
     p.add_argument("--size", type=int, default=600)
     p.add_argument("--view", default="0,0,0")
+    p.add_argument("--instructions", action="store_true",
+                   help="count one frame's instructions (cachegrind, one thread) instead")
     p.add_argument("--report")
     args = p.parse_args()
+    if args.instructions:
+        return count_instructions(args)
     rows = []
     with tempfile.TemporaryDirectory() as work:
         for ds in args.datasets.split(","):
@@ -115,6 +144,36 @@ def main():
     if args.report:
         with open(args.report, "w") as f:
             f.write(text)
+    print(text)
+    return 0
+
+
+def count_instructions(args):
+    rows = []
+    with tempfile.TemporaryDirectory() as work:
+        for ds in args.datasets.split(","):
+            for variant in args.variants.split(","):
+                a = frame_instructions(args.a, ds, variant, args, work)
+                b = frame_instructions(args.b, ds, variant, args, work)
+                rows.append((DATASETS[ds][0], variant, a, b))
+                print("%-10s %-15s %s %.1fM  %s %.1fM  B/A %.4f" % (
+                    DATASETS[ds][0], variant, args.label_a, a / 1e6, args.label_b, b / 1e6,
+                    b / a), flush=True)
+    lines = [
+        "Instructions of one frame: A = %s, B = %s; valgrind cachegrind, one thread, a run of "
+        "two frames minus a run of one; %dx%d, view %s, MidPoint unless named." % (
+            args.label_a, args.label_b, args.size, args.size, args.view),
+        "",
+        "| dataset | algorithm | A (M instructions) | B (M instructions) | B / A |",
+        "|---|---|---|---|---|",
+    ]
+    for name, variant, a, b in rows:
+        lines.append("| %s | %s | %.1f | %.1f | %.4f |" % (name, variant, a / 1e6, b / 1e6,
+                                                          b / a))
+    text = "\n".join(lines) + "\n"
+    if args.report:
+        with open(args.report, "a") as f:
+            f.write("\n" + text)
     print(text)
     return 0
 
