@@ -21,11 +21,16 @@ namespace
 constexpr int NumFrameAlgorithms = 0 TETSPAN_FRAME_ALGORITHMS(TETSPAN_COUNT);
 #undef TETSPAN_COUNT
 
+bool ValidImageSize(const Camera& camera)
+{
+  return camera.Width > 0 && camera.Height > 0 && camera.Width <= 65536 && camera.Height <= 65536;
+}
+
 /// Why a frame cannot be rendered, or empty.
 std::string ValidateFrame(const Camera& camera, const Mesh* mesh, int64_t scalars,
   bool cellScalars, const RenderOptions& options)
 {
-  if (camera.Width <= 0 || camera.Height <= 0 || camera.Width > 65536 || camera.Height > 65536)
+  if (!ValidImageSize(camera))
   {
     return "invalid image size " + std::to_string(camera.Width) + "x" +
       std::to_string(camera.Height);
@@ -221,7 +226,7 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
   const Mesh* mesh = in.MeshPtr.get();
   const std::string invalid = ValidateFrame(
     camera, mesh, static_cast<int64_t>(in.Scalars.size()), in.CellScalars, options);
-  if (camera.Width > 0 && camera.Height > 0 && camera.Width <= 65536 && camera.Height <= 65536)
+  if (ValidImageSize(camera))
   {
     image.Width = camera.Width;
     image.Height = camera.Height;
