@@ -105,7 +105,7 @@ void SegmentIntegrator::IntegrateLinearPiece(const double c0[3], const double c1
 
 void SegmentIntegrator::IntegrateThinSplit(const TransferFunction::Node& n,
   const TransferFunction::Slope& d, double ds0, double ds, double tau0, double tau1,
-  double length, RayAccumulator& acc) const
+  double length, RayAccumulator& acc)
 {
   // Each sub-piece is linear in tau and colour between exact points of the piece, and its optical
   // depth grows by at most the piece's slope / pieces <= ThinPieceSlope.
@@ -124,70 +124,106 @@ void SegmentIntegrator::IntegrateThinSplit(const TransferFunction::Node& n,
   }
 }
 
-int SegmentIntegrator::IntegrateExact(
+void SegmentIntegrator::CompositeThickPiece(const TransferFunction::Node& n,
+  const TransferFunction::Slope& d, double ds0, double ds, double a, double b,
+  RayAccumulator& acc)
+{
+  // The optical depth grows by more than MaxThinSplits * ThinPieceSlope, so T > 0.2 and
+  // 1 - e^-T has no cancellation.
+  const double t = a + b;
+  const double transmittance = ExpNeg(t);
+  const double opacity = 1.0 - transmittance;
+  // Constant tau (GaussianIntegral's test): J = (1 - e^-T) / T, with no second exponential.
+  const double j = std::fabs(b) <= 1e-12 * a ? opacity / t : GaussianIntegral(a, b);
+  // As CompositeThinPiece: C = c0 (1 - e^-T) + (c1 - c0) (J - e^-T).
+  const double w0 = acc.T * opacity;
+  const double w1 = acc.T * (opacity * ds0 + (j - transmittance) * ds);
+  acc.R += w0 * n.R + w1 * d.R;
+  acc.G += w0 * n.G + w1 * d.G;
+  acc.B += w0 * n.B + w1 * d.B;
+  acc.T *= transmittance;
+}
+
+TETSPAN_STEP_INLINE void SegmentIntegrator::CompositeInInterval(
+  int k, double sa, double sb, double length, RayAccumulator& acc) const
+{
+  if (k >= 0 && k < static_cast<int>(this->TF.GetNodes().size()) - 1)
+  {
+    const TransferFunction::Node& n = this->TF.PieceStart(k);
+    CompositePiece(n, this->TF.PieceSlope(k), sa - n.S, sb - sa, length, acc);
+    return;
+  }
+  // Outside the node range the transfer function holds one value per side (whatever it is):
+  // a piece of constant colour and tau.
+  double v[4];
+  this->TF.EvaluateInInterval(k, 0.5 * (sa + sb), v);
+  const TransferFunction::Node held = { sa, v[0], v[1], v[2], v[3] };
+  const TransferFunction::Slope flat = { 0.0, 0.0, 0.0, 0.0 };
+  CompositePiece(held, flat, 0.0, sb - sa, length, acc);
+}
+
+int SegmentIntegrator::IntegrateCrossing(
   double s0, double s1, double length, RayAccumulator& acc) const
 {
-  const auto& nodes = this->TF.GetNodes();
-  const double sLo = std::min(s0, s1);
-  const double sHi = std::max(s0, s1);
-  const int n = static_cast<int>(nodes.size());
-  const int below = this->TF.FindInterval(sLo);
-  // Node scalars strictly inside (sLo, sHi) split the segment.
-  const int first = below + 1;
-  int last = first;
-  while (last < n && nodes[last].S < sHi)
-  {
-    ++last;
-  }
   const double ds = s1 - s0;
-  int pieces = 0;
-  auto integratePiece = [&](int interval, double sa, double sb, double pieceLength) {
-    double v0[4], v1[4];
-    this->TF.EvaluateInInterval(interval, sa, v0);
-    this->TF.EvaluateInInterval(interval, sb, v1);
-    double c[3], trans;
-    IntegrateLinearPiece(v0, v1, v0[3], v1[3], pieceLength, c, trans);
-    Composite(acc, c, trans);
-    ++pieces;
-  };
-  if (ds == 0.0 || last == first)
+  if (!std::isfinite(ds))
   {
-    // The usual case: no node inside, the whole segment lies in sLo's interval.
-    integratePiece(below, s0, s1, length);
-    return pieces;
+    return 0; // NaN or infinite scalars are transparent (the renderer turns infinities to NaN)
   }
-  auto piece = [&](double u0, double u1) {
-    if (u1 <= u0)
-    {
-      return;
-    }
-    const double sa = s0 + ds * u0, sb = s0 + ds * u1;
-    // The piece lies inside one transfer-function interval: find it from the midpoint and
-    // evaluate both ends on that linear piece, so a jump is never smeared.
-    integratePiece(this->TF.FindInterval(0.5 * (sa + sb)), sa, sb, length * (u1 - u0));
-  };
-  // Walk the breakpoints in ray order.
-  double uPrev = 0.0;
+  const TransferFunction::Node* nodes = this->TF.GetNodes().data();
+  const int numNodes = static_cast<int>(this->TF.GetNodes().size());
+  // The interval [S_k, S_k+1) that holds s0: -1 below the first node, n - 1 from the last on.
+  int k = this->TF.FindInterval(s0);
+  if (ds == 0.0)
+  {
+    this->CompositeInInterval(k, s0, s1, length, acc);
+    return 1;
+  }
+  // Consecutive intervals in ray order: each piece ends at the next node the ray reaches, the last
+  // one at s1. A piece's ray distance is length * u with u = (s - s0) / ds monotonic in s, so
+  // pieces never overlap; those of zero length (the empty interval of a jump, whose two sides
+  // are separate pieces) are skipped.
+  int pieces = 0;
+  double sa = s0, ta = 0.0;
   if (ds > 0.0)
   {
-    for (int k = first; k < last; ++k)
+    for (;; ++k)
     {
-      const double u = (nodes[k].S - s0) / ds;
-      piece(uPrev, u);
-      uPrev = u;
+      const bool last = k + 1 >= numNodes || !(nodes[k + 1].S < s1);
+      const double sb = last ? s1 : nodes[k + 1].S;
+      const double tb = last ? length : length * ((sb - s0) / ds);
+      if (tb > ta)
+      {
+        this->CompositeInInterval(k, sa, sb, tb - ta, acc);
+        ++pieces;
+      }
+      if (last)
+      {
+        return pieces;
+      }
+      sa = sb;
+      ta = tb;
     }
   }
-  else
+  // Falling scalars: when s0 lies on node k (or on a jump), the pieces of interval k and of the
+  // jump's empty interval have zero length, and the walk goes on to the interval under s0.
+  for (;; --k)
   {
-    for (int k = last - 1; k >= first; --k)
+    const bool last = k < 0 || !(nodes[k].S > s1);
+    const double sb = last ? s1 : nodes[k].S;
+    const double tb = last ? length : length * ((sb - s0) / ds);
+    if (tb > ta)
     {
-      const double u = (nodes[k].S - s0) / ds;
-      piece(uPrev, u);
-      uPrev = u;
+      this->CompositeInInterval(k, sa, sb, tb - ta, acc);
+      ++pieces;
     }
+    if (last)
+    {
+      return pieces;
+    }
+    sa = sb;
+    ta = tb;
   }
-  piece(uPrev, 1.0);
-  return pieces;
 }
 
 int SegmentIntegrator::IntegrateEquidistant(
@@ -202,7 +238,7 @@ int SegmentIntegrator::IntegrateEquidistant(
   // converge to is the exact one.
   if (!(length < 16777216.0 * dt) || !(std::fabs(k) < 4503599627370496.0))
   {
-    return this->IntegrateExact(s0, s1, length, acc);
+    return this->IntegrateAs(SamplingMode::Exact, s0, s1, t0, t1, acc);
   }
   int count = 0;
   for (double t = (k + 0.5) * dt; t < t1; t += dt)

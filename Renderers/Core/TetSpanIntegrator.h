@@ -17,12 +17,15 @@
  * - Exact: s is linear along the segment and the transfer function is piecewise linear in s, so
  *   the segment is split at transfer-function nodes and each piece has linear tau and c. By parts,
  *   C = c0 - c1 exp(-T) + (c1 - c0) J with J = int_0^1 exp(-(A u + B u^2)) du, A = tau0 l,
- *   B = (tau1 - tau0) l / 2, T = A + B. When the optical depth grows by at most 0.1 over the
- *   piece (the usual case, a thin cell) J is a short series times one exponential; a segment in
- *   one interval that grows by at most 0.4 is split into that many thin pieces; otherwise J is
- *   closed form when tau is constant and else 5-point Gauss-Legendre on sub-intervals over which
- *   the depth grows by at most 0.5; absolute error below 1e-11 (TestCoreIntegrator); the
- *   integrand beyond optical depth 60 is dropped (< 1e-26).
+ *   B = (tau1 - tau0) l / 2, T = A + B. A segment inside one interval is one piece; one that
+ *   crosses nodes is walked interval by interval in ray order, and every piece takes the same
+ *   decision (CompositePiece): when the optical depth grows by at most 0.1 over the piece (the
+ *   usual case, a thin cell) J is a short series times one exponential; a piece that grows by at
+ *   most 0.4 is split into that many thin pieces; otherwise J is closed form when tau is constant
+ *   (one exponential) and else 5-point Gauss-Legendre on sub-intervals over which the depth grows
+ *   by at most 0.5; absolute error below 1e-11 (TestCoreIntegrator); the integrand beyond
+ *   optical depth 60 is dropped (< 1e-26). Outside the node range a piece takes the transfer
+ *   function's outside values (EvaluateInInterval(-1) or (n - 1)), constant on each side.
  */
 #ifndef TetSpanIntegrator_h
 #define TetSpanIntegrator_h
@@ -116,7 +119,9 @@ public:
   /**
    * Integrates a segment where the scalar goes linearly from s0 to s1 while the distance along the
    * ray goes from t0 to t1 (world units, t1 >= t0). Returns the number of transfer-function
-   * evaluations or pieces (a sampling-work counter for the statistics).
+   * evaluations or pieces (a sampling-work counter for the statistics). The scalars must not be
+   * NaN (the walk makes such segments transparent before calling); an infinite scalar, or a
+   * difference s1 - s0 that overflows, makes an Exact segment transparent.
    */
   TETSPAN_STEP_INLINE int Integrate(
     double s0, double s1, double t0, double t1, RayAccumulator& acc) const
@@ -151,30 +156,15 @@ public:
     }
     if (mode == SamplingMode::Exact)
     {
-      // The usual segment inline: inside one transfer-function interval and thin.
+      // The usual segment inline: inside one transfer-function interval.
       const int i = this->TF.FindPieceInterval(s0, s1);
       if (i >= 0)
       {
-        // On the piece c(s) = n + (s - S_i) d: c0 = n + ds0 d and c1 - c0 = ds d.
         const TransferFunction::Node& n = this->TF.PieceStart(i);
-        const TransferFunction::Slope& d = this->TF.PieceSlope(i);
-        const double ds0 = s0 - n.S, ds = s1 - s0;
-        const double tau = n.Tau + ds0 * d.Tau;
-        const double tau0 = std::max(tau, 0.0), tau1 = std::max(tau + ds * d.Tau, 0.0);
-        const double a = tau0 * length, b = 0.5 * (tau1 - tau0) * length;
-        const double slope = std::max(a, a + 2.0 * b); // the optical depth's growth
-        if (slope <= ThinPieceSlope)
-        {
-          CompositeThinPiece(n, d, ds0, ds, a, b, acc);
-          return 1;
-        }
-        if (slope <= ThinPieceSlope * MaxThinSplits)
-        {
-          this->IntegrateThinSplit(n, d, ds0, ds, tau0, tau1, length, acc);
-          return 1;
-        }
+        CompositePiece(n, this->TF.PieceSlope(i), s0 - n.S, s1 - s0, length, acc);
+        return 1;
       }
-      return this->IntegrateExact(s0, s1, length, acc);
+      return this->IntegrateCrossing(s0, s1, length, acc);
     }
     return this->IntegrateEquidistant(s0, s1, t0, t1, acc);
   }
@@ -189,12 +179,51 @@ public:
   SamplingMode GetMode() const { return this->Mode; }
   const TransferFunction& GetTransferFunction() const { return this->TF; }
 
+  /**
+   * Composites one piece of a transfer-function interval: on it c(s) = n + (s - n.S) d and
+   * tau(s) likewise, and the scalar goes from n.S + ds0 to n.S + ds0 + ds (ds of either sign)
+   * over `length`. A thin piece takes CompositeThinPiece, one up to MaxThinSplits times thicker
+   * IntegrateThinSplit, any other CompositeThickPiece. Every Exact piece comes here, the single
+   * piece of a segment inside one interval and each piece of one that crosses nodes.
+   */
+  static TETSPAN_STEP_INLINE void CompositePiece(const TransferFunction::Node& n,
+    const TransferFunction::Slope& d, double ds0, double ds, double length, RayAccumulator& acc)
+  {
+    const double tau = n.Tau + ds0 * d.Tau;
+    const double tau0 = std::max(tau, 0.0), tau1 = std::max(tau + ds * d.Tau, 0.0);
+    const double a = tau0 * length, b = 0.5 * (tau1 - tau0) * length;
+    const double slope = std::max(a, a + 2.0 * b); // the optical depth's growth
+    if (slope <= ThinPieceSlope)
+    {
+      CompositeThinPiece(n, d, ds0, ds, a, b, acc);
+    }
+    else if (slope <= ThinPieceSlope * MaxThinSplits)
+    {
+      IntegrateThinSplit(n, d, ds0, ds, tau0, tau1, length, acc);
+    }
+    else
+    {
+      CompositeThickPiece(n, d, ds0, ds, a, b, acc);
+    }
+  }
+
 private:
-  /// A piece of one transfer-function interval (the inline path's n, d, ds0, ds, tau0, tau1) that
-  /// is up to MaxThinSplits times too thick for ThinPiece: equal thin sub-pieces in ray order.
-  void IntegrateThinSplit(const TransferFunction::Node& n, const TransferFunction::Slope& d,
-    double ds0, double ds, double tau0, double tau1, double length, RayAccumulator& acc) const;
-  int IntegrateExact(double s0, double s1, double length, RayAccumulator& acc) const;
+  /// A piece (CompositePiece's n, d, ds0, ds, with its tau0, tau1 clamped at zero) that is up to
+  /// MaxThinSplits times too thick for ThinPiece: equal thin sub-pieces in ray order.
+  static void IntegrateThinSplit(const TransferFunction::Node& n,
+    const TransferFunction::Slope& d, double ds0, double ds, double tau0, double tau1,
+    double length, RayAccumulator& acc);
+  /// A piece (CompositePiece's n, d, ds0, ds, with ThinPiece's a, b) too thick to split: J in
+  /// closed form for constant tau, else by quadrature (GaussianIntegral).
+  static void CompositeThickPiece(const TransferFunction::Node& n,
+    const TransferFunction::Slope& d, double ds0, double ds, double a, double b,
+    RayAccumulator& acc);
+  /// A segment that crosses transfer-function nodes or leaves the node range: its pieces, one per
+  /// interval met, in ray order. Returns the number of pieces of non-zero length.
+  int IntegrateCrossing(double s0, double s1, double length, RayAccumulator& acc) const;
+  /// CompositePiece for the piece sa..sb of interval k as FindInterval numbers it (-1 and n - 1:
+  /// outside the node range, where the transfer function's outside values hold).
+  void CompositeInInterval(int k, double sa, double sb, double length, RayAccumulator& acc) const;
   int IntegrateEquidistant(double s0, double s1, double t0, double t1, RayAccumulator& acc) const;
 
   const TransferFunction& TF;

@@ -6,6 +6,12 @@ target_link_libraries(tetspan-bench-adjacency PRIVATE
 target_compile_definitions(tetspan-bench-adjacency PRIVATE
   "TETSPAN_DATA_DIR=\"${TETSPAN_DATA_DIR}\"")
 
+# The Exact integrator's cost per segment and per piece, against the previous method (VTK-free).
+add_executable(tetspan-bench-integrator TetSpanBenchIntegrator.cxx)
+target_link_libraries(tetspan-bench-integrator PRIVATE TetSpanCoreInternal)
+target_compile_definitions(tetspan-bench-integrator PRIVATE
+  "TETSPAN_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
+
 # Smoke of the benchmark driver (tetspan_bench.py --quick on SPX at 64x64, one timed render):
 # it finished and wrote its tables and plots. Nothing about speed is asserted.
 add_test(NAME TetSpanBenchQuickSmoke

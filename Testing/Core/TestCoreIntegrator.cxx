@@ -1,15 +1,20 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The integrators against independent references: the inlined exp / 1 - exp series against libm
 // over the whole range of optical depths, the Gaussian integral J(A, B) against fine Simpson
-// quadrature, a constant-colour piece against c (1 - e^-T), and a whole Exact segment that
-// crosses transfer-function nodes and a jump against fine Equidistant sampling.
+// quadrature, a constant-colour piece against c (1 - e^-T), whole Exact segments that cross
+// transfer-function nodes and a jump against fine Equidistant sampling, and segments that cross
+// many nodes (both directions, jumps, thick pieces, outside the node range) against fine
+// quadrature of the emission-absorption integral in long double.
 #include "TetSpanIntegrator.h"
 #include "TetSpanTestChecks.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <limits>
+#include <vector>
 
 using namespace tetspan;
 
@@ -258,6 +263,366 @@ void TestExactAgainstFineSampling()
     TETSPAN_CHECK(e <= 2e-5);
   }
 }
+
+/// A node as a test hands it to TransferFunction::AddNode, in ascending order (a jump: the lower
+/// side's node, then the upper side's at the same scalar).
+struct TestNode
+{
+  double S, R, G, B, Tau;
+};
+
+TransferFunction MakeFunction(const std::vector<TestNode>& nodes, bool clamping)
+{
+  TransferFunction tf;
+  for (const TestNode& n : nodes)
+  {
+    tf.AddNode(n.S, n.R, n.G, n.B, n.Tau);
+  }
+  tf.SetClamping(clamping);
+  tf.Finalize();
+  return tf;
+}
+
+/// n-point Gauss-Legendre on [0, 1] in long double: the roots of P_n by Newton's method from
+/// Chebyshev guesses, weights 1 / ((1 - x^2) P_n'(x)^2) (halved for the unit interval).
+struct GaussRule
+{
+  std::vector<long double> X, W;
+  explicit GaussRule(int n)
+  {
+    const long double pi = 3.141592653589793238462643383279502884L;
+    for (int i = 0; i < n; ++i)
+    {
+      long double x = std::cos(pi * (i + 0.75L) / (n + 0.5L)), dp = 1.0L;
+      for (int it = 0; it < 100; ++it)
+      {
+        long double p0 = 1.0L, p1 = x; // P_0, P_1; the recurrence up to P_n
+        for (int k = 2; k <= n; ++k)
+        {
+          const long double p2 = ((2 * k - 1) * x * p1 - (k - 1) * p0) / k;
+          p0 = p1;
+          p1 = p2;
+        }
+        dp = n * (x * p1 - p0) / (x * x - 1.0L);
+        const long double dx = p1 / dp;
+        x -= dx;
+        if (std::fabs(dx) < 1e-19L)
+        {
+          break;
+        }
+      }
+      this->X.push_back(0.5L * (1.0L - x));
+      this->W.push_back(1.0L / ((1.0L - x * x) * dp * dp));
+    }
+  }
+};
+
+/// The kinds of piece the integrator chooses between (ThinPieceSlope, MaxThinSplits), told by the
+/// reference from its own piece: thin, split into thin ones, thick with constant tau, thick.
+enum PieceKind
+{
+  Thin,
+  Split,
+  ThickConstant,
+  ThickLinear
+};
+
+/**
+ * The reference: the segment (s0 -> s1 over `length`) composited onto acc, computed on its own
+ * in long double. It splits the segment at the distinct node scalars strictly inside it, takes
+ * each piece's channels linear between the nodes of its interval (outside the node range the
+ * values tf gives there, constant on each side), integrates c tau exp(-D) over the piece by
+ * quadrature with the optical depth D in closed form (not by parts through J as the integrator
+ * does), and composites the pieces in ray order. Returns the number of pieces; kinds[] counts
+ * them by PieceKind.
+ */
+int ReferenceSegment(const std::vector<TestNode>& nodes, const TransferFunction& tf, double s0,
+  double s1, double length, long double acc[4], int kinds[4])
+{
+  static const GaussRule rule(10);
+  const double lo = std::min(s0, s1), hi = std::max(s0, s1);
+  std::vector<double> cuts;
+  for (const TestNode& n : nodes)
+  {
+    if (n.S > lo && n.S < hi && (cuts.empty() || cuts.back() != n.S))
+    {
+      cuts.push_back(n.S);
+    }
+  }
+  if (s0 > s1)
+  {
+    std::reverse(cuts.begin(), cuts.end());
+  }
+  cuts.insert(cuts.begin(), s0);
+  cuts.push_back(s1);
+  const long double ds = static_cast<long double>(s1) - s0;
+  for (size_t p = 0; p + 1 < cuts.size(); ++p)
+  {
+    const long double sa = cuts[p], sb = cuts[p + 1];
+    const long double lp = ds == 0.0L ? length : length * ((sb - sa) / ds);
+    // The piece's interval from its midpoint: no node lies strictly inside the piece.
+    const long double sm = 0.5L * (sa + sb);
+    std::array<long double, 4> va, vb; // r, g, b, tau at sa and at sb
+    if (sm < nodes.front().S || sm >= nodes.back().S)
+    {
+      double v[4];
+      tf.Evaluate(static_cast<double>(sm), v);
+      va = vb = { v[0], v[1], v[2], v[3] };
+    }
+    else
+    {
+      size_t i = 0;
+      while (nodes[i + 1].S <= sm)
+      {
+        ++i;
+      }
+      const TestNode& a = nodes[i];
+      const TestNode& b = nodes[i + 1];
+      auto lerp = [&](long double s) -> std::array<long double, 4> {
+        const long double w = (s - a.S) / (static_cast<long double>(b.S) - a.S);
+        return { a.R + w * (static_cast<long double>(b.R) - a.R),
+          a.G + w * (static_cast<long double>(b.G) - a.G),
+          a.B + w * (static_cast<long double>(b.B) - a.B),
+          a.Tau + w * (static_cast<long double>(b.Tau) - a.Tau) };
+      };
+      va = lerp(sa);
+      vb = lerp(sb);
+    }
+    const long double slope = std::max(va[3], vb[3]) * lp;
+    const bool constant = va[3] == vb[3];
+    ++kinds[slope <= ThinPieceSlope ? Thin
+        : slope <= ThinPieceSlope * MaxThinSplits ? Split
+        : constant ? ThickConstant
+                   : ThickLinear];
+    // Along the piece, x in [0, lp]: channels linear, D(x) = tau_a x + (tau_b - tau_a) x^2 / 2lp.
+    auto depth = [&](long double x) { return va[3] * x + (vb[3] - va[3]) * x * x / (2.0L * lp); };
+    // 10-point Gauss-Legendre on sub-pieces over which the optical depth grows by at most 1/4:
+    // its error there is below 1e-30, far under long double's rounding.
+    const int parts = std::max(1, static_cast<int>(std::ceil(slope / 0.25L)));
+    long double c[3] = { 0.0L, 0.0L, 0.0L };
+    for (int q = 0; q < parts; ++q)
+    {
+      const long double x0 = lp * q / parts, h = lp / parts;
+      for (size_t g = 0; g < rule.X.size(); ++g)
+      {
+        const long double x = x0 + h * rule.X[g], u = x / lp;
+        const long double w =
+          h * rule.W[g] * (va[3] + u * (vb[3] - va[3])) * std::exp(-depth(x));
+        for (int k = 0; k < 3; ++k)
+        {
+          c[k] += w * (va[k] + u * (vb[k] - va[k]));
+        }
+      }
+    }
+    acc[0] += acc[3] * c[0];
+    acc[1] += acc[3] * c[1];
+    acc[2] += acc[3] * c[2];
+    acc[3] *= std::exp(-depth(lp));
+  }
+  return static_cast<int>(cuts.size()) - 1;
+}
+
+/// A dense, ParaView-like function on [0, 1]: 48 unevenly spaced nodes with smooth colours,
+/// attenuation up to tauScale that falls to zero on stretches, and two jumps.
+std::vector<TestNode> DenseNodes(double tauScale)
+{
+  std::vector<TestNode> nodes;
+  double s = 0.0;
+  for (int k = 0; k < 48; ++k)
+  {
+    const double tau = tauScale * std::max(0.0, std::sin(0.37 * k + 0.2));
+    nodes.push_back({ s, 0.5 + 0.5 * std::sin(0.3 * k), 0.5 + 0.5 * std::cos(0.21 * k),
+      0.5 + 0.45 * std::sin(0.13 * k + 1.0), tau });
+    if (k == 12 || k == 30)
+    {
+      // A jump: the upper side's node at the same scalar.
+      nodes.push_back({ s, 0.9, 0.05, 0.4, tauScale * (k == 12 ? 0.9 : 0.1) });
+    }
+    s += (1.0 + 0.6 * std::sin(1.7 * k)) / 47.0;
+  }
+  return nodes;
+}
+
+/// A deterministic stream in [0, 1).
+struct Lcg
+{
+  uint64_t State = 0x9E3779B97F4A7C15ull;
+  double Next()
+  {
+    this->State = this->State * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(this->State >> 11) * (1.0 / 9007199254740992.0);
+  }
+};
+
+/// Integrate on segments against ReferenceSegment, behind a partly filled accumulator: the max
+/// abs error over RGBT; piece counts must match the reference's.
+double AgainstReference(const std::vector<TestNode>& nodes, bool clamping,
+  const std::vector<std::array<double, 3>>& segments, int kinds[4], int& wrongCounts)
+{
+  const TransferFunction tf = MakeFunction(nodes, clamping);
+  const SegmentIntegrator exact(tf, SamplingMode::Exact, 0.0);
+  double worst = 0.0;
+  for (const auto& sg : segments)
+  {
+    RayAccumulator acc;
+    acc.R = 0.1;
+    acc.G = 0.05;
+    acc.B = 0.2;
+    acc.T = 0.7;
+    long double ref[4] = { acc.R, acc.G, acc.B, acc.T };
+    const int pieces = exact.Integrate(sg[0], sg[1], 0.5, 0.5 + sg[2], acc);
+    const int refPieces = ReferenceSegment(nodes, tf, sg[0], sg[1], sg[2], ref, kinds);
+    wrongCounts += pieces != refPieces;
+    const double e = std::max({ std::fabs(acc.R - static_cast<double>(ref[0])),
+      std::fabs(acc.G - static_cast<double>(ref[1])),
+      std::fabs(acc.B - static_cast<double>(ref[2])),
+      std::fabs(acc.T - static_cast<double>(ref[3])) });
+    if (!(e <= 1e-11))
+    {
+      std::fprintf(stderr, "segment s %.17g -> %.17g, length %.17g: error %.3g\n", sg[0], sg[1],
+        sg[2], e);
+    }
+    worst = std::max(worst, std::isnan(e) ? HUGE_VAL : e);
+  }
+  return worst;
+}
+
+/// Segments for the dense function: random ones (both directions, into and out of the node
+/// range, lengths from thin to thick), ones that start or end on a node or on either side of a
+/// jump, constant scalars, and ones wholly outside the range.
+std::vector<std::array<double, 3>> DenseSegments(const std::vector<TestNode>& nodes)
+{
+  std::vector<std::array<double, 3>> segments;
+  Lcg rng;
+  for (int k = 0; k < 600; ++k)
+  {
+    const double s0 = -0.15 + 1.3 * rng.Next();
+    const double s1 = k % 5 == 0 ? s0 + 0.02 * (rng.Next() - 0.5) : -0.15 + 1.3 * rng.Next();
+    segments.push_back({ s0, s1, std::pow(10.0, -3.0 + 3.5 * rng.Next()) });
+  }
+  const double jumpA = nodes[13].S, jumpB = nodes[32].S; // each the scalar of a jump
+  const double node = nodes[20].S, first = nodes.front().S, last = nodes.back().S;
+  for (double length : { 0.004, 0.05, 0.6 })
+  {
+    const std::array<double, 2> ends[] = { { jumpA, jumpB }, { jumpB, jumpA }, { jumpA, 0.1 },
+      { jumpA, 0.9 }, { 0.1, jumpA }, { 0.9, jumpA }, { node, jumpB }, { jumpB, node },
+      { first, last }, { last, first }, { -0.3, -0.1 }, { 1.2, 1.4 }, { 1.4, -0.3 }, { -0.2, 0.5 },
+      { 0.5, 1.3 }, { -0.1, -0.1 }, { 1.1, 1.1 }, { node, node }, { jumpA, jumpA },
+      { first, first }, { 0.2, 0.2 + 1e-9 } };
+    for (const auto& e : ends)
+    {
+      segments.push_back({ e[0], e[1], length });
+    }
+  }
+  return segments;
+}
+
+void TestMultiPieceSegments()
+{
+  // The reference's rule first: exact for degree 19, and e^-3x on [0, 1] to long double rounding.
+  const GaussRule rule(10);
+  long double poly = 0.0L, decay = 0.0L;
+  for (size_t g = 0; g < rule.X.size(); ++g)
+  {
+    poly += rule.W[g] * std::pow(rule.X[g], 19);
+    decay += rule.W[g] * std::exp(-3.0L * rule.X[g]);
+  }
+  TETSPAN_CHECK(std::fabs(poly - 1.0L / 20) <= 1e-18L);
+  TETSPAN_CHECK(std::fabs(decay - (1.0L - std::exp(-3.0L)) / 3.0L) <= 1e-18L);
+  int kinds[4] = { 0, 0, 0, 0 }, wrongCounts = 0;
+  double worst = 0.0;
+  for (double tauScale : { 3.0, 40.0 })
+  {
+    const std::vector<TestNode> nodes = DenseNodes(tauScale);
+    const auto segments = DenseSegments(nodes);
+    for (bool clamping : { true, false })
+    {
+      worst = std::max(worst, AgainstReference(nodes, clamping, segments, kinds, wrongCounts));
+    }
+  }
+  // Few nodes and strong attenuation: thick pieces of constant tau (closed form) and of linear
+  // tau (quadrature) inside multi-piece segments, next to a jump.
+  const std::vector<TestNode> thick = { { 0.0, 0.2, 0.4, 0.9, 60.0 }, { 0.4, 0.9, 0.3, 0.1, 60.0 },
+    { 0.4, 0.1, 0.8, 0.3, 4.0 }, { 0.7, 0.6, 0.6, 0.6, 150.0 }, { 1.0, 1.0, 0.2, 0.0, 0.0 } };
+  std::vector<std::array<double, 3>> segments;
+  Lcg rng;
+  for (int k = 0; k < 400; ++k)
+  {
+    const double s0 = -0.1 + 1.2 * rng.Next(), s1 = -0.1 + 1.2 * rng.Next();
+    segments.push_back({ s0, s1, 0.002 + 0.8 * rng.Next() });
+  }
+  for (bool clamping : { true, false })
+  {
+    worst = std::max(worst, AgainstReference(thick, clamping, segments, kinds, wrongCounts));
+  }
+  std::printf("multi-piece segments (%d thin, %d split, %d thick constant-tau, %d thick pieces): "
+              "max abs error %.3g against long double quadrature; %d piece counts wrong\n",
+    kinds[Thin], kinds[Split], kinds[ThickConstant], kinds[ThickLinear], worst, wrongCounts);
+  TETSPAN_CHECK(kinds[Thin] > 1000 && kinds[Split] > 100 && kinds[ThickConstant] > 50 &&
+    kinds[ThickLinear] > 100);
+  TETSPAN_CHECK(worst <= 1e-11);
+  TETSPAN_CHECK(wrongCounts == 0);
+}
+
+void TestPiecesAsSegments()
+{
+  // A segment that crosses nodes against the same segment cut at those nodes and integrated
+  // piece by piece (each inside one interval, so Integrate's inline path), with the pieces'
+  // distances computed as the walk computes them: the same decision and the same operations on
+  // the same numbers, so equal (up to 1e-15 should a compiler contract multiply-adds
+  // differently in the two copies).
+  const std::vector<TestNode> nodes = DenseNodes(20.0);
+  const TransferFunction tf = MakeFunction(nodes, true);
+  const SegmentIntegrator exact(tf, SamplingMode::Exact, 0.0);
+  Lcg rng;
+  double worst = 0.0;
+  for (int k = 0; k < 600; ++k)
+  {
+    const double s0 = -0.1 + 1.2 * rng.Next(), s1 = -0.1 + 1.2 * rng.Next();
+    const double length = std::pow(10.0, -3.0 + 3.0 * rng.Next());
+    RayAccumulator whole, cut;
+    exact.Integrate(s0, s1, 0.0, length, whole);
+    std::vector<double> cuts = { s0 };
+    for (const TestNode& n : nodes)
+    {
+      if (n.S > std::min(s0, s1) && n.S < std::max(s0, s1) && cuts.back() != n.S)
+      {
+        cuts.push_back(n.S);
+      }
+    }
+    if (s0 > s1)
+    {
+      std::reverse(cuts.begin() + 1, cuts.end());
+    }
+    cuts.push_back(s1);
+    double t = 0.0;
+    for (size_t p = 0; p + 1 < cuts.size(); ++p)
+    {
+      const double tb = p + 2 == cuts.size() ? length : length * ((cuts[p + 1] - s0) / (s1 - s0));
+      exact.Integrate(cuts[p], cuts[p + 1], t, tb, cut);
+      t = tb;
+    }
+    worst = std::max({ worst, std::fabs(whole.R - cut.R), std::fabs(whole.G - cut.G),
+      std::fabs(whole.B - cut.B), std::fabs(whole.T - cut.T) });
+  }
+  std::printf("multi-piece segments against their pieces integrated one by one: %.3g\n", worst);
+  TETSPAN_CHECK(worst <= 1e-15);
+}
+
+void TestNonFiniteScalars()
+{
+  // Infinite scalars (or a difference that overflows): transparent, never NaN.
+  const TransferFunction tf = MakeFunction(DenseNodes(3.0), true);
+  const SegmentIntegrator exact(tf, SamplingMode::Exact, 0.0);
+  const double inf = HUGE_VAL;
+  const double ends[][2] = { { -inf, 0.5 }, { 0.5, inf }, { inf, -inf }, { -1e308, 1e308 } };
+  for (const auto& e : ends)
+  {
+    RayAccumulator acc;
+    exact.Integrate(e[0], e[1], 0.0, 1.0, acc);
+    TETSPAN_CHECK(acc.R == 0.0 && acc.G == 0.0 && acc.B == 0.0 && acc.T == 1.0);
+  }
+}
 }
 
 int main()
@@ -269,5 +634,8 @@ int main()
   TestIntervalLookup();
   TestConstantColourPiece();
   TestExactAgainstFineSampling();
+  TestMultiPieceSegments();
+  TestPiecesAsSegments();
+  TestNonFiniteScalars();
   return tetspan_test::TestResult("TestCoreIntegrator");
 }
