@@ -45,27 +45,51 @@ namespace bridge
 TETSPANRENDERERS_EXPORT std::shared_ptr<Mesh> BuildMesh(
   vtkUnstructuredGrid* grid, int numThreads, std::string* error);
 
+/// CopyScalars' component for the Euclidean norm of every tuple (vtkScalarsToColors::MAGNITUDE).
+constexpr int MagnitudeComponent = -1;
+
 /**
  * Copies one component of every tuple of `array` to `out` as doubles (the values
- * vtkDataArray::GetComponent gives), through the typed arrays of vtkArrayDispatch. Returns false
- * for a null array or a component it does not have.
+ * vtkDataArray::GetComponent gives), or with component MagnitudeComponent the Euclidean norm of
+ * every tuple, through the typed arrays of vtkArrayDispatch. Returns false for a null array or a
+ * component it does not have.
  */
 TETSPANRENDERERS_EXPORT bool CopyScalars(
   vtkDataArray* array, int component, std::vector<double>& out);
 
 /**
- * Converts a colour function and an opacity function (values per ScalarOpacityUnitDistance) to
- * the core's piecewise-linear transfer function. Nodes are taken exactly when the colour function
- * interpolates linearly in RGB without midpoint/sharpness shaping; otherwise the functions are
- * resampled at `resampleNodes` points over their range (and at all their nodes).
+ * Converts a colour function (or a gray one; neither: white) and an opacity function (values
+ * per unitDistance, ScalarOpacityUnitDistance) to the core's piecewise-linear transfer
+ * function, modelled to `tolerance`: the largest error of a colour channel as a fraction of 1,
+ * of the opacity as a fraction of the opacity function's value range (not finite or <= 0:
+ * DefaultTransferFunctionTolerance; at least MinimumTransferFunctionTolerance).
+ *
+ * A function VTK interpolates linearly (RGB colour space or a gray function, opacity, with
+ * midpoint 0.5, sharpness below 0.01, no log scale and no two nodes at one scalar) keeps its
+ * nodes exactly; the others are modelled (TetSpanTransferFunctionModel.h) against VTK's own
+ * evaluation: vtkColorTransferFunction's continuous colour in every colour space (as its
+ * GetTable gives it: a vtkDiscretizableColorTransferFunction's discretization is not applied,
+ * as VTK's volume mappers do not apply it), vtkPiecewiseFunction::GetValue. Lab/CIEDE2000
+ * colours, which VTK rounds to 8 bits and evaluates slowly, are modelled from one VTK table per
+ * node interval, within the tolerance plus 1.5 steps of 1/255. Outside the nodes the values are
+ * VTK's (Clamping of each function, UseBelowRangeColor / UseAboveRangeColor), VTK's value at
+ * the last node's scalar included. NaN scalars are transparent (tau 0) with the colour
+ * function's NanColor: vtkUnstructuredGridLinearRayIntegrator turns a NaN into a NaN colour,
+ * which ends the ray and clears its pixel to transparent black, erasing what lies in front.
+ * `out` records its model error (TransferFunction::GetModelError: the largest error measured
+ * against VTK's evaluation at points the fit did not use, and at the nodes).
  */
 TETSPANRENDERERS_EXPORT void BuildTransferFunction(vtkColorTransferFunction* color,
   vtkPiecewiseFunction* gray, vtkPiecewiseFunction* opacity, double unitDistance,
-  TransferFunction& out, int resampleNodes = 1024);
+  double tolerance, TransferFunction& out);
 
 /// Same, from component 0 of a vtkVolumeProperty (RGB or gray colour as its ColorChannels say).
 TETSPANRENDERERS_EXPORT void BuildTransferFunction(
-  vtkVolumeProperty* property, TransferFunction& out, int resampleNodes = 1024);
+  vtkVolumeProperty* property, double tolerance, TransferFunction& out);
+
+/// Same, to DefaultTransferFunctionTolerance.
+TETSPANRENDERERS_EXPORT void BuildTransferFunction(
+  vtkVolumeProperty* property, TransferFunction& out);
 
 /**
  * The core camera for a VTK renderer and volume: an image of width x height rays covering the
@@ -95,11 +119,10 @@ TETSPANRENDERERS_EXPORT bool DepthLimitsFromRenderer(vtkRenderer* renderer, floa
   int width, int height, std::vector<float>& out);
 
 /**
- * Packs the core's premultiplied float image into the RGBA8 texture that
- * vtkRayCastImageDisplayHelper::RenderTexture takes, as vtkUnstructuredGridVolumeRayCastMapper
- * lays it out: the smallest power-of-two size of at least 32 x 32 (textureSize), image rows at
- * the texture's row pitch from the bottom, the rest zero. Values are clamped to [0, 1] and
- * truncated to 8 bits.
+ * Converts the core's premultiplied float image into the RGBA8 texture that
+ * vtkRayCastImageDisplayHelper::RenderTexture takes: textureSize is the image's size (OpenGL
+ * takes any texture size, so there is no power-of-two padding to clear and upload), rows from
+ * the bottom, values clamped to [0, 1] and rounded to the nearest 8-bit value.
  */
 TETSPANRENDERERS_EXPORT void PackTextureRGBA8(
   const Image& image, std::vector<unsigned char>& texture, int textureSize[2]);

@@ -5,19 +5,26 @@
 #include "TetSpanVTKBridge.h"
 
 #include "vtkCamera.h"
+#include "vtkCellArray.h"
+#include "vtkColorTransferFunction.h"
 #include "vtkDataArray.h"
+#include "vtkFloatArray.h"
 #include "vtkMatrix4x4.h"
 #include "vtkObjectFactory.h"
 #include "vtkOpenGLRayCastImageDisplayHelper.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
+#include "vtkSmartPointer.h"
 #include "vtkTimerLog.h"
+#include "vtkUnsignedCharArray.h"
 #include "vtkUnstructuredGrid.h"
 #include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <sstream>
 #include <vector>
 
@@ -49,26 +56,42 @@ struct vtkTetSpanVolumeMapper::Internals
 {
   tetspan::Renderer Renderer;
 
-  // Mesh cache: kept while the input's points and cells are unchanged.
+  // Mesh cache: kept while the input's points, connectivity and cell types hold the same values.
+  // The arrays of the mesh's input are held so that a new grid (a reader's next time step) can
+  // be compared with them value for value; they are the arrays the input holds anyway.
   std::shared_ptr<tetspan::Mesh> Mesh;
+  vtkSmartPointer<vtkDataArray> MeshPoints;
+  vtkSmartPointer<vtkDataArray> MeshOffsets;
+  vtkSmartPointer<vtkDataArray> MeshConnectivity;
+  vtkSmartPointer<vtkUnsignedCharArray> MeshTypes;
   vtkMTimeType MeshTime = 0;
-  vtkDataSet* MeshInput = nullptr;
+  vtkIdType MeshBuilds = 0;
 
-  // Scalar cache: kept while the array, its MTime and its association are unchanged.
+  // Scalar cache: kept while the array, its MTime, its association and the component (or the
+  // magnitude) are unchanged.
   vtkDataArray* ScalarArray = nullptr;
   vtkMTimeType ScalarTime = 0;
-  int ScalarComponent = -1;
+  int ScalarComponent = -2;
   int ScalarCellFlag = -1;
+  vtkIdType ScalarUpdates = 0;
 
-  // Transfer-function cache: kept while the volume property is unchanged.
+  // Transfer-function cache: kept while the volume property and the tolerance are unchanged.
   tetspan::TransferFunction TF;
   vtkMTimeType TFTime = 0;
   vtkVolumeProperty* TFProperty = nullptr;
+  double TFTolerance = -1.0;
 
   // H-SBRC's cost model, read when the file's name changes.
   tetspan::HybridCost Cost;
   std::string CostFileLoaded;
   std::string DefaultCostFile; ///< TETSPAN_HYBRID_COST at construction
+
+  // The cost model of AutoAdjustSampleDistances, from the last frame: seconds that do not depend
+  // on the number of rays (projection, preprocessing) and seconds per ray (the rest of the
+  // mapper's Render, display included).
+  double FixedSeconds = 0.0;
+  double SecondsPerRay = 0.0;
+  float SampleDistanceInUse = 1.0f;
 
   // The last frame.
   tetspan::Image Image;
@@ -170,7 +193,7 @@ void vtkTetSpanVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   {
     return; // nothing to draw is not an error
   }
-  if (!this->UpdateMesh(grid) || !this->UpdateScalars(grid))
+  if (!this->UpdateMesh(grid) || !this->UpdateScalars(grid, vol->GetProperty()))
   {
     return;
   }
@@ -191,26 +214,95 @@ void vtkTetSpanVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 
   timer->StopTimer();
   this->TimeToDraw = timer->GetElapsedTime();
+  this->UpdateCostModel();
   this->UpdateProgress(1.0);
+}
+
+void vtkTetSpanVolumeMapper::UpdateCostModel()
+{
+  Internals& in = *this->Internal;
+  const tetspan::RenderStatistics& stats = in.Stats;
+  const double rays = static_cast<double>(this->ImageInUseSize[0]) * this->ImageInUseSize[1];
+  in.FixedSeconds = stats.TimeProjection + stats.TimePreprocessing;
+  const double raySeconds = this->TimeToDraw - in.FixedSeconds;
+  in.SecondsPerRay = rays > 0.0 && raySeconds > 0.0 ? raySeconds / rays : 0.0;
+}
+
+namespace
+{
+/// A time after every modification so far: an array modified later has a larger MTime.
+vtkMTimeType Now()
+{
+  vtkTimeStamp stamp;
+  stamp.Modified();
+  return stamp.GetMTime();
+}
+
+/// Whether two arrays hold the same values: the same array, neither it nor its container (of
+/// MTime containerTime) modified since `time`, or arrays of one type and shape whose contiguous
+/// values are bitwise equal (others count as different).
+bool SameValues(
+  vtkDataArray* held, vtkMTimeType time, vtkDataArray* other, vtkMTimeType containerTime)
+{
+  if (!held || !other)
+  {
+    return false;
+  }
+  if (held == other)
+  {
+    return std::max(other->GetMTime(), containerTime) <= time;
+  }
+  if (held->GetDataType() != other->GetDataType() ||
+    held->GetNumberOfComponents() != other->GetNumberOfComponents() ||
+    held->GetNumberOfTuples() != other->GetNumberOfTuples() ||
+    !held->HasStandardMemoryLayout() || !other->HasStandardMemoryLayout())
+  {
+    return false;
+  }
+  const size_t bytes = static_cast<size_t>(held->GetNumberOfValues()) * held->GetDataTypeSize();
+  return bytes == 0 || std::memcmp(held->GetVoidPointer(0), other->GetVoidPointer(0), bytes) == 0;
+}
 }
 
 bool vtkTetSpanVolumeMapper::UpdateMesh(vtkUnstructuredGrid* grid)
 {
   Internals& in = *this->Internal;
-  // Geometry and connectivity only: new point or cell data keeps the mesh.
-  const vtkMTimeType geomTime =
-    std::max(grid->GetPoints() ? grid->GetPoints()->GetMTime() : 0, grid->GetCells()->GetMTime());
-  if (in.Mesh && in.MeshInput == grid && in.MeshTime == geomTime)
+  // Geometry and connectivity only: new point or cell data keeps the mesh, and so does a new grid
+  // with the same points and cells (a time step of a reader, a re-executed filter), found by
+  // comparing the arrays rather than trusting object identity.
+  vtkDataArray* points = grid->GetPoints() ? grid->GetPoints()->GetData() : nullptr;
+  vtkCellArray* cells = grid->GetCells();
+  vtkDataArray* offsets = cells ? cells->GetOffsetsArray() : nullptr;
+  vtkDataArray* connectivity = cells ? cells->GetConnectivityArray() : nullptr;
+  vtkUnsignedCharArray* types = grid->GetCellTypesArray();
+  const vtkMTimeType pointsTime = grid->GetPoints() ? grid->GetPoints()->GetMTime() : 0;
+  const vtkMTimeType cellsTime = cells ? cells->GetMTime() : 0;
+  if (in.Mesh && SameValues(in.MeshPoints, in.MeshTime, points, pointsTime) &&
+    SameValues(in.MeshOffsets, in.MeshTime, offsets, cellsTime) &&
+    SameValues(in.MeshConnectivity, in.MeshTime, connectivity, cellsTime) &&
+    SameValues(in.MeshTypes, in.MeshTime, types, 0))
   {
+    // Hold the new grid's arrays (equal to the old ones), so the old grid's can be freed.
+    in.MeshPoints = points;
+    in.MeshOffsets = offsets;
+    in.MeshConnectivity = connectivity;
+    in.MeshTypes = types;
+    in.MeshTime = Now();
     return true;
   }
   std::string error;
   in.Mesh = tetspan::bridge::BuildMesh(grid, this->NumberOfThreads, &error);
-  in.MeshInput = grid;
-  in.MeshTime = geomTime;
+  ++in.MeshBuilds;
+  in.MeshPoints = points;
+  in.MeshOffsets = offsets;
+  in.MeshConnectivity = connectivity;
+  in.MeshTypes = types;
+  in.MeshTime = Now();
   in.ScalarArray = nullptr; // the renderer drops its scalars with the mesh
   if (!in.Mesh)
   {
+    in.MeshPoints = nullptr; // try again next frame
+
     vtkErrorMacro("Cannot render the input: " << error);
     return false;
   }
@@ -224,7 +316,43 @@ bool vtkTetSpanVolumeMapper::UpdateMesh(vtkUnstructuredGrid* grid)
   return true;
 }
 
-bool vtkTetSpanVolumeMapper::UpdateScalars(vtkUnstructuredGrid* grid)
+int vtkTetSpanVolumeMapper::ScalarComponentToRender(
+  vtkDataArray* scalars, vtkVolumeProperty* property, std::string& error)
+{
+  const int numComponents = scalars->GetNumberOfComponents();
+  if (numComponents == 1)
+  {
+    return 0;
+  }
+  if (property && !property->GetIndependentComponents() &&
+    (numComponents == 2 || numComponents == 4))
+  {
+    // vtkVolumeProperty's dependent components: colour from the first one (or three) and opacity
+    // from the last; the core integrates one scalar through one transfer function.
+    error = "IndependentComponents off with " + std::to_string(numComponents) +
+      " components (colour and opacity from different components) is not supported; turn "
+      "IndependentComponents on and colour by a magnitude or a component";
+    return InvalidComponent;
+  }
+  // ParaView colours a vector by its magnitude or one component through the colour function's
+  // VectorMode; a gray transfer function has none and takes component 0.
+  vtkColorTransferFunction* color =
+    property && property->GetColorChannels(0) == 3 ? property->GetRGBTransferFunction(0) : nullptr;
+  if (color && color->GetVectorMode() == vtkScalarsToColors::MAGNITUDE)
+  {
+    return tetspan::bridge::MagnitudeComponent;
+  }
+  const int component = color ? color->GetVectorComponent() : 0;
+  if (component < 0 || component >= numComponents)
+  {
+    error = "the colour function's VectorComponent " + std::to_string(component) +
+      " is not a component of the " + std::to_string(numComponents) + "-component array";
+    return InvalidComponent;
+  }
+  return component;
+}
+
+bool vtkTetSpanVolumeMapper::UpdateScalars(vtkUnstructuredGrid* grid, vtkVolumeProperty* property)
 {
   Internals& in = *this->Internal;
   int cellFlag = 0;
@@ -235,15 +363,23 @@ bool vtkTetSpanVolumeMapper::UpdateScalars(vtkUnstructuredGrid* grid)
     vtkErrorMacro("No scalars to render.");
     return false;
   }
-  const int component = 0;
+  std::string error;
+  const int component = this->ScalarComponentToRender(scalars, property, error);
+  if (component == InvalidComponent)
+  {
+    vtkErrorMacro("Cannot render the array " << (scalars->GetName() ? scalars->GetName() : "")
+                                             << ": " << error);
+    in.ScalarArray = nullptr;
+    return false;
+  }
   if (in.ScalarArray == scalars && in.ScalarTime == scalars->GetMTime() &&
     in.ScalarCellFlag == cellFlag && in.ScalarComponent == component)
   {
     return true;
   }
-  // The renderer keeps its own copy of the values.
+  // The renderer keeps its own copy of the values (a magnitude is computed here, once per
+  // array change).
   std::vector<double> values;
-  std::string error;
   if (!tetspan::bridge::CopyScalars(scalars, component, values))
   {
     error = "the array has no component " + std::to_string(component);
@@ -255,6 +391,7 @@ bool vtkTetSpanVolumeMapper::UpdateScalars(vtkUnstructuredGrid* grid)
     in.ScalarTime = scalars->GetMTime();
     in.ScalarCellFlag = cellFlag;
     in.ScalarComponent = component;
+    ++in.ScalarUpdates;
     return true;
   }
   vtkErrorMacro("Scalars do not match the input: " << error);
@@ -266,11 +403,13 @@ void vtkTetSpanVolumeMapper::UpdateTransferFunction(vtkVolumeProperty* property)
 {
   Internals& in = *this->Internal;
   // The property's MTime covers its colour and opacity functions.
-  if (in.TFProperty != property || in.TFTime != property->GetMTime())
+  if (in.TFProperty != property || in.TFTime != property->GetMTime() ||
+    in.TFTolerance != this->TransferFunctionTolerance)
   {
-    tetspan::bridge::BuildTransferFunction(property, in.TF);
+    tetspan::bridge::BuildTransferFunction(property, this->TransferFunctionTolerance, in.TF);
     in.TFProperty = property;
     in.TFTime = property->GetMTime();
+    in.TFTolerance = this->TransferFunctionTolerance;
   }
 }
 
@@ -291,12 +430,42 @@ void vtkTetSpanVolumeMapper::UpdateHybridCost()
   }
 }
 
+float vtkTetSpanVolumeMapper::ChooseImageSampleDistance(vtkVolume* vol, const int viewport[2])
+{
+  const Internals& in = *this->Internal;
+  const float still = this->ImageSampleDistance;
+  const double budget = vol->GetAllocatedRenderTime();
+  if (!this->AutoAdjustSampleDistances || !(in.SecondsPerRay > 0.0) || !(budget > 0.0))
+  {
+    return still;
+  }
+  const double maximum = std::max(still, this->MaximumImageSampleDistance);
+  const double raySeconds = budget - in.FixedSeconds;
+  if (!(raySeconds > 0.0))
+  {
+    return static_cast<float>(maximum);
+  }
+  // Rays that fit the budget, then the distance that casts no more of them, rounded up to a
+  // power of sqrt(2) times the still distance: few distinct image sizes, so Auto and the caches
+  // keyed by the image size are not restarted on every interactive frame.
+  const double rays = raySeconds / in.SecondsPerRay;
+  const double needed = std::sqrt(double(viewport[0]) * double(viewport[1]) / rays);
+  double distance = still;
+  while (distance < needed && distance < maximum)
+  {
+    distance *= std::sqrt(2.0);
+  }
+  return static_cast<float>(std::min(distance, maximum));
+}
+
 bool vtkTetSpanVolumeMapper::SetUpCamera(vtkRenderer* ren, vtkVolume* vol, Frame& frame)
 {
   int viewport[2];
   ren->GetTiledSize(&viewport[0], &viewport[1]);
-  this->ImageInUseSize[0] = std::max(1, static_cast<int>(viewport[0] / this->ImageSampleDistance));
-  this->ImageInUseSize[1] = std::max(1, static_cast<int>(viewport[1] / this->ImageSampleDistance));
+  const float distance = this->ChooseImageSampleDistance(vol, viewport);
+  this->Internal->SampleDistanceInUse = distance;
+  this->ImageInUseSize[0] = std::max(1, static_cast<int>(viewport[0] / distance));
+  this->ImageInUseSize[1] = std::max(1, static_cast<int>(viewport[1] / distance));
   std::string error;
   if (!tetspan::bridge::CameraFromVTK(ren, vol, this->ImageInUseSize[0], this->ImageInUseSize[1],
         this->VTKPixelConvention != 0, frame.Camera, &error))
@@ -328,7 +497,7 @@ void vtkTetSpanVolumeMapper::ReadDepthLimits(vtkRenderer* ren, Frame& frame)
 {
   // Only opaque geometry drawn before the volume can hide it.
   if (this->IntermixIntersectingGeometry && ren->GetNumberOfPropsRendered() > 0 &&
-    tetspan::bridge::DepthLimitsFromRenderer(ren, this->ImageSampleDistance,
+    tetspan::bridge::DepthLimitsFromRenderer(ren, this->Internal->SampleDistanceInUse,
       this->ImageInUseSize[0], this->ImageInUseSize[1], this->Internal->MaxDepth))
   {
     frame.Options.MaxDepth = this->Internal->MaxDepth.data();
@@ -429,6 +598,31 @@ vtkIdType vtkTetSpanVolumeMapper::GetLastMemoryOverhead()
 {
   return this->Internal->Stats.FrameBytes + this->Internal->Stats.ScreenBytes;
 }
+vtkIdType vtkTetSpanVolumeMapper::GetNumberOfMeshBuilds()
+{
+  return this->Internal->MeshBuilds;
+}
+vtkIdType vtkTetSpanVolumeMapper::GetNumberOfScalarUpdates()
+{
+  return this->Internal->ScalarUpdates;
+}
+float vtkTetSpanVolumeMapper::GetLastImageSampleDistance()
+{
+  return this->Internal->SampleDistanceInUse;
+}
+
+void vtkTetSpanVolumeMapper::GetLastImage(vtkFloatArray* rgba)
+{
+  if (!rgba)
+  {
+    return;
+  }
+  const tetspan::Image& image = this->Internal->Image;
+  rgba->SetNumberOfComponents(4);
+  rgba->SetNumberOfTuples(static_cast<vtkIdType>(image.Width) * image.Height);
+  std::copy(image.RGBA.begin(), image.RGBA.end(), rgba->GetPointer(0));
+}
+
 const char* vtkTetSpanVolumeMapper::GetLastAlgorithmUsed()
 {
   return this->Internal->Stats.AlgorithmUsed.c_str();
@@ -464,6 +658,9 @@ void vtkTetSpanVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
      << "\n";
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
   os << indent << "ImageSampleDistance: " << this->ImageSampleDistance << "\n";
+  os << indent << "AutoAdjustSampleDistances: " << onOff(this->AutoAdjustSampleDistances) << "\n";
+  os << indent << "MaximumImageSampleDistance: " << this->MaximumImageSampleDistance << "\n";
+  os << indent << "TransferFunctionTolerance: " << this->TransferFunctionTolerance << "\n";
   os << indent << "ScanlineScreen: " << onOff(this->ScanlineScreen) << "\n";
   os << indent << "TransferFunctionCacheSize: " << this->TransferFunctionCacheSize << " MB\n";
   os << indent << "IntermixIntersectingGeometry: " << onOff(this->IntermixIntersectingGeometry)

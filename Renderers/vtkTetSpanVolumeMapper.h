@@ -31,13 +31,31 @@
  * built-in defaults are used; the file is read again only when that name changes.
  *
  * Point scalars are interpolated linearly in each tetrahedron; cell scalars are constant per
- * cell. Scalar selection follows vtkAbstractMapper (SetScalarMode, SelectScalarArray). NaN
- * scalars are transparent. Input cells must be linear tetrahedra (see
- * vtkTetSpanTetrahedralConnectivity, whose neighbour arrays are reused when present).
+ * cell. Scalar selection follows vtkAbstractMapper (SetScalarMode, SelectScalarArray). An array
+ * of several components is rendered as ParaView colours it: by its magnitude or by one component,
+ * as the colour function's VectorMode and VectorComponent say (a gray transfer function takes
+ * component 0); vtkVolumeProperty's dependent components (IndependentComponents off with 2 or 4
+ * components) are refused with an error. NaN scalars are transparent. Input cells must be linear
+ * tetrahedra (see vtkTetSpanTetrahedralConnectivity, whose neighbour arrays are reused when
+ * present).
  *
- * Caches: the mesh and its adjacency are kept while the input's geometry is unchanged, the
- * scalars while the array is unchanged, and nothing view-dependent survives a camera move; a
- * transfer-function change re-renders without any preprocessing.
+ * Transfer functions are modelled as piecewise-linear functions to TransferFunctionTolerance:
+ * linear-RGB colour functions and opacity functions without midpoint or sharpness shaping keep
+ * their exact nodes; others (ParaView's Diverging, Lab, HSV, Step maps, shaped opacity) get the
+ * fewest nodes within the tolerance of VTK's own evaluation. The statistics report the node count
+ * and the measured error.
+ *
+ * Caches: the mesh and its adjacency are kept while the input's points, connectivity and cell
+ * types hold the same values, compared array by array, so a new grid of unchanged geometry (a
+ * reader's next time step) only refreshes the scalars; the scalars are kept while the array is
+ * unchanged, and nothing view-dependent survives a camera move; a transfer-function change
+ * re-renders without any preprocessing.
+ *
+ * Interaction: with AutoAdjustSampleDistances on (default), a frame whose allocated render time
+ * (vtkProp::GetAllocatedRenderTime: the render window's DesiredUpdateRate, 5 frames per second
+ * in ParaView's interactive renders) is shorter than the last frame's cost model predicts casts
+ * fewer rays, as vtkUnstructuredGridVolumeRayCastMapper does; still renders use
+ * ImageSampleDistance.
  *
  * A perspective camera inside the mesh (or with mesh vertices behind the eye) is supported: rays
  * then start at the eye, in the tet found by point location, and walk with 3D edge tests.
@@ -49,7 +67,10 @@
 #include "vtkUnstructuredGridVolumeMapper.h"
 
 #include <memory> // for std::unique_ptr
+#include <string> // for std::string
 
+class vtkDataArray;
+class vtkFloatArray;
 class vtkRayCastImageDisplayHelper;
 class vtkUnstructuredGrid;
 class vtkVolumeProperty;
@@ -156,6 +177,32 @@ public:
 
   ///@{
   /**
+   * Adapt the image sample distance to the volume's allocated render time (default on): from the
+   * last frame's time per ray and its ray-independent time (projection, preprocessing), the
+   * smallest distance of the form ImageSampleDistance * sqrt(2)^k, up to
+   * MaximumImageSampleDistance (default 8), that fits the allocated time. Still renders (long
+   * allocated times) keep ImageSampleDistance. GetLastImageSampleDistance gives the one used.
+   */
+  vtkSetMacro(AutoAdjustSampleDistances, vtkTypeBool);
+  vtkGetMacro(AutoAdjustSampleDistances, vtkTypeBool);
+  vtkBooleanMacro(AutoAdjustSampleDistances, vtkTypeBool);
+  vtkSetClampMacro(MaximumImageSampleDistance, float, 0.1f, 100.0f);
+  vtkGetMacro(MaximumImageSampleDistance, float);
+  float GetLastImageSampleDistance();
+  ///@}
+
+  ///@{
+  /**
+   * Largest error allowed in the piecewise-linear model of the colour and opacity functions,
+   * as a fraction of full scale per colour channel and of the opacity function's range (default
+   * 1/1024). Exactly linear functions are taken node for node whatever the tolerance.
+   */
+  vtkSetClampMacro(TransferFunctionTolerance, double, 1e-6, 0.5);
+  vtkGetMacro(TransferFunctionTolerance, double);
+  ///@}
+
+  ///@{
+  /**
    * Build the Screen of ray segments one scanline at a time from an active list of front
    * boundary faces (thesis section 3.6.1) instead of a band of rows at a time: the same image
    * with a one-row Screen, for meshes whose boundary is strongly non-convex at high
@@ -207,6 +254,13 @@ public:
   vtkIdType GetLastNumberOfTerminatedRays();
   vtkIdType GetLastMemoryOverhead();
   const char* GetLastAlgorithmUsed();
+  /// The last frame's image: premultiplied RGBA floats, ImageInUseSize[0] x ImageInUseSize[1]
+  /// tuples, rows from the bottom (what is drawn, before the 8-bit conversion).
+  void GetLastImage(vtkFloatArray* rgba);
+  /// Meshes built (with adjacency) and scalar arrays copied since construction: a time step of
+  /// unchanged geometry adds a scalar update and no mesh build.
+  vtkIdType GetNumberOfMeshBuilds();
+  vtkIdType GetNumberOfScalarUpdates();
   /// The last frame's statistics as a JSON object: times, counts, memory, and the span and
   /// Melting Cells figures (tetspan-render --stats writes every field).
   const char* GetLastStatisticsAsJSON();
@@ -228,6 +282,9 @@ protected:
   vtkTypeBool MeltingCellsSortedExternalCells = 0;
   int NumberOfThreads = 0;
   float ImageSampleDistance = 1.0f;
+  vtkTypeBool AutoAdjustSampleDistances = 1;
+  float MaximumImageSampleDistance = 8.0f;
+  double TransferFunctionTolerance = 1.0 / 1024.0;
   vtkTypeBool ScanlineScreen = 0;
   int TransferFunctionCacheSize = 512;
   vtkTypeBool IntermixIntersectingGeometry = 1;
@@ -250,9 +307,16 @@ private:
   // The steps of Render. Those returning bool stop the frame on false (an error or an abort).
   struct Frame; // one frame's camera, options and depth limits
   bool UpdateMesh(vtkUnstructuredGrid* grid);
-  bool UpdateScalars(vtkUnstructuredGrid* grid);
+  static constexpr int InvalidComponent = -2;
+  /// The component of `scalars` to render (tetspan::bridge::MagnitudeComponent for the norm), or
+  /// InvalidComponent with the reason in error.
+  int ScalarComponentToRender(
+    vtkDataArray* scalars, vtkVolumeProperty* property, std::string& error);
+  bool UpdateScalars(vtkUnstructuredGrid* grid, vtkVolumeProperty* property);
   void UpdateTransferFunction(vtkVolumeProperty* property);
   void UpdateHybridCost();
+  float ChooseImageSampleDistance(vtkVolume* vol, const int viewport[2]);
+  void UpdateCostModel();
   bool SetUpCamera(vtkRenderer* ren, vtkVolume* vol, Frame& frame);
   void SetUpOptions(vtkUnstructuredGrid* grid, Frame& frame);
   void ReadDepthLimits(vtkRenderer* ren, Frame& frame);

@@ -132,7 +132,8 @@ bool RenderTfEdits(const RenderToolOptions& o, tetspan::Renderer& renderer,
     {
       edited.AddNode(n.S, n.R, n.G, n.B, n.Tau * factor);
     }
-    edited.SetClamping(tf.GetClamping());
+    edited.SetBelowRange(tf.GetBelowRange());
+    edited.SetAboveRange(tf.GetAboveRange());
     edited.Finalize();
     tetspan::Image scratch;
     tetspan::RenderStatistics st;

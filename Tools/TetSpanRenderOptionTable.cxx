@@ -356,11 +356,26 @@ std::vector<OptionSpec> TransferFunctionRows()
     Value("--tf", "--tf FILE",
       "ParaView colormap preset JSON (an array of presets, the first one\n"
       "with RGBPoints is used, or one preset object): RGBPoints [x r g b\n"
-      "...], optional Points [x a mid sharpness ...], ColorSpace. Both\n"
-      "lists are rescaled onto the scalar range (as ParaView does when\n"
-      "applying a preset) unless --tf-absolute is given.",
+      "...], optional Points [x a mid sharpness ...]. Both lists are\n"
+      "rescaled onto the scalar range (as ParaView does when applying a\n"
+      "preset) unless --tf-absolute is given. ParaView's other fields\n"
+      "apply as ParaView applies them to a new colour map: ColorSpace\n"
+      "(RGB, HSV, Lab, Diverging, Lab/CIEDE2000, Step; other names RGB;\n"
+      "none Diverging), HSVWrap (default 0), NanColor (default 1 1 0),\n"
+      "UseBelowRangeColor, BelowRangeColor, UseAboveRangeColor,\n"
+      "AboveRangeColor.",
       Text(&Options::TfFile, "--tf")),
     Switch("--tf-absolute", &Options::TfAbsolute, "use the preset's x values as they are"),
+    Value("--tf-tolerance", "--tf-tolerance X",
+      "largest error of the TetSpan core's piecewise-linear model of a\n"
+      "transfer function VTK does not interpolate linearly (colour spaces\n"
+      "other than RGB, shaped nodes), as a fraction of each channel's\n"
+      "full scale (colour 1, the opacity's value range); default 1/1024.\n"
+      "Linear functions keep their nodes exactly; VTK mappers take VTK's\n"
+      "functions as they are.",
+      Number(&Options::TfTolerance,
+        [](double v) { return v >= tetspan::MinimumTransferFunctionTolerance && v <= 1.0; },
+        "--tf-tolerance must be a number in [1e-6, 1]")),
     Value("--opacity-scale", "--opacity-scale S", "multiplies tau (default 1)",
       Number(&Options::OpacityScale, [](double v) { return v >= 0; },
         "--opacity-scale must be a number >= 0")),

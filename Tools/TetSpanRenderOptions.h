@@ -7,6 +7,7 @@
 #ifndef TetSpanRenderOptions_h
 #define TetSpanRenderOptions_h
 
+#include "TetSpanTransferFunction.h"
 #include "TetSpanTypes.h"
 
 #include <cstdio>
@@ -32,6 +33,7 @@ struct RenderToolOptions
   std::string Input, Xyz, Q, Scalar, TfFile, Out, Stats;
   bool IBlanking = false;
   bool TfAbsolute = false;
+  double TfTolerance = tetspan::DefaultTransferFunctionTolerance; ///< --tf-tolerance
   int Tetrahedra = 5;
   int Refine = 1;    ///< --refine R: structured grid refined R times per axis before splitting
   int Synthetic = 0; ///< --synthetic N: generated N^3-point curvilinear grid

@@ -7,6 +7,7 @@
 #include "vtk_jsoncpp.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <vector>
@@ -83,26 +84,49 @@ bool Numbers(const Json::Value& list, std::vector<double>& v)
   return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
 }
 
-/// Maps a preset's x span (every stride-th value) onto [lo, hi], as ParaView's "apply preset"
-/// with rescaling does.
-void Remap(std::vector<double>& v, size_t stride, double lo, double hi)
+/**
+ * Maps a preset's points [x a b c ...] onto [lo, hi] as ParaView's "apply preset" with rescaling
+ * does (vtkSMTransferFunctionProxy::ApplyPreset): one point becomes two at the ends; the points
+ * are sorted by x with std::sort as ParaView sorts them (two points at one x may change places,
+ * which decides the side of their step), normalised to [0, 1] and scaled onto [lo, hi] with
+ * ParaView's arithmetic.
+ */
+void Remap(std::vector<double>& v, double lo, double hi)
 {
-  if (v.size() < stride)
+  std::vector<std::array<double, 4>> p(v.size() / 4);
+  for (size_t i = 0; i < p.size(); ++i)
   {
-    return;
+    std::copy(&v[4 * i], &v[4 * i] + 4, p[i].begin());
   }
-  double x0 = INFINITY, x1 = -INFINITY;
-  for (size_t i = 0; i < v.size(); i += stride)
+  if (p.size() == 1)
   {
-    x0 = std::min(x0, v[i]);
-    x1 = std::max(x1, v[i]);
+    p.push_back(p[0]);
+    p[0][0] = 0.0;
+    p[1][0] = 1.0;
   }
-  for (size_t i = 0; i < v.size(); i += stride)
+  else if (p.size() > 1)
   {
-    v[i] = x1 > x0 ? lo + (v[i] - x0) * (hi - lo) / (x1 - x0) : lo;
+    std::sort(p.begin(), p.end(),
+      [](const std::array<double, 4>& a, const std::array<double, 4>& b) { return a[0] < b[0]; });
+    const double r0 = p.front()[0], r1 = p.back()[0];
+    if (!(r0 == 0.0 && r1 == 1.0))
+    {
+      const double d = r1 - r0;
+      for (auto& q : p)
+      {
+        q[0] = d > 0.0 ? (q[0] - r0) / d : 0.0;
+      }
+    }
+  }
+  v.clear();
+  for (auto& q : p)
+  {
+    q[0] = q[0] * (hi - lo) + lo;
+    v.insert(v.end(), q.begin(), q.end());
   }
 }
 
+/// ParaView's ColorSpace names (its enumeration); a name it does not know reads as 0 = RGB.
 void SetColorSpace(vtkColorTransferFunction* ctf, const std::string& space)
 {
   if (space == "HSV")
@@ -131,6 +155,53 @@ void SetColorSpace(vtkColorTransferFunction* ctf, const std::string& space)
   }
 }
 
+/// A colour member [r, g, b] of the preset into rgb (untouched if absent); false with a message
+/// if it is not three numbers.
+bool PresetColor(const Json::Value& preset, const char* name, double rgb[3], std::string* error,
+  const std::string& file)
+{
+  if (!preset.isMember(name))
+  {
+    return true;
+  }
+  std::vector<double> v;
+  if (!preset[name].isArray() || !Numbers(preset[name], v) || v.size() != 3)
+  {
+    *error = file + ": " + name + " must be three numbers";
+    return false;
+  }
+  std::copy(v.begin(), v.end(), rgb);
+  return true;
+}
+
+/**
+ * The fields ParaView's ApplyPreset sets on a colour map besides its points, with the values a
+ * new ParaView colour map has where the preset has none (HSVWrap is reset to 0 by ApplyPreset
+ * itself).
+ */
+bool ApplyColorMapFields(
+  const RenderToolOptions& o, const Json::Value& preset, vtkColorTransferFunction* ctf,
+  std::string* error)
+{
+  SetColorSpace(ctf, preset.get("ColorSpace", "Diverging").asString());
+  ctf->SetHSVWrap(preset.get("HSVWrap", 0).asBool());
+  // ParaView's colour maps keep two points at one scalar (a sharp step), as its presets have.
+  ctf->SetAllowDuplicateScalars(1);
+  double nan[3] = { 1.0, 1.0, 0.0 }, below[3] = { 0.0, 0.0, 0.0 }, above[3] = { 0.5, 0.5, 0.5 };
+  if (!PresetColor(preset, "NanColor", nan, error, o.TfFile) ||
+    !PresetColor(preset, "BelowRangeColor", below, error, o.TfFile) ||
+    !PresetColor(preset, "AboveRangeColor", above, error, o.TfFile))
+  {
+    return false;
+  }
+  ctf->SetNanColor(nan);
+  ctf->SetBelowRangeColor(below);
+  ctf->SetAboveRangeColor(above);
+  ctf->SetUseBelowRangeColor(preset.get("UseBelowRangeColor", 0).asBool());
+  ctf->SetUseAboveRangeColor(preset.get("UseAboveRangeColor", 0).asBool());
+  return true;
+}
+
 /// The preset's colours and opacities (scaled to tauMax); without Points the default ramp.
 bool ApplyPreset(const RenderToolOptions& o, const Json::Value& preset, double lo, double hi,
   double tauMax, vtkColorTransferFunction* ctf, vtkPiecewiseFunction* pwf, std::string* error)
@@ -143,9 +214,12 @@ bool ApplyPreset(const RenderToolOptions& o, const Json::Value& preset, double l
   }
   if (!o.TfAbsolute)
   {
-    Remap(rgb, 4, lo, hi);
+    Remap(rgb, lo, hi);
   }
-  SetColorSpace(ctf, preset.get("ColorSpace", "RGB").asString());
+  if (!ApplyColorMapFields(o, preset, ctf, error))
+  {
+    return false;
+  }
   for (size_t i = 0; i + 3 < rgb.size(); i += 4)
   {
     ctf->AddRGBPoint(rgb[i], rgb[i + 1], rgb[i + 2], rgb[i + 3]);
@@ -157,6 +231,7 @@ bool ApplyPreset(const RenderToolOptions& o, const Json::Value& preset, double l
     pwf->AddPoint(hi, tauMax);
     return true;
   }
+  pwf->SetAllowDuplicateScalars(1); // as ParaView's opacity functions
   std::vector<double> pts;
   if (!Numbers(preset["Points"], pts))
   {
@@ -165,7 +240,7 @@ bool ApplyPreset(const RenderToolOptions& o, const Json::Value& preset, double l
   }
   if (!o.TfAbsolute)
   {
-    Remap(pts, 4, lo, hi);
+    Remap(pts, lo, hi);
   }
   for (size_t i = 0; i + 3 < pts.size(); i += 4)
   {
@@ -213,7 +288,8 @@ bool BuildTransferFunctions(const RenderToolOptions& o, const double range[2], d
   {
     return false;
   }
-  tetspan::bridge::BuildTransferFunction(out.Color, nullptr, out.Opacity, 1.0, out.Core);
+  tetspan::bridge::BuildTransferFunction(
+    out.Color, nullptr, out.Opacity, 1.0, o.TfTolerance, out.Core);
   return true;
 }
 

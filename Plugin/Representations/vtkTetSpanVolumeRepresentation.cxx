@@ -83,6 +83,30 @@ int vtkTetSpanVolumeRepresentation::GetIntermixIntersectingGeometry()
 {
   return this->TetSpanMapper->GetIntermixIntersectingGeometry();
 }
+void vtkTetSpanVolumeRepresentation::SetAutoAdjustSampleDistances(int v)
+{
+  this->TetSpanMapper->SetAutoAdjustSampleDistances(v);
+}
+int vtkTetSpanVolumeRepresentation::GetAutoAdjustSampleDistances()
+{
+  return this->TetSpanMapper->GetAutoAdjustSampleDistances();
+}
+void vtkTetSpanVolumeRepresentation::SetMaximumImageSampleDistance(double v)
+{
+  this->TetSpanMapper->SetMaximumImageSampleDistance(static_cast<float>(v));
+}
+double vtkTetSpanVolumeRepresentation::GetMaximumImageSampleDistance()
+{
+  return this->TetSpanMapper->GetMaximumImageSampleDistance();
+}
+void vtkTetSpanVolumeRepresentation::SetTransferFunctionTolerance(double v)
+{
+  this->TetSpanMapper->SetTransferFunctionTolerance(v);
+}
+double vtkTetSpanVolumeRepresentation::GetTransferFunctionTolerance()
+{
+  return this->TetSpanMapper->GetTransferFunctionTolerance();
+}
 
 void vtkTetSpanVolumeRepresentation::SetImageSampleDistance(double v)
 {

@@ -53,6 +53,12 @@ public:
   int GetNumberOfThreads();
   void SetIntermixIntersectingGeometry(int);
   int GetIntermixIntersectingGeometry();
+  void SetAutoAdjustSampleDistances(int);
+  int GetAutoAdjustSampleDistances();
+  void SetMaximumImageSampleDistance(double);
+  double GetMaximumImageSampleDistance();
+  void SetTransferFunctionTolerance(double);
+  double GetTransferFunctionTolerance();
   ///@}
 
   ///@{

@@ -6,6 +6,7 @@ add_library(TetSpanCore STATIC
   TetSpanTypes.cxx
   TetSpanTopology.cxx
   TetSpanTransferFunction.cxx
+  TetSpanTransferFunctionModel.cxx
   TetSpanIntegrator.cxx
   TetSpanScene.cxx
   TetSpanScreen.cxx

@@ -58,6 +58,8 @@ struct Frame
   /// Projects all vertices (threaded) and attaches the point scalars (may be null). Returns false
   /// if some vertex cannot be projected.
   bool Project(const Mesh& mesh, const Camera& camera, const double* pointScalars, ThreadPool& pool);
+  /// Replaces the point scalars of the projected vertices (may be null), keeping the projection.
+  void AttachScalars(const double* pointScalars, ThreadPool& pool);
 };
 
 /// The renderer's last projection: a frame of the same scene and camera (a transfer-function
@@ -65,15 +67,17 @@ struct Frame
 class ProjectionCache
 {
 public:
-  /// The frame for `camera`, projected again only when the scene generation or the camera
-  /// changed. `projected` is Frame::Project's answer.
+  /// The frame for `camera`, projected again only when the mesh generation or the camera
+  /// changed; new scalars on the same mesh (a new scene generation: a time step) only replace
+  /// the vertices' scalars. `projected` is Frame::Project's answer.
   const Frame& Update(const Mesh& mesh, const Camera& camera, const double* pointScalars,
-    uint64_t sceneGeneration, ThreadPool& pool, bool& projected);
+    uint64_t meshGeneration, uint64_t sceneGeneration, ThreadPool& pool, bool& projected);
 
 private:
   Frame Current;
   bool Valid = false;
   bool Projected = false;
+  uint64_t MeshGeneration = 0;
   uint64_t Generation = 0;
   Camera View;
 };

@@ -84,6 +84,7 @@ struct Renderer::Internals
   std::vector<double> Scalars;
   bool CellScalars = false;
   uint64_t SceneGeneration = 0; ///< bumped by SetMesh and SetScalars (keys of the caches)
+  uint64_t MeshGeneration = 0;  ///< bumped by SetMesh (the projection's key)
   ThreadPool Pool{ 1 };
   ProjectionCache Projection;
   AutoChooser Auto;
@@ -170,6 +171,7 @@ void Renderer::SetMesh(std::shared_ptr<const Mesh> mesh)
   in.Scalars.clear();
   in.Auto = AutoChooser(); // a new mesh is a new scene, even at a reused address
   ++in.SceneGeneration;
+  ++in.MeshGeneration;
 }
 
 bool Renderer::SetScalars(const double* values, int64_t count, bool cellScalars, std::string* error)
@@ -211,6 +213,8 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
   Internals& in = *this->Internal;
   const auto tStart = Clock::now();
   stats = RenderStatistics();
+  stats.TransferFunctionNodes = static_cast<int64_t>(tf.GetNodes().size());
+  stats.TransferFunctionError = tf.GetModelError();
   auto fail = [&](const std::string& why) {
     if (error)
     {
@@ -275,8 +279,8 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
   const auto t0 = Clock::now();
   bool projected = false;
   const Frame& frame = in.Projection.Update(
-    *mesh, camera, in.CellScalars ? nullptr : in.Scalars.data(), in.SceneGeneration, in.Pool,
-    projected);
+    *mesh, camera, in.CellScalars ? nullptr : in.Scalars.data(), in.MeshGeneration,
+    in.SceneGeneration, in.Pool, projected);
   if (plan == CrossingCacheController::Plan::Replay)
   {
     // A frame of the recorded view: integration only (the projection above is the view's own,

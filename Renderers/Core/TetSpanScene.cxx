@@ -681,16 +681,37 @@ bool Frame::Project(
   return this->VerticesOutsideGuardBand == 0;
 }
 
-const Frame& ProjectionCache::Update(const Mesh& mesh, const Camera& camera,
-  const double* pointScalars, uint64_t sceneGeneration, ThreadPool& pool, bool& projected)
+void Frame::AttachScalars(const double* pointScalars, ThreadPool& pool)
 {
-  if (!(this->Valid && this->Generation == sceneGeneration && SameCamera(this->View, camera)))
+  const int64_t n = static_cast<int64_t>(this->Vertices.size());
+  const int64_t chunk = 65536;
+  pool.ParallelFor((n + chunk - 1) / chunk, [&](int64_t c, int) {
+    const int64_t end = std::min(n, (c + 1) * chunk);
+    for (int64_t i = c * chunk; i < end; ++i)
+    {
+      this->Vertices[i].Scalar = pointScalars ? pointScalars[i] : 0.0;
+    }
+  });
+}
+
+const Frame& ProjectionCache::Update(const Mesh& mesh, const Camera& camera,
+  const double* pointScalars, uint64_t meshGeneration, uint64_t sceneGeneration, ThreadPool& pool,
+  bool& projected)
+{
+  const bool sameView =
+    this->Valid && this->MeshGeneration == meshGeneration && SameCamera(this->View, camera);
+  if (!sameView)
   {
     this->Projected = this->Current.Project(mesh, camera, pointScalars, pool);
     this->Valid = true;
-    this->Generation = sceneGeneration;
     this->View = camera;
   }
+  else if (this->Generation != sceneGeneration)
+  {
+    this->Current.AttachScalars(pointScalars, pool); // new scalars on the same geometry
+  }
+  this->MeshGeneration = meshGeneration;
+  this->Generation = sceneGeneration;
   projected = this->Projected;
   return this->Current;
 }

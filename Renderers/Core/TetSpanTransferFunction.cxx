@@ -7,6 +7,25 @@
 namespace tetspan
 {
 
+namespace
+{
+double NonNegative(double v)
+{
+  return std::isfinite(v) && v > 0.0 ? v : 0.0;
+}
+
+TransferFunction::RangeEnd Cleaned(const TransferFunction::RangeEnd& e)
+{
+  TransferFunction::RangeEnd c = e;
+  for (double& v : c.Color)
+  {
+    v = NonNegative(v);
+  }
+  c.Tau = NonNegative(c.Tau);
+  return c;
+}
+}
+
 void TransferFunction::Clear()
 {
   this->Nodes.clear();
@@ -15,7 +34,64 @@ void TransferFunction::Clear()
   this->NumNodes = 0;
   this->FirstS = this->LastS = HUGE_VAL;
   this->MaxTau = 0.0;
+  this->ModelError = 0.0;
   ++this->Version;
+}
+
+void TransferFunction::SetClamping(bool clamp)
+{
+  RangeEnd e;
+  e.HoldColor = e.HoldTau = clamp;
+  this->SetBelowRange(e);
+  this->SetAboveRange(e);
+}
+
+bool TransferFunction::GetClamping() const
+{
+  return this->Below.HoldColor && this->Below.HoldTau && this->Above.HoldColor &&
+    this->Above.HoldTau;
+}
+
+void TransferFunction::SetBelowRange(const RangeEnd& below)
+{
+  this->Below = Cleaned(below);
+  this->UpdateMaxTau();
+  ++this->Version;
+}
+
+void TransferFunction::SetAboveRange(const RangeEnd& above)
+{
+  this->Above = Cleaned(above);
+  this->UpdateMaxTau();
+  ++this->Version;
+}
+
+void TransferFunction::SetNanColor(double r, double g, double b)
+{
+  this->NanColor[0] = NonNegative(r);
+  this->NanColor[1] = NonNegative(g);
+  this->NanColor[2] = NonNegative(b);
+  ++this->Version;
+}
+
+void TransferFunction::SetModelError(double error)
+{
+  this->ModelError = error >= 0.0 ? error : 0.0; // NaN too
+}
+
+void TransferFunction::UpdateMaxTau()
+{
+  this->MaxTau = 0.0;
+  for (const Node& n : this->Nodes)
+  {
+    this->MaxTau = std::max(this->MaxTau, n.Tau);
+  }
+  // A side's own tau shows only where there is a side, that is when there are nodes.
+  if (!this->Nodes.empty())
+  {
+    this->MaxTau = std::max(this->MaxTau, this->Below.HoldTau ? 0.0 : this->Below.Tau);
+    this->MaxTau = std::max(this->MaxTau, this->Above.HoldTau ? 0.0 : this->Above.Tau);
+  }
 }
 
 void TransferFunction::AddNode(double s, double r, double g, double b, double tau)
@@ -24,8 +100,7 @@ void TransferFunction::AddNode(double s, double r, double g, double b, double ta
   {
     return;
   }
-  auto clean = [](double v) { return std::isfinite(v) && v > 0.0 ? v : 0.0; };
-  this->Nodes.push_back({ s, clean(r), clean(g), clean(b), clean(tau) });
+  this->Nodes.push_back({ s, NonNegative(r), NonNegative(g), NonNegative(b), NonNegative(tau) });
   ++this->Version;
 }
 
@@ -46,11 +121,7 @@ void TransferFunction::Finalize()
     merged.push_back(this->Nodes[i]);
   }
   this->Nodes.swap(merged);
-  this->MaxTau = 0.0;
-  for (const Node& n : this->Nodes)
-  {
-    this->MaxTau = std::max(this->MaxTau, n.Tau);
-  }
+  this->UpdateMaxTau();
   this->Slopes.assign(this->Nodes.empty() ? 0 : this->Nodes.size() - 1, Slope{ 0, 0, 0, 0 });
   for (size_t i = 0; i + 1 < this->Nodes.size(); ++i)
   {
@@ -93,19 +164,32 @@ void TransferFunction::Finalize()
   ++this->Version;
 }
 
-void TransferFunction::EvaluateOutside(int i, double out[4]) const
+void TransferFunction::EvaluateOutside(double s, double out[4]) const
 {
-  const int n = static_cast<int>(this->Nodes.size());
-  if (n == 0 || !this->Clamping)
+  if (s != s)
+  {
+    out[0] = this->NanColor[0];
+    out[1] = this->NanColor[1];
+    out[2] = this->NanColor[2];
+    out[3] = 0.0;
+    return;
+  }
+  this->EvaluateSide(!(s < this->FirstS), out);
+}
+
+void TransferFunction::EvaluateSide(bool above, double out[4]) const
+{
+  if (this->Nodes.empty())
   {
     out[0] = out[1] = out[2] = out[3] = 0.0;
     return;
   }
-  const Node& e = i < 0 ? this->Nodes.front() : this->Nodes.back();
-  out[0] = e.R;
-  out[1] = e.G;
-  out[2] = e.B;
-  out[3] = e.Tau;
+  const RangeEnd& side = above ? this->Above : this->Below;
+  const Node& e = above ? this->Nodes.back() : this->Nodes.front();
+  out[0] = side.HoldColor ? e.R : side.Color[0];
+  out[1] = side.HoldColor ? e.G : side.Color[1];
+  out[2] = side.HoldColor ? e.B : side.Color[2];
+  out[3] = side.HoldTau ? e.Tau : side.Tau;
 }
 
 double TransferFunction::EvaluateTau(double s) const

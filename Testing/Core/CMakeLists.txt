@@ -7,7 +7,8 @@ set(core_tests
   TestCoreSBRC
   TestCoreIntegrator
   TestCoreCrossingCache
-  TestCoreRaster)
+  TestCoreRaster
+  TestCoreTransferFunctionModel)
 
 foreach (test IN LISTS core_tests)
   add_executable(${test} ${test}.cxx)

@@ -4,10 +4,14 @@ set(filter_tests
   TestTetSpanStructuredToTetrahedra
   TestTetSpanTetrahedralConnectivity)
 set(renderer_tests
+  TestTetSpanTransferFunctionModel
   TestTetSpanVolumeMapperVTKAgreement
   TestTetSpanVolumeMapperIntermix
   TestTetSpanVolumeMapperDatasets
-  TestTetSpanAlgorithmsSameImage)
+  TestTetSpanAlgorithmsSameImage
+  TestTetSpanVolumeMapperVectors
+  TestTetSpanVolumeMapperTimeSteps
+  TestTetSpanVolumeMapperRealData)
 
 set(all_tests ${filter_tests} ${renderer_tests})
 set(test_sources)
@@ -25,7 +29,7 @@ target_link_libraries(TetSpanCxxTests PRIVATE
   VTK::CommonCore VTK::CommonDataModel VTK::IOLegacy VTK::IOXML VTK::IOParallel
   VTK::FiltersGeneral VTK::FiltersSources VTK::RenderingCore VTK::RenderingVolume
   VTK::RenderingVolumeOpenGL2 VTK::RenderingOpenGL2 VTK::TestingRendering VTK::InteractionStyle
-  VTK::ImagingCore)
+  VTK::ImagingCore VTK::IOExodus VTK::FiltersCore)
 vtk_module_autoinit(TARGETS TetSpanCxxTests MODULES
   VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle)
 

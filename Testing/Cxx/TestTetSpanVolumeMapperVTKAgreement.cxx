@@ -2,8 +2,10 @@
 // vtkTetSpanVolumeMapper in Exact mode against vtkUnstructuredGridVolumeRayCastMapper with
 // vtkUnstructuredGridLinearRayIntegrator (VTK's exact integrator), same property, same camera,
 // same window: the framebuffers must agree to PSNR >= 60 dB, on black (premultiplied colour) and
-// on white (which brings in alpha). Measured: 61.2 dB at the least (Blunt Fin at (45,45,45) on
-// black), 63.3 dB for it on white, 95.5 dB at (0,0,0), SPX 90.7-99.4 dB. The transfer function's
+// on white (which brings in alpha), each channel's error being the distance between the values
+// its two bytes stand for (TetSpan's 8-bit image rounds, VTK's truncates:
+// CompareRoundedWithTruncated). Measured: 61.4 dB at the least (Blunt Fin at (45,45,45) on
+// black), 63.6 dB for it on white, infinite (no channel apart) at (0,0,0), SPX 105 dB to infinite. The transfer function's
 // opacity nodes are colour nodes, so VTK's integrator (which splits only at colour nodes) is
 // exact as well. Both mappers cast rays through pixel corners (VTKPixelConvention, VTK's
 // convention) and draw with the same helper.
@@ -70,7 +72,7 @@ int TestTetSpanVolumeMapperVTKAgreement(int argc, char* argv[])
         auto a = Grab(win);
         volume->SetMapper(bunyk);
         auto b = Grab(win);
-        const ImageDifference d = CompareImages(a, b, 3);
+        const ImageDifference d = CompareRoundedWithTruncated(a, b, white != 0);
         std::printf("%s view (%g,%g,%g) %s background: PSNR %.2f dB, RMSE %.5f, max %.3f, "
                     "TetSpan %.3f s\n",
           name, v[0], v[1], v[2], white ? "white" : "black", d.PSNR, d.RMSE, d.MaxAbs,

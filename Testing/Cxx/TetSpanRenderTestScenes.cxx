@@ -20,6 +20,7 @@
 #include "vtkVolumeProperty.h"
 #include "vtkWindowToImageFilter.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -157,6 +158,39 @@ ImageDifference CompareImages(vtkImageData* a, vtkImageData* b, int components)
       const double e = (pa->GetValue(i * ca + c) - pb->GetValue(i * cb + c)) / 255.0;
       sum += e * e;
       d.MaxAbs = std::max(d.MaxAbs, std::fabs(e));
+      ++n;
+    }
+  }
+  d.RMSE = n ? std::sqrt(sum / n) : 0.0;
+  d.PSNR = d.RMSE > 0 ? 20.0 * std::log10(1.0 / d.RMSE) : std::numeric_limits<double>::infinity();
+  return d;
+}
+
+ImageDifference CompareRoundedWithTruncated(
+  vtkImageData* rounded, vtkImageData* truncated, bool whiteBackground)
+{
+  ImageDifference d;
+  auto* pa = vtkUnsignedCharArray::SafeDownCast(rounded->GetPointData()->GetScalars());
+  auto* pb = vtkUnsignedCharArray::SafeDownCast(truncated->GetPointData()->GetScalars());
+  if (!pa || !pb || pa->GetNumberOfTuples() != pb->GetNumberOfTuples())
+  {
+    d.RMSE = d.MaxAbs = 1.0;
+    return d;
+  }
+  const int ca = pa->GetNumberOfComponents(), cb = pb->GetNumberOfComponents();
+  double sum = 0;
+  vtkIdType n = 0;
+  for (vtkIdType i = 0; i < pa->GetNumberOfTuples(); ++i)
+  {
+    for (int c = 0; c < 3 && c < ca && c < cb; ++c)
+    {
+      const double t = pa->GetValue(i * ca + c), v = pb->GetValue(i * cb + c);
+      const double levels = whiteBackground
+        ? std::max(0.0, std::fabs(t - v) - 2.0)
+        : std::max({ 0.0, (t - 0.5) - (v + 1.0), v - (t + 0.5) });
+      const double e = levels / 255.0;
+      sum += e * e;
+      d.MaxAbs = std::max(d.MaxAbs, e);
       ++n;
     }
   }

@@ -9,7 +9,8 @@ set(pv_tests
   TestPVPluginLoad
   TestPVTetSpanRepresentation
   TestPVTetSpanVocabulary
-  TestPVAutoColorArray)
+  TestPVAutoColorArray
+  TestPVTetSpanInteraction)
 foreach (t IN LISTS pv_tests)
   add_test(NAME ${t}
     COMMAND "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
@@ -18,6 +19,8 @@ foreach (t IN LISTS pv_tests)
             --temp "${TETSPAN_TEST_OUTPUT_DIR}" --baseline "${TETSPAN_BASELINE_DIR}")
   set_tests_properties(${t} PROPERTIES LABELS "python" TIMEOUT 120)
 endforeach ()
+# Its budget check times frames: not beside other tests.
+set_tests_properties(TestPVTetSpanInteraction PROPERTIES RUN_SERIAL TRUE)
 
 # The same representation script under pvbatch (its screenshots get their own names).
 if (PVBATCH_EXECUTABLE)
@@ -82,3 +85,12 @@ if (PARAVIEW_EXECUTABLE)
   set_tests_properties(TestGUIXMLTetSpanVolume PROPERTIES LABELS "gui" TIMEOUT 180
     ENVIRONMENT "PV_PLUGIN_PATH=${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/${PARAVIEW_PLUGIN_SUBDIR}/TetSpan;TETSPAN_DATA=${TETSPAN_DATA_DIR}")
 endif ()
+
+# ParaView's PLOT3D reader and TetSpan's filter proxy, "TetSpan Volume" against ParaView's Bunyk
+# mapper with VTK's exact (linear) integrator in the same view.
+add_test(NAME TestPVTetSpanPLOT3D
+  COMMAND "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
+          "${CMAKE_CURRENT_SOURCE_DIR}/TestPVTetSpanPLOT3D.py"
+          --plugin "${TETSPAN_PLUGIN_FILE}" --data "${TETSPAN_DATA_DIR}"
+          --temp "${TETSPAN_TEST_OUTPUT_DIR}")
+set_tests_properties(TestPVTetSpanPLOT3D PROPERTIES LABELS "python" TIMEOUT 180)

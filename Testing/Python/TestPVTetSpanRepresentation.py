@@ -17,6 +17,7 @@ import json
 import os
 import shutil
 import sys
+import time
 
 from paraview.simple import *  # noqa: F401,F403
 from tetspan_pvtest import bluntfin_reader, check, finish  # noqa: E402
@@ -218,6 +219,9 @@ def abort(obj, event):
 
 
 tag = window.AddObserver(vtkCommand.AbortCheckEvent, abort)
+# vtkRenderWindow::CheckAbortStatus fires AbortCheckEvent at most every 0.2 s: a frame that
+# follows the last check sooner than that (a fast frame) would never see it.
+time.sleep(0.3)
 Render(view)
 window.RemoveObserver(tag)
 check(stats()["Aborted"], "AbortRender during the frame aborts the mapper")

@@ -6,7 +6,14 @@
  * One merged, sorted node list carries all four channels, so every channel is linear between
  * two consecutive nodes and the Exact integrator only has to split a segment at node scalars.
  * tau is the attenuation coefficient per world unit (see TetSpanIntegrator.h for the optical
- * model). Outside the node range the end values are held (VTK's Clamping on) or are zero.
+ * model). Below the first node and from the last node's scalar on, each side has one constant
+ * value (RangeEnd): the end node's colour and tau held (VTK's Clamping on), or given values
+ * (zero for Clamping off, VTK's below- and above-range colours). NaN scalars are transparent:
+ * tau 0, with the NaN colour.
+ *
+ * A function built from VTK's functions (tetspan::bridge::BuildTransferFunction) is a model of
+ * them: their nodes where they are linear, else the fewest nodes that stay within a tolerance
+ * (TetSpanTransferFunctionModel.h); GetModelError says how far it is from them.
  */
 #ifndef TetSpanTransferFunction_h
 #define TetSpanTransferFunction_h
@@ -18,6 +25,13 @@
 
 namespace tetspan
 {
+
+/// Default largest error of a modelled transfer function, as a fraction of each channel's full
+/// scale (colours in [0, 1]; the opacity function's value range): below an 8-bit step.
+constexpr double DefaultTransferFunctionTolerance = 1.0 / 1024;
+/// The smallest tolerance a model takes: node counts grow as 1 / sqrt(tolerance) for sources
+/// that are nowhere linear.
+constexpr double MinimumTransferFunctionTolerance = 1e-6;
 
 class TransferFunction
 {
@@ -39,15 +53,57 @@ public:
   /// Sorts and merges nodes, builds the look-up accelerator. Must be called before use.
   void Finalize();
 
+  /**
+   * The value on one side outside the node range (below the first node's scalar, or from the
+   * last node's scalar on). Colour and tau are separate, as VTK's colour and opacity functions
+   * each have their own Clamping: each holds the end node's value or takes the given one.
+   */
+  struct RangeEnd
+  {
+    bool HoldColor = true; ///< the end node's colour (else Color)
+    bool HoldTau = true;   ///< the end node's tau (else Tau)
+    double Color[3] = { 0.0, 0.0, 0.0 };
+    double Tau = 0.0;
+
+    bool operator==(const RangeEnd& o) const
+    {
+      return this->HoldColor == o.HoldColor && this->HoldTau == o.HoldTau &&
+        this->Color[0] == o.Color[0] && this->Color[1] == o.Color[1] &&
+        this->Color[2] == o.Color[2] && this->Tau == o.Tau;
+    }
+    bool operator!=(const RangeEnd& o) const { return !(*this == o); }
+  };
+
   bool Empty() const { return this->Nodes.empty(); }
   const std::vector<Node>& GetNodes() const { return this->Nodes; }
-  void SetClamping(bool clamp) { this->Clamping = clamp; }
-  bool GetClamping() const { return this->Clamping; }
+  /// Both sides hold the end values (true) or are zero, colour and tau (false).
+  void SetClamping(bool clamp);
+  /// True when both sides hold the end node's colour and tau.
+  bool GetClamping() const;
+  /// Below the first node's scalar. Negative or non-finite values are taken as zero.
+  void SetBelowRange(const RangeEnd& below);
+  const RangeEnd& GetBelowRange() const { return this->Below; }
+  /// From the last node's scalar on (a function that keeps its last node's value at that
+  /// scalar, as VTK's do, ends with a second node one ulp above it).
+  void SetAboveRange(const RangeEnd& above);
+  const RangeEnd& GetAboveRange() const { return this->Above; }
+  /// The colour Evaluate gives NaN scalars (VTK's NanColor); their tau is 0 whatever it is.
+  void SetNanColor(double r, double g, double b);
+  const double* GetNanColor() const { return this->NanColor; }
+  /**
+   * How far this function is from the functions it models, as the largest error over the
+   * channels, each relative to its full scale (0: taken exactly, or not a model). Set by its
+   * builder (tetspan::bridge::BuildTransferFunction); Clear resets it.
+   */
+  void SetModelError(double error);
+  double GetModelError() const { return this->ModelError; }
   /// True when tau is zero everywhere: nothing can be seen, rendering can skip all work.
   bool IsFullyTransparent() const { return this->MaxTau <= 0.0; }
+  /// The largest tau, over the nodes and the sides.
   double GetMaxTau() const { return this->MaxTau; }
 
-  /// Index i of the interval [S_i, S_i+1) holding s: -1 below the first node, n-1 above the last.
+  /// Index i of the interval [S_i, S_i+1) holding s: -1 below the first node, n-1 from the last
+  /// node's scalar on.
   int FindInterval(double s) const
   {
     if (!(s >= this->FirstS))
@@ -71,18 +127,14 @@ public:
     return this->Nodes.data()[i + 1].S >= hi ? i : -1;
   }
 
-  /// Evaluates all channels at s (rgbTau[0..3]); NaN gives zero (transparent). The same values
-  /// as EvaluateInInterval(FindInterval(s), s) with fewer tests: every ray-cell step calls it.
+  /// Evaluates all channels at s (rgbTau[0..3]); NaN gives the NaN colour with tau 0
+  /// (transparent). The same values as EvaluateInInterval(FindInterval(s), s) for other s, with
+  /// fewer tests: every ray-cell step calls it.
   void Evaluate(double s, double rgbTau[4]) const
   {
     if (!(s >= this->FirstS) || s >= this->LastS)
     {
-      if (s != s)
-      {
-        rgbTau[0] = rgbTau[1] = rgbTau[2] = rgbTau[3] = 0.0;
-        return;
-      }
-      this->EvaluateOutside(s >= this->LastS ? this->NumNodes - 1 : -1, rgbTau);
+      this->EvaluateOutside(s, rgbTau); // out of line: the sides, NaN, no nodes
       return;
     }
     // S_i <= s < S_i+1: the piece needs no clamp.
@@ -95,7 +147,7 @@ public:
   {
     if (i < 0 || i >= this->NumNodes - 1)
     {
-      this->EvaluateOutside(i, rgbTau);
+      this->EvaluateSide(i >= 0, rgbTau);
       return;
     }
     this->EvaluatePiece(i, s, rgbTau);
@@ -126,7 +178,11 @@ public:
   uint64_t GetVersion() const { return this->Version; }
 
 private:
-  void EvaluateOutside(int i, double rgbTau[4]) const;
+  /// Evaluate for s outside [FirstS, LastS) or NaN.
+  void EvaluateOutside(double s, double rgbTau[4]) const;
+  /// The value below the node range (above = false) or from the last node on (above = true).
+  void EvaluateSide(bool above, double rgbTau[4]) const;
+  void UpdateMaxTau();
 
   /// FindInterval for FirstS <= s < LastS (so at least two nodes): the bucket, then a scan that
   /// stops before the last node; S_i <= s < S_i+1 exactly.
@@ -166,7 +222,9 @@ private:
 
   std::vector<Node> Nodes;
   std::vector<Slope> Slopes;
-  bool Clamping = true;
+  RangeEnd Below, Above;
+  double NanColor[3] = { 0.0, 0.0, 0.0 };
+  double ModelError = 0.0;
   double MaxTau = 0.0;
   uint64_t Version = 0;
   // Uniform buckets over [S_0, S_n-1] pointing at the first interval of each bucket, so that a

@@ -231,6 +231,8 @@ struct Image
   X(int64_t, CoreBytes, "mesh arrays")                                                           \
   X(int64_t, FrameBytes, "projected vertices")                                                   \
   X(int64_t, ScreenBytes, "peak Screen (ray lists, Melting Cells' flattened copy included)")     \
+  X(int64_t, TransferFunctionNodes, "transfer-function nodes (Exact splits segments at each)")   \
+  X(double, TransferFunctionError, "its model error (largest, as a fraction of full scale)")     \
   X(int, Threads, "threads that rendered the frame")                                             \
   X(bool, Aborted, "the frame was aborted by the progress callback")
 
