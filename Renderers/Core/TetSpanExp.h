@@ -15,6 +15,8 @@
 #ifndef TetSpanExp_h
 #define TetSpanExp_h
 
+#include "TetSpanInline.h"
+
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -60,14 +62,37 @@ inline double OneMinusExpNegShortSeries(double x)
   return x * (p0 + p1 * x4);
 }
 
-/// exp(-x) for |x| <= 0.1 (the Exact integrator's quadrature nodes): Taylor to x^8, relative
-/// error below 0.1^9 / 9! = 3e-15.
-inline double ExpNegSmall(double x)
+#if defined(__GNUC__)
+/// Two doubles as one SSE2 register (every x86-64 has it; other targets get their vectors).
+typedef double DoublePair __attribute__((vector_size(16)));
+#endif
+
+/// A constant in every lane of T (double, or DoublePair: one vector constant, not a broadcast at
+/// every use).
+template <class T>
+TETSPAN_STEP_INLINE T Splat(double v)
 {
-  constexpr double a2 = 1.0 / 2, a3 = -1.0 / 6, a4 = 1.0 / 24, a5 = -1.0 / 120, a6 = 1.0 / 720,
-                   a7 = -1.0 / 5040, a8 = 1.0 / 40320;
-  const double x2 = x * x, x4 = x2 * x2;
-  return ((1.0 - x) + (a2 + a3 * x) * x2) + ((a4 + a5 * x) + (a6 + a7 * x) * x2 + a8 * x4) * x4;
+  return v;
+}
+#if defined(__GNUC__)
+template <>
+TETSPAN_STEP_INLINE DoublePair Splat<DoublePair>(double v)
+{
+  return DoublePair{ v, v };
+}
+#endif
+
+/// exp(-x) for |x| <= 0.1 (the Exact integrator's quadrature nodes): Taylor to x^8, relative
+/// error below 0.1^9 / 9! = 3e-15. T is double or DoublePair (each lane gets the double's
+/// result bit for bit: the same operations in the same order).
+template <class T>
+TETSPAN_STEP_INLINE T ExpNegSmall(T x)
+{
+  const T a1 = Splat<T>(1.0), a2 = Splat<T>(1.0 / 2), a3 = Splat<T>(-1.0 / 6),
+          a4 = Splat<T>(1.0 / 24), a5 = Splat<T>(-1.0 / 120), a6 = Splat<T>(1.0 / 720),
+          a7 = Splat<T>(-1.0 / 5040), a8 = Splat<T>(1.0 / 40320);
+  const T x2 = x * x, x4 = x2 * x2;
+  return ((a1 - x) + (a2 + a3 * x) * x2) + ((a4 + a5 * x) + (a6 + a7 * x) * x2 + a8 * x4) * x4;
 }
 
 /// From this optical depth on, 1 - exp(-x) rounds to 1 (exp(-40) = 4e-18 < 2^-54).

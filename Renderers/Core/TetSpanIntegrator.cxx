@@ -144,15 +144,9 @@ void SegmentIntegrator::CompositeThickPiece(const TransferFunction::Node& n,
   acc.T *= transmittance;
 }
 
-TETSPAN_STEP_INLINE void SegmentIntegrator::CompositeInInterval(
+void SegmentIntegrator::CompositeOutside(
   int k, double sa, double sb, double length, RayAccumulator& acc) const
 {
-  if (k >= 0 && k < static_cast<int>(this->TF.GetNodes().size()) - 1)
-  {
-    const TransferFunction::Node& n = this->TF.PieceStart(k);
-    CompositePiece(n, this->TF.PieceSlope(k), sa - n.S, sb - sa, length, acc);
-    return;
-  }
   // Outside the node range the transfer function holds one value per side (whatever it is):
   // a piece of constant colour and tau.
   double v[4];
@@ -163,20 +157,84 @@ TETSPAN_STEP_INLINE void SegmentIntegrator::CompositeInInterval(
 }
 
 int SegmentIntegrator::IntegrateCrossing(
-  double s0, double s1, double length, RayAccumulator& acc) const
+  double s0, double s1, double length, int low, RayAccumulator& acc) const
 {
   const double ds = s1 - s0;
   if (!std::isfinite(ds))
   {
     return 0; // NaN or infinite scalars are transparent (the renderer turns infinities to NaN)
   }
+  // Locals, so that the per-piece loop reads no vector sizes after the out-of-line calls.
   const TransferFunction::Node* nodes = this->TF.GetNodes().data();
+  const TransferFunction::Slope* slopes = this->TF.GetSlopes().data();
   const int numNodes = static_cast<int>(this->TF.GetNodes().size());
   // The interval [S_k, S_k+1) that holds s0: -1 below the first node, n - 1 from the last on.
-  int k = this->TF.FindInterval(s0);
+  // From low (which holds min(s0, s1) inside the node range), falling scalars scan up to s0.
+  int k = low;
+  if (low < 0)
+  {
+    k = this->TF.FindInterval(s0);
+  }
+  else if (ds < 0.0)
+  {
+    while (k + 1 < numNodes && nodes[k + 1].S <= s0)
+    {
+      ++k;
+    }
+  }
+  // A thin piece waits for the next one, so that their series run as a pair (ThinPiecePair);
+  // the pieces are composited in ray order all the same.
+  struct Waiting
+  {
+    const TransferFunction::Node* N;
+    const TransferFunction::Slope* D;
+    double Ds0, Ds, A, B;
+  } w = {};
+  bool waiting = false;
+  auto flush = [&]() TETSPAN_LAMBDA_INLINE
+  {
+    if (waiting)
+    {
+      CompositeThinPiece(*w.N, *w.D, w.Ds0, w.Ds, w.A, w.B, acc);
+      waiting = false;
+    }
+  };
+  // One piece of interval i (inside the node range or not), from sa to sb over `len`.
+  auto piece = [&](int i, double sa, double sb, double len) TETSPAN_LAMBDA_INLINE
+  {
+    if (i < 0 || i >= numNodes - 1)
+    {
+      flush();
+      this->CompositeOutside(i, sa, sb, len, acc);
+      return;
+    }
+    const TransferFunction::Node& n = nodes[i];
+    const TransferFunction::Slope& d = slopes[i];
+    const double ds0 = sa - n.S, dsp = sb - sa;
+    const PieceDepth p = Depth(n, d, ds0, dsp, len);
+    if (!(p.Slope <= ThinPieceSlope))
+    {
+      flush();
+      CompositeThickerPiece(n, d, ds0, dsp, len, p, acc);
+    }
+    else if (!waiting)
+    {
+      w = { &n, &d, ds0, dsp, p.A, p.B };
+      waiting = true;
+    }
+    else
+    {
+      double j[2], transmittance[2];
+      ThinPiecePair(w.A, w.B, p.A, p.B, j, transmittance);
+      CompositeThinTerms(*w.N, *w.D, w.Ds0, w.Ds, j[0], transmittance[0], acc);
+      CompositeThinTerms(n, d, ds0, dsp, j[1], transmittance[1], acc);
+      waiting = false;
+    }
+  };
   if (ds == 0.0)
   {
-    this->CompositeInInterval(k, s0, s1, length, acc);
+    piece(k, s0, s1, length);
+    flush();
     return 1;
   }
   // Consecutive intervals in ray order: each piece ends at the next node the ray reaches, the last
@@ -194,36 +252,41 @@ int SegmentIntegrator::IntegrateCrossing(
       const double tb = last ? length : length * ((sb - s0) / ds);
       if (tb > ta)
       {
-        this->CompositeInInterval(k, sa, sb, tb - ta, acc);
+        piece(k, sa, sb, tb - ta);
         ++pieces;
       }
       if (last)
       {
-        return pieces;
+        break;
       }
       sa = sb;
       ta = tb;
     }
   }
-  // Falling scalars: when s0 lies on node k (or on a jump), the pieces of interval k and of the
-  // jump's empty interval have zero length, and the walk goes on to the interval under s0.
-  for (;; --k)
+  else
   {
-    const bool last = k < 0 || !(nodes[k].S > s1);
-    const double sb = last ? s1 : nodes[k].S;
-    const double tb = last ? length : length * ((sb - s0) / ds);
-    if (tb > ta)
+    // Falling scalars: when s0 lies on node k (or on a jump), the pieces of interval k and of
+    // the jump's empty interval have zero length, and the walk goes on to the interval under s0.
+    for (;; --k)
     {
-      this->CompositeInInterval(k, sa, sb, tb - ta, acc);
-      ++pieces;
+      const bool last = k < 0 || !(nodes[k].S > s1);
+      const double sb = last ? s1 : nodes[k].S;
+      const double tb = last ? length : length * ((sb - s0) / ds);
+      if (tb > ta)
+      {
+        piece(k, sa, sb, tb - ta);
+        ++pieces;
+      }
+      if (last)
+      {
+        break;
+      }
+      sa = sb;
+      ta = tb;
     }
-    if (last)
-    {
-      return pieces;
-    }
-    sa = sb;
-    ta = tb;
   }
+  flush();
+  return pieces;
 }
 
 int SegmentIntegrator::IntegrateEquidistant(

@@ -18,7 +18,9 @@
  *   the segment is split at transfer-function nodes and each piece has linear tau and c. By parts,
  *   C = c0 - c1 exp(-T) + (c1 - c0) J with J = int_0^1 exp(-(A u + B u^2)) du, A = tau0 l,
  *   B = (tau1 - tau0) l / 2, T = A + B. A segment inside one interval is one piece; one that
- *   crosses nodes is walked interval by interval in ray order, and every piece takes the same
+ *   crosses nodes is walked interval by interval in ray order (one node, the usual crossing:
+ *   inline, straight-line code), the series of its thin pieces running two at a time in the
+ *   lanes of a vector (bit for bit the scalar results), and every piece takes the same
  *   decision (CompositePiece): when the optical depth grows by at most 0.1 over the piece (the
  *   usual case, a thin cell) J is a short series times one exponential; a piece that grows by at
  *   most 0.4 is split into that many thin pieces; otherwise J is closed form when tau is constant
@@ -77,31 +79,54 @@ constexpr int MaxThinSplits = 4;
  * so the terms kept (a + m <= 4, and h^5) leave out less than 1e-13. One exponential serves both
  * results: exp(-T) = exp(-T/2)^2.
  */
-inline void ThinPiece(double a, double b, double& j, double& transmittance)
+template <class T>
+TETSPAN_STEP_INLINE void ThinPiece(T a, T b, T& j, T& transmittance)
 {
-  const double t = a + b;
-  const double x = 0.25 * t * t, h = 0.5 * b;
-  const double f0 =
-    1.0 + h * (1.0 / 3 + h * (1.0 / 15 + h * (1.0 / 105 + h * (1.0 / 945 + h * (1.0 / 10395)))));
-  const double f1 = 1.0 / 6 + h * (1.0 / 30 + h * (1.0 / 210 + h * (1.0 / 1890)));
-  const double f2 = 1.0 / 120 + h * (1.0 / 840 + h * (1.0 / 7560));
-  const double f3 = 1.0 / 5040 + h * (1.0 / 45360);
-  const double half = ExpNegSmall(0.5 * t);
+  auto c = [](double v) TETSPAN_LAMBDA_INLINE { return Splat<T>(v); };
+  const T t = a + b;
+  const T x = c(0.25) * t * t, h = c(0.5) * b;
+  const T f0 = c(1.0) +
+    h * (c(1.0 / 3) +
+          h * (c(1.0 / 15) + h * (c(1.0 / 105) + h * (c(1.0 / 945) + h * c(1.0 / 10395)))));
+  const T f1 = c(1.0 / 6) + h * (c(1.0 / 30) + h * (c(1.0 / 210) + h * c(1.0 / 1890)));
+  const T f2 = c(1.0 / 120) + h * (c(1.0 / 840) + h * c(1.0 / 7560));
+  const T f3 = c(1.0 / 5040) + h * c(1.0 / 45360);
+  const T half = ExpNegSmall(c(0.5) * t);
   transmittance = half * half;
   j = half * (f0 + x * (f1 + x * (f2 + x * f3)));
 }
 
 /**
- * Composites a thin piece (ThinPiece's a, b) of the transfer function's interval starting at node
- * n with slopes d, whose scalar goes from n.S + ds0 to n.S + ds0 + ds:
+ * ThinPiece of two pieces at once, in the lanes of a DoublePair: each piece gets ThinPiece's
+ * result bit for bit. The series' chain of multiplications is what a piece waits for; two lanes
+ * halve it for segments that cross nodes.
+ */
+TETSPAN_STEP_INLINE void ThinPiecePair(
+  double a0, double b0, double a1, double b1, double j[2], double transmittance[2])
+{
+#if defined(__GNUC__)
+  DoublePair jj, tt;
+  ThinPiece(DoublePair{ a0, a1 }, DoublePair{ b0, b1 }, jj, tt);
+  j[0] = jj[0];
+  j[1] = jj[1];
+  transmittance[0] = tt[0];
+  transmittance[1] = tt[1];
+#else
+  ThinPiece(a0, b0, j[0], transmittance[0]);
+  ThinPiece(a1, b1, j[1], transmittance[1]);
+#endif
+}
+
+/**
+ * Composites a thin piece of the transfer function's interval starting at node n with slopes
+ * d, whose scalar goes from n.S + ds0 to n.S + ds0 + ds, from ThinPiece's j and transmittance:
  * C = c0 (1 - J) + c1 (J - e^-T) = c0 (1 - e^-T) + (c1 - c0) (J - e^-T) with the colours
  * expanded on the piece, c0 = n + ds0 d and c1 - c0 = ds d, so that neither end is evaluated.
  */
-TETSPAN_STEP_INLINE void CompositeThinPiece(const TransferFunction::Node& n,
-  const TransferFunction::Slope& d, double ds0, double ds, double a, double b, RayAccumulator& acc)
+TETSPAN_STEP_INLINE void CompositeThinTerms(const TransferFunction::Node& n,
+  const TransferFunction::Slope& d, double ds0, double ds, double j, double transmittance,
+  RayAccumulator& acc)
 {
-  double j, transmittance;
-  ThinPiece(a, b, j, transmittance);
   const double opacity = 1.0 - transmittance;
   const double w0 = acc.T * opacity;
   const double w1 = acc.T * (opacity * ds0 + (j - transmittance) * ds);
@@ -110,6 +135,22 @@ TETSPAN_STEP_INLINE void CompositeThinPiece(const TransferFunction::Node& n,
   acc.B += w0 * n.B + w1 * d.B;
   acc.T *= transmittance;
 }
+
+/// CompositeThinTerms of a thin piece with ThinPiece's a, b.
+TETSPAN_STEP_INLINE void CompositeThinPiece(const TransferFunction::Node& n,
+  const TransferFunction::Slope& d, double ds0, double ds, double a, double b, RayAccumulator& acc)
+{
+  double j, transmittance;
+  ThinPiece(a, b, j, transmittance);
+  CompositeThinTerms(n, d, ds0, ds, j, transmittance, acc);
+}
+
+/// A piece's attenuation at its ends (clamped at zero), ThinPiece's a and b, and the growth of
+/// its optical depth, which picks its method.
+struct PieceDepth
+{
+  double Tau0, Tau1, A, B, Slope;
+};
 
 class SegmentIntegrator
 {
@@ -157,17 +198,31 @@ public:
     if (mode == SamplingMode::Exact)
     {
       // The usual segment inline: inside one transfer-function interval.
-      const int i = this->TF.FindPieceInterval(s0, s1);
+      const int i = this->TF.FindLowInterval(std::min(s0, s1));
       if (i >= 0)
       {
-        const TransferFunction::Node& n = this->TF.PieceStart(i);
-        CompositePiece(n, this->TF.PieceSlope(i), s0 - n.S, s1 - s0, length, acc);
-        return 1;
+        const double hi = std::max(s0, s1);
+        if (this->TF.IsOnePiece(i, hi))
+        {
+          const TransferFunction::Node& n = this->TF.PieceStart(i);
+          CompositePiece(n, this->TF.PieceSlope(i), s0 - n.S, s1 - s0, length, acc);
+          return 1;
+        }
+        // The usual crossing inline too: one node, both sides inside the node range.
+        if (this->TF.IsOneNode(i, hi))
+        {
+          return this->IntegrateOneNode(s0, s1, length, i, acc);
+        }
       }
-      return this->IntegrateCrossing(s0, s1, length, acc);
+      return this->IntegrateCrossing(s0, s1, length, i, acc);
     }
     return this->IntegrateEquidistant(s0, s1, t0, t1, acc);
   }
+
+  /// IntegrateCrossing of a segment whose scalars cross one node, node low + 1, with both sides
+  /// inside the node range (TransferFunction::IsOneNode): the pieces that IntegrateCrossing's
+  /// walk makes of it, with the same arithmetic, in straight-line code.
+
 
   /// Exact contribution of a piece with linear colour/tau (exposed for the tests).
   static void IntegrateLinearPiece(const double c0[3], const double c1[3], double tau0,
@@ -189,21 +244,39 @@ public:
   static TETSPAN_STEP_INLINE void CompositePiece(const TransferFunction::Node& n,
     const TransferFunction::Slope& d, double ds0, double ds, double length, RayAccumulator& acc)
   {
-    const double tau = n.Tau + ds0 * d.Tau;
-    const double tau0 = std::max(tau, 0.0), tau1 = std::max(tau + ds * d.Tau, 0.0);
-    const double a = tau0 * length, b = 0.5 * (tau1 - tau0) * length;
-    const double slope = std::max(a, a + 2.0 * b); // the optical depth's growth
-    if (slope <= ThinPieceSlope)
+    const PieceDepth p = Depth(n, d, ds0, ds, length);
+    if (p.Slope <= ThinPieceSlope)
     {
-      CompositeThinPiece(n, d, ds0, ds, a, b, acc);
-    }
-    else if (slope <= ThinPieceSlope * MaxThinSplits)
-    {
-      IntegrateThinSplit(n, d, ds0, ds, tau0, tau1, length, acc);
+      CompositeThinPiece(n, d, ds0, ds, p.A, p.B, acc);
     }
     else
     {
-      CompositeThickPiece(n, d, ds0, ds, a, b, acc);
+      CompositeThickerPiece(n, d, ds0, ds, length, p, acc);
+    }
+  }
+
+  /// CompositePiece's measures of a piece.
+  static TETSPAN_STEP_INLINE PieceDepth Depth(const TransferFunction::Node& n,
+    const TransferFunction::Slope& d, double ds0, double ds, double length)
+  {
+    const double tau = n.Tau + ds0 * d.Tau;
+    const double tau0 = std::max(tau, 0.0), tau1 = std::max(tau + ds * d.Tau, 0.0);
+    const double a = tau0 * length, b = 0.5 * (tau1 - tau0) * length;
+    return { tau0, tau1, a, b, std::max(a, a + 2.0 * b) };
+  }
+
+  /// CompositePiece of a piece that is not thin (p from Depth).
+  static TETSPAN_STEP_INLINE void CompositeThickerPiece(const TransferFunction::Node& n,
+    const TransferFunction::Slope& d, double ds0, double ds, double length, const PieceDepth& p,
+    RayAccumulator& acc)
+  {
+    if (p.Slope <= ThinPieceSlope * MaxThinSplits)
+    {
+      IntegrateThinSplit(n, d, ds0, ds, p.Tau0, p.Tau1, length, acc);
+    }
+    else
+    {
+      CompositeThickPiece(n, d, ds0, ds, p.A, p.B, acc);
     }
   }
 
@@ -218,12 +291,60 @@ private:
   static void CompositeThickPiece(const TransferFunction::Node& n,
     const TransferFunction::Slope& d, double ds0, double ds, double a, double b,
     RayAccumulator& acc);
-  /// A segment that crosses transfer-function nodes or leaves the node range: its pieces, one per
-  /// interval met, in ray order. Returns the number of pieces of non-zero length.
-  int IntegrateCrossing(double s0, double s1, double length, RayAccumulator& acc) const;
-  /// CompositePiece for the piece sa..sb of interval k as FindInterval numbers it (-1 and n - 1:
-  /// outside the node range, where the transfer function's outside values hold).
-  void CompositeInInterval(int k, double sa, double sb, double length, RayAccumulator& acc) const;
+  /// IntegrateCrossing of a segment whose scalars cross one node, node low + 1, with both sides
+  /// inside the node range (TransferFunction::IsOneNode), the usual crossing: the pieces that
+  /// IntegrateCrossing's walk makes of it, with the same arithmetic, in straight-line code.
+  TETSPAN_STEP_INLINE int IntegrateOneNode(
+    double s0, double s1, double length, int low, RayAccumulator& acc) const
+  {
+    const TransferFunction::Node* nodes = this->TF.GetNodes().data();
+    const TransferFunction::Slope* slopes = this->TF.GetSlopes().data();
+    const double ds = s1 - s0;
+    const int first = ds > 0.0 ? low : low + 1, second = ds > 0.0 ? low + 1 : low;
+    const double sm = nodes[low + 1].S;
+    const double tm = length * ((sm - s0) / ds);
+    const TransferFunction::Node &na = nodes[first], &nb = nodes[second];
+    const TransferFunction::Slope &da = slopes[first], &db = slopes[second];
+    const double ds0a = s0 - na.S, dsa = sm - s0, ds0b = sm - nb.S, dsb = s1 - sm;
+    const double la = tm, lb = length - tm;
+    if (!(la > 0.0) || !(lb > 0.0))
+    {
+      // The node at an end of the segment: one piece of non-zero length, or none.
+      if (la > 0.0)
+      {
+        CompositePiece(na, da, ds0a, dsa, la, acc);
+        return 1;
+      }
+      if (lb > 0.0)
+      {
+        CompositePiece(nb, db, ds0b, dsb, lb, acc);
+        return 1;
+      }
+      return 0;
+    }
+    const PieceDepth pa = Depth(na, da, ds0a, dsa, la), pb = Depth(nb, db, ds0b, dsb, lb);
+    if (pa.Slope <= ThinPieceSlope && pb.Slope <= ThinPieceSlope)
+    {
+      double j[2], transmittance[2];
+      ThinPiecePair(pa.A, pa.B, pb.A, pb.B, j, transmittance);
+      CompositeThinTerms(na, da, ds0a, dsa, j[0], transmittance[0], acc);
+      CompositeThinTerms(nb, db, ds0b, dsb, j[1], transmittance[1], acc);
+    }
+    else
+    {
+      CompositePiece(na, da, ds0a, dsa, la, acc);
+      CompositePiece(nb, db, ds0b, dsb, lb, acc);
+    }
+    return 2;
+  }
+  /// A segment that crosses transfer-function nodes or leaves the node range (low: the
+  /// FindLowInterval of its smaller scalar): its pieces, one per interval met, in ray order.
+  /// Returns the number of pieces of non-zero length.
+  int IntegrateCrossing(
+    double s0, double s1, double length, int low, RayAccumulator& acc) const;
+  /// The piece sa..sb of interval k outside the node range (k = -1 or n - 1 as FindInterval
+  /// numbers them), where the transfer function's outside values hold.
+  void CompositeOutside(int k, double sa, double sb, double length, RayAccumulator& acc) const;
   int IntegrateEquidistant(double s0, double s1, double t0, double t1, RayAccumulator& acc) const;
 
   const TransferFunction& TF;

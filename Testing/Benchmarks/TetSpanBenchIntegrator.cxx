@@ -141,8 +141,8 @@ TETSPAN_STEP_INLINE int Integrate(
   {
     return 0;
   }
-  const int i = tf.FindPieceInterval(s0, s1);
-  if (i >= 0)
+  const int i = tf.FindLowInterval(std::min(s0, s1));
+  if (i >= 0 && tf.IsOnePiece(i, std::max(s0, s1)))
   {
     const TransferFunction::Node& n = tf.PieceStart(i);
     const TransferFunction::Slope& d = tf.PieceSlope(i);

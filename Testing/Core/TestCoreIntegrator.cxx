@@ -570,18 +570,23 @@ void TestPiecesAsSegments()
   // piece by piece (each inside one interval, so Integrate's inline path), with the pieces'
   // distances computed as the walk computes them: the same decision and the same operations on
   // the same numbers, so equal (up to 1e-15 should a compiler contract multiply-adds
-  // differently in the two copies).
+  // differently in the two copies). Long segments (many nodes, an odd or even number of thin
+  // pieces for the lane pairs) and short ones (one node, the inline two-piece path), thin and
+  // thick.
   const std::vector<TestNode> nodes = DenseNodes(20.0);
   const TransferFunction tf = MakeFunction(nodes, true);
   const SegmentIntegrator exact(tf, SamplingMode::Exact, 0.0);
   Lcg rng;
   double worst = 0.0;
-  for (int k = 0; k < 600; ++k)
+  int piecesSeen[4] = { 0, 0, 0, 0 }; // segments of 1, 2, 3, 4+ pieces
+  for (int k = 0; k < 1200; ++k)
   {
-    const double s0 = -0.1 + 1.2 * rng.Next(), s1 = -0.1 + 1.2 * rng.Next();
-    const double length = std::pow(10.0, -3.0 + 3.0 * rng.Next());
+    const double s0 = -0.1 + 1.2 * rng.Next();
+    const double s1 = k < 600 ? -0.1 + 1.2 * rng.Next() : s0 + 0.05 * (rng.Next() - 0.5);
+    const double length = std::pow(10.0, (k < 600 ? -3.0 : -4.0) + 3.0 * rng.Next());
     RayAccumulator whole, cut;
-    exact.Integrate(s0, s1, 0.0, length, whole);
+    const int pieces = exact.Integrate(s0, s1, 0.0, length, whole);
+    ++piecesSeen[std::min(std::max(pieces, 1), 4) - 1];
     std::vector<double> cuts = { s0 };
     for (const TestNode& n : nodes)
     {
@@ -605,8 +610,11 @@ void TestPiecesAsSegments()
     worst = std::max({ worst, std::fabs(whole.R - cut.R), std::fabs(whole.G - cut.G),
       std::fabs(whole.B - cut.B), std::fabs(whole.T - cut.T) });
   }
-  std::printf("multi-piece segments against their pieces integrated one by one: %.3g\n", worst);
+  std::printf("multi-piece segments against their pieces integrated one by one: %.3g (segments "
+              "of 1, 2, 3, 4+ pieces: %d %d %d %d)\n",
+    worst, piecesSeen[0], piecesSeen[1], piecesSeen[2], piecesSeen[3]);
   TETSPAN_CHECK(worst <= 1e-15);
+  TETSPAN_CHECK(piecesSeen[1] > 100 && piecesSeen[2] > 20 && piecesSeen[3] > 300);
 }
 
 void TestNonFiniteScalars()

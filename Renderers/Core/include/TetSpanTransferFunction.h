@@ -113,18 +113,20 @@ public:
     return s >= this->LastS ? this->NumNodes - 1 : this->FindInside(s);
   }
 
-  /// The interval that holds a segment's scalars s0..s1 (either order) with no node strictly
-  /// between them, as FindInterval(min(s0, s1)) gives it, when that is a linear piece
-  /// (0 <= i < n - 1); -1 otherwise (a node inside, or outside the node range).
-  int FindPieceInterval(double s0, double s1) const
+  /// FindInterval(lo) for lo inside the node range [S_0, S_n-1); -1 otherwise (below it, from
+  /// the last node on, NaN). A segment whose scalars go between lo and hi (lo <= hi) with
+  /// i = FindLowInterval(lo) >= 0 is one linear piece when IsOnePiece(i, hi).
+  int FindLowInterval(double lo) const
   {
-    const double lo = std::min(s0, s1), hi = std::max(s0, s1);
-    if (!(lo >= this->FirstS) || lo >= this->LastS)
-    {
-      return -1;
-    }
-    const int i = this->FindInside(lo);
-    return this->Nodes.data()[i + 1].S >= hi ? i : -1;
+    return lo >= this->FirstS && lo < this->LastS ? this->FindInside(lo) : -1;
+  }
+  /// No node lies strictly above interval i's start and below hi (i from FindLowInterval).
+  bool IsOnePiece(int i, double hi) const { return this->Nodes.data()[i + 1].S >= hi; }
+  /// Exactly one node (i + 1) lies strictly between interval i's start and hi, and hi is below
+  /// the node after it, inside the node range (i from FindLowInterval, not IsOnePiece).
+  bool IsOneNode(int i, double hi) const
+  {
+    return i + 2 < this->NumNodes && this->Nodes.data()[i + 2].S > hi;
   }
 
   /// Evaluates all channels at s (rgbTau[0..3]); NaN gives the NaN colour with tau 0
@@ -153,8 +155,8 @@ public:
     this->EvaluatePiece(i, s, rgbTau);
   }
 
-  /// EvaluateInInterval for an s within interval i's nodes (an interval from FindPieceInterval
-  /// and an s of that segment, or FindInside(s)): no range checks or clamps are needed.
+  /// EvaluateInInterval for an s within interval i's nodes (a one-piece segment's interval and
+  /// an s of that segment, or FindInside(s)): no range checks or clamps are needed.
   void EvaluateInPiece(int i, double s, double rgbTau[4]) const
   {
     const Node& a = this->Nodes.data()[i];
@@ -170,6 +172,8 @@ public:
   /// PieceStart(i) + (s - PieceStart(i).S) * PieceSlope(i).
   const Node& PieceStart(int i) const { return this->Nodes.data()[i]; }
   const Slope& PieceSlope(int i) const { return this->Slopes.data()[i]; }
+  /// The slopes of every interval (NumNodes - 1 of them).
+  const std::vector<Slope>& GetSlopes() const { return this->Slopes; }
 
   /// Attenuation only (cheaper; used to skip fully transparent cells).
   double EvaluateTau(double s) const;
