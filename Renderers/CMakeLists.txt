@@ -2,7 +2,9 @@ set(classes
   vtkTetSpanVolumeMapper)
 
 # Plain C++ bridge to the core (shared by the mapper and the command-line tools; not wrapped).
-set(sources TetSpanVTKBridge.cxx)
+set(sources
+  TetSpanVTKBridge.cxx
+  TetSpanVTKTransferFunction.cxx)
 set(headers TetSpanVTKBridge.h)
 
 vtk_module_add_module(TetSpan::Renderers
