@@ -14,64 +14,15 @@
 #include "vtkNew.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
-#include "vtkRenderWindow.h"
-#include "vtkRenderer.h"
 #include "vtkUnstructuredGrid.h"
-#include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
 
-#include <algorithm>
-#include <cmath>
 #include <cstdio>
 
 using namespace tetspan_testing;
 
 namespace
 {
-
-struct Scene
-{
-  vtkNew<vtkRenderWindow> Window;
-  vtkNew<vtkRenderer> Renderer;
-  vtkNew<vtkVolume> Volume;
-  vtkNew<vtkTetSpanVolumeMapper> Mapper;
-  vtkNew<vtkFloatArray> Image;
-
-  Scene(const double bounds[6], vtkVolumeProperty* property)
-  {
-    this->Window->SetSize(160, 120);
-    this->Window->SetOffScreenRendering(1);
-    this->Window->AddRenderer(this->Renderer);
-    this->Mapper->SetSamplingModeToExact();
-    this->Volume->SetMapper(this->Mapper);
-    this->Volume->SetProperty(property);
-    this->Renderer->AddVolume(this->Volume);
-    SetThesisCamera(this->Renderer, bounds, 0, 0, 0);
-  }
-
-  vtkFloatArray* Render(vtkUnstructuredGrid* grid)
-  {
-    this->Mapper->SetInputData(grid);
-    this->Window->Render();
-    this->Mapper->GetLastImage(this->Image);
-    return this->Image;
-  }
-};
-
-double MaxDifference(vtkFloatArray* a, vtkFloatArray* b)
-{
-  if (a->GetNumberOfValues() != b->GetNumberOfValues() || a->GetNumberOfValues() == 0)
-  {
-    return HUGE_VAL;
-  }
-  double worst = 0.0;
-  for (vtkIdType i = 0; i < a->GetNumberOfValues(); ++i)
-  {
-    const double d = std::fabs(double(a->GetValue(i)) - double(b->GetValue(i)));
-    worst = std::isnan(d) ? HUGE_VAL : std::max(worst, d);
-  }
-  return worst;
-}
 
 /// A grid with copies of `source`'s points and cells and the scalar s * scale + shift * x.
 vtkSmartPointer<vtkUnstructuredGrid> TimeStep(
@@ -112,7 +63,7 @@ int TestTetSpanVolumeMapperTimeSteps(int argc, char* argv[])
   const double* bounds = source->GetBounds();
   const double length = source->GetLength();
   auto property = MakeTestProperty(range, length);
-  Scene scene(bounds, property);
+  MapperScene scene(bounds, property);
 
   // Step 0, then step 1 (same geometry, new objects, other scalars).
   auto step0 = TimeStep(source, 1.0, 0.0);
@@ -129,7 +80,7 @@ int TestTetSpanVolumeMapperTimeSteps(int argc, char* argv[])
   TETSPAN_CHECK(scene.Mapper->GetNumberOfScalarUpdates() == 2);
   TETSPAN_CHECK(MaxDifference(image0, image1) > 1e-3); // the new scalars are seen
   {
-    Scene fresh(bounds, property);
+    MapperScene fresh(bounds, property);
     const double diff = MaxDifference(fresh.Render(step1), image1);
     std::printf("time step against a fresh mapper: max difference %.3g\n", diff);
     TETSPAN_CHECK(diff == 0.0);
@@ -174,7 +125,7 @@ int TestTetSpanVolumeMapperTimeSteps(int argc, char* argv[])
       TETSPAN_CHECK(scene.Mapper->GetNumberOfMeshBuilds() == builds + 1);
       builds = scene.Mapper->GetNumberOfMeshBuilds();
     }
-    Scene fresh(bounds, property);
+    MapperScene fresh(bounds, property);
     TETSPAN_CHECK(MaxDifference(fresh.Render(grid), image) == 0.0);
   }
   return tetspan_test::TestResult("TestTetSpanVolumeMapperTimeSteps");

@@ -16,10 +16,7 @@
 #include "vtkFloatArray.h"
 #include "vtkNew.h"
 #include "vtkPointData.h"
-#include "vtkRenderWindow.h"
-#include "vtkRenderer.h"
 #include "vtkUnstructuredGrid.h"
-#include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
 
 #include <algorithm>
@@ -74,55 +71,6 @@ vtkSmartPointer<vtkDoubleArray> Extract(vtkDoubleArray* v, int component, const 
       component >= 0 ? t[component] : std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]));
   }
   return out;
-}
-
-struct Scene
-{
-  vtkNew<vtkRenderWindow> Window;
-  vtkNew<vtkRenderer> Renderer;
-  vtkNew<vtkVolume> Volume;
-  vtkNew<vtkTetSpanVolumeMapper> Mapper;
-  vtkNew<vtkFloatArray> Image;
-
-  Scene(vtkUnstructuredGrid* grid, vtkVolumeProperty* property)
-  {
-    this->Window->SetSize(160, 120);
-    this->Window->SetOffScreenRendering(1);
-    this->Window->AddRenderer(this->Renderer);
-    this->Mapper->SetInputData(grid);
-    this->Mapper->SetSamplingModeToExact();
-    this->Volume->SetMapper(this->Mapper);
-    this->Volume->SetProperty(property);
-    this->Renderer->AddVolume(this->Volume);
-    SetThesisCamera(this->Renderer, grid->GetBounds(), 0, 0, 0);
-  }
-
-  /// Renders the array `name` of the points or cells; returns the float image.
-  vtkFloatArray* Render(const char* name, bool cells)
-  {
-    this->Mapper->SetScalarMode(
-      cells ? VTK_SCALAR_MODE_USE_CELL_FIELD_DATA : VTK_SCALAR_MODE_USE_POINT_FIELD_DATA);
-    this->Mapper->SelectScalarArray(name);
-    this->Image->Reset();
-    this->Window->Render();
-    this->Mapper->GetLastImage(this->Image);
-    return this->Image;
-  }
-};
-
-double MaxDifference(vtkFloatArray* a, vtkFloatArray* b)
-{
-  if (a->GetNumberOfValues() != b->GetNumberOfValues() || a->GetNumberOfValues() == 0)
-  {
-    return HUGE_VAL;
-  }
-  double worst = 0.0;
-  for (vtkIdType i = 0; i < a->GetNumberOfValues(); ++i)
-  {
-    const double d = std::fabs(double(a->GetValue(i)) - double(b->GetValue(i)));
-    worst = std::isnan(d) ? HUGE_VAL : std::max(worst, d);
-  }
-  return worst;
 }
 
 /// A ramp over [lo, hi] that does not clamp at zero opacity, so differences show.
@@ -198,7 +146,7 @@ int TestTetSpanVolumeMapperVectors(int argc, char* argv[])
         color->SetVectorModeToComponent();
         color->SetVectorComponent(c);
       }
-      Scene scene(grid, property);
+      MapperScene scene(grid->GetBounds(), property, grid);
       vtkNew<vtkFloatArray> byVector;
       byVector->DeepCopy(scene.Render("V", cells));
       vtkFloatArray* byScalar = scene.Render(names[c + 1], cells);
@@ -226,12 +174,13 @@ int TestTetSpanVolumeMapperVectors(int argc, char* argv[])
     property->SetIndependentComponents(dependent ? 0 : 1);
     property->GetRGBTransferFunction(0)->SetVectorModeToComponent();
     property->GetRGBTransferFunction(0)->SetVectorComponent(dependent ? 0 : 5);
-    Scene scene(grid, property);
+    MapperScene scene(grid->GetBounds(), property, grid);
     vtkNew<ErrorCounter> errors;
     errors->Watch(scene.Mapper);
     vtkFloatArray* image = scene.Render("Two", false);
-    std::printf("%s: %d error(s): %s\n", dependent ? "IndependentComponents off" : "VectorComponent 5",
-      errors->Errors, errors->LastMessage.c_str());
+    std::printf("%s: %d error(s): %s\n",
+      dependent ? "IndependentComponents off" : "VectorComponent 5", errors->Errors,
+      errors->LastMessage.c_str());
     TETSPAN_CHECK(errors->Errors >= 1);
     TETSPAN_CHECK(image->GetNumberOfTuples() == 0); // no frame was rendered
   }

@@ -138,7 +138,71 @@ vtkSmartPointer<vtkImageData> Grab(vtkRenderWindow* win)
   return img;
 }
 
-ImageDifference CompareImages(vtkImageData* a, vtkImageData* b, int components)
+MapperScene::MapperScene(
+  const double bounds[6], vtkVolumeProperty* property, vtkUnstructuredGrid* input)
+{
+  this->Window->SetSize(160, 120);
+  this->Window->SetOffScreenRendering(1);
+  this->Window->AddRenderer(this->Renderer);
+  if (input)
+  {
+    this->Mapper->SetInputData(input);
+  }
+  this->Mapper->SetSamplingModeToExact();
+  this->Volume->SetMapper(this->Mapper);
+  this->Volume->SetProperty(property);
+  this->Renderer->AddVolume(this->Volume);
+  SetThesisCamera(this->Renderer, bounds, 0, 0, 0);
+}
+
+vtkFloatArray* MapperScene::Render(vtkUnstructuredGrid* grid)
+{
+  this->Mapper->SetInputData(grid);
+  return this->RenderImage();
+}
+
+vtkFloatArray* MapperScene::Render(const char* name, bool cells)
+{
+  this->Mapper->SetScalarMode(
+    cells ? VTK_SCALAR_MODE_USE_CELL_FIELD_DATA : VTK_SCALAR_MODE_USE_POINT_FIELD_DATA);
+  this->Mapper->SelectScalarArray(name);
+  return this->RenderImage();
+}
+
+vtkFloatArray* MapperScene::RenderImage()
+{
+  // Emptied first, so that a refused frame leaves no image of an earlier one.
+  this->Image->Reset();
+  this->Window->Render();
+  this->Mapper->GetLastImage(this->Image);
+  return this->Image;
+}
+
+double MaxDifference(vtkFloatArray* a, vtkFloatArray* b)
+{
+  if (a->GetNumberOfValues() != b->GetNumberOfValues() || a->GetNumberOfValues() == 0)
+  {
+    return HUGE_VAL;
+  }
+  double worst = 0.0;
+  for (vtkIdType i = 0; i < a->GetNumberOfValues(); ++i)
+  {
+    const double d = std::fabs(double(a->GetValue(i)) - double(b->GetValue(i)));
+    worst = std::isnan(d) ? HUGE_VAL : std::max(worst, d);
+  }
+  return worst;
+}
+
+namespace
+{
+
+/**
+ * @brief RMSE, PSNR and largest error over the first `components` channels of two byte images;
+ * `levelError(a, b)` gives one channel's error in 8-bit levels from the two bytes.
+ */
+template <typename LevelError>
+ImageDifference CompareChannels(
+  vtkImageData* a, vtkImageData* b, int components, LevelError levelError)
 {
   ImageDifference d;
   auto* pa = vtkUnsignedCharArray::SafeDownCast(a->GetPointData()->GetScalars());
@@ -155,7 +219,7 @@ ImageDifference CompareImages(vtkImageData* a, vtkImageData* b, int components)
   {
     for (int c = 0; c < components && c < ca && c < cb; ++c)
     {
-      const double e = (pa->GetValue(i * ca + c) - pb->GetValue(i * cb + c)) / 255.0;
+      const double e = levelError(pa->GetValue(i * ca + c), pb->GetValue(i * cb + c)) / 255.0;
       sum += e * e;
       d.MaxAbs = std::max(d.MaxAbs, std::fabs(e));
       ++n;
@@ -166,37 +230,20 @@ ImageDifference CompareImages(vtkImageData* a, vtkImageData* b, int components)
   return d;
 }
 
+} // namespace
+
+ImageDifference CompareImages(vtkImageData* a, vtkImageData* b, int components)
+{
+  return CompareChannels(a, b, components, [](double t, double v) { return t - v; });
+}
+
 ImageDifference CompareRoundedWithTruncated(
   vtkImageData* rounded, vtkImageData* truncated, bool whiteBackground)
 {
-  ImageDifference d;
-  auto* pa = vtkUnsignedCharArray::SafeDownCast(rounded->GetPointData()->GetScalars());
-  auto* pb = vtkUnsignedCharArray::SafeDownCast(truncated->GetPointData()->GetScalars());
-  if (!pa || !pb || pa->GetNumberOfTuples() != pb->GetNumberOfTuples())
-  {
-    d.RMSE = d.MaxAbs = 1.0;
-    return d;
-  }
-  const int ca = pa->GetNumberOfComponents(), cb = pb->GetNumberOfComponents();
-  double sum = 0;
-  vtkIdType n = 0;
-  for (vtkIdType i = 0; i < pa->GetNumberOfTuples(); ++i)
-  {
-    for (int c = 0; c < 3 && c < ca && c < cb; ++c)
-    {
-      const double t = pa->GetValue(i * ca + c), v = pb->GetValue(i * cb + c);
-      const double levels = whiteBackground
-        ? std::max(0.0, std::fabs(t - v) - 2.0)
-        : std::max({ 0.0, (t - 0.5) - (v + 1.0), v - (t + 0.5) });
-      const double e = levels / 255.0;
-      sum += e * e;
-      d.MaxAbs = std::max(d.MaxAbs, e);
-      ++n;
-    }
-  }
-  d.RMSE = n ? std::sqrt(sum / n) : 0.0;
-  d.PSNR = d.RMSE > 0 ? 20.0 * std::log10(1.0 / d.RMSE) : std::numeric_limits<double>::infinity();
-  return d;
+  return CompareChannels(rounded, truncated, 3, [whiteBackground](double t, double v) {
+    return whiteBackground ? std::max(0.0, std::fabs(t - v) - 2.0)
+                           : std::max({ 0.0, (t - 0.5) - (v + 1.0), v - (t + 0.5) });
+  });
 }
 
 } // namespace tetspan_testing

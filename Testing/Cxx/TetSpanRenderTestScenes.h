@@ -3,19 +3,24 @@
  * @file TetSpanRenderTestScenes.h
  * @brief Scenes shared by the renderer tests: the datasets as tetrahedral grids with a scalar,
  * a transfer function whose opacity nodes are colour nodes (so that VTK's linear integrator,
- * which only splits at colour nodes, is exact too), cameras in the thesis's views, and image
- * comparison of two renders.
+ * which only splits at colour nodes, is exact too), cameras in the thesis's views, a window
+ * rendering one vtkTetSpanVolumeMapper into a float image, and comparison of two renders.
  */
 #ifndef TetSpanRenderTestScenes_h
 #define TetSpanRenderTestScenes_h
 
+#include "vtkTetSpanVolumeMapper.h"
+
+#include "vtkFloatArray.h"
+#include "vtkNew.h"
+#include "vtkRenderWindow.h"
+#include "vtkRenderer.h"
 #include "vtkSmartPointer.h"
+#include "vtkVolume.h"
 
 #include <string>
 
 class vtkImageData;
-class vtkRenderer;
-class vtkRenderWindow;
 class vtkUnstructuredGrid;
 class vtkVolumeProperty;
 
@@ -37,6 +42,39 @@ void SetThesisCamera(vtkRenderer* ren, const double bounds[6], double theta, dou
 
 /// Grabs the RGBA framebuffer of the window (rendering first).
 vtkSmartPointer<vtkImageData> Grab(vtkRenderWindow* win);
+
+/**
+ * @brief An off-screen 160x120 window with one volume drawn by a vtkTetSpanVolumeMapper in exact
+ * sampling, seen in the thesis's view (0, 0, 0) of `bounds`; each render leaves the mapper's float
+ * RGBA image in Image (empty when no frame was rendered).
+ */
+struct MapperScene
+{
+  vtkNew<vtkRenderWindow> Window;
+  vtkNew<vtkRenderer> Renderer;
+  vtkNew<vtkVolume> Volume;
+  vtkNew<vtkTetSpanVolumeMapper> Mapper;
+  vtkNew<vtkFloatArray> Image;
+
+  /// `input`, when given, becomes the mapper's input.
+  MapperScene(
+    const double bounds[6], vtkVolumeProperty* property, vtkUnstructuredGrid* input = nullptr);
+
+  /// Sets `grid` as the mapper's input and renders it; returns Image.
+  vtkFloatArray* Render(vtkUnstructuredGrid* grid);
+
+  /// Renders the mapper's input coloured by its point or cell array `name`; returns Image.
+  vtkFloatArray* Render(const char* name, bool cells);
+
+private:
+  vtkFloatArray* RenderImage();
+};
+
+/**
+ * @brief The largest absolute difference between the values of two float images; HUGE_VAL when
+ * their sizes differ, they are empty or a difference is NaN.
+ */
+double MaxDifference(vtkFloatArray* a, vtkFloatArray* b);
 
 struct ImageDifference
 {

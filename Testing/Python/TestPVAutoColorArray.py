@@ -12,24 +12,16 @@
 - the same in a fresh pvpython that loads the plugin through PV_PLUGIN_PATH (the initializer
   also runs when the plugin is loaded at start-up).
 """
-import argparse
 import json
 import os
 import subprocess
 import sys
 
 from paraview.simple import *  # noqa: F401,F403
-from tetspan_pvtest import bluntfin_reader, check, finish  # noqa: E402
+from tetspan_pvtest import bluntfin_reader, check, finish, parse_args  # noqa: E402
 
-parser = argparse.ArgumentParser()
-parser.add_argument("--plugin", required=True)
-parser.add_argument("--data", required=True)
-parser.add_argument("--temp", default=".")
-parser.add_argument("--baseline", default="")
-parser.add_argument("--child", action="store_true", help="internal: the PV_PLUGIN_PATH run")
-args, _ = parser.parse_known_args()
-
-
+args = parse_args(__doc__, lambda parser: parser.add_argument(
+    "--child", action="store_true", help="internal: the PV_PLUGIN_PATH run"))
 
 if not args.child:
     LoadPlugin(args.plugin, ns=globals())

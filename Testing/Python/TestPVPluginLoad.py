@@ -6,22 +6,15 @@
 - loading the plugin twice is harmless (same proxies, filters and representation work);
 - PV_PLUGIN_PATH (ParaView 5.11's variable) loads it automatically in a new pvpython.
 """
-import argparse
 import os
 import subprocess
 import sys
 
 from paraview.simple import *  # noqa: F401,F403
-from tetspan_pvtest import check, finish  # noqa: E402
+from tetspan_pvtest import check, finish, parse_args  # noqa: E402
 from paraview import servermanager
 
-parser = argparse.ArgumentParser()
-parser.add_argument("--plugin", required=True)
-parser.add_argument("--data", required=True)
-parser.add_argument("--temp", default=".")
-parser.add_argument("--baseline", default="")
-args, _ = parser.parse_known_args()
-
+args = parse_args(__doc__)
 
 
 def load_error(path):

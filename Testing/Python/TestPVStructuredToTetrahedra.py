@@ -5,18 +5,11 @@ Reads the Blunt Fin with ParaView's own PLOT3DReader (settings of Testing/Data/R
 applies "Structured To Tetrahedra" in both modes, then "Tetrahedral Connectivity", and checks
 the counts and the arrays. Exits non-zero on any failure.
 """
-import argparse
-
 from paraview.simple import *  # noqa: F401,F403
-from tetspan_pvtest import bluntfin_reader, check as quiet_check, finish  # noqa: E402
+from tetspan_pvtest import bluntfin_reader, check as quiet_check, finish, parse_args  # noqa: E402
 from paraview import servermanager
 
-parser = argparse.ArgumentParser()
-parser.add_argument("--plugin", required=True)
-parser.add_argument("--data", required=True)
-parser.add_argument("--temp", default=".")
-parser.add_argument("--baseline", default="")
-args, _ = parser.parse_known_args()
+args = parse_args(__doc__)
 
 
 def check(cond, what):

@@ -15,25 +15,14 @@ still frame within the budget, the interactive frames must keep one ray per pixe
     pvpython --force-offscreen-rendering TestPVTetSpanInteraction.py --plugin <TetSpan.so>
         --data Testing/Data
 """
-import argparse
-import os
-import sys
 import time
 
 from paraview.simple import *  # noqa: F401,F403
-from tetspan_pvtest import bluntfin_reader, check, finish  # noqa: E402
+from tetspan_pvtest import (bluntfin_reader, check, finish,  # noqa: E402
+                            import_wrapped_modules, parse_args)
 
-parser = argparse.ArgumentParser()
-parser.add_argument("--plugin", required=True)
-parser.add_argument("--data", required=True)
-parser.add_argument("--python-dir", default="")
-args, _ = parser.parse_known_args()
-
-pydir = args.python_dir or os.path.normpath(os.path.join(
-    os.path.dirname(os.path.abspath(args.plugin)), "..", "..", "..", "python3", "site-packages"))
-sys.path.insert(0, pydir)
-import tetspan.TetSpanRenderers  # noqa: E402,F401
-import tetspan.TetSpanRepresentations  # noqa: E402,F401
+args = parse_args(__doc__)
+import_wrapped_modules(args)
 from vtkmodules.vtkCommonCore import vtkFloatArray  # noqa: E402
 
 SIZE = [900, 900]

@@ -23,30 +23,17 @@ premultiplied RGBA image of the view's size (finite, 0 <= colour <= alpha <= 1).
     pvpython --force-offscreen-rendering TestPVTetSpanPLOT3D.py --plugin <TetSpan.so>
         --data Testing/Data --temp <dir>
 """
-import argparse
 import os
-import sys
 
 import numpy as np
 
 from paraview.simple import *  # noqa: F401,F403
-from tetspan_pvtest import bluntfin_reader, check, finish  # noqa: E402
+from tetspan_pvtest import (bluntfin_reader, check, finish,  # noqa: E402
+                            import_wrapped_modules, parse_args)
 
-parser = argparse.ArgumentParser()
-parser.add_argument("--plugin", required=True)
-parser.add_argument("--data", required=True)
-parser.add_argument("--temp", default=".")
-parser.add_argument("--baseline", default="")
-parser.add_argument("--python-dir", default="",
-                    help="folder of the wrapped 'tetspan' package (default: next to the plugin)")
-parser.add_argument("--size", type=int, default=200, help="view width and height")
-args, _ = parser.parse_known_args()
-
-pydir = args.python_dir or os.path.normpath(os.path.join(
-    os.path.dirname(os.path.abspath(args.plugin)), "..", "..", "..", "python3", "site-packages"))
-sys.path.insert(0, pydir)
-import tetspan.TetSpanRenderers  # noqa: E402,F401
-import tetspan.TetSpanRepresentations  # noqa: E402,F401
+args = parse_args(__doc__, lambda parser: parser.add_argument(
+    "--size", type=int, default=200, help="view width and height"))
+import_wrapped_modules(args)
 from vtkmodules.vtkCommonCore import vtkFloatArray  # noqa: E402
 from vtkmodules.vtkIOImage import vtkPNGReader  # noqa: E402
 from vtkmodules.vtkRenderingVolume import vtkUnstructuredGridLinearRayIntegrator  # noqa: E402

@@ -12,37 +12,29 @@ window's abort. Exits non-zero on any failure.
     pvpython --force-offscreen-rendering TestPVTetSpanRepresentation.py --plugin <TetSpan.so>
         --data Testing/Data --temp <dir> --baseline Testing/Data/Baseline [--generate]
 """
-import argparse
 import json
 import os
 import shutil
-import sys
 import time
 
 from paraview.simple import *  # noqa: F401,F403
-from tetspan_pvtest import bluntfin_reader, check, finish  # noqa: E402
+from tetspan_pvtest import (bluntfin_reader, check, finish,  # noqa: E402
+                            import_wrapped_modules, parse_args)
 
-parser = argparse.ArgumentParser()
-parser.add_argument("--plugin", required=True)
-parser.add_argument("--data", required=True)
-parser.add_argument("--temp", default=".")
-parser.add_argument("--baseline", default="")
-parser.add_argument("--python-dir", default="",
-                    help="folder of the wrapped 'tetspan' package (default: next to the plugin)")
-parser.add_argument("--name", default="TestPVTetSpanRepresentation",
-                    help="prefix of the screenshots in --temp")
-parser.add_argument("--generate", action="store_true",
-                    help="copy the Koyamada screenshot to the baseline folder")
-parser.add_argument("--algorithms", nargs="*", default=None,
-                    help="only these algorithms (default: all six), for debugging")
-args, _ = parser.parse_known_args()
 
+def own_options(parser):
+    """The options of this test alone (pvbatch runs it under another --name)."""
+    parser.add_argument("--name", default="TestPVTetSpanRepresentation",
+                        help="prefix of the screenshots in --temp")
+    parser.add_argument("--generate", action="store_true",
+                        help="copy the Koyamada screenshot to the baseline folder")
+    parser.add_argument("--algorithms", nargs="*", default=None,
+                        help="only these algorithms (default: all six), for debugging")
+
+
+args = parse_args(__doc__, own_options)
 # The wrapped TetSpan classes, so that the client-side objects are seen with their own API.
-pydir = args.python_dir or os.path.normpath(os.path.join(
-    os.path.dirname(os.path.abspath(args.plugin)), "..", "..", "..", "python3", "site-packages"))
-sys.path.insert(0, pydir)
-import tetspan.TetSpanRenderers  # noqa: E402,F401
-import tetspan.TetSpanRepresentations  # noqa: E402,F401
+import_wrapped_modules(args)
 from vtkmodules.vtkTestingRendering import vtkTesting  # noqa: E402
 from vtkmodules.vtkCommonCore import vtkCommand  # noqa: E402
 from vtkmodules.vtkImagingCore import vtkImageDifference  # noqa: E402

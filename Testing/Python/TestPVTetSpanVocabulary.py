@@ -9,26 +9,15 @@ The XML enumerations are generated from the core's table (TetSpanTypes.h), so:
 - the mapper takes names and keys too, reports an unknown word as an error without changing the
   setting, and PrintSelf lists every property.
 """
-import argparse
 import os
 import re
-import sys
 
 from paraview.simple import *  # noqa: F401,F403
-from tetspan_pvtest import check, finish  # noqa: E402
+from tetspan_pvtest import check, finish, import_wrapped_modules, parse_args  # noqa: E402
 
-parser = argparse.ArgumentParser()
-parser.add_argument("--plugin", required=True)
-parser.add_argument("--data", required=True)
-parser.add_argument("--temp", default=".")
-parser.add_argument("--baseline", default="")
-args, _ = parser.parse_known_args()
-
-pydir = os.path.normpath(os.path.join(
-    os.path.dirname(os.path.abspath(args.plugin)), "..", "..", "..", "python3", "site-packages"))
-sys.path.insert(0, pydir)
+args = parse_args(__doc__)
+import_wrapped_modules(args)
 from tetspan.TetSpanRenderers import vtkTetSpanVolumeMapper  # noqa: E402
-import tetspan.TetSpanRepresentations  # noqa: E402,F401 (the representation's own API)
 
 # What pvpython scripts and the examples type, in value order.
 ALGORITHMS = ["Koyamada", "SBRC", "H-SBRC EA", "H-SBRC BBA", "Melting Cells", "Auto"]

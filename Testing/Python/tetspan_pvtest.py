@@ -1,11 +1,49 @@
 # SPDX-License-Identifier: BSD-3-Clause
-"""What the pvpython tests share: check() prints and records each assertion, finish() reports
-and exits non-zero if any failed (ctest reads the exit status), bluntfin_reader() opens the
-Blunt Fin with ParaView's Plot3D reader and the settings its binary files need."""
+"""What the pvpython tests share: parse_args() reads the options CMake passes them,
+import_wrapped_modules() makes TetSpan's wrapped classes known, check() prints and records each
+assertion, finish() reports and exits non-zero if any failed (ctest reads the exit status),
+bluntfin_reader() opens the Blunt Fin with ParaView's Plot3D reader and the settings its binary
+files need."""
+import argparse
 import os
 import sys
 
 failures = []
+
+
+def parse_args(description, extra=None):
+    """The options CMake gives every pvpython test, plus the test's own.
+
+    --plugin (TetSpan.so) and --data (Testing/Data) are required; --temp (where the test writes,
+    default the current folder), --baseline (the baseline images' folder) and --python-dir (the
+    wrapped 'tetspan' package, default next to the plugin) are optional. extra, when given, is
+    called with the parser to add the test's own options. Options the parser does not know are
+    ignored, so that CMake can pass the same command line to every test."""
+    parser = argparse.ArgumentParser(description=description,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--plugin", required=True, help="the TetSpan plugin (TetSpan.so)")
+    parser.add_argument("--data", required=True, help="the test data folder (Testing/Data)")
+    parser.add_argument("--temp", default=".", help="folder for the test's output files")
+    parser.add_argument("--baseline", default="", help="folder of the baseline images")
+    parser.add_argument("--python-dir", default="", help="folder of the wrapped 'tetspan' "
+                        "package (default: the build tree's, next to the plugin)")
+    if extra is not None:
+        extra(parser)
+    args, _ = parser.parse_known_args()
+    return args
+
+
+def import_wrapped_modules(args):
+    """Puts the wrapped 'tetspan' package (args.python_dir, or the build tree's site-packages next
+    to args.plugin) first on sys.path and imports its modules, so that the plugin's client-side
+    objects show their own API (GetTetSpanMapper and the mapper's methods). Returns the folder."""
+    plugin_dir = os.path.dirname(os.path.abspath(args.plugin))
+    pydir = args.python_dir or os.path.normpath(
+        os.path.join(plugin_dir, "..", "..", "..", "python3", "site-packages"))
+    sys.path.insert(0, pydir)
+    import tetspan.TetSpanRenderers  # noqa: F401
+    import tetspan.TetSpanRepresentations  # noqa: F401
+    return pydir
 
 
 def check(cond, what, quiet=False):
