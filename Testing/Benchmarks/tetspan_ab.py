@@ -3,11 +3,12 @@
 
   tetspan_ab.py --a OLD/bin/tetspan-render --b NEW/bin/tetspan-render [--label-a X --label-b Y]
                 [--datasets bf,cc,op] [--variants koyamada,sbrc,...] [--rounds 4] [--repeat 5]
-                [--report FILE.md]
+                [--tf PRESET.json] [--report FILE.md]
 
 For every dataset and algorithm both binaries render the same scene (600x600, view V1, MidPoint,
 all cores) in alternating order, A B then B A, for --rounds rounds; each run renders --repeat
-frames and keeps its fastest. The table gives each build's fastest frame over all rounds, their
+frames and keeps its fastest. --tf gives both the same ParaView preset (tetspan-render --tf; default:
+the tool's 3-node map). The table gives each build's fastest frame over all rounds, their
 ratio B/A and the range of the per-round ratios, so drift of a shared machine shows up as spread
 rather than as a difference. Separate binaries of the same source can time a few percent apart
 (code layout): read a ratio within that spread as no difference.
@@ -59,14 +60,23 @@ def machine():
     return "%s, %d cores" % (model, os.cpu_count() or 1)
 
 
+def scene_options(variant, args):
+    """The sampling (MidPoint unless the variant names one) and the transfer function."""
+    cmd = [] if "--sampling" in VARIANTS[variant] else ["--sampling", "midpoint"]
+    return cmd + (["--tf", os.path.abspath(args.tf)] if args.tf else [])
+
+
+def tf_label(args):
+    return "transfer function %s" % os.path.basename(args.tf) if args.tf else "the 3-node map"
+
+
 def fastest(binary, dataset, variant, args, work):
     stats = os.path.join(work, "stats.json")
     cmd = [binary] + [os.path.join(DATA, a) if a.endswith(".bin") else a
                       for a in DATASETS[dataset][1]]
     cmd += VARIANTS[variant] + ["--size", "%dx%d" % (args.size, args.size), "--view", args.view,
                                 "--repeat", str(args.repeat), "--stats", stats]
-    if "--sampling" not in VARIANTS[variant]:
-        cmd += ["--sampling", "midpoint"]
+    cmd += scene_options(variant, args)
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     with open(stats) as f:
         return json.load(f)["min"]
@@ -82,8 +92,7 @@ def frame_instructions(binary, dataset, variant, args, work):
                 for a in DATASETS[dataset][1]]
         cmd += VARIANTS[variant] + ["--size", "%dx%d" % (args.size, args.size), "--view",
                                     args.view, "--threads", "1", "--repeat", str(repeat)]
-        if "--sampling" not in VARIANTS[variant]:
-            cmd += ["--sampling", "midpoint"]
+        cmd += scene_options(variant, args)
         r = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
                            check=True)
         m = re.search(r"I\s+refs:\s+([\d,]+)", r.stderr)
@@ -104,6 +113,7 @@ def main():
     p.add_argument("--repeat", type=int, default=5)
     p.add_argument("--size", type=int, default=600)
     p.add_argument("--view", default="0,0,0")
+    p.add_argument("--tf", help="ParaView colour-map preset JSON for both (tetspan-render --tf)")
     p.add_argument("--instructions", action="store_true",
                    help="count one frame's instructions (cachegrind, one thread) instead")
     p.add_argument("--report")
@@ -129,10 +139,10 @@ def main():
                     rows[-1][0], variant, args.label_a, best["a"], args.label_b, best["b"],
                     best["b"] / best["a"], min(ratios), max(ratios)), flush=True)
     lines = [
-        "Interleaved A/B: A = %s, B = %s; %s; %dx%d, view %s, MidPoint unless named, all "
+        "Interleaved A/B: A = %s, B = %s; %s; %dx%d, view %s, MidPoint unless named, %s, all "
         "cores; %d rounds (A B, B A, ...) of %d frames each, fastest frame." % (
             args.label_a, args.label_b, machine(), args.size, args.size, args.view,
-            args.rounds, args.repeat),
+            tf_label(args), args.rounds, args.repeat),
         "",
         "| dataset | algorithm | A (s) | B (s) | B / A | per-round B / A |",
         "|---|---|---|---|---|---|",
@@ -161,8 +171,8 @@ def count_instructions(args):
                     b / a), flush=True)
     lines = [
         "Instructions of one frame: A = %s, B = %s; valgrind cachegrind, one thread, a run of "
-        "two frames minus a run of one; %dx%d, view %s, MidPoint unless named." % (
-            args.label_a, args.label_b, args.size, args.size, args.view),
+        "two frames minus a run of one; %dx%d, view %s, MidPoint unless named, %s." % (
+            args.label_a, args.label_b, args.size, args.size, args.view, tf_label(args)),
         "",
         "| dataset | algorithm | A (M instructions) | B (M instructions) | B / A |",
         "|---|---|---|---|---|",
