@@ -153,6 +153,7 @@ def estimate(plan, frames):
         px = (size * size / 360000.0) ** 0.9
         total += len(ROUND_MAPS) * (frames + 1) * (BASE_600[ds] * px * FACTOR["Exact"] + 0.3)
     total += 25.0  # time steps: writing, reading, 2 x frames
+    total += len(set((c.ds, c.size) for c in plan)) * 2 * (frames + 1) * 0.1  # frame floors
     return total, len(refs)
 
 
@@ -317,11 +318,14 @@ class Bench:
     # -- frames ----------------------------------------------------------------------------
 
     def frame(self):
-        """One Render(): wall seconds and the mapper's statistics."""
+        """One Render(): wall seconds and the mapper's statistics, with the mapper's own time
+        (vtkAbstractVolumeMapper::GetTimeToDraw: its Render() as a whole) as "MapperTime"."""
         started = time.perf_counter()
         self.pv.Render(self.view)
         wall = time.perf_counter() - started
-        return wall, json.loads(self.rep.GetLastStatisticsAsJSON())
+        stats = json.loads(self.rep.GetLastStatisticsAsJSON())
+        stats["MapperTime"] = self.mapper.GetTimeToDraw()
+        return wall, stats
 
     def image(self, stem):
         """The last frame's image: the float RGBA when the mapper gives it, else a screenshot's
@@ -380,17 +384,20 @@ def run_config(bench, c, frames, reference):
         bench.set_angle(0.0)
         first_wall, first = bench.frame()
     img = bench.image("cfg")
-    walls, cores, stats = [], [], []
+    walls, cores, mappers, stats = [], [], [], []
     for k in range(1, frames + 1):
         bench.set_angle(float(k))
         wall, s = bench.frame()
         walls.append(wall)
         cores.append(s["TimeTotal"])
+        mappers.append(s["MapperTime"])
         stats.append(s)
     last = stats[-1]
     pieces = last.get("Pieces", last.get("Samples", 0))
     row = {"config": c, "wall": summary(walls), "core": summary(cores),
            "overhead": [w - t for w, t in zip(walls, cores)],
+           "mapper_outside": [m - t for m, t in zip(mappers, cores)],
+           "view_outside": [w - m for w, m in zip(walls, mappers)],
            "overhead_ok": [w <= 1.1 * t + 0.005 for w, t in zip(walls, cores)],
            "used": last.get("AlgorithmUsed", "?"), "pieces": pieces,
            "intersections": last.get("Intersections", 0),
@@ -459,6 +466,38 @@ def run_same_view(bench, ds, size, frames):
             record["core"].append(s["TimeTotal"])
     return {"same": {key: summary(v) for key, v in same.items()},
             "turned": {key: summary(v) for key, v in turned.items()}}
+
+
+def run_floor(bench, ds, size, frames):
+    """What a frame costs without TetSpan's work: Render() with the volume shown but fully
+    transparent (the core skips every ray; the mapper still reads its input, packs and draws
+    its image), and Render() of the view with the volume hidden. The opacity is restored."""
+    src = bench.show(ds, size)
+    bench.apply_map(src, RGB3)
+    bench.set_rendering("Exact", "Koyamada")
+    pwf = bench.pv.GetOpacityTransferFunction(src["scalar"])
+    lo, hi = src["range"]
+    pwf.Points = [lo, 0.0, 0.5, 0.0, hi, 0.0, 0.5, 0.0]
+    out = {"transparent": {"wall": [], "mapper": [], "core": []}, "empty": []}
+    for k in range(frames + 1):
+        bench.set_angle(200.0 + k)
+        wall, s = bench.frame()
+        if k:
+            t = out["transparent"]
+            t["wall"].append(wall)
+            t["mapper"].append(s["MapperTime"])
+            t["core"].append(s["TimeTotal"])
+    bench.pv.Hide(src["tets"], bench.view)
+    for k in range(frames + 1):
+        bench.set_angle(300.0 + k)
+        started = time.perf_counter()
+        bench.pv.Render(bench.view)
+        if k:
+            out["empty"].append(time.perf_counter() - started)
+    bench.pv.Show(src["tets"], bench.view)
+    bench.apply_map(src, RGB3)
+    return {"transparent": {k: summary(v) for k, v in out["transparent"].items()},
+            "empty": summary(out["empty"])}
 
 
 def run_time_steps(bench, frames, size):
@@ -583,7 +622,7 @@ def psnr_cell(e):
 
 
 def write_report(path, quick, machine, plugin, frames, rows, refs, rounds, same, steps, elapsed,
-                 float_images, sources):
+                 float_images, sources, floors):
     L = []
     L.append("# TetSpan in ParaView: scenes, colour maps and frame times")
     L.append("")
@@ -740,8 +779,12 @@ def write_report(path, quick, machine, plugin, frames, rows, refs, rounds, same,
     L.append("## ParaView frame against the core")
     L.append("")
     L.append("Render() wall time against the mapper's TimeTotal of the same frame (median over "
-             "the timed frames), and the first frame after a change of map or settings (which "
-             "rebuilds the transfer function).")
+             "the timed frames), split into the mapper's own time outside the core (its "
+             "Render() as a whole, GetTimeToDraw, less TimeTotal: input checks, the 8-bit "
+             "image, the texture upload and draw) and the view's time outside the mapper "
+             "(ParaView's render passes; with Mesa's llvmpipe under Xvfb, the rasterization "
+             "of the whole frame on the CPU, beside the core's threads), and the first frame "
+             "after a change of map or settings (which rebuilds the transfer function).")
     L.append("")
     orows = []
     for r in rows:
@@ -749,11 +792,27 @@ def write_report(path, quick, machine, plugin, frames, rows, refs, rounds, same,
         med_over = statistics.median(r["overhead"])
         orows.append([dataset(c.ds)[0], "%dx%d" % (c.size, c.size), c.cmap, c.sampling,
                       c.algorithm, fmt_ms(r["wall"]["median"]), fmt_ms(r["core"]["median"]),
-                      fmt_ms(med_over), "%d/%d" % (sum(r["overhead_ok"]), len(r["overhead_ok"])),
+                      fmt_ms(med_over), fmt_ms(statistics.median(r["mapper_outside"])),
+                      fmt_ms(statistics.median(r["view_outside"])),
+                      "%d/%d" % (sum(r["overhead_ok"]), len(r["overhead_ok"])),
                       fmt_ms(r["first_wall"]), fmt_ms(r["first_core"])])
     L += bl.table(["dataset", "size", "map", "sampling", "algorithm", "Render() ms",
-                   "core ms", "difference ms", "frames within target", "first Render() ms",
+                   "core ms", "difference ms", "mapper outside core ms",
+                   "view outside mapper ms", "frames within target", "first Render() ms",
                    "first core ms"], orows)
+    L.append("")
+    L.append("The same views without TetSpan's work (medians): the volume shown fully "
+             "transparent (the core skips every ray, the mapper still packs and draws its "
+             "image), and the view with the volume hidden.")
+    L.append("")
+    frows = []
+    for (ds, size), f in sorted(floors.items()):
+        t = f["transparent"]
+        frows.append([dataset(ds)[0], "%dx%d" % (size, size), fmt_ms(t["wall"]["median"]),
+                      fmt_ms(t["mapper"]["median"]), fmt_ms(t["core"]["median"]),
+                      fmt_ms(f["empty"]["median"])])
+    L += bl.table(["dataset", "size", "transparent volume: Render() ms", "mapper ms",
+                   "core ms", "empty view: Render() ms"], frows)
     L.append("")
 
     # References.
@@ -878,6 +937,13 @@ def main():
                 "%s %s ms" % (m, fmt_ms(v["core"]["median"]))
                 for m, v in rounds[(c.ds, c.size)].items())))
         sys.stdout.flush()
+    floors = {}
+    for ds, size in sorted(set((c.ds, c.size) for c in plan)):
+        floors[(ds, size)] = run_floor(bench, ds, size, frames)
+        print("floor %s %dx%d: transparent volume %s ms (mapper %s ms), empty view %s ms" % (
+            ds, size, size, fmt_ms(floors[(ds, size)]["transparent"]["wall"]["median"]),
+            fmt_ms(floors[(ds, size)]["transparent"]["mapper"]["median"]),
+            fmt_ms(floors[(ds, size)]["empty"]["median"])))
     same = run_same_view(bench, "bf", 600, frames)
     same.update({"ds": "bf", "size": 600})
     print("same view: median %s ms, turned %s ms" % (fmt_ms(same["same"]["wall"]["median"]),
@@ -891,7 +957,7 @@ def main():
     elapsed = time.time() - started
     sources = [bench.sources[ds] for ds in sorted(bench.sources, key=["bf", "cc", "op"].index)]
     write_report(out, quick, machine, plugin, frames, rows, refs, rounds, same, steps, elapsed,
-                 bench.float_images, sources)
+                 bench.float_images, sources, floors)
     print("wrote %s (%.0f s, estimate %.0f s)" % (out, elapsed, seconds))
 
 
