@@ -76,12 +76,14 @@ bool SetCostModel(const RenderToolOptions& o, tetspan::Renderer& renderer,
 }
 
 /// The timed repeats; with --interleave each is paired with a frame of the other algorithm,
-/// alternately before and after it, so that both see the same machine load.
+/// alternately before and after it, so that both see the same machine load (and the same
+/// camera, turned by --orbit before each pair).
 bool RenderTimed(const RenderToolOptions& o, tetspan::Renderer& renderer,
-  const tetspan::Camera& camera, const tetspan::TransferFunction& tf,
+  const tetspan::Camera& base, const double center[3], const tetspan::TransferFunction& tf,
   const tetspan::RenderOptions& options, tetspan::Image& image, RunResult& result,
   std::string* error)
 {
+  tetspan::Camera camera = base;
   tetspan::RenderOptions other = options;
   other.Method = o.InterleaveMethod;
   tetspan::Image otherImage;
@@ -98,6 +100,10 @@ bool RenderTimed(const RenderToolOptions& o, tetspan::Renderer& renderer,
   };
   for (int r = 0; r < o.Repeat; ++r)
   {
+    if (o.Orbit != 0.0)
+    {
+      camera = base.TurnedAboutViewUp(center, (r + 1) * o.Orbit);
+    }
     const bool otherFirst = !o.Interleave.empty() && r % 2 == 1;
     if (otherFirst && !renderOther())
     {
@@ -207,7 +213,7 @@ bool RenderWithCore(const RenderToolOptions& o, const RenderScene& scene,
   }
   tetspan::Image image;
   StartMemory(result);
-  if (!RenderTimed(o, renderer, camera, tf, options, image, result, error))
+  if (!RenderTimed(o, renderer, camera, scene.Center, tf, options, image, result, error))
   {
     return false;
   }

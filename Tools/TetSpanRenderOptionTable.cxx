@@ -311,6 +311,15 @@ std::vector<OptionSpec> MeasurementRows()
       "render N times (the per-frame work is redone each time); the\n"
       "median, min and max are reported (default 1)",
       Integer(&Options::Repeat, 1, IntMax, "--repeat must be an integer >= 1")),
+    Value("--orbit", "--orbit DEG",
+      "before each timed frame, turn the camera DEG degrees about its\n"
+      "view up through the bounding box's centre (as a user orbiting the\n"
+      "view: nothing view-dependent is reused); frame k is the --view\n"
+      "turned by k DEG (with O = 0: the view T, P + k DEG, 0). --out writes\n"
+      "the last frame's image; --dissect and --tf-edits use the --view\n"
+      "camera. Default 0 (every frame at the --view camera)",
+      Number(&Options::Orbit, [](double v) { return std::isfinite(v); },
+        "--orbit must be a finite angle in degrees")),
     Value("--interleave", "--interleave A",
       "TetSpan core only: every repeat also renders with core algorithm A\n"
       "(same view, options and transfer function), alternating which goes\n"

@@ -57,6 +57,7 @@ struct RenderToolOptions
   int Threads = 0;
   bool ScanlineScreen = false;
   int Repeat = 1;
+  double Orbit = 0.0;     ///< --orbit: degrees the camera turns before each timed frame
   int TfEdits = 0;        ///< --tf-edits
   std::string Interleave; ///< --interleave: a second core algorithm, frame by frame
   tetspan::Algorithm InterleaveMethod = tetspan::Algorithm::Koyamada;

@@ -162,6 +162,7 @@ void WriteFrame(std::ostream& j, const RenderToolOptions& o, const RenderScene& 
   j << "  \"view\": [" << JSONNumber(o.View[0]) << ", " << JSONNumber(o.View[1]) << ", "
     << JSONNumber(o.View[2]) << "],\n";
   j << "  \"perspective\": " << JSONNumber(o.Perspective) << ",\n";
+  j << "  \"orbit\": " << JSONNumber(o.Orbit) << ",\n";
   j << "  \"load_seconds\": " << JSONNumber(scene.LoadSeconds) << ",\n";
   j << "  \"mesh_build_seconds\": " << JSONNumber(scene.MeshSeconds) << ",\n";
   j << "  \"repeat\": " << o.Repeat << ",\n";

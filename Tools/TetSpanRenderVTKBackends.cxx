@@ -188,6 +188,12 @@ bool RenderWithVTK(const RenderToolOptions& o, const RenderScene& scene,
   StartMemory(result);
   for (int r = 0; r < o.Repeat; ++r)
   {
+    if (o.Orbit != 0.0)
+    {
+      SetVTKCamera(camera.TurnedAboutViewUp(scene.Center, (r + 1) * o.Orbit), scene.Center,
+        o.Perspective, vcam);
+      ren->ResetCameraClippingRange();
+    }
     const auto t0 = Clock::now();
     win->Render();
     win->WaitForCompletion();

@@ -563,6 +563,33 @@ Camera Camera::Orbit(const double b[6], double theta, double phi, double omega, 
   return cam;
 }
 
+Camera Camera::TurnedAboutViewUp(const double center[3], double degrees) const
+{
+  const double a = degrees * (3.14159265358979323846 / 180.0);
+  const double c = std::cos(a), s = std::sin(a);
+  // eye = R p + t becomes Ry (R p + t - e) + e, e = R center + t the centre in eye space: the
+  // rotation Ry R and the translation e - Ry R center.
+  const double ry[9] = { c, 0, s, 0, 1, 0, -s, 0, c };
+  const double* m = this->EyeFromWorld;
+  Camera turned = *this;
+  double* out = turned.EyeFromWorld;
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      out[4 * r + k] = ry[3 * r] * m[k] + ry[3 * r + 1] * m[4 + k] + ry[3 * r + 2] * m[8 + k];
+    }
+  }
+  for (int r = 0; r < 3; ++r)
+  {
+    const double e = m[4 * r] * center[0] + m[4 * r + 1] * center[1] + m[4 * r + 2] * center[2] +
+      m[4 * r + 3];
+    out[4 * r + 3] =
+      e - (out[4 * r] * center[0] + out[4 * r + 1] * center[1] + out[4 * r + 2] * center[2]);
+  }
+  return turned;
+}
+
 namespace
 {
 /// std::llround for |v| < 2^62 (the guard band's fixed-point range), inlined: the library call

@@ -27,6 +27,47 @@ add_test(NAME TetSpanToolsRenderInterleave
     --min-intersections 1000
     -- $<TARGET_FILE:tetspan-render> ${bluntfin} --algorithm mc --interleave koyamada --repeat 3
     --out "${out}/tools_bluntfin_interleave.png" --stats "${out}/tools_bluntfin_interleave.json")
+# --orbit: the camera turned before each frame. Two frames turned by 30 degrees each end at the
+# view (20, 60, 0) of the thesis's model, reached through Camera::Orbit directly: the same image
+# up to rounding (float EXR, 1e-6), for the core and for VTK's ray caster; the view (20, -60, 0),
+# the turn the other way, is far from it.
+foreach(kind core vtk)
+  if(kind STREQUAL "core")
+    set(algorithm --algorithm koyamada --sampling exact)
+    set(vtk_flag "")
+  else()
+    set(algorithm --algorithm vtk-bunyk)
+    set(vtk_flag --vtk)
+  endif()
+  set(scene --xyz "${TETSPAN_DATA_DIR}/bluntfinxyz.bin" --q "${TETSPAN_DATA_DIR}/bluntfinq.bin"
+    --scalar Density --size 64x64 ${algorithm})
+  add_test(NAME TetSpanToolsRenderOrbit_${kind}
+    COMMAND ${python} ${check} render "${out}/tools_orbit_${kind}.json" ${vtk_flag}
+      -- $<TARGET_FILE:tetspan-render> ${scene} --view 20,0,0 --orbit 30 --repeat 2
+      --out "${out}/tools_orbit_${kind}.exr" --stats "${out}/tools_orbit_${kind}.json")
+  foreach(phi 60 -60)
+    add_test(NAME TetSpanToolsRenderView_${kind}_${phi}
+      COMMAND ${python} ${check} render "${out}/tools_view_${kind}_${phi}.json" ${vtk_flag}
+        -- $<TARGET_FILE:tetspan-render> ${scene} --view 20,${phi},0
+        --out "${out}/tools_view_${kind}_${phi}.exr" --stats "${out}/tools_view_${kind}_${phi}.json")
+    set_tests_properties(TetSpanToolsRenderView_${kind}_${phi} PROPERTIES
+      FIXTURES_SETUP TetSpanToolsView_${kind})
+  endforeach()
+  set_tests_properties(TetSpanToolsRenderOrbit_${kind} PROPERTIES
+    FIXTURES_SETUP TetSpanToolsOrbit_${kind})
+  add_test(NAME TetSpanToolsCompareOrbit_${kind}
+    COMMAND ${python} ${check} compare-within $<TARGET_FILE:tetspan-compare>
+      "${out}/tools_orbit_${kind}.exr" "${out}/tools_view_${kind}_60.exr" 1e-6)
+  add_test(NAME TetSpanToolsCompareOrbitReversed_${kind}
+    COMMAND ${python} ${check} compare-apart $<TARGET_FILE:tetspan-compare>
+      "${out}/tools_orbit_${kind}.exr" "${out}/tools_view_${kind}_-60.exr" 0.01)
+  set_tests_properties(TetSpanToolsCompareOrbit_${kind} TetSpanToolsCompareOrbitReversed_${kind}
+    PROPERTIES FIXTURES_REQUIRED "TetSpanToolsOrbit_${kind};TetSpanToolsView_${kind}")
+  set_tests_properties(TetSpanToolsRenderOrbit_${kind} TetSpanToolsRenderView_${kind}_60
+    TetSpanToolsRenderView_${kind}_-60 TetSpanToolsCompareOrbit_${kind}
+    TetSpanToolsCompareOrbitReversed_${kind} PROPERTIES LABELS "tools" TIMEOUT 300)
+endforeach()
+
 # A 32x32 image for the size-mismatch check.
 add_test(NAME TetSpanToolsRenderSmall
   COMMAND ${python} ${check} render "${out}/tools_bluntfin_32.json"

@@ -12,6 +12,10 @@
       two renders of one scene: finite PSNR of at least MIN_PSNR dB.
   tetspan_tools_check.py compare-size COMPARE_EXE A B
       images of different sizes: exit status 2.
+  tetspan_tools_check.py compare-within COMPARE_EXE A B MAX_ABS
+      two renders of one view by two routes: largest channel difference at most MAX_ABS.
+  tetspan_tools_check.py compare-apart COMPARE_EXE A B MIN_ABS
+      two renders of different views: largest channel difference above MIN_ABS.
 """
 import json
 import os
@@ -83,6 +87,9 @@ def check_render(args):
             fail("expected %d positive interleaved times, got %s" % (repeat, other))
         if not other["algorithm_used"]:
             fail("the interleaved algorithm is not named")
+    if float(option(command, "--orbit") or 0) != stats["orbit"]:
+        fail("the statistics give orbit %s, the command %s" % (stats["orbit"],
+                                                               option(command, "--orbit")))
     if stats["mesh"]["N"] <= 0 or stats["mesh"]["C"] <= 0:
         fail("empty mesh in the statistics")
     if stats["image"]["covered_pixels"] <= 0:
@@ -136,6 +143,29 @@ def check_compare_close(args):
     print("ok: PSNR %.2f dB" % result["psnr"])
 
 
+def max_abs_error(exe, a, b):
+    proc = compare(exe, a, b, True)
+    if proc.returncode != 0:
+        fail("tetspan-compare exited with %d" % proc.returncode)
+    return json.loads(proc.stdout)["max_abs_error"]
+
+
+def check_compare_within(args):
+    exe, a, b, bound = args
+    worst = max_abs_error(exe, a, b)
+    if not worst <= float(bound):
+        fail("largest difference %g above %s" % (worst, bound))
+    print("ok: largest difference %g" % worst)
+
+
+def check_compare_apart(args):
+    exe, a, b, bound = args
+    worst = max_abs_error(exe, a, b)
+    if not worst > float(bound):
+        fail("largest difference %g, expected above %s" % (worst, bound))
+    print("ok: largest difference %g" % worst)
+
+
 def check_compare_size(args):
     exe, a, b = args
     proc = compare(exe, a, b, False)
@@ -149,7 +179,8 @@ def main():
         fail(__doc__)
     mode, args = sys.argv[1], sys.argv[2:]
     checks = {"render": check_render, "compare-self": check_compare_self,
-              "compare-close": check_compare_close, "compare-size": check_compare_size}
+              "compare-close": check_compare_close, "compare-size": check_compare_size,
+              "compare-within": check_compare_within, "compare-apart": check_compare_apart}
     if mode not in checks:
         fail("unknown mode " + mode)
     checks[mode](args)

@@ -107,6 +107,14 @@ struct Camera
    */
   static Camera Orbit(const double worldBounds[6], double theta, double phi, double omega,
     int width, int height, double perspectiveAngle = 0.0, double margin = 0.02);
+
+  /**
+   * This camera turned about its view-up axis through the world point `center` by `degrees`,
+   * as a user orbiting the view turns it; the projection is unchanged. Viewed through it, the
+   * scene turns about the screen's vertical by `degrees`: for a thesis view (Orbit) with omega
+   * 0, the same as adding `degrees` to phi.
+   */
+  Camera TurnedAboutViewUp(const double center[3], double degrees) const;
 };
 
 /// The same image and projection, bit for bit.
