@@ -153,7 +153,7 @@ def estimate(plan, frames):
         px = (size * size / 360000.0) ** 0.9
         total += len(ROUND_MAPS) * (frames + 1) * (BASE_600[ds] * px * FACTOR["Exact"] + 0.3)
     total += 25.0  # time steps: writing, reading, 2 x frames
-    total += len(set((c.ds, c.size) for c in plan)) * 2 * (frames + 1) * 0.1  # frame floors
+    total += len(set((c.ds, c.size) for c in plan)) * 3 * (frames + 1) * 0.1  # frame floors
     return total, len(refs)
 
 
@@ -471,14 +471,15 @@ def run_same_view(bench, ds, size, frames):
 def run_floor(bench, ds, size, frames):
     """What a frame costs without TetSpan's work: Render() with the volume shown but fully
     transparent (the core skips every ray; the mapper still reads its input, packs and draws
-    its image), and Render() of the view with the volume hidden. The opacity is restored."""
+    its image), with the data shown as ParaView's Outline instead (a frame with one visible
+    prop and next to nothing to draw), and with the data hidden. The opacity is restored."""
     src = bench.show(ds, size)
     bench.apply_map(src, RGB3)
     bench.set_rendering("Exact", "Koyamada")
     pwf = bench.pv.GetOpacityTransferFunction(src["scalar"])
     lo, hi = src["range"]
     pwf.Points = [lo, 0.0, 0.5, 0.0, hi, 0.0, 0.5, 0.0]
-    out = {"transparent": {"wall": [], "mapper": [], "core": []}, "empty": []}
+    out = {"transparent": {"wall": [], "mapper": [], "core": []}, "outline": [], "empty": []}
     for k in range(frames + 1):
         bench.set_angle(200.0 + k)
         wall, s = bench.frame()
@@ -487,17 +488,22 @@ def run_floor(bench, ds, size, frames):
             t["wall"].append(wall)
             t["mapper"].append(s["MapperTime"])
             t["core"].append(s["TimeTotal"])
+    def view_frames(key, first_angle):
+        for k in range(frames + 1):
+            bench.set_angle(first_angle + k)
+            started = time.perf_counter()
+            bench.pv.Render(bench.view)
+            if k:
+                out[key].append(time.perf_counter() - started)
+    bench.display.SetRepresentationType("Outline")
+    view_frames("outline", 250.0)
+    bench.display.SetRepresentationType("TetSpan Volume")
     bench.pv.Hide(src["tets"], bench.view)
-    for k in range(frames + 1):
-        bench.set_angle(300.0 + k)
-        started = time.perf_counter()
-        bench.pv.Render(bench.view)
-        if k:
-            out["empty"].append(time.perf_counter() - started)
+    view_frames("empty", 300.0)
     bench.pv.Show(src["tets"], bench.view)
     bench.apply_map(src, RGB3)
     return {"transparent": {k: summary(v) for k, v in out["transparent"].items()},
-            "empty": summary(out["empty"])}
+            "outline": summary(out["outline"]), "empty": summary(out["empty"])}
 
 
 def run_time_steps(bench, frames, size):
@@ -803,16 +809,17 @@ def write_report(path, quick, machine, plugin, frames, rows, refs, rounds, same,
     L.append("")
     L.append("The same views without TetSpan's work (medians): the volume shown fully "
              "transparent (the core skips every ray, the mapper still packs and draws its "
-             "image), and the view with the volume hidden.")
+             "image), the data shown as ParaView's Outline (one visible prop, next to nothing "
+             "to draw: what any frame costs the view), and the data hidden.")
     L.append("")
     frows = []
     for (ds, size), f in sorted(floors.items()):
         t = f["transparent"]
         frows.append([dataset(ds)[0], "%dx%d" % (size, size), fmt_ms(t["wall"]["median"]),
                       fmt_ms(t["mapper"]["median"]), fmt_ms(t["core"]["median"]),
-                      fmt_ms(f["empty"]["median"])])
+                      fmt_ms(f["outline"]["median"]), fmt_ms(f["empty"]["median"])])
     L += bl.table(["dataset", "size", "transparent volume: Render() ms", "mapper ms",
-                   "core ms", "empty view: Render() ms"], frows)
+                   "core ms", "Outline: Render() ms", "hidden: Render() ms"], frows)
     L.append("")
 
     # References.
@@ -940,10 +947,11 @@ def main():
     floors = {}
     for ds, size in sorted(set((c.ds, c.size) for c in plan)):
         floors[(ds, size)] = run_floor(bench, ds, size, frames)
-        print("floor %s %dx%d: transparent volume %s ms (mapper %s ms), empty view %s ms" % (
-            ds, size, size, fmt_ms(floors[(ds, size)]["transparent"]["wall"]["median"]),
-            fmt_ms(floors[(ds, size)]["transparent"]["mapper"]["median"]),
-            fmt_ms(floors[(ds, size)]["empty"]["median"])))
+        f = floors[(ds, size)]
+        print("floor %s %dx%d: transparent volume %s ms (mapper %s ms), outline %s ms, hidden %s "
+              "ms" % (ds, size, size, fmt_ms(f["transparent"]["wall"]["median"]),
+                      fmt_ms(f["transparent"]["mapper"]["median"]),
+                      fmt_ms(f["outline"]["median"]), fmt_ms(f["empty"]["median"])))
     same = run_same_view(bench, "bf", 600, frames)
     same.update({"ds": "bf", "size": 600})
     print("same view: median %s ms, turned %s ms" % (fmt_ms(same["same"]["wall"]["median"]),
