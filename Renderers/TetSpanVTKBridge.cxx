@@ -24,6 +24,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <memory>
 #include <vector>
 
@@ -293,9 +296,27 @@ void PackTextureRGBA8(const Image& image, std::vector<unsigned char>& texture, i
   texture.resize(count);
   const float* src = image.RGBA.data();
   unsigned char* dst = texture.data();
-  for (size_t k = 0; k < count; ++k)
+  size_t k = 0;
+#if defined(__SSE2__)
+  // Sixteen channels at a time, the scalar loop's operations lane by lane (GCC vectorises
+  // neither form of it): max(v, 0) takes 0 for NaN as the scalar test does, then the same
+  // multiply, add and truncation, and saturating packs of values already in [0, 255].
+  const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
+  const __m128 scale = _mm_set1_ps(255.0f), half = _mm_set1_ps(0.5f);
+  auto level = [&](const float* p) {
+    const __m128 v = _mm_min_ps(_mm_max_ps(_mm_loadu_ps(p), zero), one);
+    return _mm_cvttps_epi32(_mm_add_ps(_mm_mul_ps(v, scale), half));
+  };
+  for (; k + 16 <= count; k += 16)
   {
-    // Rounded to the nearest 8-bit value; NaN (never produced) would give 0.
+    const __m128i lo = _mm_packs_epi32(level(src + k), level(src + k + 4));
+    const __m128i hi = _mm_packs_epi32(level(src + k + 8), level(src + k + 12));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(dst + k), _mm_packus_epi16(lo, hi));
+  }
+#endif
+  for (; k < count; ++k)
+  {
+    // Rounded to the nearest 8-bit value; NaN (never produced) gives 0.
     const float v = src[k] > 0.0f ? (src[k] < 1.0f ? src[k] : 1.0f) : 0.0f;
     dst[k] = static_cast<unsigned char>(v * 255.0f + 0.5f);
   }

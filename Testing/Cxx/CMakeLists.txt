@@ -11,7 +11,8 @@ set(renderer_tests
   TestTetSpanAlgorithmsSameImage
   TestTetSpanVolumeMapperVectors
   TestTetSpanVolumeMapperTimeSteps
-  TestTetSpanVolumeMapperRealData)
+  TestTetSpanVolumeMapperRealData
+  TestTetSpanTexturePacking)
 
 set(all_tests ${filter_tests} ${renderer_tests})
 set(test_sources)
