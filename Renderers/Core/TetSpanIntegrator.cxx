@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 namespace tetspan
 {
@@ -135,13 +136,7 @@ void SegmentIntegrator::CompositeThickPiece(const TransferFunction::Node& n,
   const double opacity = 1.0 - transmittance;
   // Constant tau (GaussianIntegral's test): J = (1 - e^-T) / T, with no second exponential.
   const double j = std::fabs(b) <= 1e-12 * a ? opacity / t : GaussianIntegral(a, b);
-  // As CompositeThinPiece: C = c0 (1 - e^-T) + (c1 - c0) (J - e^-T).
-  const double w0 = acc.T * opacity;
-  const double w1 = acc.T * (opacity * ds0 + (j - transmittance) * ds);
-  acc.R += w0 * n.R + w1 * d.R;
-  acc.G += w0 * n.G + w1 * d.G;
-  acc.B += w0 * n.B + w1 * d.B;
-  acc.T *= transmittance;
+  CompositePieceTerms(n, d, ds0, ds, j, transmittance, acc);
 }
 
 void SegmentIntegrator::CompositeOutside(
@@ -226,8 +221,8 @@ int SegmentIntegrator::IntegrateCrossing(
     {
       double j[2], transmittance[2];
       ThinPiecePair(w.A, w.B, p.A, p.B, j, transmittance);
-      CompositeThinTerms(*w.N, *w.D, w.Ds0, w.Ds, j[0], transmittance[0], acc);
-      CompositeThinTerms(n, d, ds0, dsp, j[1], transmittance[1], acc);
+      CompositePieceTerms(*w.N, *w.D, w.Ds0, w.Ds, j[0], transmittance[0], acc);
+      CompositePieceTerms(n, d, ds0, dsp, j[1], transmittance[1], acc);
       waiting = false;
     }
   };
@@ -240,15 +235,22 @@ int SegmentIntegrator::IntegrateCrossing(
   // Consecutive intervals in ray order: each piece ends at the next node the ray reaches, the last
   // one at s1. A piece's ray distance is length * u with u = (s - s0) / ds monotonic in s, so
   // pieces never overlap; those of zero length (the empty interval of a jump, whose two sides
-  // are separate pieces) are skipped.
-  int pieces = 0;
-  double sa = s0, ta = 0.0;
-  if (ds > 0.0)
+  // are separate pieces) are skipped. Falling scalars: when s0 lies on node k (or on a jump),
+  // the pieces of interval k and of the jump's empty interval have zero length, and the walk
+  // goes on to the interval under s0. One loop for both directions, compiled for each (a
+  // run-time direction costs about 20 instructions a piece).
+  auto walk = [&](auto direction, int first) TETSPAN_LAMBDA_INLINE
   {
-    for (;; ++k)
+    constexpr bool rising = decltype(direction)::value;
+    int k = first, pieces = 0;
+    double sa = s0, ta = 0.0;
+    for (;; k += rising ? 1 : -1)
     {
-      const bool last = k + 1 >= numNodes || !(nodes[k + 1].S < s1);
-      const double sb = last ? s1 : nodes[k + 1].S;
+      // The node that ends interval k in ray order: its upper node rising, its lower falling.
+      const int b = rising ? k + 1 : k;
+      const bool last = (rising ? b >= numNodes : b < 0) ||
+        !(rising ? nodes[b].S < s1 : nodes[b].S > s1);
+      const double sb = last ? s1 : nodes[b].S;
       const double tb = last ? length : length * ((sb - s0) / ds);
       if (tb > ta)
       {
@@ -257,34 +259,13 @@ int SegmentIntegrator::IntegrateCrossing(
       }
       if (last)
       {
-        break;
+        return pieces;
       }
       sa = sb;
       ta = tb;
     }
-  }
-  else
-  {
-    // Falling scalars: when s0 lies on node k (or on a jump), the pieces of interval k and of
-    // the jump's empty interval have zero length, and the walk goes on to the interval under s0.
-    for (;; --k)
-    {
-      const bool last = k < 0 || !(nodes[k].S > s1);
-      const double sb = last ? s1 : nodes[k].S;
-      const double tb = last ? length : length * ((sb - s0) / ds);
-      if (tb > ta)
-      {
-        piece(k, sa, sb, tb - ta);
-        ++pieces;
-      }
-      if (last)
-      {
-        break;
-      }
-      sa = sb;
-      ta = tb;
-    }
-  }
+  };
+  const int pieces = ds > 0.0 ? walk(std::true_type(), k) : walk(std::false_type(), k);
   flush();
   return pieces;
 }

@@ -118,12 +118,13 @@ TETSPAN_STEP_INLINE void ThinPiecePair(
 }
 
 /**
- * Composites a thin piece of the transfer function's interval starting at node n with slopes
- * d, whose scalar goes from n.S + ds0 to n.S + ds0 + ds, from ThinPiece's j and transmittance:
+ * Composites a piece of the transfer function's interval starting at node n with slopes d,
+ * whose scalar goes from n.S + ds0 to n.S + ds0 + ds, from its J and transmittance (ThinPiece's,
+ * or a thick piece's closed form or quadrature):
  * C = c0 (1 - J) + c1 (J - e^-T) = c0 (1 - e^-T) + (c1 - c0) (J - e^-T) with the colours
  * expanded on the piece, c0 = n + ds0 d and c1 - c0 = ds d, so that neither end is evaluated.
  */
-TETSPAN_STEP_INLINE void CompositeThinTerms(const TransferFunction::Node& n,
+TETSPAN_STEP_INLINE void CompositePieceTerms(const TransferFunction::Node& n,
   const TransferFunction::Slope& d, double ds0, double ds, double j, double transmittance,
   RayAccumulator& acc)
 {
@@ -136,13 +137,13 @@ TETSPAN_STEP_INLINE void CompositeThinTerms(const TransferFunction::Node& n,
   acc.T *= transmittance;
 }
 
-/// CompositeThinTerms of a thin piece with ThinPiece's a, b.
+/// CompositePieceTerms of a thin piece with ThinPiece's a, b.
 TETSPAN_STEP_INLINE void CompositeThinPiece(const TransferFunction::Node& n,
   const TransferFunction::Slope& d, double ds0, double ds, double a, double b, RayAccumulator& acc)
 {
   double j, transmittance;
   ThinPiece(a, b, j, transmittance);
-  CompositeThinTerms(n, d, ds0, ds, j, transmittance, acc);
+  CompositePieceTerms(n, d, ds0, ds, j, transmittance, acc);
 }
 
 /// A piece's attenuation at its ends (clamped at zero), ThinPiece's a and b, and the growth of
@@ -327,8 +328,8 @@ private:
     {
       double j[2], transmittance[2];
       ThinPiecePair(pa.A, pa.B, pb.A, pb.B, j, transmittance);
-      CompositeThinTerms(na, da, ds0a, dsa, j[0], transmittance[0], acc);
-      CompositeThinTerms(nb, db, ds0b, dsb, j[1], transmittance[1], acc);
+      CompositePieceTerms(na, da, ds0a, dsa, j[0], transmittance[0], acc);
+      CompositePieceTerms(nb, db, ds0b, dsb, j[1], transmittance[1], acc);
     }
     else
     {
