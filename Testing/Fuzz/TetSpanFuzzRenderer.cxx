@@ -6,7 +6,8 @@
 // pixels), a transfer function (2-5 nodes) and render options. Invariants, for every algorithm
 // and memory variant of the equivalence harness (TetSpanSameImage.h): no crash (ASan/UBSan),
 // Render succeeds (or fails with a message for all of them alike), alpha in [0, 1], no NaN/Inf,
-// colour >= 0, and the image equals Koyamada's within 1e-6.
+// colour >= 0, and the image equals Koyamada's within 1e-6, rendered by the algorithm asked for
+// (by Koyamada's walk only where a mesh point is behind the eye: PointAtOrBehindEye).
 // A violated invariant calls abort(), which libFuzzer reports with the input that caused it.
 //
 // Built two ways: with clang -fsanitize=fuzzer as TetSpanFuzzRenderer (scripts/run-sanitizers.sh
@@ -53,6 +54,32 @@ private:
   size_t Size;
   size_t Pos = 0;
 };
+
+/**
+ * Whether a perspective camera has a mesh point (world coordinates) at or behind its near plane.
+ * A wide view with a negative margin puts the eye inside the mesh's bounding sphere, sometimes
+ * inside the mesh: the renderer then starts every ray at the eye with Koyamada's walk, whatever
+ * algorithm was asked for (TetSpanRenderer.cxx), so the harness accepts that fallback there.
+ * Points of tets the mesh drops count too: the fallback is allowed there, not required.
+ */
+bool PointAtOrBehindEye(const Camera& cam, const std::vector<double>& points)
+{
+  if (!cam.Perspective)
+  {
+    return false;
+  }
+  const double* row = cam.EyeFromWorld + 8;
+  for (size_t p = 0; p + 2 < points.size(); p += 3)
+  {
+    const double depth =
+      -(row[0] * points[p] + row[1] * points[p + 1] + row[2] * points[p + 2] + row[3]);
+    if (std::isfinite(depth) && depth <= cam.NearDepth)
+    {
+      return true;
+    }
+  }
+  return false;
+}
 
 [[noreturn]] void Fail(const char* what, Algorithm a, double value)
 {
@@ -238,6 +265,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
   // fails alike for all of them.
   tetspan_test::SameImageSpec spec;
   spec.Expect = tetspan_test::Outcome::Either;
+  spec.AllowKoyamadaFallback = PointAtOrBehindEye(cam, points);
   const tetspan_test::SameImageResult result =
     tetspan_test::CheckSameImage("fuzz input", renderer, cam, tf, base, spec);
   std::vector<const tetspan_test::VariantRun*> runs = { &result.Reference };
