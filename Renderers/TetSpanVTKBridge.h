@@ -5,7 +5,7 @@
  * vtkTetSpanVolumeMapper and by the command-line tools, so both render the same scene.
  *
  * Mesh, scalars and transfer function in; camera and depth limits for a renderer; the core's
- * float image out as the RGBA8 texture vtkRayCastImageDisplayHelper draws. Not wrapped for
+ * float image out as the RGBA8 texture the mapper draws (TetSpanImageDisplay.h). Not wrapped for
  * Python (plain functions on core types).
  */
 #ifndef TetSpanVTKBridge_h
@@ -96,8 +96,8 @@ TETSPANRENDERERS_EXPORT void BuildTransferFunction(
  * renderer's viewport (ImageSampleDistance already applied by the caller through the size), with
  * the volume's model matrix folded into the world->eye transform. When vtkPixelCorners is true,
  * ray (i, j) goes through viewport position (i, j) * (viewport / size), as
- * vtkUnstructuredGridVolumeRayCastMapper casts them, so that vtkRayCastImageDisplayHelper shows
- * the same image; otherwise through pixel centres. Returns false for a camera the core cannot
+ * vtkUnstructuredGridVolumeRayCastMapper casts them (the same rays as VTK's); otherwise through
+ * pixel centres. Returns false for a camera the core cannot
  * represent (non-rigid model matrix); error says why.
  */
 TETSPANRENDERERS_EXPORT bool CameraFromVTK(vtkRenderer* renderer, vtkVolume* volume, int width,
@@ -119,8 +119,8 @@ TETSPANRENDERERS_EXPORT bool DepthLimitsFromRenderer(vtkRenderer* renderer, floa
   int width, int height, std::vector<float>& out);
 
 /**
- * Converts the core's premultiplied float image into the RGBA8 texture that
- * vtkRayCastImageDisplayHelper::RenderTexture takes: textureSize is the image's size (OpenGL
+ * Converts the core's premultiplied float image into the RGBA8 texture the mapper draws
+ * (TetSpanImageDisplay.h): textureSize is the image's size (OpenGL
  * takes any texture size, so there is no power-of-two padding to clear and upload), rows from
  * the bottom, values clamped to [0, 1] and rounded to the nearest 8-bit value.
  */

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkTetSpanVolumeMapper.h"
 
+#include "TetSpanImageDisplay.h"
 #include "TetSpanRenderer.h"
 #include "TetSpanVTKBridge.h"
 
@@ -11,7 +12,6 @@
 #include "vtkFloatArray.h"
 #include "vtkMatrix4x4.h"
 #include "vtkObjectFactory.h"
-#include "vtkOpenGLRayCastImageDisplayHelper.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
 #include "vtkSmartPointer.h"
@@ -97,6 +97,7 @@ struct vtkTetSpanVolumeMapper::Internals
   tetspan::Image Image;
   std::vector<unsigned char> Texture;
   int TextureSize[2] = { 0, 0 };
+  tetspan::bridge::ImageDisplay Display;
   std::vector<float> MaxDepth;
   tetspan::RenderStatistics Stats;
   std::string StatsJSON;
@@ -111,7 +112,6 @@ struct vtkTetSpanVolumeMapper::Frame
 vtkTetSpanVolumeMapper::vtkTetSpanVolumeMapper()
   : Internal(new Internals)
 {
-  this->ImageDisplayHelper = vtkOpenGLRayCastImageDisplayHelper::New();
   // Read once: a mapper's default cost model does not change with the environment later.
   if (const char* env = std::getenv("TETSPAN_HYBRID_COST"))
   {
@@ -121,7 +121,6 @@ vtkTetSpanVolumeMapper::vtkTetSpanVolumeMapper()
 
 vtkTetSpanVolumeMapper::~vtkTetSpanVolumeMapper()
 {
-  this->ImageDisplayHelper->Delete();
   this->SetHybridCostFile(nullptr);
 }
 
@@ -168,7 +167,7 @@ const char* vtkTetSpanVolumeMapper::GetSamplingModeAsString()
 
 void vtkTetSpanVolumeMapper::ReleaseGraphicsResources(vtkWindow* win)
 {
-  this->ImageDisplayHelper->ReleaseGraphicsResources(win);
+  this->Internal->Display.ReleaseGraphicsResources(win);
 }
 
 void vtkTetSpanVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
@@ -531,14 +530,23 @@ void vtkTetSpanVolumeMapper::DisplayImage(vtkRenderer* ren, vtkVolume* vol, cons
 {
   Internals& in = *this->Internal;
   tetspan::bridge::PackTextureRGBA8(in.Image, in.Texture, in.TextureSize);
-  int origin[2] = { 0, 0 };
-  int inUse[2] = { in.Image.Width, in.Image.Height };
-  // With opaque geometry, draw the image at the depth of the volume's nearest bounding-box
-  // corner (as VTK's ray caster does), so geometry inside the volume does not hide it.
-  const float depth =
-    frame.Options.MaxDepth ? static_cast<float>(this->MinimumBoundsDepth(ren, vol)) : -1.0f;
-  this->ImageDisplayHelper->RenderTexture(
-    vol, ren, in.TextureSize, inUse, inUse, origin, depth, in.Texture.data());
+  // With opaque geometry, the image goes at the depth of the volume's nearest bounding-box
+  // corner, so geometry inside the volume does not hide it; otherwise at its centre's (where
+  // VTK's ray caster puts it: the window depth taken as the normalized device depth).
+  const double nearest = frame.Options.MaxDepth ? this->MinimumBoundsDepth(ren, vol) : 0.0;
+  float ndcDepth;
+  if (nearest > 0.0 && nearest <= 1.0)
+  {
+    ndcDepth = static_cast<float>(2.0 * nearest - 1.0);
+  }
+  else
+  {
+    const double* center = vol->GetCenter();
+    ren->SetWorldPoint(center[0], center[1], center[2], 1.0);
+    ren->WorldToDisplay();
+    ndcDepth = static_cast<float>(ren->GetDisplayPoint()[2]);
+  }
+  in.Display.Draw(ren, in.TextureSize[0], in.TextureSize[1], in.Texture.data(), ndcDepth);
 }
 
 double vtkTetSpanVolumeMapper::MinimumBoundsDepth(vtkRenderer* ren, vtkVolume* vol)
@@ -668,5 +676,4 @@ void vtkTetSpanVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "VTKPixelConvention: " << onOff(this->VTKPixelConvention) << "\n";
   os << indent << "ImageInUseSize: " << this->ImageInUseSize[0] << " " << this->ImageInUseSize[1]
      << "\n";
-  os << indent << "ImageDisplayHelper: " << this->ImageDisplayHelper << "\n";
 }

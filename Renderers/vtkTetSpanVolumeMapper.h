@@ -4,8 +4,10 @@
  * @brief Fast exact CPU direct volume rendering of tetrahedral unstructured grids.
  *
  * A drop-in replacement for vtkUnstructuredGridVolumeRayCastMapper: same input, same
- * vtkVolumeProperty, same image display path (vtkRayCastImageDisplayHelper), so it composites
- * with other props in VTK and ParaView views and honours opaque geometry through the z-buffer.
+ * vtkVolumeProperty; its image is drawn as a texture over the viewport (one texel per pixel,
+ * unfiltered at full resolution, unlike vtkRayCastImageDisplayHelper, which blends neighbouring
+ * texels), so it composites with other props in VTK and ParaView views and honours opaque
+ * geometry through the z-buffer.
  * The rendering itself runs in the VTK-free TetSpan core (Renderers/Core) on all cores.
  *
  * Optical model (identical to vtkUnstructuredGridLinearRayIntegrator): the scalar opacity
@@ -71,7 +73,6 @@
 
 class vtkDataArray;
 class vtkFloatArray;
-class vtkRayCastImageDisplayHelper;
 class vtkUnstructuredGrid;
 class vtkVolumeProperty;
 
@@ -233,8 +234,9 @@ public:
   ///@}
 
   ///@{
-  /// Cast rays through pixel corners like vtkUnstructuredGridVolumeRayCastMapper (default on,
-  /// so that both mappers give the same framebuffer), or through pixel centres.
+  /// Cast rays through pixel corners like vtkUnstructuredGridVolumeRayCastMapper (so that both
+  /// mappers cast the same rays), or through pixel centres (default: each pixel then shows the
+  /// ray through its centre, the image tetspan-render computes for the same view).
   vtkSetMacro(VTKPixelConvention, vtkTypeBool);
   vtkGetMacro(VTKPixelConvention, vtkTypeBool);
   vtkBooleanMacro(VTKPixelConvention, vtkTypeBool);
@@ -288,11 +290,9 @@ protected:
   vtkTypeBool ScanlineScreen = 0;
   int TransferFunctionCacheSize = 512;
   vtkTypeBool IntermixIntersectingGeometry = 1;
-  vtkTypeBool VTKPixelConvention = 1;
+  vtkTypeBool VTKPixelConvention = 0;
   int ImageInUseSize[2] = { 0, 0 };
   char* HybridCostFile = nullptr;
-
-  vtkRayCastImageDisplayHelper* ImageDisplayHelper = nullptr;
 
   /// Window depth (0..1) of the nearest corner of the volume's bounds.
   double MinimumBoundsDepth(vtkRenderer* ren, vtkVolume* vol);

@@ -12,6 +12,7 @@ set(renderer_tests
   TestTetSpanVolumeMapperVectors
   TestTetSpanVolumeMapperTimeSteps
   TestTetSpanVolumeMapperRealData
+  TestTetSpanVolumeMapperDisplay
   TestTetSpanTexturePacking)
 
 set(all_tests ${filter_tests} ${renderer_tests})

@@ -8,9 +8,9 @@
 //   array GlobalElementId (the file's only stored cell array, ObjectId, is 1 in every cell);
 // - MixedCells.vtu (Testing/Data/generate_mixed_cells.py: hexahedra, wedges, pyramids and
 //   tetrahedra), coloured by its double point array Wave and its integer point array Index.
-// Every case at two views, on black and on white: the framebuffers must agree to PSNR >= 60 dB
-// (CompareRoundedWithTruncated: TetSpan rounds its 8-bit image, VTK truncates),
-// the bound of TestTetSpanVolumeMapperVTKAgreement. Also: the split has no non-manifold or
+// Every case at two views, same rays (VTKPixelConvention): TetSpan's float image and VTK's own
+// 8-bit image must agree to PSNR >= 90 dB over premultiplied RGBA (CompareWithTruncated), the
+// bound of TestTetSpanVolumeMapperVTKAgreement. Also: the split has no non-manifold or
 // degenerate tet, MixedCells' tets have no inner boundary (boundary area = the box's surface),
 // the volume covers part of the image, and the two arrays of a dataset give different images
 // (the array selection reaches both mappers).
@@ -38,17 +38,15 @@
 #include "vtkDoubleArray.h"
 #include "vtkExodusIIReader.h"
 #include "vtkIdTypeArray.h"
-#include "vtkImageData.h"
+#include "vtkFloatArray.h"
 #include "vtkMath.h"
 #include "vtkMultiBlockDataSet.h"
 #include "vtkNew.h"
 #include "vtkPointData.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
-#include "vtkUnsignedCharArray.h"
 #include "vtkUnstructuredGrid.h"
 #include "vtkUnstructuredGridLinearRayIntegrator.h"
-#include "vtkUnstructuredGridVolumeRayCastMapper.h"
 #include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
 #include "vtkXMLUnstructuredGridReader.h"
@@ -64,7 +62,7 @@ using namespace tetspan_testing;
 
 namespace
 {
-const double MinimumPSNR = 60.0; // as TestTetSpanVolumeMapperVTKAgreement
+const double MinimumPSNR = 90.0; // as TestTetSpanVolumeMapperVTKAgreement (measured: 164.8 dB)
 
 /// Every 3-D unstructured block of an Exodus file, appended with coincident points merged (what
 /// ParaView's Merge Blocks does), then split into positive tets with adjacency.
@@ -163,24 +161,33 @@ double BoundaryArea(vtkUnstructuredGrid* grid)
   return area;
 }
 
-/// Fraction of pixels whose RGB differs from the background colour (0 or 255 in every channel).
-double Coverage(vtkImageData* img, int background)
+/// Fraction of pixels of a float RGBA image with an alpha of at least half an 8-bit level.
+double Coverage(vtkFloatArray* img)
 {
-  auto* px = vtkUnsignedCharArray::SafeDownCast(img->GetPointData()->GetScalars());
-  const int nc = px->GetNumberOfComponents();
+  const vtkIdType n = img->GetNumberOfTuples();
   vtkIdType covered = 0;
-  for (vtkIdType i = 0; i < px->GetNumberOfTuples(); ++i)
+  for (vtkIdType i = 0; i < n; ++i)
   {
-    for (int c = 0; c < 3; ++c)
-    {
-      if (px->GetValue(i * nc + c) != background)
-      {
-        ++covered;
-        break;
-      }
-    }
+    covered += img->GetValue(4 * i + 3) >= 0.5 / 255.0 ? 1 : 0;
   }
-  return static_cast<double>(covered) / std::max<vtkIdType>(1, px->GetNumberOfTuples());
+  return static_cast<double>(covered) / std::max<vtkIdType>(1, n);
+}
+
+/// PSNR (dB, peak 1) between two float images of the same size.
+double FloatPSNR(vtkFloatArray* a, vtkFloatArray* b)
+{
+  const vtkIdType n = a->GetNumberOfValues();
+  if (n == 0 || n != b->GetNumberOfValues())
+  {
+    return 0.0;
+  }
+  double sum = 0.0;
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    const double d = double(a->GetValue(i)) - double(b->GetValue(i));
+    sum += d * d;
+  }
+  return sum > 0.0 ? -10.0 * std::log10(sum / n) : std::numeric_limits<double>::infinity();
 }
 
 struct Case
@@ -234,9 +241,9 @@ std::string AddDoubleCopy(vtkUnstructuredGrid* grid, const char* name)
   return copyName;
 }
 
-/// Renders one array with both mappers at two views, on black and white; returns the lowest
-/// PSNR and keeps the first black image for the comparison between arrays.
-double RenderCase(const Case& c, vtkSmartPointer<vtkImageData>& firstImage)
+/// Renders one array with both mappers at two views; returns the lowest PSNR and keeps the first
+/// image for the comparison between arrays.
+double RenderCase(const Case& c, vtkSmartPointer<vtkFloatArray>& firstImage)
 {
   vtkDataArray* array = c.Cell ? c.Grid->GetCellData()->GetArray(c.Array)
                                : c.Grid->GetPointData()->GetArray(c.Array);
@@ -250,9 +257,10 @@ double RenderCase(const Case& c, vtkSmartPointer<vtkImageData>& firstImage)
   TETSPAN_CHECK(range[1] > range[0]);
   auto property = MakeTestProperty(range, c.Grid->GetLength());
   vtkNew<vtkTetSpanVolumeMapper> tetspan;
-  vtkNew<vtkUnstructuredGridVolumeRayCastMapper> bunyk;
+  vtkNew<VTKRayCastImageMapper> bunyk;
   tetspan->SetInputData(c.Grid);
   tetspan->SetSamplingModeToExact();
+  tetspan->VTKPixelConventionOn();
   bunyk->SetInputData(c.Grid);
   bunyk->AutoAdjustSampleDistancesOff();
   bunyk->SetImageSampleDistance(1.0);
@@ -288,38 +296,39 @@ double RenderCase(const Case& c, vtkSmartPointer<vtkImageData>& firstImage)
   {
     SetThesisCamera(ren, c.Grid->GetBounds(), v[0], v[1], v[2]);
     PanByPixels(ren, size, 0.37, 0.29);
-    for (int white = 0; white < 2; ++white)
+    volume->SetMapper(tetspan);
+    win->Render();
+    auto a = vtkSmartPointer<vtkFloatArray>::New();
+    tetspan->GetLastImage(a);
+    volume->SetMapper(bunyk);
+    win->Render();
+    const ImageDifference d = CompareWithTruncated(a, bunyk->GetLastImage(), size);
+    const double coverage = Coverage(a);
+    std::printf("%s %s (%s) view (%g,%g,%g): PSNR %.2f dB, RMSE %.6f, max %.4f, VTK dropouts %d, "
+                "coverage %.2f, TetSpan %.3f s\n",
+      c.Dataset, c.Array, c.Cell ? "cell" : "point", v[0], v[1], v[2], d.PSNR, d.RMSE, d.MaxAbs,
+      d.VTKDropouts, coverage, tetspan->GetLastRenderTime());
+    TETSPAN_CHECK(d.PSNR >= MinimumPSNR);
+    TETSPAN_CHECK(d.VTKDropouts <= MaximumDropouts);
+    TETSPAN_CHECK(coverage > 0.05);
+    TETSPAN_CHECK(tetspan->GetLastNumberOfIntersections() > 0);
+    worst = std::min(worst, d.PSNR);
+    if (!firstImage)
     {
-      ren->SetBackground(white, white, white);
-      volume->SetMapper(tetspan);
-      auto a = Grab(win);
-      volume->SetMapper(bunyk);
-      auto b = Grab(win);
-      const ImageDifference d = CompareRoundedWithTruncated(a, b, white != 0);
-      const double coverage = Coverage(a, white ? 255 : 0);
-      std::printf("%s %s (%s) view (%g,%g,%g) %s: PSNR %.2f dB, RMSE %.5f, max %.3f, "
-                  "coverage %.2f, TetSpan %.3f s\n",
-        c.Dataset, c.Array, c.Cell ? "cell" : "point", v[0], v[1], v[2],
-        white ? "white" : "black", d.PSNR, d.RMSE, d.MaxAbs, coverage,
-        tetspan->GetLastRenderTime());
-      TETSPAN_CHECK(d.PSNR >= MinimumPSNR);
-      TETSPAN_CHECK(coverage > 0.05);
-      TETSPAN_CHECK(tetspan->GetLastNumberOfIntersections() > 0);
-      worst = std::min(worst, d.PSNR);
-      if (!firstImage && !white)
+      firstImage = a;
+      if (std::string(c.Array) != c.VTKArray)
       {
-        firstImage = a;
-        if (std::string(c.Array) != c.VTKArray)
-        {
-          // TetSpan reads the integers as the doubles VTK is given: the very same image.
-          tetspan->SelectScalarArray(c.VTKArray);
-          volume->SetMapper(tetspan);
-          const double same = CompareImages(a, Grab(win), 4).RMSE;
-          std::printf("%s: TetSpan on %s and on %s, RMSE %g\n", c.Dataset, c.Array,
-            c.VTKArray, same);
-          TETSPAN_CHECK(same == 0.0);
-          tetspan->SelectScalarArray(c.Array);
-        }
+        // TetSpan reads the integers as the doubles VTK is given: the very same image.
+        tetspan->SelectScalarArray(c.VTKArray);
+        volume->SetMapper(tetspan);
+        win->Render();
+        vtkNew<vtkFloatArray> copy;
+        tetspan->GetLastImage(copy);
+        const double same = MaxDifference(a, copy);
+        std::printf("%s: TetSpan on %s and on %s, max difference %g\n", c.Dataset, c.Array,
+          c.VTKArray, same);
+        TETSPAN_CHECK(same == 0.0);
+        tetspan->SelectScalarArray(c.Array);
       }
     }
   }
@@ -360,14 +369,14 @@ int TestTetSpanVolumeMapperRealData(int argc, char* argv[])
   double worst = std::numeric_limits<double>::infinity();
   for (const auto& pair : cases)
   {
-    vtkSmartPointer<vtkImageData> first[2];
+    vtkSmartPointer<vtkFloatArray> first[2];
     for (int i = 0; i < 2; ++i)
     {
       worst = std::min(worst, RenderCase(pair[i], first[i]));
     }
     if (first[0] && first[1])
     {
-      const double psnr = CompareImages(first[0], first[1], 3).PSNR;
+      const double psnr = FloatPSNR(first[0], first[1]);
       std::printf("%s: %s against %s, PSNR %.2f dB (different arrays, different images)\n",
         pair[0].Dataset, pair[0].Array, pair[1].Array, psnr);
       TETSPAN_CHECK(psnr < 40.0);

@@ -8,6 +8,7 @@
 #include "vtkColorTransferFunction.h"
 #include "vtkImageData.h"
 #include "vtkMath.h"
+#include "vtkObjectFactory.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
 #include "vtkRenderWindow.h"
@@ -244,6 +245,94 @@ ImageDifference CompareRoundedWithTruncated(
     return whiteBackground ? std::max(0.0, std::fabs(t - v) - 2.0)
                            : std::max({ 0.0, (t - 0.5) - (v + 1.0), v - (t + 0.5) });
   });
+}
+
+vtkStandardNewMacro(VTKRayCastImageMapper);
+
+vtkSmartPointer<vtkUnsignedCharArray> VTKRayCastImageMapper::GetLastImage()
+{
+  auto out = vtkSmartPointer<vtkUnsignedCharArray>::New();
+  out->SetNumberOfComponents(4);
+  const int w = this->ImageInUseSize[0], h = this->ImageInUseSize[1];
+  if (!this->Image || w <= 0 || h <= 0)
+  {
+    return out;
+  }
+  out->SetNumberOfTuples(static_cast<vtkIdType>(w) * h);
+  // The image lives in a power-of-two block, ImageMemorySize[0] pixels a row.
+  for (int y = 0; y < h; ++y)
+  {
+    const unsigned char* row = this->Image + 4 * static_cast<size_t>(y) * this->ImageMemorySize[0];
+    std::copy(row, row + 4 * w, out->GetPointer(4 * static_cast<vtkIdType>(y) * w));
+  }
+  return out;
+}
+
+ImageDifference CompareWithTruncated(
+  vtkFloatArray* tetspan, vtkUnsignedCharArray* vtk, int width)
+{
+  ImageDifference d;
+  const vtkIdType n = tetspan->GetNumberOfValues();
+  if (n == 0 || n != vtk->GetNumberOfValues() || width <= 0 || n % (4 * width) != 0)
+  {
+    d.RMSE = d.MaxAbs = 1.0;
+    return d;
+  }
+  const vtkIdType height = n / (4 * width);
+  const unsigned char* b = vtk->GetPointer(0);
+  auto dropout = [&](vtkIdType x, vtkIdType y) {
+    const unsigned char* p = b + 4 * (y * width + x);
+    if (x == 0 || y == 0 || x + 1 == width || y + 1 == height || p[0] || p[1] || p[2] || p[3])
+    {
+      return false;
+    }
+    const unsigned char* nb[4] = { p - 4, p + 4, p - 4 * width, p + 4 * width };
+    for (int c = 0; c < 4; ++c)
+    {
+      int lo = 255, hi = 0;
+      for (const unsigned char* q : nb)
+      {
+        if (q[3] == 0)
+        {
+          return false;
+        }
+        lo = std::min<int>(lo, q[c]);
+        hi = std::max<int>(hi, q[c]);
+      }
+      const double f = 255.0 * tetspan->GetValue(4 * (y * width + x) + c);
+      if (!(f >= lo - 2.0 && f <= hi + 3.0))
+      {
+        return false;
+      }
+    }
+    return true;
+  };
+  double sum = 0.0;
+  vtkIdType count = 0;
+  for (vtkIdType y = 0; y < height; ++y)
+  {
+    for (vtkIdType x = 0; x < width; ++x)
+    {
+      if (dropout(x, y))
+      {
+        ++d.VTKDropouts;
+        continue;
+      }
+      for (int c = 0; c < 4; ++c)
+      {
+        const vtkIdType i = 4 * (y * width + x) + c;
+        const double f = tetspan->GetValue(i);
+        const double v = b[i] / 255.0;
+        const double e = std::max({ 0.0, v - f, f - (v + 1.0 / 255.0) });
+        sum += e * e;
+        d.MaxAbs = std::max(d.MaxAbs, std::isnan(e) ? 1.0 : e);
+        ++count;
+      }
+    }
+  }
+  d.RMSE = std::sqrt(sum / std::max<vtkIdType>(1, count));
+  d.PSNR = d.RMSE > 0 ? 20.0 * std::log10(1.0 / d.RMSE) : std::numeric_limits<double>::infinity();
+  return d;
 }
 
 } // namespace tetspan_testing

@@ -4,7 +4,8 @@
  * @brief Scenes shared by the renderer tests: the datasets as tetrahedral grids with a scalar,
  * a transfer function whose opacity nodes are colour nodes (so that VTK's linear integrator,
  * which only splits at colour nodes, is exact too), cameras in the thesis's views, a window
- * rendering one vtkTetSpanVolumeMapper into a float image, and comparison of two renders.
+ * rendering one vtkTetSpanVolumeMapper into a float image, VTK's ray caster with its image
+ * readable, and comparison of two renders.
  */
 #ifndef TetSpanRenderTestScenes_h
 #define TetSpanRenderTestScenes_h
@@ -16,6 +17,8 @@
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
 #include "vtkSmartPointer.h"
+#include "vtkUnsignedCharArray.h"
+#include "vtkUnstructuredGridVolumeRayCastMapper.h"
 #include "vtkVolume.h"
 
 #include <string>
@@ -81,6 +84,7 @@ struct ImageDifference
   double RMSE = 0;    ///< over normalized channels
   double PSNR = 0;    ///< dB, peak 1
   double MaxAbs = 0;  ///< normalized
+  int VTKDropouts = 0; ///< CompareWithTruncated: VTK's isolated empty pixels, left out
 };
 ImageDifference CompareImages(vtkImageData* a, vtkImageData* b, int components = 3);
 
@@ -95,6 +99,39 @@ ImageDifference CompareImages(vtkImageData* a, vtkImageData* b, int components =
  */
 ImageDifference CompareRoundedWithTruncated(
   vtkImageData* rounded, vtkImageData* truncated, bool whiteBackground);
+
+/**
+ * @brief vtkUnstructuredGridVolumeRayCastMapper whose own 8-bit image can be read after a render,
+ * before vtkRayCastImageDisplayHelper resamples it onto the window (its linear filter blends
+ * neighbouring texels, so VTK's framebuffer is not its image).
+ */
+class VTKRayCastImageMapper : public vtkUnstructuredGridVolumeRayCastMapper
+{
+public:
+  static VTKRayCastImageMapper* New();
+  vtkTypeMacro(VTKRayCastImageMapper, vtkUnstructuredGridVolumeRayCastMapper);
+  /// The last frame's premultiplied RGBA, each value truncated to 8 bits, ImageInUseSize tuples,
+  /// rows from the bottom.
+  vtkSmartPointer<vtkUnsignedCharArray> GetLastImage();
+
+protected:
+  VTKRayCastImageMapper() = default;
+};
+
+/**
+ * TetSpan's float image (vtkTetSpanVolumeMapper::GetLastImage) against VTK's ray caster's 8-bit
+ * image of the same rays (VTKRayCastImageMapper::GetLastImage), `width` pixels a row, all four
+ * channels: each value's error is its distance to the interval [v, v + 1) / 255 that VTK's
+ * truncated byte v stands for. RMSE, PSNR and the largest error are over normalized values;
+ * images of different sizes give an RMSE of 1. A ray of VTK's Bunyk walk that meets a boundary
+ * edge or vertex exactly can miss the mesh: such a pixel (VTK's empty, its four neighbours
+ * covered, TetSpan's within two levels of their range in every channel) is counted in
+ * VTKDropouts and left out.
+ */
+ImageDifference CompareWithTruncated(
+  vtkFloatArray* tetspan, vtkUnsignedCharArray* vtk, int width);
+/// The most VTK dropouts a test accepts per image (measured: at most one).
+constexpr int MaximumDropouts = 2;
 
 } // namespace tetspan_testing
 

@@ -5,20 +5,18 @@ Volume" (Exact) against VTK's exact integrator on the same tets, in the same vie
 The Blunt Fin (Testing/Data/bluntfin*.bin) is read by PLOT3DReader and split by the
 StructuredToTetrahedra filter proxy, coloured by Density with a linear-RGB colour map whose
 opacity nodes are its colour nodes (so that vtkUnstructuredGridLinearRayIntegrator, which is
-exact between colour nodes, is exact too). The same display is rendered as "TetSpan Volume" and
-as ParaView's "Volume" with the "Bunyk ray cast" mapper given a
-vtkUnstructuredGridLinearRayIntegrator, at three views, on black and on white. The 8-bit
-screenshots must agree to PSNR >= 60 dB, the bound of TestTetSpanVolumeMapperVTKAgreement (which
-also compares 8-bit framebuffers), each channel's error being the distance between the values
-its two bytes stand for: TetSpan's 8-bit image rounds, VTK's truncates, so equal float images
-give bytes one level apart in about half the channels.
+exact between colour nodes, is exact too). The same display is rendered as "TetSpan Volume"
+(rays through pixel corners, VTKPixelConvention, as VTK casts them) and as ParaView's "Volume"
+with the "Bunyk ray cast" mapper given a vtkUnstructuredGridLinearRayIntegrator, at three views,
+on black and on white.
 
-The comparison is between screenshots because VTK's mapper keeps no float image, and both
-mappers' ray images reach the framebuffer through the same vtkRayCastImageDisplayHelper (a
-textured quad, which also resamples the image at sharp edges): TetSpan's float image
-(vtkTetSpanVolumeMapper::GetLastImage) differs from its own screenshot by up to 0.1 at the
-volume's silhouette. When the mapper offers that image, the test checks that it is a
-premultiplied RGBA image of the view's size (finite, 0 <= colour <= alpha <= 1).
+VTK's mapper keeps no float image, and its screenshot is its 8-bit image (truncated) resampled by
+vtkRayCastImageDisplayHelper (texel centres stretched across the viewport, linear filtering). So
+TetSpan's float image (vtkTetSpanVolumeMapper::GetLastImage) goes through that same resampling
+here (vtk_helper_resample) and is compared with VTK's screenshot: PSNR >= 60 dB, each channel's
+error being its distance to the values VTK's byte can stand for (truncation, and a level of the
+rasterizer's filter weights). TetSpan's own screenshot must be its float image rounded to 8
+bits, exactly on black and within a level on white: "TetSpan Volume" shows its image unfiltered.
 
     pvpython --force-offscreen-rendering TestPVTetSpanPLOT3D.py --plugin <TetSpan.so>
         --data Testing/Data --temp <dir>
@@ -40,7 +38,7 @@ from vtkmodules.vtkRenderingVolume import vtkUnstructuredGridLinearRayIntegrator
 from vtkmodules.util.numpy_support import vtk_to_numpy  # noqa: E402
 
 NAME = "TestPVTetSpanPLOT3D"
-MINIMUM_PSNR = 60.0  # as TestTetSpanVolumeMapperVTKAgreement
+MINIMUM_PSNR = 60.0  # measured: 70.2 dB at the least (view (20,30) on black)
 SIZE = [args.size, args.size]
 # (elevation, azimuth) of the camera about the data's centre. VTK's Bunyk iterator computes its
 # face crossings in single precision and loses a ray here and there where it meets an edge (a
@@ -60,18 +58,45 @@ def read_png(path):
     return a[:, :, :3].astype(np.float64) / 255.0
 
 
-def psnr(rounded, truncated, white):
-    """PSNR of TetSpan's screenshot (its 8-bit image rounds) against VTK's (it truncates), each
-    channel's error being the distance between the values the two bytes stand for, as
-    CompareRoundedWithTruncated in Testing/Cxx does: on black t stands for [t - 1/2, t + 1/2] and
-    v for [v, v + 1] (in levels); on white each for an open interval of two levels around it."""
-    t, v = rounded * 255.0, truncated * 255.0
+def vtk_helper_resample(img):
+    """What vtkRayCastImageDisplayHelper shows of an h x w image drawn over h x w pixels: texel
+    centres 1/2 .. n - 1/2 stretched across the n pixels and filtered linearly, so pixel x shows
+    the image at x' = (x + 1/2)(n - 1)/n (texel k at k)."""
+    def axis(n):
+        u = (np.arange(n) + 0.5) * (n - 1) / n
+        i = np.minimum(np.floor(u).astype(int), n - 2)
+        return i, u - i
+    (iy, fy), (ix, fx) = axis(img.shape[0]), axis(img.shape[1])
+    rows = img[iy] * (1 - fy)[:, None, None] + img[iy + 1] * fy[:, None, None]
+    return rows[:, ix] * (1 - fx)[None, :, None] + rows[:, ix + 1] * fx[None, :, None]
+
+
+def over_background(rgba, white):
+    """Premultiplied RGBA over a black or white background: RGB."""
+    return rgba[:, :, :3] + (1.0 - rgba[:, :, 3:]) * white
+
+
+def psnr(floats, shot, white):
+    """PSNR of TetSpan's float image, resampled as VTK's helper does, against VTK's screenshot.
+    In levels, VTK's byte b of a float value e lies in [e - 1, e] (truncation) on black, and
+    within a level of e on white (colour and alpha each truncated); the filter weights add a
+    level either way. Each channel's error is its distance to that interval."""
+    e = over_background(vtk_helper_resample(floats), white) * 255.0
+    b = shot * 255.0
     if white:
-        levels = np.maximum(0.0, np.abs(t - v) - 2.0)
+        levels = np.maximum(0.0, np.abs(b - e) - 2.0)
     else:
-        levels = np.maximum(0.0, np.maximum((t - 0.5) - (v + 1.0), v - (t + 0.5)))
+        levels = np.maximum(0.0, np.maximum((e - 2.0) - b, b - (e + 1.0)))
     rmse = float(np.sqrt(np.mean((levels / 255.0) ** 2)))
     return (float("inf") if rmse == 0 else 20.0 * np.log10(1.0 / rmse)), rmse
+
+
+def rounded_display_error(floats, shot, white):
+    """Largest difference, in levels, between TetSpan's screenshot and its float image rounded to
+    8 bits (as the mapper packs it) and blended over the background."""
+    levels = np.floor(np.clip(floats, 0.0, 1.0) * 255.0 + 0.5)
+    expected = np.minimum(255.0, levels[:, :, :3] + (255.0 - levels[:, :, 3:]) * white)
+    return float(np.max(np.abs(np.round(shot * 255.0) - expected)))
 
 
 LoadPlugin(args.plugin, ns=globals())
@@ -118,9 +143,7 @@ if hasattr(disp, "TetSpanAutoAdjustSampleDistances"):
 
 tetspan_rep = disp.GetClientSideObject().GetActiveRepresentation()
 mapper = tetspan_rep.GetTetSpanMapper()
-has_float = hasattr(mapper, "GetLastImage")
-print("vtkTetSpanVolumeMapper.GetLastImage: %s" % (
-    "present: the float image is checked as well" if has_float else "absent"))
+mapper.VTKPixelConventionOn()  # VTK's rays: through pixel corners
 
 
 def set_view(elevation, azimuth):
@@ -138,8 +161,6 @@ def render_tetspan(png):
     disp.SetRepresentationType("TetSpan Volume")
     Render(view)
     SaveScreenshot(png, view, ImageResolution=SIZE, TransparentBackground=0)
-    if not has_float:
-        return None
     rgba = vtkFloatArray()
     mapper.GetLastImage(rgba)
     w, h = mapper.GetImageInUseSize()
@@ -172,22 +193,26 @@ for elevation, azimuth in VIEWS:
         stats_ok = mapper.GetLastNumberOfIntersections() > 0
         render_vtk(stem + "_vtk.png")
         a, b = read_png(stem + "_tetspan.png"), read_png(stem + "_vtk.png")
-        p, rmse = psnr(a, b, white)
-        covered = float(np.mean(np.any(np.abs(a - white) > 0, axis=2)))
         what = "view (%g,%g) on %s" % (elevation, azimuth, "white" if white else "black")
+        colour, alpha = floats[:, :, :3], floats[:, :, 3:]
+        check(floats.shape[:2] == a.shape[:2] and bool(np.all(np.isfinite(floats))) and
+              bool(np.all(colour >= 0.0)) and bool(np.all(colour <= alpha + 1e-5)) and
+              bool(np.all(alpha <= 1.0 + 1e-6)) and float(np.max(alpha)) > 0.0,
+              "%s: float image %dx%d, premultiplied (max alpha %.3f)" % (
+                  what, floats.shape[1], floats.shape[0], float(np.max(alpha))))
+        if floats.shape[:2] != a.shape[:2]:
+            continue
+        p, rmse = psnr(floats, b, white)
+        covered = float(np.mean(alpha > 0.5 / 255.0))
         check(stats_ok, "%s: TetSpan rendered (%d intersections)" % (
             what, mapper.GetLastNumberOfIntersections()))
         check(covered > 0.05, "%s: the volume covers %.0f%% of the view" % (what, 100 * covered))
-        check(p >= MINIMUM_PSNR, "%s: 8-bit screenshots, PSNR %.2f dB (RMSE %.5f, max %.4f) "
-              ">= %.0f dB" % (what, p, rmse, float(np.max(np.abs(a - b))), MINIMUM_PSNR))
+        check(p >= MINIMUM_PSNR, "%s: against VTK's screenshot, PSNR %.2f dB (RMSE %.5f) "
+              ">= %.0f dB" % (what, p, rmse, MINIMUM_PSNR))
         worst = min(worst, p)
-        if floats is not None:
-            colour, alpha = floats[:, :, :3], floats[:, :, 3:]
-            check(floats.shape[:2] == a.shape[:2] and bool(np.all(np.isfinite(floats))) and
-                  bool(np.all(colour >= 0.0)) and bool(np.all(colour <= alpha + 1e-5)) and
-                  bool(np.all(alpha <= 1.0 + 1e-6)) and float(np.max(alpha)) > 0.0,
-                  "%s: float image %dx%d, premultiplied (max alpha %.3f)" % (
-                      what, floats.shape[1], floats.shape[0], float(np.max(alpha))))
+        shown = rounded_display_error(floats, a, white)
+        check(shown <= white, "%s: TetSpan's screenshot is its image rounded (largest "
+              "difference %g levels)" % (what, shown))
 print("lowest PSNR against VTK's exact integrator: %.2f dB (at least %.0f required)"
       % (worst, MINIMUM_PSNR))
 finish(NAME)
