@@ -160,7 +160,9 @@ bool CrossingCache::Replay(const BandContext& ctx, ThreadPool& pool,
 CrossingCacheController::Plan CrossingCacheController::Begin(
   CrossingCache::Key view, const TransferFunction& tf, const RenderOptions& options)
 {
-  if (options.CrossingCacheBytes <= 0 || options.Dissect || options.CountTouchedCells)
+  // The recording walk integrates from each segment's entry: no near clip (ClipBounds).
+  if (options.CrossingCacheBytes <= 0 || options.Dissect || options.CountTouchedCells ||
+    options.ClipBounds)
   {
     this->Crossings.Clear();
     this->LastView = CrossingCache::Key();

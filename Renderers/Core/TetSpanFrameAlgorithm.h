@@ -59,6 +59,7 @@ struct BandContext
   const SegmentIntegrator& Integrator;
   double TerminationAlpha; ///< > 1 when early ray termination is off
   const float* MaxDepth;   ///< per image pixel, or null
+  const float* MinDepth;   ///< per image pixel (integration starts there), or null
   uint8_t* Touched;        ///< per cell, or null
   bool Dissect;
   Image& Out;

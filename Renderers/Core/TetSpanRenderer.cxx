@@ -26,6 +26,51 @@ bool ValidImageSize(const Camera& camera)
   return camera.Width > 0 && camera.Height > 0 && camera.Width <= 65536 && camera.Height <= 65536;
 }
 
+/**
+ * The depth range of the part of each pixel-centre ray inside the world box `box`, its far end
+ * no farther than maxDepth's (opaque geometry) when given; a ray that misses the box gets an
+ * empty range. Two boxes that share a face give its rays the same depth there, bit for bit.
+ */
+void ClipDepths(const Camera& camera, const double box[6], const float* maxDepth,
+  ThreadPool& pool, std::vector<float>& nearDepth, std::vector<float>& farDepth)
+{
+  const int w = camera.Width;
+  nearDepth.resize(static_cast<size_t>(w) * camera.Height);
+  farDepth.resize(nearDepth.size());
+  pool.ParallelFor(camera.Height, [&](int64_t j, int) {
+    for (int i = 0; i < w; ++i)
+    {
+      double o[3], d[3];
+      camera.PixelRay(i + 0.5, j + 0.5, o, d);
+      double t0 = -HUGE_VAL, t1 = HUGE_VAL;
+      for (int k = 0; k < 3; ++k)
+      {
+        if (d[k] != 0.0)
+        {
+          const double a = (box[2 * k] - o[k]) / d[k], b = (box[2 * k + 1] - o[k]) / d[k];
+          t0 = std::max(t0, std::min(a, b));
+          t1 = std::min(t1, std::max(a, b));
+        }
+        else if (!(o[k] >= box[2 * k] && o[k] <= box[2 * k + 1]))
+        {
+          t0 = HUGE_VAL;
+          t1 = -HUGE_VAL;
+        }
+      }
+      // PixelRay's direction is a unit vector: depth is distance over LengthPerDepth.
+      const double perDepth = camera.LengthPerDepth(i + 0.5, j + 0.5);
+      const size_t p = static_cast<size_t>(j) * w + i;
+      const bool hit = t0 <= t1;
+      nearDepth[p] = hit ? static_cast<float>(t0 / perDepth) : HUGE_VALF;
+      farDepth[p] = hit ? static_cast<float>(t1 / perDepth) : -HUGE_VALF;
+      if (maxDepth)
+      {
+        farDepth[p] = std::min(farDepth[p], maxDepth[p]);
+      }
+    }
+  });
+}
+
 /// Why a frame cannot be rendered, or empty.
 std::string ValidateFrame(const Camera& camera, const Mesh* mesh, int64_t scalars,
   bool cellScalars, const RenderOptions& options)
@@ -46,6 +91,16 @@ std::string ValidateFrame(const Camera& camera, const Mesh* mesh, int64_t scalar
   if (options.Sampling == SamplingMode::Equidistant && !(options.SampleDistance > 0.0))
   {
     return "equidistant sampling needs a positive sample distance";
+  }
+  if (const double* b = options.ClipBounds)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      if (std::isnan(b[2 * k]) || std::isnan(b[2 * k + 1]) || !(b[2 * k] <= b[2 * k + 1]))
+      {
+        return "invalid clip bounds (each minimum must be at most its maximum)";
+      }
+    }
   }
   if (!(camera.Fx > 0.0) || !(camera.Fy > 0.0) || !std::isfinite(camera.Cx) ||
     !std::isfinite(camera.Cy))
@@ -95,6 +150,7 @@ struct Renderer::Internals
   std::vector<BandRays> Rays;      ///< one per thread (the ray casters)
   std::vector<WalkCounters> Counters;
   std::vector<uint8_t> Touched;
+  std::vector<float> ClipNear, ClipFar; ///< per pixel, from RenderOptions::ClipBounds
   std::unique_ptr<FrameAlgorithm> Algorithms[NumFrameAlgorithms];
 
   FrameAlgorithm& Get(Algorithm a)
@@ -286,7 +342,7 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
     // A frame of the recorded view: integration only (the projection above is the view's own,
     // kept from the recording, so it costs nothing).
     const BandContext ctx{ *mesh, frame, camera, cellScalars, integrator, terminationAlpha,
-      options.MaxDepth, nullptr, false, image, 0.0 };
+      options.MaxDepth, nullptr, nullptr, false, image, 0.0 };
     stats.CrossingCache = "replayed";
     in.Replay(ctx, options, stats);
     in.StoreCounters(method, options, stats);
@@ -329,8 +385,16 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
     in.Touched.assign(mesh->NumTets, 0);
   }
   std::vector<double> rayGenSeconds(numThreads, 0.0), walkSeconds(numThreads, 0.0);
+  const float* maxDepth = options.MaxDepth;
+  const float* minDepth = nullptr;
+  if (options.ClipBounds)
+  {
+    ClipDepths(camera, options.ClipBounds, options.MaxDepth, in.Pool, in.ClipNear, in.ClipFar);
+    minDepth = in.ClipNear.data();
+    maxDepth = in.ClipFar.data();
+  }
   const BandContext ctx{ *mesh, frame, camera, cellScalars, integrator, terminationAlpha,
-    options.MaxDepth, options.CountTouchedCells ? in.Touched.data() : nullptr, options.Dissect,
+    maxDepth, minDepth, options.CountTouchedCells ? in.Touched.data() : nullptr, options.Dissect,
     image, 1e-9 * (std::fabs(frame.DepthRange[0]) + std::fabs(frame.DepthRange[1])) };
   std::atomic<bool> abort(false);
   FrameContext fc{ ctx, in.Pool, bins, in.Screens, in.Rays, in.Counters, rayGenSeconds,

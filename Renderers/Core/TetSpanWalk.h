@@ -26,11 +26,12 @@ struct AnyFrame
   static uint8_t* Touched(const BandContext& ctx) { return ctx.Touched; }
   static SamplingMode Mode(const BandContext& ctx) { return ctx.Integrator.GetMode(); }
   static bool Dissect(const BandContext& ctx) { return ctx.Dissect; }
+  static bool NearClip(const BandContext& ctx) { return ctx.MinDepth != nullptr; }
 };
 
 /**
  * The same answers fixed at compile time for the usual frame (parallel projection, point scalars,
- * no count of touched cells, no time dissection) sampled with mode M: a walk compiled for it saves
+ * no count of touched cells, no time dissection, no near clip) sampled with mode M: a walk compiled for it saves
  * about 15 instructions a step and gives the same results as with AnyFrame.
  */
 template <SamplingMode M>
@@ -41,10 +42,11 @@ struct UsualFrame
   static constexpr uint8_t* Touched(const BandContext&) { return nullptr; }
   static constexpr SamplingMode Mode(const BandContext&) { return M; }
   static constexpr bool Dissect(const BandContext&) { return false; }
+  static constexpr bool NearClip(const BandContext&) { return false; }
   static bool Fits(const BandContext& ctx)
   {
     return !ctx.F.Perspective && !ctx.CellScalars && !ctx.Touched && !ctx.Dissect &&
-      ctx.Integrator.GetMode() == M;
+      !ctx.MinDepth && ctx.Integrator.GetMode() == M;
   }
 };
 
@@ -192,13 +194,17 @@ inline bool EntryBehindExit(double entryDepth, double lastExit, double tolerance
 struct StepRay
 {
   double LengthPerDepth; ///< world length per unit of depth along this ray
-  double MaxDepth;       ///< opaque geometry (infinity when none)
+  double MaxDepth;       ///< opaque geometry or the clip box (infinity when none)
+  double MinDepth;       ///< the clip box (minus infinity when none)
 
   StepRay(const BandContext& ctx, int i, int j, double lengthPerDepth)
     : LengthPerDepth(lengthPerDepth)
     , MaxDepth(ctx.MaxDepth
           ? static_cast<double>(ctx.MaxDepth[static_cast<size_t>(j) * ctx.C.Width + i])
           : HUGE_VAL)
+    , MinDepth(ctx.MinDepth
+          ? static_cast<double>(ctx.MinDepth[static_cast<size_t>(j) * ctx.C.Width + i])
+          : -HUGE_VAL)
   {
   }
 };
@@ -258,9 +264,9 @@ TETSPAN_STEP_INLINE bool ClampExit(const StepRay& ray, double z0, double s0, dou
 }
 
 /**
- * Integrates the ray from (z0, s0) to the exit (zExit, sExit) of cell `cellId`, returning the
- * exit actually reached in z1, s1 (ClampExit); NaN scalars are transparent and cell scalars
- * replace the interpolated ones. Frames: AnyFrame, or a UsualFrame that fits ctx.
+ * Integrates the ray from (z0, s0), or from the ray's MinDepth when that lies behind z0, to the
+ * exit (zExit, sExit) of cell `cellId`, returning the exit actually reached in z1, s1
+ * (ClampExit); NaN scalars are transparent and cell scalars replace the interpolated ones. Frames: AnyFrame, or a UsualFrame that fits ctx.
  */
 template <typename Frames = AnyFrame>
 TETSPAN_STEP_INLINE StepEnd IntegrateToExit(const BandContext& ctx, const StepRay& ray,
@@ -268,15 +274,24 @@ TETSPAN_STEP_INLINE StepEnd IntegrateToExit(const BandContext& ctx, const StepRa
   RayAccumulator& acc, WalkCounters& cnt)
 {
   const bool clipped = ClampExit(ray, z0, s0, zExit, sExit, z1, s1);
-  double sa = s0, sb = s1;
+  double za = z0, sa = s0, sb = s1;
+  bool visible = true;
+  if (Frames::NearClip(ctx) && z0 < ray.MinDepth)
+  {
+    // In front of the clip box: only the part behind MinDepth is integrated (the scalar is
+    // linear along the segment).
+    visible = z1 > ray.MinDepth;
+    sa = visible ? s0 + (s1 - s0) * ((ray.MinDepth - z0) / (z1 - z0)) : s0;
+    za = ray.MinDepth;
+  }
   if (const double* cellScalars = Frames::CellScalars(ctx))
   {
     sa = sb = cellScalars[cellId];
   }
-  if (!std::isnan(sa) && !std::isnan(sb))
+  if (visible && !std::isnan(sa) && !std::isnan(sb))
   {
     cnt.Samples += ctx.Integrator.IntegrateAs(
-      Frames::Mode(ctx), sa, sb, z0 * ray.LengthPerDepth, z1 * ray.LengthPerDepth, acc);
+      Frames::Mode(ctx), sa, sb, za * ray.LengthPerDepth, z1 * ray.LengthPerDepth, acc);
   }
   if (acc.Alpha() >= ctx.TerminationAlpha)
   {

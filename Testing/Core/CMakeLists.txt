@@ -8,7 +8,8 @@ set(core_tests
   TestCoreIntegrator
   TestCoreCrossingCache
   TestCoreRaster
-  TestCoreTransferFunctionModel)
+  TestCoreTransferFunctionModel
+  TestCoreClipBounds)
 
 foreach (test IN LISTS core_tests)
   add_executable(${test} ${test}.cxx)

@@ -144,6 +144,11 @@ struct RenderOptions
   double EarlyRayTermination = 0.99;     ///< stop a ray at this alpha; >= 1 disables
   int NumberOfThreads = 0;               ///< 0: all hardware threads
   const float* MaxDepth = nullptr;       ///< per-pixel depth limit (opaque geometry) or null
+  /// World box (xmin, xmax, ymin, ymax, zmin, zmax) or null: only the part of each ray inside it
+  /// is integrated. Rank boxes that tile space give images that composite, front to back, into
+  /// the image of the whole mesh (sort-last rendering of a mesh whose cells straddling the
+  /// boxes' faces are held by both ranks). The crossing cache is not used with it.
+  const double* ClipBounds = nullptr;
   bool CountTouchedCells = false;        ///< distinct cells touched (costs a byte per cell)
   bool Dissect = false;                  ///< split the walk time into T_I and T_S (slower)
   int BandHeight = 8;                    ///< rows per work item
