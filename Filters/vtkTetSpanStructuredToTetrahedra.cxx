@@ -51,6 +51,10 @@ struct Block
 {
   vtkDataSet* Data = nullptr;
   int Dims[3] = { 0, 0, 0 };
+  // The parity of the extent's first corner: the five-tet split alternates by global structured
+  // index, so that the pieces of one grid (parallel readers, one piece per rank) are split as
+  // the whole grid is, with matching diagonals on the faces between pieces.
+  int ExtentParity = 0;
   vtkIdType NumHexes = 0;
   std::vector<double> XYZ;
   // Kept[h] is the rank of hex h among the kept ones, or -1; empty when every hex is kept.
@@ -108,7 +112,7 @@ struct TetWriter
       }
       const int(*tets)[4] = this->Mode == vtkTetSpanStructuredToTetrahedra::SIX_TETRAHEDRA
         ? SixTets
-        : FiveTets[(i + j + k) & 1];
+        : FiveTets[(i + j + k + b.ExtentParity) & 1];
       vtkIdType* out = this->Conn + 4 * (b.TetOffset + tetsPerHex * rank);
       for (int t = 0; t < tetsPerHex; ++t, out += 4)
       {
@@ -193,17 +197,21 @@ int vtkTetSpanStructuredToTetrahedra::RequestData(vtkInformation* vtkNotUsed(req
     vtkDataSet* ds = vtkDataSet::SafeDownCast(obj);
     Block b;
     b.Data = ds;
+    int extent[6] = { 0, 0, 0, 0, 0, 0 };
     if (auto sg = vtkStructuredGrid::SafeDownCast(obj))
     {
       sg->GetDimensions(b.Dims);
+      sg->GetExtent(extent);
     }
     else if (auto rg = vtkRectilinearGrid::SafeDownCast(obj))
     {
       rg->GetDimensions(b.Dims);
+      rg->GetExtent(extent);
     }
     else if (auto id = vtkImageData::SafeDownCast(obj))
     {
       id->GetDimensions(b.Dims);
+      id->GetExtent(extent);
     }
     else
     {
@@ -212,6 +220,7 @@ int vtkTetSpanStructuredToTetrahedra::RequestData(vtkInformation* vtkNotUsed(req
                                             "vtkImageData (or a multiblock of them).");
       return false;
     }
+    b.ExtentParity = (extent[0] + extent[2] + extent[4]) & 1;
     blocks.push_back(std::move(b));
     return true;
   };

@@ -8,8 +8,10 @@
  * leaves are appended into one vtkUnstructuredGrid of VTK_TETRA cells.
  *
  * Modes:
- * - FIVE_TETRAHEDRA (default): 5 tets per hex; the split alternates with the parity of i+j+k so
- *   that the face diagonals of neighbouring hexes coincide (the mesh is conforming).
+ * - FIVE_TETRAHEDRA (default): 5 tets per hex; the split alternates with the parity of i+j+k
+ *   (global structured indices, from the extent, so that the pieces of a grid split as the whole
+ *   grid does) so that the face diagonals of neighbouring hexes coincide (the mesh is
+ *   conforming).
  * - SIX_TETRAHEDRA: the Kuhn/Freudenthal split, 6 tets around the (0,0,0)-(1,1,1) diagonal of
  *   every hex; conforming because every hex uses the same diagonals.
  *

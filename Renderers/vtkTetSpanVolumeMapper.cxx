@@ -488,6 +488,7 @@ void vtkTetSpanVolumeMapper::SetUpOptions(vtkUnstructuredGrid* grid, Frame& fram
   options.NumberOfThreads = this->NumberOfThreads;
   options.ScanlineScreen = this->ScanlineScreen != 0;
   options.CrossingCacheBytes = static_cast<int64_t>(this->TransferFunctionCacheSize) << 20;
+  options.ClipBounds = this->Cropping ? this->CroppingBounds : nullptr;
   this->UpdateHybridCost();
   options.Cost = this->Internal->Cost;
 }
@@ -674,6 +675,10 @@ void vtkTetSpanVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "IntermixIntersectingGeometry: " << onOff(this->IntermixIntersectingGeometry)
      << "\n";
   os << indent << "VTKPixelConvention: " << onOff(this->VTKPixelConvention) << "\n";
+  os << indent << "Cropping: " << onOff(this->Cropping) << "\n";
+  os << indent << "CroppingBounds: (" << this->CroppingBounds[0] << ", " << this->CroppingBounds[1]
+     << ", " << this->CroppingBounds[2] << ", " << this->CroppingBounds[3] << ", "
+     << this->CroppingBounds[4] << ", " << this->CroppingBounds[5] << ")\n";
   os << indent << "ImageInUseSize: " << this->ImageInUseSize[0] << " " << this->ImageInUseSize[1]
      << "\n";
 }

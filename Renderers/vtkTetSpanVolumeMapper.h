@@ -234,6 +234,22 @@ public:
   ///@}
 
   ///@{
+  /**
+   * Keep only the part of the volume inside CroppingBounds (xmin, xmax, ymin, ymax, zmin, zmax,
+   * data coordinates): each ray is integrated from where it enters the box to where it leaves
+   * it (default off; like vtkVolumeMapper's cropping with its central region only). Images of
+   * boxes that tile the data composite front to back into the image of the whole data set, so
+   * under ParaView's parallel rendering vtkTetSpanVolumeRepresentation sets each rank's cut
+   * here. Bounds with a minimum above its maximum are an error at render time.
+   */
+  vtkSetMacro(Cropping, vtkTypeBool);
+  vtkGetMacro(Cropping, vtkTypeBool);
+  vtkBooleanMacro(Cropping, vtkTypeBool);
+  vtkSetVector6Macro(CroppingBounds, double);
+  vtkGetVector6Macro(CroppingBounds, double);
+  ///@}
+
+  ///@{
   /// Cast rays through pixel corners like vtkUnstructuredGridVolumeRayCastMapper (so that both
   /// mappers cast the same rays), or through pixel centres (default: each pixel then shows the
   /// ray through its centre, the image tetspan-render computes for the same view).
@@ -291,6 +307,8 @@ protected:
   int TransferFunctionCacheSize = 512;
   vtkTypeBool IntermixIntersectingGeometry = 1;
   vtkTypeBool VTKPixelConvention = 0;
+  vtkTypeBool Cropping = 0;
+  double CroppingBounds[6] = { 0, 1, 0, 1, 0, 1 };
   int ImageInUseSize[2] = { 0, 0 };
   char* HybridCostFile = nullptr;
 

@@ -1,10 +1,13 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkTetSpanVolumeRepresentation.h"
 
+#include "vtkBoundingBox.h"
 #include "vtkInformation.h"
+#include "vtkMultiProcessController.h"
 #include "vtkObjectFactory.h"
 #include "vtkPVLODVolume.h"
 #include "vtkPVRenderView.h"
+#include "vtkPVRenderViewDataDeliveryManager.h"
 #include "vtkTetSpanVolumeMapper.h"
 
 namespace
@@ -108,6 +111,15 @@ double vtkTetSpanVolumeRepresentation::GetTransferFunctionTolerance()
   return this->TetSpanMapper->GetTransferFunctionTolerance();
 }
 
+void vtkTetSpanVolumeRepresentation::SetCropToRankCuts(int v)
+{
+  if ((v != 0) != this->CropToRankCuts)
+  {
+    this->CropToRankCuts = v != 0;
+    this->MarkModified(); // the view redistributes the data in the other mode
+  }
+}
+
 void vtkTetSpanVolumeRepresentation::SetImageSampleDistance(double v)
 {
   v = v < 0.1 ? 0.1 : (v > 100.0 ? 100.0 : v);
@@ -147,8 +159,18 @@ int vtkTetSpanVolumeRepresentation::ProcessViewRequest(
   {
     return 0;
   }
-  if (request_type == vtkPVView::REQUEST_RENDER())
+  if (request_type == vtkPVView::REQUEST_UPDATE() && this->CropToRankCuts)
   {
+    // Cells that straddle a cut go to every rank whose box they touch, and each rank's rays are
+    // cropped to its own box (below): the boxes are convex, disjoint and composited in their
+    // visibility order, so the pieces add up to the serial image exactly. (The superclass asks
+    // for each cell in one rank: jagged pieces a ray can leave and re-enter, which one fragment
+    // per rank cannot order.)
+    vtkPVRenderView::SetRedistributionModeToDuplicateBoundaryCells(inInfo, this);
+  }
+  else if (request_type == vtkPVView::REQUEST_RENDER())
+  {
+    this->CropToRankCut(inInfo);
     // The superclass switched the LOD actor to its geometry when the view asks for LOD. With an
     // interactive image sample distance the volume stays, with coarser rays, instead.
     const bool lod = inInfo->Has(vtkPVRenderView::USE_LOD()) != 0;
@@ -166,12 +188,40 @@ int vtkTetSpanVolumeRepresentation::ProcessViewRequest(
   return 1;
 }
 
+void vtkTetSpanVolumeRepresentation::CropToRankCut(vtkInformation* inInfo)
+{
+  // The view's cuts exist on the rendering ranks when it composites in order (several ranks);
+  // cut k is the box of the data redistributed to rank k.
+  auto* view = vtkPVView::SafeDownCast(inInfo->Get(vtkPVView::VIEW()));
+  auto* delivery = view
+    ? vtkPVRenderViewDataDeliveryManager::SafeDownCast(view->GetDeliveryManager())
+    : nullptr;
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  const int ranks = controller ? controller->GetNumberOfProcesses() : 1;
+  const int rank = controller ? controller->GetLocalProcessId() : 0;
+  const bool cut = this->CropToRankCuts && delivery && ranks > 1 &&
+    static_cast<int>(delivery->GetCuts().size()) == ranks;
+  if (cut)
+  {
+    double bounds[6];
+    delivery->GetCuts()[rank].GetBounds(bounds);
+    this->TetSpanMapper->SetCroppingBounds(bounds);
+    this->TetSpanMapper->SetCropping(1);
+  }
+  else if (this->CroppedToCut)
+  {
+    this->TetSpanMapper->SetCropping(0);
+  }
+  this->CroppedToCut = cut;
+}
+
 void vtkTetSpanVolumeRepresentation::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "ImageSampleDistance: " << this->ImageSampleDistance << "\n";
   os << indent << "InteractiveImageSampleDistance: " << this->InteractiveImageSampleDistance
      << "\n";
+  os << indent << "CropToRankCuts: " << (this->CropToRankCuts ? "On" : "Off") << "\n";
   os << indent << "TetSpanMapper:\n";
   this->TetSpanMapper->PrintSelf(os, indent.GetNextIndent());
 }

@@ -81,6 +81,18 @@ public:
   double GetLastRenderTime();
   ///@}
 
+  ///@{
+  /**
+   * Parallel rendering (several ranks, ordered compositing): on (default), cells that straddle
+   * a cut between ranks are held by every rank whose box they touch and each rank's rays are
+   * cropped to its own box, so the composited image is the one-rank image; off, each cell goes
+   * to one rank (the built-in Volume representation's choice) and rays that cross a jagged cut
+   * twice are composited out of order.
+   */
+  void SetCropToRankCuts(int v);
+  int GetCropToRankCuts() { return this->CropToRankCuts ? 1 : 0; }
+  ///@}
+
   int ProcessViewRequest(vtkInformationRequestKey* request_type, vtkInformation* inInfo,
     vtkInformation* outInfo) override;
 
@@ -91,6 +103,11 @@ protected:
   vtkNew<vtkTetSpanVolumeMapper> TetSpanMapper;
   double ImageSampleDistance = 1.0;
   double InteractiveImageSampleDistance = 0.0;
+  bool CropToRankCuts = true;
+  bool CroppedToCut = false; ///< the mapper's cropping is this rank's cut, not the user's
+
+  /// Crops the mapper to this rank's cut when the view composites several ranks in order.
+  void CropToRankCut(vtkInformation* inInfo);
 
 private:
   vtkTetSpanVolumeRepresentation(const vtkTetSpanVolumeRepresentation&) = delete;

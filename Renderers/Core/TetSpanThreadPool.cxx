@@ -2,13 +2,38 @@
 #include "TetSpanThreadPool.h"
 
 #include <algorithm>
+#include <cstdlib>
+#if defined(__linux__)
+#include <sched.h>
+#endif
 
 namespace tetspan
 {
 
 int ThreadPool::HardwareThreads()
 {
-  return std::max(1u, std::thread::hardware_concurrency());
+  const int machine = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  int available = machine;
+#if defined(__linux__)
+  cpu_set_t set;
+  if (sched_getaffinity(0, sizeof(set), &set) == 0)
+  {
+    available = std::max(1, CPU_COUNT(&set));
+  }
+#endif
+  if (available >= machine)
+  {
+    for (const char* name : { "OMPI_COMM_WORLD_LOCAL_SIZE", "MPI_LOCALNRANKS" })
+    {
+      const char* value = std::getenv(name);
+      const int ranks = value ? std::atoi(value) : 0;
+      if (ranks > 1)
+      {
+        return std::max(1, available / ranks);
+      }
+    }
+  }
+  return available;
 }
 
 ThreadPool::ThreadPool(int numThreads)

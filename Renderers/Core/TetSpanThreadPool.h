@@ -40,6 +40,10 @@ public:
    */
   void ParallelFor(int64_t numItems, const std::function<void(int64_t, int)>& body);
 
+  /// The threads "all cores" (0) means: the CPUs this process may run on (its affinity, e.g. an
+  /// MPI launcher's binding of the rank), else the hardware's threads; when that is the whole
+  /// node and the launcher says several ranks share it (OMPI_COMM_WORLD_LOCAL_SIZE,
+  /// MPI_LOCALNRANKS), their share of it, so that ranks do not oversubscribe the node.
   static int HardwareThreads();
 
 private:

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "TetSpanTopology.h"
 
+#include "TetSpanThreadPool.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -80,11 +82,7 @@ inline bool TetIdsValid(const IndexT* tet, int64_t numPoints)
 
 int ResolveThreads(int numThreads)
 {
-  if (numThreads <= 0)
-  {
-    numThreads = static_cast<int>(std::thread::hardware_concurrency());
-  }
-  return std::max(1, numThreads);
+  return numThreads > 0 ? numThreads : ThreadPool::HardwareThreads();
 }
 
 // Runs body(thread, begin, end) on numThreads contiguous ranges of [0, n); the calling thread

@@ -29,7 +29,7 @@ target_include_directories(TetSpanCxxTests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}"
 target_link_libraries(TetSpanCxxTests PRIVATE
   TetSpan::Filters TetSpan::Renderers TetSpanCore
   VTK::CommonCore VTK::CommonDataModel VTK::IOLegacy VTK::IOXML VTK::IOParallel
-  VTK::FiltersGeneral VTK::FiltersSources VTK::RenderingCore VTK::RenderingVolume
+  VTK::FiltersGeneral VTK::FiltersExtraction VTK::FiltersSources VTK::RenderingCore VTK::RenderingVolume
   VTK::RenderingVolumeOpenGL2 VTK::RenderingOpenGL2 VTK::TestingRendering VTK::InteractionStyle
   VTK::ImagingCore VTK::IOExodus VTK::FiltersCore)
 vtk_module_autoinit(TARGETS TetSpanCxxTests MODULES

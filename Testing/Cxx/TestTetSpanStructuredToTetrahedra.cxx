@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // vtkTetSpanStructuredToTetrahedra: exact counts on the Plot3D datasets, conformity, volume,
-// orientation, blanking, multiblock / image / rectilinear input, progress, abort and bad input.
+// orientation, blanking, multiblock / image / rectilinear input, pieces of a grid (as parallel
+// readers deliver them: the same tets as the whole grid), progress, abort and bad input.
 #include "TetSpanTestUtilities.h"
 #include "vtkTetSpanStructuredToTetrahedra.h"
 #include "vtkTetSpanTetrahedralConnectivity.h"
@@ -9,6 +10,7 @@
 #include "vtkCommand.h"
 #include "vtkDataSetAttributes.h"
 #include "vtkDoubleArray.h"
+#include "vtkExtractGrid.h"
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
 #include "vtkMatrix3x3.h"
@@ -23,8 +25,11 @@
 #include "vtkUnstructuredGrid.h"
 
 #include <cstdint>
+#include <algorithm>
+#include <array>
 #include <fstream>
 #include <limits>
+#include <set>
 #include <vector>
 
 using namespace tetspan_testing;
@@ -429,6 +434,55 @@ void TestMultiBlock(vtkStructuredGrid* fin, vtkStructuredGrid* comb)
   TETSPAN_CHECK_EQUAL(CountNeighborViolations(c), 0);
 }
 
+/// The tets of a grid as sets of their vertices' coordinates (order-free), for comparing splits.
+std::set<std::array<double, 12>> TetsByCoordinates(vtkUnstructuredGrid* tets)
+{
+  std::set<std::array<double, 12>> out;
+  for (vtkIdType c = 0; c < tets->GetNumberOfCells(); ++c)
+  {
+    std::array<std::array<double, 3>, 4> v;
+    for (int k = 0; k < 4; ++k)
+    {
+      tets->GetPoint(tets->GetCell(c)->GetPointId(k), v[k].data());
+    }
+    std::sort(v.begin(), v.end());
+    std::array<double, 12> key;
+    for (int k = 0; k < 12; ++k)
+    {
+      key[k] = v[k / 3][k % 3];
+    }
+    out.insert(key);
+  }
+  return out;
+}
+
+/// Pieces of the Blunt Fin with odd and even extent origins (vtkExtractGrid keeps the whole
+/// grid's indices, as a parallel reader's pieces do): in five-tet mode their tets together are
+/// the whole grid's, so the faces between pieces match (the split's parity is global).
+void TestPieces(vtkStructuredGrid* fin)
+{
+  const auto whole = TetsByCoordinates(Split(fin, Mode::FIVE_TETRAHEDRA));
+  int ext[6];
+  fin->GetExtent(ext);
+  const int cuts[3] = { ext[0], 13, ext[1] }; // 13: the second piece starts at an odd index
+  std::set<std::array<double, 12>> pieces;
+  size_t total = 0;
+  for (int p = 0; p < 2; ++p)
+  {
+    vtkNew<vtkExtractGrid> extract;
+    extract->SetInputData(fin);
+    extract->SetVOI(cuts[p], cuts[p + 1], ext[2], ext[3], ext[4], ext[5]);
+    extract->Update();
+    const auto tets = TetsByCoordinates(Split(extract->GetOutput(), Mode::FIVE_TETRAHEDRA));
+    total += tets.size();
+    pieces.insert(tets.begin(), tets.end());
+  }
+  std::printf("pieces: %zu tets, %zu distinct, whole grid %zu\n", total, pieces.size(),
+    whole.size());
+  TETSPAN_CHECK(total == whole.size());
+  TETSPAN_CHECK(pieces == whole);
+}
+
 void TestProgressAndAbort(vtkStructuredGrid* fin)
 {
   std::printf("progress and abort\n");
@@ -564,6 +618,7 @@ int TestTetSpanStructuredToTetrahedra(int argc, char* argv[])
   TestSyntheticBlanking();
   TestImageAndRectilinear();
   TestMultiBlock(fin, comb);
+  TestPieces(fin);
   TestProgressAndAbort(fin);
   TestBadInput();
   return tetspan_test::TestResult("TestTetSpanStructuredToTetrahedra");

@@ -96,7 +96,8 @@ text = str(m)
 for name in ("Algorithm", "SamplingMode", "SampleDistance", "EarlyRayTerminationOpacity",
              "MeltingCellsSortedExternalCells", "HybridCostFile", "NumberOfThreads",
              "ImageSampleDistance", "ScanlineScreen", "TransferFunctionCacheSize",
-             "IntermixIntersectingGeometry", "VTKPixelConvention", "ImageInUseSize"):
+             "IntermixIntersectingGeometry", "VTKPixelConvention", "ImageInUseSize",
+             "Cropping", "CroppingBounds"):
     check(re.search(r"^\s*%s: " % name, text, re.M) is not None, "PrintSelf shows %s" % name)
 check("HSBRC_EA" in text, "PrintSelf names the algorithm")
 

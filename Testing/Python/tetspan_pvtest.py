@@ -62,11 +62,16 @@ def finish(name):
     print("%s: all checks passed" % name)
 
 
-def bluntfin_reader(data_dir):
+def plot3d_reader(data_dir, stem, iblanking=False):
+    """ParaView's PLOT3D reader on <stem>xyz.bin and <stem>q.bin (Testing/Data/README.md)."""
     from paraview.simple import PLOT3DReader
-    return PLOT3DReader(FileName=os.path.join(data_dir, "bluntfinxyz.bin"),
-                        QFileName=[os.path.join(data_dir, "bluntfinq.bin")], AutoDetectFormat=0,
+    return PLOT3DReader(FileName=os.path.join(data_dir, stem + "xyz.bin"),
+                        QFileName=[os.path.join(data_dir, stem + "q.bin")], AutoDetectFormat=0,
                         BinaryFile=1, MultiGrid=0, HasByteCount=0, ByteOrder="BigEndian",
-                        IBlanking=0, TwoDimensionalGeometry=0, ForceRead=1,
+                        IBlanking=int(iblanking), TwoDimensionalGeometry=0, ForceRead=1,
                         # Density is always read from the Q file; no derived function needed.
                         Functions=[])
+
+
+def bluntfin_reader(data_dir):
+    return plot3d_reader(data_dir, "bluntfin")
