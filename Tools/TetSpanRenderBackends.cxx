@@ -38,6 +38,7 @@ tetspan::RenderOptions CoreOptions(const RenderToolOptions& o)
   options.EarlyRayTermination = o.Ert;
   options.NumberOfThreads = o.Threads;
   options.ScanlineScreen = o.ScanlineScreen;
+  options.ClipBounds = o.Crop ? o.CropBounds : nullptr;
   options.CrossingCacheBytes = static_cast<int64_t>(o.CrossingCacheMB * 1048576.0);
   options.MeltingCells.SortedExternalCells = o.MeltingCellsSec;
   options.MeltingCells.CachePreprocessing = !o.MeltingCellsNoCache;

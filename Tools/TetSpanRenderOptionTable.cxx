@@ -127,6 +127,26 @@ std::string SetSize(const std::string& v, Options& o)
   return "";
 }
 
+std::string SetCrop(const std::string& v, Options& o)
+{
+  const auto parts = Split(v, ',');
+  bool ok = parts.size() == 6;
+  for (size_t k = 0; ok && k < 6; ++k)
+  {
+    ok = ParseDouble(parts[k], o.CropBounds[k]);
+  }
+  for (int k = 0; ok && k < 3; ++k)
+  {
+    ok = o.CropBounds[2 * k] <= o.CropBounds[2 * k + 1];
+  }
+  if (!ok)
+  {
+    return "--crop must be XMIN,XMAX,YMIN,YMAX,ZMIN,ZMAX with each minimum at most its maximum";
+  }
+  o.Crop = true;
+  return "";
+}
+
 std::string SetView(const std::string& v, Options& o)
 {
   const auto parts = Split(v, ',');
@@ -297,6 +317,11 @@ std::vector<OptionSpec> RenderingRows()
       "fit the H-SBRC cost model on this machine and scene (thesis Eqs.\n"
       "10-11, least squares over instrumented renders), write it to FILE",
       Text(&Options::CalibrateFile, "--calibrate")),
+    Value("--crop", "--crop X0,X1,Y0,Y1,Z0,Z1",
+      "TetSpan core only: integrate each ray only inside this world box\n"
+      "(tetspan::RenderOptions::ClipBounds, as a rank's cut under sort-last\n"
+      "compositing; boxes that tile the mesh composite into its image)",
+      SetCrop),
     Switch("--vtk-pixel-convention", &Options::VTKPixelConvention,
       "TetSpan core only: cast ray i at pixel corner x = i as VTK's\n"
       "mappers do (Cx, Cy + 0.5) instead of at the pixel centre i + 0.5"),

@@ -66,7 +66,7 @@ std::string CheckCombinations(const Options& o)
   {
     bool Given;
     const char* Flag;
-  } coreOnly[] = { { o.VTKPixelConvention, "--vtk-pixel-convention" },
+  } coreOnly[] = { { o.VTKPixelConvention, "--vtk-pixel-convention" }, { o.Crop, "--crop" },
     { o.Dissect, "--dissect" }, { o.TfEdits > 0, "--tf-edits" },
     { !o.Interleave.empty(), "--interleave" } };
   for (const auto& c : coreOnly)

@@ -48,6 +48,8 @@ struct RenderToolOptions
   VTKMapper Mapper = VTKMapper::None;
   int Width = 600, Height = 600;
   double View[3] = { 0, 0, 0 };
+  bool Crop = false;      ///< --crop given
+  double CropBounds[6] = { 0, 0, 0, 0, 0, 0 }; ///< --crop: world box rays are integrated in
   double Perspective = 0.0;
   std::string SamplingText = "midpoint";
   tetspan::SamplingMode Sampling = tetspan::SamplingMode::MidPoint;

@@ -97,6 +97,20 @@ void WriteOptions(std::ostream& j, const RenderToolOptions& o, const RunResult& 
   j << "  \"threads_requested\": " << o.Threads << ",\n";
   j << "  \"scanline_screen\": " << Bool(o.ScanlineScreen) << ",\n";
   j << "  \"vtk_pixel_convention\": " << Bool(o.VTKPixelConvention) << ",\n";
+  j << "  \"crop\": ";
+  if (o.Crop)
+  {
+    j << "[" << o.CropBounds[0];
+    for (int k = 1; k < 6; ++k)
+    {
+      j << ", " << o.CropBounds[k];
+    }
+    j << "],\n";
+  }
+  else
+  {
+    j << "null,\n";
+  }
   j << "  \"mc_sec\": " << Bool(o.MeltingCellsSec) << ",\n";
   j << "  \"mc_no_cache\": " << Bool(o.MeltingCellsNoCache) << ",\n";
   j << "  \"mc_lifo\": " << Bool(o.MeltingCellsLifo) << ",\n";

@@ -94,3 +94,16 @@ add_test(NAME TestPVTetSpanPLOT3D
           --plugin "${TETSPAN_PLUGIN_FILE}" --data "${TETSPAN_DATA_DIR}"
           --temp "${TETSPAN_TEST_OUTPUT_DIR}")
 set_tests_properties(TestPVTetSpanPLOT3D PROPERTIES LABELS "python" TIMEOUT 180)
+
+# "TetSpan Volume" under ParaView's MPI engine (pvbatch on 1, 2 and 3 ranks) against one rank.
+find_program(MPIEXEC_EXECUTABLE NAMES mpiexec mpirun)
+if (PVBATCH_EXECUTABLE AND MPIEXEC_EXECUTABLE)
+  add_test(NAME TestPVTetSpanParallel
+    COMMAND "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
+            "${CMAKE_CURRENT_SOURCE_DIR}/TestPVTetSpanParallel.py"
+            --plugin "${TETSPAN_PLUGIN_FILE}" --data "${TETSPAN_DATA_DIR}"
+            --temp "${TETSPAN_TEST_OUTPUT_DIR}" --pvbatch "${PVBATCH_EXECUTABLE}"
+            --mpiexec "${MPIEXEC_EXECUTABLE}")
+  set_tests_properties(TestPVTetSpanParallel PROPERTIES LABELS "python;parallel" TIMEOUT 900
+    PROCESSORS 2)
+endif ()

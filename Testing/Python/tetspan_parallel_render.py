@@ -6,7 +6,9 @@ ParaView redistributes the data over the ranks and IceT composites their images)
 Scenes: the Blunt Fin, the LOX Post (blanked: a non-convex mesh) and SPX, each with every
 algorithm, Exact sampling, a parallel and a perspective oblique camera; and two opaque halves
 of a box (red at x < 0, blue at x > 0) seen from +x and from -x, where the image shows the half
-nearer the eye: compositing the ranks in the reverse order would show the other one. Early ray
+nearer the eye: compositing the ranks in the reverse order would show the other one; and a
+"seam": big cells turned so that the ranks' cuts pass through them, a colour step and rays
+grazing it, where each cell on one rank (TetSpanCropToRankCuts off) composites out of order. Early ray
 termination and FXAA are off (a rank cannot know the alpha in front of it, and ParaView filters
 the composited image with FXAA in parallel only), so that the one-rank image is the reference.
 
@@ -130,6 +132,24 @@ for algorithm in ("Koyamada", "Melting Cells"):
     for side, direction in (("plusx", (1.0, 0.15, 0.1)), ("minusx", (-1.0, 0.15, 0.1))):
         look(hb, direction, 0)
         shoot("halves_%s_%s" % (algorithm, side))
+Hide(halves, view)
+
+# A seam: big cells, turned 30 degrees about z so that the ranks' axis-aligned cuts pass through
+# them, a colour step and rays that graze the step. With each cell on one rank a cut is a
+# staircase of tets that a ray leaves and re-enters.
+turned = Transform(Input=Calculator(Input=Wavelet(WholeExtent=[-4, 5, -4, 4, -4, 4]),
+                                    ResultArrayName="X", Function="coordsX"))
+turned.Transform.Rotate = [0.0, 0.0, 30.0]
+coarse = StructuredToTetrahedra(Input=turned)
+disp = show(coarse)
+color(disp, "X", 0.3, 0.7, [(0.9, 0.05, 0.05), (0.05, 0.1, 0.9)], [0.6, 0.6], 2.0)
+coarse.UpdatePipeline()
+cb = coarse.GetDataInformation().GetBounds()
+for algorithm in ("Koyamada", "Melting Cells"):
+    disp.TetSpanAlgorithm = algorithm
+    look(cb, (0.12, -1.0, 0.35), 0)
+    shoot("seam_%s" % algorithm)
+Hide(coarse, view)
 
 ranks = servermanager.vtkProcessModule.GetProcessModule().GetNumberOfLocalPartitions()
 with open(os.path.join(args.temp, "%s.json" % args.prefix), "w") as f:

@@ -107,3 +107,35 @@ add_test(NAME TetSpanToolsRenderRefined
     --out "${out}/tools_bluntfin_refined.png" --stats "${out}/tools_bluntfin_refined.json")
 
 set_tests_properties(TetSpanToolsRenderRefined PROPERTIES LABELS "tools" TIMEOUT 300)
+
+# --crop: a box around the whole mesh changes nothing (the same floats); the half x < 0.24 of the
+# Blunt Fin is far from the whole image; inverted bounds are refused with a message.
+set(crop_scene --xyz "${TETSPAN_DATA_DIR}/bluntfinxyz.bin" --q "${TETSPAN_DATA_DIR}/bluntfinq.bin"
+  --scalar Density --size 64x64 --view 30,40,0 --algorithm koyamada --sampling exact)
+foreach(crop none all half)
+  if(crop STREQUAL "none")
+    set(crop_flag "")
+  elseif(crop STREQUAL "all")
+    set(crop_flag --crop -100,100,-100,100,-100,100)
+  else()
+    set(crop_flag --crop -100,0.24,-100,100,-100,100)
+  endif()
+  add_test(NAME TetSpanToolsRenderCrop_${crop}
+    COMMAND ${python} ${check} render "${out}/tools_crop_${crop}.json" --min-intersections 100
+      -- $<TARGET_FILE:tetspan-render> ${crop_scene} ${crop_flag}
+      --out "${out}/tools_crop_${crop}.exr" --stats "${out}/tools_crop_${crop}.json")
+  set_tests_properties(TetSpanToolsRenderCrop_${crop} PROPERTIES
+    FIXTURES_SETUP TetSpanToolsCrop LABELS "tools" TIMEOUT 300)
+endforeach()
+add_test(NAME TetSpanToolsCompareCropAll
+  COMMAND ${python} ${check} compare-within $<TARGET_FILE:tetspan-compare>
+    "${out}/tools_crop_all.exr" "${out}/tools_crop_none.exr" 0)
+add_test(NAME TetSpanToolsCompareCropHalf
+  COMMAND ${python} ${check} compare-apart $<TARGET_FILE:tetspan-compare>
+    "${out}/tools_crop_half.exr" "${out}/tools_crop_none.exr" 0.01)
+add_test(NAME TetSpanToolsCropInverted
+  COMMAND $<TARGET_FILE:tetspan-render> ${crop_scene} --crop 0,1,1,0,0,1)
+set_tests_properties(TetSpanToolsCropInverted PROPERTIES LABELS "tools"
+  PASS_REGULAR_EXPRESSION "--crop must be XMIN,XMAX")
+set_tests_properties(TetSpanToolsCompareCropAll TetSpanToolsCompareCropHalf PROPERTIES
+  FIXTURES_REQUIRED TetSpanToolsCrop LABELS "tools" TIMEOUT 300)
