@@ -95,15 +95,18 @@ add_test(NAME TestPVTetSpanPLOT3D
           --temp "${TETSPAN_TEST_OUTPUT_DIR}")
 set_tests_properties(TestPVTetSpanPLOT3D PROPERTIES LABELS "python" TIMEOUT 180)
 
-# "TetSpan Volume" under ParaView's MPI engine (pvbatch on 1, 2 and 3 ranks) against one rank.
+# "TetSpan Volume" under ParaView's MPI engine (pvbatch on 1, 2 and 3 ranks, pvserver on 2 with a
+# pvpython client) against one rank.
 find_program(MPIEXEC_EXECUTABLE NAMES mpiexec mpirun)
-if (PVBATCH_EXECUTABLE AND MPIEXEC_EXECUTABLE)
+find_program(PVSERVER_EXECUTABLE pvserver)
+if (PVBATCH_EXECUTABLE AND MPIEXEC_EXECUTABLE AND PVSERVER_EXECUTABLE)
   add_test(NAME TestPVTetSpanParallel
     COMMAND "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
             "${CMAKE_CURRENT_SOURCE_DIR}/TestPVTetSpanParallel.py"
             --plugin "${TETSPAN_PLUGIN_FILE}" --data "${TETSPAN_DATA_DIR}"
             --temp "${TETSPAN_TEST_OUTPUT_DIR}" --pvbatch "${PVBATCH_EXECUTABLE}"
-            --mpiexec "${MPIEXEC_EXECUTABLE}")
+            --mpiexec "${MPIEXEC_EXECUTABLE}" --pvserver "${PVSERVER_EXECUTABLE}"
+            --pvpython "${PVPYTHON_EXECUTABLE}")
   set_tests_properties(TestPVTetSpanParallel PROPERTIES LABELS "python;parallel" TIMEOUT 900
     PROCESSORS 2)
 endif ()

@@ -3,7 +3,8 @@
 
 Runs tetspan_parallel_render.py (every algorithm on the Blunt Fin, the blanked LOX Post and SPX,
 parallel and perspective cameras, and two opaque halves seen from both sides) with pvbatch on
-one rank and with `mpiexec -np 2` and `-np 3 pvbatch`, and compares each multi-rank screenshot
+one rank, with `mpiexec -np 2` and `-np 3 pvbatch`, and as a pvpython client of
+`mpiexec -np 2 pvserver` (the plugin loaded on both sides), and compares each multi-rank screenshot
 with the one-rank screenshot: PSNR >= 50 dB and no channel more than 3 levels apart (each rank's
 image and every IceT blend of it is rounded or truncated to 8 bits: 2 levels at 2 ranks, 3 at
 3, measured). Controls:
@@ -29,8 +30,10 @@ server connection".
 import json
 import os
 import shutil
+import socket
 import subprocess
 import sys
+import time
 
 import numpy as np
 
@@ -40,6 +43,8 @@ from tetspan_pvtest import check, finish, parse_args  # noqa: E402
 args = parse_args(__doc__, lambda parser: (
     parser.add_argument("--pvbatch", default=shutil.which("pvbatch") or "pvbatch"),
     parser.add_argument("--mpiexec", default=shutil.which("mpiexec") or "mpiexec"),
+    parser.add_argument("--pvserver", default=shutil.which("pvserver") or "pvserver"),
+    parser.add_argument("--pvpython", default=shutil.which("pvpython") or "pvpython"),
     parser.add_argument("--run-timeout", type=float, default=240.0,
                         help="seconds one pvbatch run may take")))
 from vtkmodules.vtkIOImage import vtkPNGReader  # noqa: E402
@@ -52,18 +57,28 @@ RENDER = os.path.join(os.path.dirname(os.path.abspath(__file__)), "tetspan_paral
 os.makedirs(args.temp, exist_ok=True)
 
 
-def run(prefix, ranks, extra=()):
-    """One pvbatch run of the render script; returns its list of images (None on failure)."""
-    command = [args.pvbatch, RENDER, "--plugin", args.plugin, "--data", args.data,
-               "--temp", args.temp, "--prefix", prefix] + list(extra)
-    # pvpython itself runs as an MPI singleton: its launcher's variables (OMPI_*, PMIX_*) would
-    # make the nested mpiexec and pvbatch take it for their own job.
+def child_env(ranks):
+    """The environment of a child ParaView process. pvpython itself runs as an MPI singleton:
+    its launcher's variables (OMPI_*, PMIX_*) would make a nested mpiexec, pvbatch or pvserver
+    take it for their own job."""
     env = {k: v for k, v in os.environ.items()
            if not k.startswith(("OMPI_", "PMIX_", "PMI_", "HYDRA_", "MPI_LOCAL"))}
     if ranks > 1:
-        command = [args.mpiexec, "-np", str(ranks)] + command
         env.update(OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
                    OMPI_MCA_rmaps_base_oversubscribe="1")
+    return env
+
+
+def run(prefix, ranks, extra=(), server=None):
+    """One run of the render script, by pvbatch on `ranks` ranks or, with server (HOST:PORT), by
+    a pvpython client of that pvserver; returns its list of images (None on failure)."""
+    command = [args.pvpython if server else args.pvbatch, RENDER, "--plugin", args.plugin,
+               "--data", args.data, "--temp", args.temp, "--prefix", prefix] + list(extra)
+    if server:
+        command += ["--server", server]
+    elif ranks > 1:
+        command = [args.mpiexec, "-np", str(ranks)] + command
+    env = child_env(1 if server else ranks)
     try:
         done = subprocess.run(command, env=env, capture_output=True, text=True,
                               timeout=args.run_timeout)
@@ -82,6 +97,33 @@ def run(prefix, ranks, extra=()):
         return None
     check(report["ranks"] == ranks, "%s: ParaView ran on %d rank(s)" % (prefix, report["ranks"]))
     return report["images"]
+
+
+def run_client_server(prefix, ranks):
+    """`mpiexec -np ranks pvserver` and a pvpython client that renders on it."""
+    with socket.socket() as s:
+        s.bind(("localhost", 0))
+        port = s.getsockname()[1]
+    server = subprocess.Popen(
+        [args.mpiexec, "-np", str(ranks), args.pvserver, "--server-port=%d" % port],
+        env=child_env(ranks), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        # The server prints "Accepting connection(s): host:port" once it listens.
+        deadline = time.time() + 60
+        listening = False
+        while time.time() < deadline and server.poll() is None:
+            line = server.stdout.readline()
+            if "Accepting connection" in line:
+                listening = True
+                break
+        check(listening, "%s: pvserver on %d ranks listens on port %d" % (prefix, ranks, port))
+        return run(prefix, ranks, server="localhost:%d" % port) if listening else None
+    finally:
+        server.terminate()
+        try:
+            server.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            server.kill()
 
 
 def read(prefix, name):
@@ -112,8 +154,9 @@ if serial:
           "halves: the two sides differ by %d levels (red in front from -x, blue from +x): a "
           "reversed compositing order would fail" % apart)
     for ranks, prefix, extra, strict in ((2, NAME + "_2", (), True), (3, NAME + "_3", (), True),
-                                         (2, NAME + "_2_nocrop", ("--no-crop",), False)):
-        images = run(prefix, ranks, extra)
+                                         (2, NAME + "_2_nocrop", ("--no-crop",), False),
+                                         (2, NAME + "_cs2", None, True)):
+        images = run_client_server(prefix, ranks) if extra is None else run(prefix, ranks, extra)
         if not images:
             continue
         check(images == serial, "%s: the same %d scenes" % (prefix, len(serial)))

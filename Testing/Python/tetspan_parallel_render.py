@@ -14,6 +14,7 @@ the composited image with FXAA in parallel only), so that the one-rank image is 
 
     [mpiexec -np N] pvbatch tetspan_parallel_render.py --plugin <TetSpan.so> --data <dir>
         --temp <dir> --prefix <name> [--no-crop] [--size S]
+    pvpython tetspan_parallel_render.py --server HOST:PORT ... (a client of mpiexec pvserver)
 """
 import json
 import os
@@ -26,12 +27,18 @@ args = parse_args(__doc__, lambda parser: (
     parser.add_argument("--prefix", required=True, help="stem of the screenshots' names"),
     parser.add_argument("--no-crop", action="store_true",
                         help="TetSpanCropToRankCuts off (each cell on one rank)"),
-    parser.add_argument("--size", type=int, default=240, help="view width and height")))
+    parser.add_argument("--size", type=int, default=240, help="view width and height"),
+    parser.add_argument("--server", default="", help="HOST:PORT of a pvserver to render on "
+                        "(the script is then a pvpython client)")))
 
 from paraview.simple import *  # noqa: E402,F401,F403
 from paraview import servermanager  # noqa: E402
 
-LoadPlugin(args.plugin, ns=globals())
+if args.server:
+    host, port = args.server.rsplit(":", 1)
+    Connect(host, int(port))
+    LoadPlugin(args.plugin, remote=False, ns=globals())  # the client's half: the proxies
+LoadPlugin(args.plugin, remote=True, ns=globals())
 ALGORITHMS = ["Koyamada", "SBRC", "H-SBRC EA", "H-SBRC BBA", "Melting Cells"]  # the labels
 
 view = CreateView("RenderView")
@@ -151,7 +158,7 @@ for algorithm in ("Koyamada", "Melting Cells"):
     shoot("seam_%s" % algorithm)
 Hide(coarse, view)
 
-ranks = servermanager.vtkProcessModule.GetProcessModule().GetNumberOfLocalPartitions()
+ranks = servermanager.ActiveConnection.GetNumberOfDataPartitions()
 with open(os.path.join(args.temp, "%s.json" % args.prefix), "w") as f:
     json.dump({"ranks": ranks, "images": saved}, f)
 print("%s: %d images on %d rank(s)" % (args.prefix, len(saved), ranks))

@@ -104,7 +104,10 @@ def check_render(args):
         if core["Intersections"] < max(1, min_intersections):
             fail("Intersections = %d, expected at least %d" %
                  (core["Intersections"], max(1, min_intersections)))
-        if core["Pixels"] <= 0 or core["RaySegments"] < core["Pixels"]:
+        # Every pixel with a fragment starts a segment, unless --crop stops its ray before the
+        # first one (the fragment lies beyond the box).
+        cropped = option(command, "--crop") is not None
+        if core["Pixels"] <= 0 or (core["RaySegments"] < core["Pixels"] and not cropped):
             fail("implausible P = %d, R = %d" % (core["Pixels"], core["RaySegments"]))
     print("ok: %s" % stats_path)
 
