@@ -88,11 +88,12 @@ int vtkTetSpanVolumeRepresentation::GetIntermixIntersectingGeometry()
 }
 void vtkTetSpanVolumeRepresentation::SetAutoAdjustSampleDistances(int v)
 {
-  this->TetSpanMapper->SetAutoAdjustSampleDistances(v);
+  this->AutoAdjustSampleDistances = v != 0;
+  this->TetSpanMapper->SetAutoAdjustSampleDistances(v != 0 && !this->CroppedToCut);
 }
 int vtkTetSpanVolumeRepresentation::GetAutoAdjustSampleDistances()
 {
-  return this->TetSpanMapper->GetAutoAdjustSampleDistances();
+  return this->AutoAdjustSampleDistances ? 1 : 0;
 }
 void vtkTetSpanVolumeRepresentation::SetMaximumImageSampleDistance(double v)
 {
@@ -213,6 +214,9 @@ void vtkTetSpanVolumeRepresentation::CropToRankCut(vtkInformation* inInfo)
     this->TetSpanMapper->SetCropping(0);
   }
   this->CroppedToCut = cut;
+  // IceT composites images of one size: every rank casts the same rays, so a rank does not size
+  // its interactive images from its own time (the interactive sample distance applies to all).
+  this->TetSpanMapper->SetAutoAdjustSampleDistances(this->AutoAdjustSampleDistances && !cut);
 }
 
 void vtkTetSpanVolumeRepresentation::PrintSelf(ostream& os, vtkIndent indent)
@@ -222,6 +226,8 @@ void vtkTetSpanVolumeRepresentation::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "InteractiveImageSampleDistance: " << this->InteractiveImageSampleDistance
      << "\n";
   os << indent << "CropToRankCuts: " << (this->CropToRankCuts ? "On" : "Off") << "\n";
+  os << indent << "AutoAdjustSampleDistances: " << (this->AutoAdjustSampleDistances ? "On" : "Off")
+     << "\n";
   os << indent << "TetSpanMapper:\n";
   this->TetSpanMapper->PrintSelf(os, indent.GetNextIndent());
 }

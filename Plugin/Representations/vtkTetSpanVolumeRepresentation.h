@@ -104,6 +104,7 @@ protected:
   double ImageSampleDistance = 1.0;
   double InteractiveImageSampleDistance = 0.0;
   bool CropToRankCuts = true;
+  bool AutoAdjustSampleDistances = true; ///< the user's choice; off on the ranks of a cut view
   bool CroppedToCut = false; ///< the mapper's cropping is this rank's cut, not the user's
 
   /// Crops the mapper to this rank's cut when the view composites several ranks in order.

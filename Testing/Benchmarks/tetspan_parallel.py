@@ -1,0 +1,245 @@
+# SPDX-License-Identifier: BSD-3-Clause
+"""Parallel benchmark: "TetSpan Volume" under ParaView's MPI engine, ranks x threads.
+
+    xvfb-run -a -s "-screen 0 1280x1024x24 -noreset" pvpython \
+        Testing/Benchmarks/tetspan_parallel.py [--build BUILD] [--quick] [--out FILE]
+
+For every (ranks, threads per rank) of 1, 2, 4 x 1, 2 it runs `mpiexec -np R pvbatch --symmetric`
+on this file (the worker), which renders the Blunt Fin (Structured To Tetrahedra, 187,395 tets)
+and a 64^3-point wavelet grid split the same way (1.25 M tets) through "TetSpan Volume", Exact,
+600x600, the camera turned by 2 degrees about the view up before each of the timed frames. Every
+rank writes, per frame, the time of its own TetSpan render (the mapper's TimeTotal) and its
+peak resident memory; rank 0 also writes the wall time of the whole Render() (redistribution
+done before the timed frames, so it is rendering, compositing and ParaView's frame). The report
+gives per configuration the frame time (median and min), the slowest rank's TetSpan time, the
+rest (IceT compositing and ParaView's frame), the load imbalance (slowest over mean rank time)
+and the memory per rank, then a cost model fitted to them (its assumptions stated) and its
+prediction for 64 and 1,024 ranks. Writes Testing/Benchmarks/RESULTS-parallel.md (--quick:
+BUILD/bench-quick/RESULTS-parallel.md, Blunt Fin only, 1 and 2 ranks).
+"""
+import argparse
+import json
+import os
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+DATA = os.path.join(ROOT, "Testing", "Data")
+SIZE = 600
+FRAMES = 6
+
+
+def worker(args):
+    """Runs on every rank (pvbatch --symmetric): renders and writes this rank's timings."""
+    import resource
+    sys.path.insert(0, os.path.join(ROOT, "Testing", "Python"))
+    from paraview.simple import (Calculator, CreateView, GetColorTransferFunction,  # noqa
+                                 GetOpacityTransferFunction, Hide, LoadPlugin, Render, Show,
+                                 Wavelet, ColorBy)
+    from vtkmodules.vtkParallelCore import vtkMultiProcessController
+    from tetspan_pvtest import import_wrapped_modules, plot3d_reader
+    args.python_dir = ""
+    import_wrapped_modules(args)
+    import paraview.simple as simple
+    LoadPlugin(args.plugin, remote=False)  # adds the plugin's proxies to paraview.simple
+    ns = vars(simple)
+    rank = vtkMultiProcessController.GetGlobalController().GetLocalProcessId()
+    view = CreateView("RenderView")
+    view.ViewSize = [SIZE, SIZE]
+    view.OrientationAxesVisibility = 0
+    view.UseFXAA = 0
+    # Fixed colour ranges (the data's): every rank maps its piece with the same function.
+    scenes = [("Blunt Fin", ns["StructuredToTetrahedra"](Input=plot3d_reader(DATA, "bluntfin")),
+               "Density", (0.197, 4.336))]
+    if not args.quick:
+        wavelet = Wavelet(WholeExtent=[0, 63, 0, 63, 0, 63])
+        scenes.append(("Wavelet 64^3", ns["StructuredToTetrahedra"](Input=wavelet), "RTData",
+                       (37.4, 276.8)))
+    out = []
+    for name, source, array, value_range in scenes:
+        disp = Show(source, view)
+        disp.SetRepresentationType("TetSpan Volume")
+        ColorBy(disp, ("POINTS", array))
+        lut = GetColorTransferFunction(array)
+        lut.AutomaticRescaleRangeMode = "Never"
+        lut.RescaleTransferFunction(*value_range)
+        GetOpacityTransferFunction(array).RescaleTransferFunction(*value_range)
+        disp.TetSpanSamplingMode = "Exact"
+        disp.TetSpanNumberOfThreads = args.threads
+        disp.TetSpanAutoAdjustSampleDistances = 0
+        view.ResetCamera()
+        camera = view.GetActiveCamera()
+        camera.Elevation(30.0)
+        Render(view)  # redistribution, mesh build, first frame
+        Render(view)
+        mapper = disp.GetClientSideObject().GetActiveRepresentation().GetTetSpanMapper()
+        frames = []
+        import time
+        for _ in range(FRAMES):
+            camera.Azimuth(2.0)
+            t0 = time.perf_counter()
+            Render(view)
+            wall = time.perf_counter() - t0
+            stats = json.loads(mapper.GetLastStatisticsAsJSON())
+            frames.append({"wall": wall, "tetspan": stats.get("TimeTotal", 0.0),
+                           "intersections": stats.get("Intersections", 0),
+                           "threads": stats.get("Threads", 0)})
+        out.append({"scene": name, "frames": frames, "cells": source.GetDataInformation()
+                    .GetNumberOfCells()})
+        Hide(source, view)
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0  # MB
+    with open(os.path.join(args.temp, "rank%d.json" % rank), "w") as f:
+        json.dump({"rank": rank, "scenes": out, "peak_mb": peak}, f)
+
+
+def run_config(args, ranks, threads, temp):
+    env = {k: v for k, v in os.environ.items()
+           if not k.startswith(("OMPI_", "PMIX_", "PMI_", "HYDRA_", "MPI_LOCAL"))}
+    env.update(OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
+               OMPI_MCA_rmaps_base_oversubscribe="1")
+    for f in os.listdir(temp):
+        os.remove(os.path.join(temp, f))
+    command = [args.mpiexec, "-np", str(ranks), "--bind-to", "none", args.pvbatch, "--symmetric",
+               os.path.abspath(__file__), "--worker", "--plugin", args.plugin, "--temp", temp,
+               "--threads", str(threads)] + (["--quick"] if args.quick else [])
+    done = subprocess.run(command, env=env, capture_output=True, text=True, timeout=1800)
+    if done.returncode != 0:
+        sys.stderr.write(done.stdout[-3000:] + done.stderr[-3000:])
+        raise SystemExit("%d ranks x %d threads failed" % (ranks, threads))
+    return [json.load(open(os.path.join(temp, "rank%d.json" % r))) for r in range(ranks)]
+
+
+def summarize(results):
+    """Per scene: frame times (rank 0's wall), slowest rank's TetSpan time per frame, the rest."""
+    rows = {}
+    for s, scene in enumerate(results[0]["scenes"]):
+        walls = [f["wall"] for f in scene["frames"]]
+        per_frame_max = [max(r["scenes"][s]["frames"][k]["tetspan"] for r in results)
+                         for k in range(len(walls))]
+        per_frame_mean = [statistics.mean(r["scenes"][s]["frames"][k]["tetspan"] for r in results)
+                          for k in range(len(walls))]
+        rest = [w - m for w, m in zip(walls, per_frame_max)]
+        rows[scene["scene"]] = {
+            "cells": scene["cells"], "wall_median": statistics.median(walls),
+            "wall_min": min(walls), "tetspan_max": statistics.median(per_frame_max),
+            "rest": statistics.median(rest),
+            "imbalance": statistics.median(m / a for m, a in zip(per_frame_max, per_frame_mean)
+                                           if a > 0),
+            "peak_mb": max(r["peak_mb"] for r in results),
+            "threads": results[0]["scenes"][s]["frames"][0]["threads"]}
+    return rows
+
+
+def fit(configs, scene):
+    """T(P) = W / (P t) * b + c0 + c1 log2 P over the runs of `scene`: W the one-rank, one-thread
+    TetSpan work, t threads per rank (at most the cores per rank: oversubscribed runs are
+    left out), b the imbalance measured, c0 + c1 log2 P ParaView's frame and IceT's compositing
+    (least squares on the measured rest)."""
+    import math
+    one = configs.get((1, 1), {}).get(scene)
+    if not one:
+        return None
+    work = one["tetspan_max"]
+    pts = [(p, rows[scene]["rest"]) for (p, t), rows in configs.items() if scene in rows]
+    n = len(pts)
+    xs = [math.log2(p) for p, _ in pts]
+    ys = [r for _, r in pts]
+    mx, my = sum(xs) / n, sum(ys) / n
+    sxx = sum((x - mx) ** 2 for x in xs)
+    c1 = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sxx if sxx > 0 else 0.0
+    c0 = my - c1 * mx
+    imb = max(rows[scene]["imbalance"] for rows in configs.values() if scene in rows)
+    return {"work": work, "c0": c0, "c1": c1, "imbalance": imb,
+            "predict": {p: work / p * imb + c0 + c1 * math.log2(p) for p in (64, 1024)}}
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)
+    parser.add_argument("--plugin", default="")
+    parser.add_argument("--temp", default="")
+    parser.add_argument("--threads", type=int, default=0)
+    parser.add_argument("--build", default=os.path.join(ROOT, "build"))
+    parser.add_argument("--quick", action="store_true")
+    parser.add_argument("--out", default="")
+    parser.add_argument("--pvbatch", default=shutil.which("pvbatch") or "pvbatch")
+    parser.add_argument("--mpiexec", default=shutil.which("mpiexec") or "mpiexec")
+    args = parser.parse_args()
+    if args.worker:
+        worker(args)
+        return
+    sys.path.insert(0, HERE)
+    import benchlib as bl
+    args.plugin = args.plugin or os.path.join(args.build, "lib", "paraview-5.11", "plugins",
+                                              "TetSpan", "TetSpan.so")
+    out = args.out or (os.path.join(args.build, "bench-quick", "RESULTS-parallel.md") if args.quick
+                       else os.path.join(HERE, "RESULTS-parallel.md"))
+    rank_counts = [1, 2] if args.quick else [1, 2, 4]
+    configs = {}
+    temp = tempfile.mkdtemp(prefix="tetspan-parallel-")
+    for ranks in rank_counts:
+        for threads in (1, 2):
+            print("%d rank(s) x %d thread(s)" % (ranks, threads), flush=True)
+            configs[(ranks, threads)] = summarize(run_config(args, ranks, threads, temp))
+    shutil.rmtree(temp, ignore_errors=True)
+
+    class Runner:
+        @staticmethod
+        def version():
+            return subprocess.run([args.pvbatch, "--version"], capture_output=True,
+                                  text=True).stdout.strip()
+    info = bl.machine_info(Runner())
+    lines = ["# TetSpan under ParaView's MPI engine: ranks x threads", "",
+             "Generated by `Testing/Benchmarks/tetspan_parallel.py`%s on commit %s: %s (%d "
+             "logical CPUs, %s cores, %.0f GB), %s; %s." % (
+                 " --quick" if args.quick else "", info["commit"], info["cpu"], info["cpus"],
+                 info["cores"], info["memory_gb"] or 0, info["os"], info["software"]), "",
+             "`mpiexec -np R pvbatch --symmetric`, unbound ranks, 'TetSpan Volume' (Koyamada, "
+             "Exact, early termination 0.99, %dx%d), %d frames with the camera turned 2 degrees "
+             "about the view up before each. Frame: rank 0's wall time of Render(); TetSpan: the "
+             "slowest rank's render (the mapper's TimeTotal), median over frames; rest: frame "
+             "minus that (IceT compositing and ParaView's frame); imbalance: slowest over mean "
+             "rank time. Ranks x threads above the machine's CPUs oversubscribe it." % (
+                 SIZE, SIZE, FRAMES), ""]
+    scenes = list(next(iter(configs.values())).keys())
+    for scene in scenes:
+        cells = next(iter(configs.values()))[scene]["cells"]
+        lines += ["## %s (%s tets)" % (scene, "{:,}".format(cells)), ""]
+        rows = []
+        for (ranks, threads), result in sorted(configs.items()):
+            r = result[scene]
+            over = " (oversubscribed)" if ranks * threads > info["cpus"] else ""
+            rows.append(["%d x %d%s" % (ranks, threads, over), bl.ms(r["wall_median"]),
+                         bl.ms(r["wall_min"]), bl.ms(r["tetspan_max"]), bl.ms(r["rest"]),
+                         "%.2f" % r["imbalance"], "%.0f" % r["peak_mb"]])
+        lines += bl.table(["ranks x threads", "frame (ms, median)", "frame (ms, min)",
+                           "TetSpan, slowest rank (ms)", "rest (ms)", "imbalance",
+                           "peak memory per rank (MB)"], rows)
+        model = fit({k: v for k, v in configs.items() if k[0] * k[1] <= info["cpus"]}, scene)
+        if model:
+            lines += ["", "Model: T(P) = W b / P + c0 + c1 log2 P, with W = %s ms (one rank, one "
+                      "thread), b = %.2f (the largest imbalance measured), c0 = %s ms, c1 = %s ms "
+                      "(least squares on the rest of the runs that do not oversubscribe). "
+                      "Predicted: %s ms on 64 ranks, %s ms on 1,024. Assumptions: one thread per "
+                      "rank; cells spread evenly (the kd-tree balances points, not rays); IceT's "
+                      "compositing grows with log2 P at this image size (binary swap) and the "
+                      "network of a cluster costs what this machine's shared memory does; the "
+                      "work per rank shrinks as 1/P while the image size stays %dx%d, so far "
+                      "below the measured range the rest (c0 + c1 log2 P) dominates." % (
+                          bl.ms(model["work"]), model["imbalance"], bl.ms(model["c0"]),
+                          bl.ms(model["c1"]), bl.ms(model["predict"][64]),
+                          bl.ms(model["predict"][1024]), SIZE, SIZE)]
+        lines.append("")
+    os.makedirs(os.path.dirname(out), exist_ok=True)
+    with open(out, "w") as f:
+        f.write("\n".join(lines))
+    print("wrote " + out)
+
+
+if __name__ == "__main__":
+    main()
