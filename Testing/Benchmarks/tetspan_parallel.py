@@ -220,6 +220,8 @@ def main():
         lines += bl.table(["ranks x threads", "frame (ms, median)", "frame (ms, min)",
                            "TetSpan, slowest rank (ms)", "rest (ms)", "imbalance",
                            "peak memory per rank (MB)"], rows)
+        lines += ["", "Peak memory: the largest rank's resident set at the end of the run (both "
+                  "scenes; ParaView's own share included)."]
         model = fit({k: v for k, v in configs.items() if k[0] * k[1] <= info["cpus"]}, scene)
         if model:
             lines += ["", "Model: T(P) = W b / P + c0 + c1 log2 P, with W = %s ms (one rank, one "
