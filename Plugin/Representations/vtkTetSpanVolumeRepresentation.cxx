@@ -204,10 +204,31 @@ void vtkTetSpanVolumeRepresentation::CropToRankCut(vtkInformation* inInfo)
     static_cast<int>(delivery->GetCuts().size()) == ranks;
   if (cut)
   {
+    const std::vector<vtkBoundingBox>& cuts = delivery->GetCuts();
     double bounds[6];
-    delivery->GetCuts()[rank].GetBounds(bounds);
+    cuts[rank].GetBounds(bounds);
     this->TetSpanMapper->SetCroppingBounds(bounds);
     this->TetSpanMapper->SetCropping(1);
+    // With UseDataPartitions the "cuts" are the ranks' own data bounds, which may overlap (a
+    // reader's pieces of a curvilinear grid, ghost cells): there the pieces cannot composite
+    // into the one-rank image.
+    if (this->GetUseDataPartitions() && delivery->GetCutsMTime() > this->CutsChecked)
+    {
+      this->CutsChecked = delivery->GetCutsMTime();
+      for (int k = 0; k < ranks; ++k)
+      {
+        vtkBoundingBox both(cuts[rank]);
+        if (k != rank && both.IntersectBox(cuts[k]) && both.GetLength(0) > 0.0 &&
+          both.GetLength(1) > 0.0 && both.GetLength(2) > 0.0)
+        {
+          vtkWarningMacro("Use Data Partitions: the bounds of rank "
+            << rank << "'s partition overlap rank " << k
+            << "'s; the image is not exact where they overlap (turn Use Data Partitions off "
+               "to let ParaView redistribute the data into disjoint boxes).");
+          break;
+        }
+      }
+    }
   }
   else if (this->CroppedToCut)
   {

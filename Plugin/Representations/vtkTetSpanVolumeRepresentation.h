@@ -106,6 +106,7 @@ protected:
   bool CropToRankCuts = true;
   bool AutoAdjustSampleDistances = true; ///< the user's choice; off on the ranks of a cut view
   bool CroppedToCut = false; ///< the mapper's cropping is this rank's cut, not the user's
+  vtkMTimeType CutsChecked = 0; ///< the cuts last checked for overlapping data partitions
 
   /// Crops the mapper to this rank's cut when the view composites several ranks in order.
   void CropToRankCut(vtkInformation* inInfo);

@@ -10,6 +10,8 @@ image and every IceT blend of it is rounded or truncated to 8 bits: 2 levels at 
 3, measured). Controls:
 - the halves: the two views differ by far more than that bound in every run (red in front from
   -x, blue from +x), so compositing the ranks in the reverse order would fail the comparison;
+- with Use Data Partitions on a tilted grid whose pieces' bounds overlap, a warning says so;
+  without it (redistribution) there is none;
 - a 2-rank run with TetSpanCropToRankCuts off (each cell on one rank, no cropping) must show the
   error the cropping removes: on the seam scene it is more than the bound (8 levels, measured),
   where the cropped run is within it.
@@ -99,6 +101,40 @@ def run(prefix, ranks, extra=(), server=None):
     return report["images"]
 
 
+PARTITIONS = """
+import sys
+from paraview.simple import *
+LoadPlugin(sys.argv[1], ns=globals())
+tilted = Transform(Input=Wavelet(WholeExtent=[-10, 10, -10, 10, -10, 10]))
+tilted.Transform.Rotate = [30.0, 0.0, 0.0]
+view = CreateView("RenderView")
+view.ViewSize = [120, 120]
+disp = Show(StructuredToTetrahedra(Input=tilted), view)
+disp.SetRepresentationType("TetSpan Volume")
+disp.UseDataPartitions = int(sys.argv[2])
+Render(view)
+print("rendered")
+"""
+
+
+def check_data_partitions():
+    """Use Data Partitions on a tilted wavelet (each rank keeps the slab the source gave it, whose
+    bounds overlap the other's): a warning that names the overlap, and none when ParaView
+    redistributes the same data into disjoint boxes."""
+    script = os.path.join(args.temp, NAME + "_partitions.py")
+    with open(script, "w") as f:
+        f.write(PARTITIONS)
+    for use in (1, 0):
+        done = subprocess.run([args.mpiexec, "-np", "2", args.pvbatch, script, args.plugin,
+                               str(use)], env=child_env(2), capture_output=True, text=True,
+                              timeout=args.run_timeout)
+        text = done.stdout + done.stderr
+        warned = "partition overlap" in text
+        check(done.returncode == 0 and "rendered" in text and warned == bool(use),
+              "Use Data Partitions %s: %s" % ("on" if use else "off", "a warning that the "
+              "partitions overlap" if use else "no warning (redistributed, disjoint)"))
+
+
 def run_client_server(prefix, ranks):
     """`mpiexec -np ranks pvserver` and a pvpython client that renders on it."""
     with socket.socket() as s:
@@ -182,4 +218,5 @@ if serial:
             p, levels = compare(read(NAME + "_1", "seam_Koyamada"), read(prefix, "seam_Koyamada"))
             check(levels > MAXIMUM_LEVELS, "%s: without cropping the seam is %d levels off "
                   "(%.1f dB): the control fails where cropping passes" % (prefix, levels, p))
+check_data_partitions()
 finish(NAME)
