@@ -194,16 +194,7 @@ double MaxDifference(vtkFloatArray* a, vtkFloatArray* b)
   return worst;
 }
 
-namespace
-{
-
-/**
- * @brief RMSE, PSNR and largest error over the first `components` channels of two byte images;
- * `levelError(a, b)` gives one channel's error in 8-bit levels from the two bytes.
- */
-template <typename LevelError>
-ImageDifference CompareChannels(
-  vtkImageData* a, vtkImageData* b, int components, LevelError levelError)
+ImageDifference CompareImages(vtkImageData* a, vtkImageData* b, int components)
 {
   ImageDifference d;
   auto* pa = vtkUnsignedCharArray::SafeDownCast(a->GetPointData()->GetScalars());
@@ -220,7 +211,7 @@ ImageDifference CompareChannels(
   {
     for (int c = 0; c < components && c < ca && c < cb; ++c)
     {
-      const double e = levelError(pa->GetValue(i * ca + c), pb->GetValue(i * cb + c)) / 255.0;
+      const double e = (double(pa->GetValue(i * ca + c)) - pb->GetValue(i * cb + c)) / 255.0;
       sum += e * e;
       d.MaxAbs = std::max(d.MaxAbs, std::fabs(e));
       ++n;
@@ -229,22 +220,6 @@ ImageDifference CompareChannels(
   d.RMSE = n ? std::sqrt(sum / n) : 0.0;
   d.PSNR = d.RMSE > 0 ? 20.0 * std::log10(1.0 / d.RMSE) : std::numeric_limits<double>::infinity();
   return d;
-}
-
-} // namespace
-
-ImageDifference CompareImages(vtkImageData* a, vtkImageData* b, int components)
-{
-  return CompareChannels(a, b, components, [](double t, double v) { return t - v; });
-}
-
-ImageDifference CompareRoundedWithTruncated(
-  vtkImageData* rounded, vtkImageData* truncated, bool whiteBackground)
-{
-  return CompareChannels(rounded, truncated, 3, [whiteBackground](double t, double v) {
-    return whiteBackground ? std::max(0.0, std::fabs(t - v) - 2.0)
-                           : std::max({ 0.0, (t - 0.5) - (v + 1.0), v - (t + 0.5) });
-  });
 }
 
 vtkStandardNewMacro(VTKRayCastImageMapper);

@@ -89,18 +89,6 @@ struct ImageDifference
 ImageDifference CompareImages(vtkImageData* a, vtkImageData* b, int components = 3);
 
 /**
- * The RGB framebuffers of TetSpan, whose 8-bit image rounds, and of VTK's ray caster, whose image
- * truncates (a -1/2 level bias), on a black or a white background. Two such framebuffers of one
- * float image differ by a level in about half their channels, which would cap the PSNR near
- * 55 dB; so each channel's error is the smallest difference of the float values consistent with
- * both bytes (the distance between the intervals they quantize): on black, TetSpan's t stands
- * for [t - 1/2, t + 1/2] and VTK's v for [v, v + 1]; on white the background adds 1 - alpha,
- * quantized the same way, and each byte stands for an open interval of two levels around it.
- */
-ImageDifference CompareRoundedWithTruncated(
-  vtkImageData* rounded, vtkImageData* truncated, bool whiteBackground);
-
-/**
  * @brief vtkUnstructuredGridVolumeRayCastMapper whose own 8-bit image can be read after a render,
  * before vtkRayCastImageDisplayHelper resamples it onto the window (its linear filter blends
  * neighbouring texels, so VTK's framebuffer is not its image).
