@@ -11,6 +11,7 @@
 #include "vtkCellType.h"
 #include "vtkDataArray.h"
 #include "vtkDataArrayRange.h"
+#include "vtkDataSetAttributes.h"
 #include "vtkIdTypeArray.h"
 #include "vtkMatrix4x4.h"
 #include "vtkNew.h"
@@ -35,7 +36,8 @@ namespace tetspan
 namespace bridge
 {
 
-std::shared_ptr<Mesh> BuildMesh(vtkUnstructuredGrid* grid, int numThreads, std::string* error)
+std::shared_ptr<Mesh> BuildMesh(
+  vtkUnstructuredGrid* grid, int numThreads, std::string* error, bool skipGhostCells)
 {
   auto fail = [&](const std::string& why) -> std::shared_ptr<Mesh> {
     if (error)
@@ -96,10 +98,27 @@ std::shared_ptr<Mesh> BuildMesh(vtkUnstructuredGrid* grid, int numThreads, std::
     nb.assign(nbArray->GetPointer(0), nbArray->GetPointer(0) + 4 * numCells);
     nbf.assign(nbfArray->GetPointer(0), nbfArray->GetPointer(0) + 4 * numCells);
   }
+  std::vector<uint8_t> hidden;
+  vtkUnsignedCharArray* ghosts = skipGhostCells ? grid->GetCellGhostArray() : nullptr;
+  if (ghosts && ghosts->GetNumberOfTuples() == numCells)
+  {
+    hidden.resize(static_cast<size_t>(numCells));
+    bool any = false;
+    for (vtkIdType c = 0; c < numCells; ++c)
+    {
+      hidden[c] = (ghosts->GetValue(c) & vtkDataSetAttributes::DUPLICATECELL) ? 1 : 0;
+      any = any || hidden[c];
+    }
+    if (!any)
+    {
+      hidden.clear();
+    }
+  }
   auto mesh = std::make_shared<Mesh>();
   std::string why;
   if (!mesh->Build(points.data(), numPoints, tets.data(), numCells,
-        nb.empty() ? nullptr : nb.data(), nbf.empty() ? nullptr : nbf.data(), numThreads, &why))
+        nb.empty() ? nullptr : nb.data(), nbf.empty() ? nullptr : nbf.data(), numThreads, &why,
+        hidden.empty() ? nullptr : hidden.data()))
   {
     return fail(why);
   }

@@ -40,10 +40,12 @@ namespace bridge
  * Builds the core mesh from a vtkUnstructuredGrid of tetrahedra. Reuses the cell arrays
  * "TetSpanNeighbors"/"TetSpanNeighborFaces" of vtkTetSpanTetrahedralConnectivity when present,
  * builds adjacency otherwise. Non-tetrahedral cells are an error (split them first, e.g. with
- * vtkTetSpanTetrahedralConnectivity). numThreads <= 0: all cores.
+ * vtkTetSpanTetrahedralConnectivity). numThreads <= 0: all cores. With skipGhostCells, the cells
+ * the grid's ghost array marks as duplicates (vtkDataSetAttributes::DUPLICATECELL: another
+ * rank's cells) are left out (Mesh::HiddenTets).
  */
 TETSPANRENDERERS_EXPORT std::shared_ptr<Mesh> BuildMesh(
-  vtkUnstructuredGrid* grid, int numThreads, std::string* error);
+  vtkUnstructuredGrid* grid, int numThreads, std::string* error, bool skipGhostCells = false);
 
 /// CopyScalars' component for the Euclidean norm of every tuple (vtkScalarsToColors::MAGNITUDE).
 constexpr int MagnitudeComponent = -1;

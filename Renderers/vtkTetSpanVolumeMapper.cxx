@@ -7,6 +7,7 @@
 
 #include "vtkCamera.h"
 #include "vtkCellArray.h"
+#include "vtkCellData.h"
 #include "vtkColorTransferFunction.h"
 #include "vtkDataArray.h"
 #include "vtkFloatArray.h"
@@ -64,6 +65,7 @@ struct vtkTetSpanVolumeMapper::Internals
   vtkSmartPointer<vtkDataArray> MeshOffsets;
   vtkSmartPointer<vtkDataArray> MeshConnectivity;
   vtkSmartPointer<vtkUnsignedCharArray> MeshTypes;
+  vtkSmartPointer<vtkUnsignedCharArray> MeshGhosts; ///< the ghost array left out, or null
   vtkMTimeType MeshTime = 0;
   vtkIdType MeshBuilds = 0;
 
@@ -274,28 +276,35 @@ bool vtkTetSpanVolumeMapper::UpdateMesh(vtkUnstructuredGrid* grid)
   vtkDataArray* offsets = cells ? cells->GetOffsetsArray() : nullptr;
   vtkDataArray* connectivity = cells ? cells->GetConnectivityArray() : nullptr;
   vtkUnsignedCharArray* types = grid->GetCellTypesArray();
+  // Ghost cells (another rank's) are left out, except when cropped to a rank's cut, where the
+  // duplicated cells that straddle the cut must be integrated up to it.
+  vtkUnsignedCharArray* ghosts = this->Cropping ? nullptr : grid->GetCellGhostArray();
   const vtkMTimeType pointsTime = grid->GetPoints() ? grid->GetPoints()->GetMTime() : 0;
   const vtkMTimeType cellsTime = cells ? cells->GetMTime() : 0;
+  const bool sameGhosts = (!ghosts && !in.MeshGhosts) ||
+    SameValues(in.MeshGhosts, in.MeshTime, ghosts, grid->GetCellData()->GetMTime());
   if (in.Mesh && SameValues(in.MeshPoints, in.MeshTime, points, pointsTime) &&
     SameValues(in.MeshOffsets, in.MeshTime, offsets, cellsTime) &&
     SameValues(in.MeshConnectivity, in.MeshTime, connectivity, cellsTime) &&
-    SameValues(in.MeshTypes, in.MeshTime, types, 0))
+    SameValues(in.MeshTypes, in.MeshTime, types, 0) && sameGhosts)
   {
     // Hold the new grid's arrays (equal to the old ones), so the old grid's can be freed.
     in.MeshPoints = points;
     in.MeshOffsets = offsets;
     in.MeshConnectivity = connectivity;
     in.MeshTypes = types;
+    in.MeshGhosts = ghosts;
     in.MeshTime = Now();
     return true;
   }
   std::string error;
-  in.Mesh = tetspan::bridge::BuildMesh(grid, this->NumberOfThreads, &error);
+  in.Mesh = tetspan::bridge::BuildMesh(grid, this->NumberOfThreads, &error, ghosts != nullptr);
   ++in.MeshBuilds;
   in.MeshPoints = points;
   in.MeshOffsets = offsets;
   in.MeshConnectivity = connectivity;
   in.MeshTypes = types;
+  in.MeshGhosts = ghosts;
   in.MeshTime = Now();
   in.ScalarArray = nullptr; // the renderer drops its scalars with the mesh
   if (!in.Mesh)

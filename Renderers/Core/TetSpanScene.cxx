@@ -183,16 +183,24 @@ struct MeshBuilder
     }
   }
 
-  /// The tets the topology keeps: not collapsed by merged points, and one copy of a tet listed
-  /// twice (it would be glued to its copy through all four faces and never entered).
-  void KeepTopologicalTets()
+  /// The tets the topology keeps: not hidden by the caller, not collapsed by merged points, and
+  /// one copy of a tet listed twice (it would be glued to its copy through all four faces and
+  /// never entered).
+  void KeepTopologicalTets(const uint8_t* hidden)
   {
     this->Bad.assign(this->NumTets, 0);
     this->TopoIds.resize(4 * this->NumTets);
     this->Compact.reserve(this->NumTets);
     int64_t collapsed = 0;
+    this->M.HiddenTets = 0;
     for (int64_t t = 0; t < this->NumTets; ++t)
     {
+      if (hidden && hidden[t])
+      {
+        this->Bad[t] = 1;
+        ++this->M.HiddenTets;
+        continue;
+      }
       int32_t v[4];
       for (int k = 0; k < 4; ++k)
       {
@@ -420,7 +428,7 @@ struct MeshBuilder
 
 bool Mesh::Build(const double* worldPoints, int64_t numPoints, const int64_t* tets,
   int64_t numTets, const int64_t* neighbors, const uint8_t* neighborFaces, int numThreads,
-  std::string* error)
+  std::string* error, const uint8_t* hiddenTets)
 {
   auto fail = [&](const std::string& why) {
     if (error)
@@ -458,8 +466,11 @@ bool Mesh::Build(const double* worldPoints, int64_t numPoints, const int64_t* te
   this->DegenerateTets = orient.Degenerate;
   this->NonFiniteTets = b.NonFinite;
   b.MergeCoincidentPoints();
-  b.KeepTopologicalTets();
-  b.Connect(neighbors, neighborFaces, orient.Flipped != 0, numThreads);
+  b.KeepTopologicalTets(hiddenTets);
+  // The given adjacency links hidden tets to their neighbours: build it anew without them.
+  const bool anyHidden = this->HiddenTets > 0;
+  b.Connect(anyHidden ? nullptr : neighbors, anyHidden ? nullptr : neighborFaces,
+    orient.Flipped != 0, numThreads);
   b.OrientFlatTets();
   if (b.NonFinite)
   {

@@ -13,6 +13,7 @@ set(renderer_tests
   TestTetSpanVolumeMapperTimeSteps
   TestTetSpanVolumeMapperRealData
   TestTetSpanVolumeMapperDisplay
+  TestTetSpanVolumeMapperGhostCells
   TestTetSpanTexturePacking)
 
 set(all_tests ${filter_tests} ${renderer_tests})

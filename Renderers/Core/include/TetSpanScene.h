@@ -53,6 +53,7 @@ struct Mesh
   int64_t DuplicatePoints = 0;  ///< points with the coordinates of another point
   int64_t CollapsedTets = 0;    ///< tets with two coincident vertices: left out of the topology
   int64_t DuplicateTets = 0;    ///< further copies of a tet (same four vertices): left out
+  int64_t HiddenTets = 0;       ///< tets the caller left out (Build's hiddenTets, ghost cells)
   int64_t NonManifoldFaces = 0;
 
   /// Bytes of the core structures (the thesis's 28N + 33C, here with double coordinates).
@@ -62,10 +63,14 @@ struct Mesh
    * Builds the mesh from world points (3*numPoints doubles) and tets (4*numTets ids). Re-centres,
    * orients tets positively, builds adjacency unless neighbours are given (then they must be
    * consistent with the given tet order and are re-mapped for flipped tets). Tets referring to
-   * invalid point ids are rejected: returns false and sets error.
+   * invalid point ids are rejected: returns false and sets error. hiddenTets (per tet, or null):
+   * nonzero tets are left out of the topology and of rendering, their faces with the others
+   * becoming boundary faces (ghost cells that another rank renders); given neighbours are then
+   * rebuilt.
    */
   bool Build(const double* worldPoints, int64_t numPoints, const int64_t* tets, int64_t numTets,
-    const int64_t* neighbors, const uint8_t* neighborFaces, int numThreads, std::string* error);
+    const int64_t* neighbors, const uint8_t* neighborFaces, int numThreads, std::string* error,
+    const uint8_t* hiddenTets = nullptr);
 };
 
 /// Camera: rigid world->eye transform and an intrinsic projection to pixels.
