@@ -31,8 +31,8 @@ struct AnyFrame
 
 /**
  * The same answers fixed at compile time for the usual frame (parallel projection, point scalars,
- * no count of touched cells, no time dissection, no near clip) sampled with mode M: a walk compiled for it saves
- * about 15 instructions a step and gives the same results as with AnyFrame.
+ * no count of touched cells, no time dissection, no near clip) sampled with mode M: a walk
+ * compiled for it saves about 15 instructions a step and gives the same results as with AnyFrame.
  */
 template <SamplingMode M>
 struct UsualFrame
@@ -266,7 +266,8 @@ TETSPAN_STEP_INLINE bool ClampExit(const StepRay& ray, double z0, double s0, dou
 /**
  * Integrates the ray from (z0, s0), or from the ray's MinDepth when that lies behind z0, to the
  * exit (zExit, sExit) of cell `cellId`, returning the exit actually reached in z1, s1
- * (ClampExit); NaN scalars are transparent and cell scalars replace the interpolated ones. Frames: AnyFrame, or a UsualFrame that fits ctx.
+ * (ClampExit); NaN scalars are transparent and cell scalars replace the interpolated ones.
+ * Frames: AnyFrame, or a UsualFrame that fits ctx.
  */
 template <typename Frames = AnyFrame>
 TETSPAN_STEP_INLINE StepEnd IntegrateToExit(const BandContext& ctx, const StepRay& ray,

@@ -25,10 +25,13 @@ import statistics
 import subprocess
 import sys
 import tempfile
+import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 DATA = os.path.join(ROOT, "Testing", "Data")
+sys.path.insert(0, os.path.join(ROOT, "Testing", "Python"))
+from tetspan_pvtest import child_env  # noqa: E402
 SIZE = 600
 FRAMES = 6
 
@@ -36,7 +39,6 @@ FRAMES = 6
 def worker(args):
     """Runs on every rank (pvbatch --symmetric): renders and writes this rank's timings."""
     import resource
-    sys.path.insert(0, os.path.join(ROOT, "Testing", "Python"))
     from paraview.simple import (Calculator, CreateView, GetColorTransferFunction,  # noqa
                                  GetOpacityTransferFunction, Hide, LoadPlugin, Render, Show,
                                  Wavelet, ColorBy)
@@ -78,7 +80,6 @@ def worker(args):
         Render(view)
         mapper = disp.GetClientSideObject().GetActiveRepresentation().GetTetSpanMapper()
         frames = []
-        import time
         for _ in range(FRAMES):
             camera.Azimuth(2.0)
             t0 = time.perf_counter()
@@ -97,10 +98,7 @@ def worker(args):
 
 
 def run_config(args, ranks, threads, temp):
-    env = {k: v for k, v in os.environ.items()
-           if not k.startswith(("OMPI_", "PMIX_", "PMI_", "HYDRA_", "MPI_LOCAL"))}
-    env.update(OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
-               OMPI_MCA_rmaps_base_oversubscribe="1")
+    env = child_env(mpiexec=True)
     for f in os.listdir(temp):
         os.remove(os.path.join(temp, f))
     command = [args.mpiexec, "-np", str(ranks), "--bind-to", "none", args.pvbatch, "--symmetric",

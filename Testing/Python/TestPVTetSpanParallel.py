@@ -40,7 +40,7 @@ import time
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from tetspan_pvtest import check, finish, parse_args  # noqa: E402
+from tetspan_pvtest import check, child_env, finish, parse_args  # noqa: E402
 
 args = parse_args(__doc__, lambda parser: (
     parser.add_argument("--pvbatch", default=shutil.which("pvbatch") or "pvbatch"),
@@ -59,18 +59,6 @@ RENDER = os.path.join(os.path.dirname(os.path.abspath(__file__)), "tetspan_paral
 os.makedirs(args.temp, exist_ok=True)
 
 
-def child_env(ranks):
-    """The environment of a child ParaView process. pvpython itself runs as an MPI singleton:
-    its launcher's variables (OMPI_*, PMIX_*) would make a nested mpiexec, pvbatch or pvserver
-    take it for their own job."""
-    env = {k: v for k, v in os.environ.items()
-           if not k.startswith(("OMPI_", "PMIX_", "PMI_", "HYDRA_", "MPI_LOCAL"))}
-    if ranks > 1:
-        env.update(OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
-                   OMPI_MCA_rmaps_base_oversubscribe="1")
-    return env
-
-
 def run(prefix, ranks, extra=(), server=None):
     """One run of the render script, by pvbatch on `ranks` ranks or, with server (HOST:PORT), by
     a pvpython client of that pvserver; returns its list of images (None on failure)."""
@@ -80,7 +68,7 @@ def run(prefix, ranks, extra=(), server=None):
         command += ["--server", server]
     elif ranks > 1:
         command = [args.mpiexec, "-np", str(ranks)] + command
-    env = child_env(1 if server else ranks)
+    env = child_env(ranks > 1 and not server)
     try:
         done = subprocess.run(command, env=env, capture_output=True, text=True,
                               timeout=args.run_timeout)
@@ -126,7 +114,7 @@ def check_data_partitions():
         f.write(PARTITIONS)
     for use in (1, 0):
         done = subprocess.run([args.mpiexec, "-np", "2", args.pvbatch, script, args.plugin,
-                               str(use)], env=child_env(2), capture_output=True, text=True,
+                               str(use)], env=child_env(True), capture_output=True, text=True,
                               timeout=args.run_timeout)
         text = done.stdout + done.stderr
         warned = "partition overlap" in text
@@ -142,7 +130,7 @@ def run_client_server(prefix, ranks):
         port = s.getsockname()[1]
     server = subprocess.Popen(
         [args.mpiexec, "-np", str(ranks), args.pvserver, "--server-port=%d" % port],
-        env=child_env(ranks), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        env=child_env(True), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     try:
         # The server prints "Accepting connection(s): host:port" once it listens.
         deadline = time.time() + 60

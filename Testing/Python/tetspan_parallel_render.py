@@ -8,8 +8,8 @@ algorithm, Exact sampling, a parallel and a perspective oblique camera; and two 
 of a box (red at x < 0, blue at x > 0) seen from +x and from -x, where the image shows the half
 nearer the eye: compositing the ranks in the reverse order would show the other one; and a
 "seam": big cells turned so that the ranks' cuts pass through them, a colour step and rays
-grazing it, where each cell on one rank (TetSpanCropToRankCuts off) composites out of order. Early ray
-termination and FXAA are off (a rank cannot know the alpha in front of it, and ParaView filters
+grazing it, where each cell on one rank (TetSpanCropToRankCuts off) composites out of order.
+Early ray termination and FXAA are off (a rank cannot know the alpha in front of it, and ParaView filters
 the composited image with FXAA in parallel only), so that the one-rank image is the reference.
 
     [mpiexec -np N] pvbatch tetspan_parallel_render.py --plugin <TetSpan.so> --data <dir>

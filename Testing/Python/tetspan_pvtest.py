@@ -2,8 +2,9 @@
 """What the pvpython tests share: parse_args() reads the options CMake passes them,
 import_wrapped_modules() makes TetSpan's wrapped classes known, check() prints and records each
 assertion, finish() reports and exits non-zero if any failed (ctest reads the exit status),
-bluntfin_reader() opens the Blunt Fin with ParaView's Plot3D reader and the settings its binary
-files need."""
+plot3d_reader() and bluntfin_reader() open the thesis's Plot3D files with ParaView's reader and
+the settings their binary files need, child_env() is the environment of a ParaView process that
+a test or benchmark starts."""
 import argparse
 import os
 import sys
@@ -60,6 +61,20 @@ def finish(name):
         print("%s: %d failure(s)" % (name, len(failures)), file=sys.stderr)
         sys.exit(1)
     print("%s: all checks passed" % name)
+
+
+def child_env(mpiexec):
+    """The environment of a child ParaView process (pvbatch, pvserver, pvpython), started by
+    mpiexec when `mpiexec` is true. pvpython itself runs as an MPI singleton: its launcher's
+    variables (OMPI_*, PMIX_*) would make a nested mpiexec or pvbatch take it for their own job.
+    Under mpiexec, OpenMPI's run-as-root and oversubscription switches are set (CI runs as root
+    on 2 cores), in the child's environment only."""
+    env = {k: v for k, v in os.environ.items()
+           if not k.startswith(("OMPI_", "PMIX_", "PMI_", "HYDRA_", "MPI_LOCAL"))}
+    if mpiexec:
+        env.update(OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
+                   OMPI_MCA_rmaps_base_oversubscribe="1")
+    return env
 
 
 def plot3d_reader(data_dir, stem, iblanking=False):
