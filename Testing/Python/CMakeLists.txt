@@ -109,4 +109,7 @@ if (PVBATCH_EXECUTABLE AND MPIEXEC_EXECUTABLE AND PVSERVER_EXECUTABLE)
             --pvpython "${PVPYTHON_EXECUTABLE}")
   set_tests_properties(TestPVTetSpanParallel PROPERTIES LABELS "python;parallel" TIMEOUT 900
     PROCESSORS 2)
+else ()
+  message(WARNING "TestPVTetSpanParallel not added: it needs pvbatch, pvserver and mpiexec "
+    "(Debian: paraview, openmpi-bin; scripts/setup.sh installs them)")
 endif ()
