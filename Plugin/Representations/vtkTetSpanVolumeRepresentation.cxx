@@ -1,11 +1,16 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkTetSpanVolumeRepresentation.h"
 
+#include "TetSpanCutCells.h"
+#include "vtkAlgorithmOutput.h"
 #include "vtkBoundingBox.h"
+#include "vtkCommunicator.h"
+#include "vtkDataObject.h"
 #include "vtkInformation.h"
 #include "vtkMultiProcessController.h"
 #include "vtkObjectFactory.h"
 #include "vtkPVLODVolume.h"
+#include "vtkPVLogger.h"
 #include "vtkPVRenderView.h"
 #include "vtkPVRenderViewDataDeliveryManager.h"
 #include "vtkTetSpanVolumeMapper.h"
@@ -209,6 +214,10 @@ void vtkTetSpanVolumeRepresentation::CropToRankCut(vtkInformation* inInfo)
     cuts[rank].GetBounds(bounds);
     this->TetSpanMapper->SetCroppingBounds(bounds);
     this->TetSpanMapper->SetCropping(1);
+    if (!this->GetUseDataPartitions())
+    {
+      this->CompleteCutCells(inInfo, delivery);
+    }
     // With UseDataPartitions the "cuts" are the ranks' own data bounds, which may overlap (a
     // reader's pieces of a curvilinear grid, ghost cells): there the pieces cannot composite
     // into the one-rank image.
@@ -234,10 +243,43 @@ void vtkTetSpanVolumeRepresentation::CropToRankCut(vtkInformation* inInfo)
   {
     this->TetSpanMapper->SetCropping(0);
   }
+  if (!cut || this->GetUseDataPartitions())
+  {
+    this->CutPiece = nullptr;
+    this->CutSource = nullptr;
+  }
   this->CroppedToCut = cut;
   // IceT composites images of one size: every rank casts the same rays, so a rank does not size
   // its interactive images from its own time (the interactive sample distance applies to all).
   this->TetSpanMapper->SetAutoAdjustSampleDistances(this->AutoAdjustSampleDistances && !cut);
+}
+
+void vtkTetSpanVolumeRepresentation::CompleteCutCells(
+  vtkInformation* inInfo, vtkPVRenderViewDataDeliveryManager* delivery)
+{
+  // The superclass connected the mapper to the view's piece. The cells are looked for again
+  // only when the piece or the cuts changed on some rank: all ranks then take part.
+  vtkAlgorithmOutput* port = vtkPVRenderView::GetPieceProducer(inInfo, this);
+  vtkDataObject* piece =
+    port ? port->GetProducer()->GetOutputDataObject(port->GetIndex()) : nullptr;
+  const vtkMTimeType time = std::max(piece ? piece->GetMTime() : 0, delivery->GetCutsMTime().GetMTime());
+  int stale = (piece != this->CutSource || time != this->CutSourceTime) ? 1 : 0;
+  int anyStale = 0;
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  controller->AllReduce(&stale, &anyStale, 1, vtkCommunicator::MAX_OP);
+  if (anyStale)
+  {
+    long long added = 0;
+    this->CutPiece = tetspan::cuts::CompleteCutCells(piece, delivery->GetCuts(), controller, added);
+    this->CutSource = piece;
+    this->CutSourceTime = time;
+    vtkVLogF(PARAVIEW_LOG_DATA_MOVEMENT_VERBOSITY(),
+      "TetSpan: %lld cells crossing this rank's cut added to its piece", added);
+  }
+  if (this->CutPiece && this->CutPiece != piece)
+  {
+    this->TetSpanMapper->SetInputDataObject(this->CutPiece);
+  }
 }
 
 void vtkTetSpanVolumeRepresentation::PrintSelf(ostream& os, vtkIndent indent)

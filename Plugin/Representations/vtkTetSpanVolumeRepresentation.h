@@ -20,8 +20,12 @@
 
 #include "TetSpanRepresentationsModule.h" // for export macro
 #include "vtkNew.h"                       // for vtkNew
+#include "vtkDataObject.h"                // for vtkWeakPointer<vtkDataObject>
+#include "vtkSmartPointer.h"               // for vtkSmartPointer
+#include "vtkWeakPointer.h"                // for vtkWeakPointer
 #include "vtkUnstructuredGridVolumeRepresentation.h"
 
+class vtkPVRenderViewDataDeliveryManager;
 class vtkTetSpanVolumeMapper;
 
 class TETSPANREPRESENTATIONS_EXPORT vtkTetSpanVolumeRepresentation
@@ -107,9 +111,15 @@ protected:
   bool AutoAdjustSampleDistances = true; ///< the user's choice; off on the ranks of a cut view
   bool CroppedToCut = false; ///< the mapper's cropping is this rank's cut, not the user's
   vtkMTimeType CutsChecked = 0; ///< the cuts last checked for overlapping data partitions
+  vtkWeakPointer<vtkDataObject> CutSource; ///< the view's piece that CutPiece completes
+  vtkMTimeType CutSourceTime = 0;          ///< its time, and the cuts', when CutPiece was made
+  vtkSmartPointer<vtkDataObject> CutPiece; ///< the piece with the cells the view's cuts missed
 
   /// Crops the mapper to this rank's cut when the view composites several ranks in order.
   void CropToRankCut(vtkInformation* inInfo);
+  /// The view's piece of this rank, with the cells that cross its cut but that ParaView's
+  /// duplication left out (collective: every rank calls it in the same frames).
+  void CompleteCutCells(vtkInformation* inInfo, vtkPVRenderViewDataDeliveryManager* delivery);
 
 private:
   vtkTetSpanVolumeRepresentation(const vtkTetSpanVolumeRepresentation&) = delete;

@@ -14,7 +14,8 @@ set(renderer_tests
   TestTetSpanVolumeMapperRealData
   TestTetSpanVolumeMapperDisplay
   TestTetSpanVolumeMapperGhostCells
-  TestTetSpanTexturePacking)
+  TestTetSpanTexturePacking
+  TestTetSpanCutCells)
 
 set(all_tests ${filter_tests} ${renderer_tests})
 set(test_sources)
@@ -22,17 +23,18 @@ foreach (t IN LISTS all_tests)
   list(APPEND test_sources ${t}.cxx)
 endforeach ()
 create_test_sourcelist(driver_sources TetSpanCxxTests.cxx ${test_sources})
+# The representation's cut-cell test is private to the plugin's module: compiled in here.
 add_executable(TetSpanCxxTests ${driver_sources} TetSpanTestUtilities.cxx
-  TetSpanRenderTestScenes.cxx)
+  TetSpanRenderTestScenes.cxx "${PROJECT_SOURCE_DIR}/Plugin/Representations/TetSpanCutCells.cxx")
 # Testing/Core: the check macros and the equivalence harness (VTK-free, shared with the core tests).
 target_include_directories(TetSpanCxxTests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}"
-  "${CMAKE_CURRENT_SOURCE_DIR}/../Core")
+  "${CMAKE_CURRENT_SOURCE_DIR}/../Core" "${PROJECT_SOURCE_DIR}/Plugin/Representations")
 target_link_libraries(TetSpanCxxTests PRIVATE
   TetSpan::Filters TetSpan::Renderers TetSpanCore
   VTK::CommonCore VTK::CommonDataModel VTK::IOLegacy VTK::IOXML VTK::IOParallel
   VTK::FiltersGeneral VTK::FiltersExtraction VTK::FiltersSources VTK::RenderingCore VTK::RenderingVolume
   VTK::RenderingVolumeOpenGL2 VTK::RenderingOpenGL2 VTK::TestingRendering VTK::InteractionStyle
-  VTK::ImagingCore VTK::IOExodus VTK::FiltersCore)
+  VTK::ImagingCore VTK::IOExodus VTK::FiltersCore VTK::ParallelCore)
 vtk_module_autoinit(TARGETS TetSpanCxxTests MODULES
   VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle)
 

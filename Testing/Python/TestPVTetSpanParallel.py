@@ -15,10 +15,10 @@ image and every IceT blend of it is rounded or truncated to 8 bits: 2 levels at 
 - a 2-rank run with TetSpanCropToRankCuts off (each cell on one rank, no cropping) must show the
   error the cropping removes: on the seam scene it is more than the bound (8 levels, measured),
   where the cropped run is within it.
-At 3 ranks the seam scene is reported, not held to the bound: the kd-tree's cut boxes then have
-corners, and ParaView 5.11's duplication of boundary cells (vtkKdNode::IntersectsCell) misses
-cells that cross a box near its corner edge (4 of the seam's 3,464 tets on one rank, 11 levels
-in the image); the datasets' scenes, whose cells are small, stay within the bound.
+At 3 ranks the kd-tree's cut boxes have edges inside the data, where ParaView 5.11's duplication
+of boundary cells (vtkKdNode::IntersectsCell) misses cells that cross a box near an edge; the
+representation adds them (TetSpanCutCells), and the seam scene, whose big turned cells cross
+those edges, holds the 3-rank run to the same bound (11 levels off without them, measured).
 
 The MPI runs get OpenMPI's run-as-root and oversubscription variables in their own environment
 (CI runs as root on 2 cores). Each run has a time limit, so a hang fails the test. Under a
@@ -187,10 +187,6 @@ if serial:
         worst_psnr, worst_levels = float("inf"), 0.0
         for image in serial:
             p, levels = compare(read(NAME + "_1", image), read(prefix, image))
-            if strict and ranks > 2 and image.startswith("seam_"):
-                print("%s %s: %.1f dB, %d levels (reported: cells missing at box corners)" % (
-                    prefix, image, p, levels))
-                continue
             worst_psnr, worst_levels = min(worst_psnr, p), max(worst_levels, levels)
             if strict:
                 check(p >= MINIMUM_PSNR and levels <= MAXIMUM_LEVELS,
