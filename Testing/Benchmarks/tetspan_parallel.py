@@ -4,10 +4,12 @@
     xvfb-run -a -s "-screen 0 1280x1024x24 -noreset" pvpython \
         Testing/Benchmarks/tetspan_parallel.py [--build BUILD] [--quick] [--out FILE]
 
-For every (ranks, threads per rank) of 1, 2, 4 x 1, 2 it runs `mpiexec -np R pvbatch --symmetric`
-on this file (the worker), which renders the Blunt Fin (Structured To Tetrahedra, 187,395 tets)
-and a 64^3-point wavelet grid split the same way (1.25 M tets) through "TetSpan Volume", Exact,
-600x600, the camera turned by 2 degrees about the view up before each of the timed frames. Every
+For every (ranks, threads per rank) of 1, 2, 4 x 1, 2 and every scene it runs `mpiexec -np R
+pvbatch --symmetric` on this file (the worker), which renders the scene through "TetSpan Volume",
+Exact, 600x600, the camera turned by 2 degrees about the view up before each of the timed frames.
+The scenes: the Blunt Fin (Structured To Tetrahedra, 187,395 tets) and wavelet grids split the
+same way, 64^3 points (1.25M tets) and 170^3 points (24.1M tets, the size of the benchmark's
+synthetic grid; 2.4 GB per rank at 4 ranks, 5.9 GB on one). Every
 rank writes, per frame, the time of its own TetSpan render (the mapper's TimeTotal) and its
 peak resident memory; rank 0 also writes the wall time of the whole Render() (redistribution
 done before the timed frames, so it is rendering, compositing and ParaView's frame). The report
@@ -15,7 +17,7 @@ gives per configuration the frame time (median and min), the slowest rank's TetS
 rest (IceT compositing and ParaView's frame), the load imbalance (slowest over mean rank time)
 and the memory per rank, then a cost model fitted to them (its assumptions stated) and its
 prediction for 64 and 1,024 ranks. Writes Testing/Benchmarks/RESULTS-parallel.md (--quick:
-BUILD/bench-quick/RESULTS-parallel.md, Blunt Fin only, 1 and 2 ranks).
+BUILD/bench-quick/RESULTS-parallel.md, Blunt Fin only, 1 and 2 ranks; --scenes picks others).
 """
 import argparse
 import json
@@ -34,13 +36,24 @@ sys.path.insert(0, os.path.join(ROOT, "Testing", "Python"))
 from tetspan_pvtest import child_env  # noqa: E402
 SIZE = 600
 FRAMES = 6
+# key: (title, source factory, array, colour range); one pvbatch run per scene and configuration,
+# so that the peak memory is the scene's. The wavelets are split like the Plot3D grids
+# (five tets per hexahedron); 170^3 points give the benchmark's 24.1M-tet size.
+SCENES = {
+    "bluntfin": ("Blunt Fin", lambda ns, Wavelet, reader: ns["StructuredToTetrahedra"](
+        Input=reader(DATA, "bluntfin")), "Density", (0.197, 4.336)),
+    "wavelet64": ("Wavelet 64^3", lambda ns, Wavelet, reader: ns["StructuredToTetrahedra"](
+        Input=Wavelet(WholeExtent=[0, 63] * 3, Center=[31.5] * 3)), "RTData", (37.4, 276.8)),
+    "wavelet170": ("Wavelet 170^3", lambda ns, Wavelet, reader: ns["StructuredToTetrahedra"](
+        Input=Wavelet(WholeExtent=[0, 169] * 3, Center=[84.5] * 3)), "RTData", (37.4, 276.8)),
+}
 
 
 def worker(args):
     """Runs on every rank (pvbatch --symmetric): renders and writes this rank's timings."""
     import resource
     from paraview.simple import (Calculator, CreateView, GetColorTransferFunction,  # noqa
-                                 GetOpacityTransferFunction, Hide, LoadPlugin, Render, Show,
+                                 GetOpacityTransferFunction, LoadPlugin, Render, Show,
                                  Wavelet, ColorBy)
     from vtkmodules.vtkParallelCore import vtkMultiProcessController
     from tetspan_pvtest import import_wrapped_modules, plot3d_reader
@@ -55,55 +68,48 @@ def worker(args):
     view.OrientationAxesVisibility = 0
     view.UseFXAA = 0
     # Fixed colour ranges (the data's): every rank maps its piece with the same function.
-    scenes = [("Blunt Fin", ns["StructuredToTetrahedra"](Input=plot3d_reader(DATA, "bluntfin")),
-               "Density", (0.197, 4.336))]
-    if not args.quick:
-        wavelet = Wavelet(WholeExtent=[0, 63, 0, 63, 0, 63])
-        scenes.append(("Wavelet 64^3", ns["StructuredToTetrahedra"](Input=wavelet), "RTData",
-                       (37.4, 276.8)))
-    out = []
-    for name, source, array, value_range in scenes:
-        disp = Show(source, view)
-        disp.SetRepresentationType("TetSpan Volume")
-        ColorBy(disp, ("POINTS", array))
-        lut = GetColorTransferFunction(array)
-        lut.AutomaticRescaleRangeMode = "Never"
-        lut.RescaleTransferFunction(*value_range)
-        GetOpacityTransferFunction(array).RescaleTransferFunction(*value_range)
-        disp.TetSpanSamplingMode = "Exact"
-        disp.TetSpanNumberOfThreads = args.threads
-        disp.TetSpanAutoAdjustSampleDistances = 0
-        view.ResetCamera()
-        camera = view.GetActiveCamera()
-        camera.Elevation(30.0)
-        Render(view)  # redistribution, mesh build, first frame
+    name, make, array, value_range = SCENES[args.scene]
+    source = make(ns, Wavelet, plot3d_reader)
+    disp = Show(source, view)
+    disp.SetRepresentationType("TetSpan Volume")
+    ColorBy(disp, ("POINTS", array))
+    lut = GetColorTransferFunction(array)
+    lut.AutomaticRescaleRangeMode = "Never"
+    lut.RescaleTransferFunction(*value_range)
+    GetOpacityTransferFunction(array).RescaleTransferFunction(*value_range)
+    disp.TetSpanSamplingMode = "Exact"
+    disp.TetSpanNumberOfThreads = args.threads
+    disp.TetSpanAutoAdjustSampleDistances = 0
+    view.ResetCamera()
+    camera = view.GetActiveCamera()
+    camera.Elevation(30.0)
+    Render(view)  # redistribution, mesh build, first frame
+    Render(view)
+    mapper = disp.GetClientSideObject().GetActiveRepresentation().GetTetSpanMapper()
+    frames = []
+    for _ in range(FRAMES):
+        camera.Azimuth(2.0)
+        t0 = time.perf_counter()
         Render(view)
-        mapper = disp.GetClientSideObject().GetActiveRepresentation().GetTetSpanMapper()
-        frames = []
-        for _ in range(FRAMES):
-            camera.Azimuth(2.0)
-            t0 = time.perf_counter()
-            Render(view)
-            wall = time.perf_counter() - t0
-            stats = json.loads(mapper.GetLastStatisticsAsJSON())
-            frames.append({"wall": wall, "tetspan": stats.get("TimeTotal", 0.0),
-                           "intersections": stats.get("Intersections", 0),
-                           "threads": stats.get("Threads", 0)})
-        out.append({"scene": name, "frames": frames, "cells": source.GetDataInformation()
-                    .GetNumberOfCells()})
-        Hide(source, view)
+        wall = time.perf_counter() - t0
+        stats = json.loads(mapper.GetLastStatisticsAsJSON())
+        frames.append({"wall": wall, "tetspan": stats.get("TimeTotal", 0.0),
+                       "intersections": stats.get("Intersections", 0),
+                       "threads": stats.get("Threads", 0)})
+    out = [{"scene": name, "frames": frames, "cells": source.GetDataInformation()
+            .GetNumberOfCells()}]
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0  # MB
     with open(os.path.join(args.temp, "rank%d.json" % rank), "w") as f:
         json.dump({"rank": rank, "scenes": out, "peak_mb": peak}, f)
 
 
-def run_config(args, ranks, threads, temp):
+def run_config(args, scene, ranks, threads, temp):
     env = child_env(mpiexec=True)
     for f in os.listdir(temp):
         os.remove(os.path.join(temp, f))
     command = [args.mpiexec, "-np", str(ranks), "--bind-to", "none", args.pvbatch, "--symmetric",
                os.path.abspath(__file__), "--worker", "--plugin", args.plugin, "--temp", temp,
-               "--threads", str(threads)] + (["--quick"] if args.quick else [])
+               "--threads", str(threads), "--scene", scene]
     done = subprocess.run(command, env=env, capture_output=True, text=True, timeout=1800)
     if done.returncode != 0:
         sys.stderr.write(done.stdout[-3000:] + done.stderr[-3000:])
@@ -162,6 +168,9 @@ def main():
     parser.add_argument("--plugin", default="")
     parser.add_argument("--temp", default="")
     parser.add_argument("--threads", type=int, default=0)
+    parser.add_argument("--scene", default="bluntfin", choices=sorted(SCENES))
+    parser.add_argument("--scenes", default="", help="comma-separated keys of SCENES (default: "
+                        "bluntfin,wavelet64,wavelet170; --quick: bluntfin)")
     parser.add_argument("--build", default=os.path.join(ROOT, "build"))
     parser.add_argument("--quick", action="store_true")
     parser.add_argument("--out", default="")
@@ -180,10 +189,17 @@ def main():
     rank_counts = [1, 2] if args.quick else [1, 2, 4]
     configs = {}
     temp = tempfile.mkdtemp(prefix="tetspan-parallel-")
+    scene_keys = (args.scenes.split(",") if args.scenes else
+                  ["bluntfin"] if args.quick else ["bluntfin", "wavelet64", "wavelet170"])
     for ranks in rank_counts:
         for threads in (1, 2):
-            print("%d rank(s) x %d thread(s)" % (ranks, threads), flush=True)
-            configs[(ranks, threads)] = summarize(run_config(args, ranks, threads, temp))
+            configs[(ranks, threads)] = {}
+            for key in scene_keys:
+                print("%s: %d rank(s) x %d thread(s)" % (key, ranks, threads), flush=True)
+                started = time.time()
+                configs[(ranks, threads)].update(summarize(run_config(args, key, ranks, threads,
+                                                                      temp)))
+                print("  %.0f s" % (time.time() - started), flush=True)
     shutil.rmtree(temp, ignore_errors=True)
 
     class Runner:
@@ -218,8 +234,8 @@ def main():
         lines += bl.table(["ranks x threads", "frame (ms, median)", "frame (ms, min)",
                            "TetSpan, slowest rank (ms)", "rest (ms)", "imbalance",
                            "peak memory per rank (MB)"], rows)
-        lines += ["", "Peak memory: the largest rank's resident set at the end of the run (both "
-                  "scenes; ParaView's own share included)."]
+        lines += ["", "Peak memory: the largest rank's resident set at the end of the scene's "
+                  "own run (ParaView's share, the source and its redistribution included)."]
         model = fit({k: v for k, v in configs.items() if k[0] * k[1] <= info["cpus"]}, scene)
         if model:
             lines += ["", "Model: T(P) = W b / P + c0 + c1 log2 P, with W = %s ms (one rank, one "
