@@ -17,6 +17,7 @@
 #include "vtkUnstructuredGrid.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace tetspan
@@ -63,9 +64,22 @@ vtkSmartPointer<vtkUnstructuredGrid> Extract(vtkDataObject* grid, const std::vec
   return extract->GetOutput();
 }
 
+bool StrictlyInside(const double x[3], const vtkBoundingBox& box)
+{
+  for (int k = 0; k < 3; ++k)
+  {
+    if (!(x[k] > box.GetMinPoint()[k] && x[k] < box.GetMaxPoint()[k]))
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
 // The owned cells (not marked as another rank's duplicate) that overlap rank r's box where
 // vtkKdNode::IntersectsCell, called as vtkRedistributeDataSetFilter calls it, did not give them
-// to r.
+// to r. A vertex strictly inside the box is one of IntersectsCell's own first tests, so only the
+// few overlapping cells without one are asked.
 std::vector<std::vector<vtkIdType>> FindMissing(
   vtkUnstructuredGrid* grid, const std::vector<vtkBoundingBox>& cuts, int rank)
 {
@@ -81,39 +95,48 @@ std::vector<std::vector<vtkIdType>> FindMissing(
     nodes[r]->SetBounds(bounds);
   }
   vtkUnsignedCharArray* ghosts = grid->GetCellGhostArray();
+  vtkPoints* points = grid->GetPoints();
   vtkNew<vtkGenericCell> cell;
+  vtkNew<vtkIdList> ids;
+  std::vector<std::array<double, 3>> p;
   for (vtkIdType id = 0, n = grid->GetNumberOfCells(); id < n; ++id)
   {
     if (ghosts && (ghosts->GetValue(id) & vtkDataSetAttributes::DUPLICATECELL) != 0)
     {
       continue;
     }
-    double bounds[6];
-    grid->GetCellBounds(id, bounds);
-    const vtkBoundingBox box(bounds);
-    bool fetched = false;
+    vtkIdType count;
+    const vtkIdType* pointIds;
+    grid->GetCellPoints(id, count, pointIds, ids);
+    p.resize(static_cast<size_t>(count));
+    vtkBoundingBox box;
+    for (vtkIdType k = 0; k < count; ++k)
+    {
+      points->GetPoint(pointIds[k], p[k].data());
+      box.AddPoint(p[k].data());
+    }
     for (int r = 0; r < ranks; ++r)
     {
-      if (r == rank || !BoxesOverlap(box, cuts[r]))
+      if (r == rank || !BoxesOverlap(box, cuts[r]) ||
+        std::any_of(p.begin(), p.end(), [&](const std::array<double, 3>& x) {
+          return StrictlyInside(x.data(), cuts[r]);
+        }))
       {
         continue;
       }
-      if (!fetched)
+      if (grid->GetCellType(id) == VTK_TETRA)
       {
-        grid->GetCell(id, cell);
-        fetched = true;
-      }
-      bool overlaps = true;
-      if (cell->GetCellType() == VTK_TETRA)
-      {
-        double p[4][3];
-        for (int k = 0; k < 4; ++k)
+        const double q[4][3] = { { p[0][0], p[0][1], p[0][2] }, { p[1][0], p[1][1], p[1][2] },
+          { p[2][0], p[2][1], p[2][2] }, { p[3][0], p[3][1], p[3][2] } };
+        if (!TetrahedronOverlapsBox(q, cuts[r]))
         {
-          cell->GetPoints()->GetPoint(k, p[k]);
+          continue;
         }
-        overlaps = TetrahedronOverlapsBox(p, cuts[r]);
       }
-      if (overlaps && !nodes[r]->IntersectsCell(cell, 0, -1, bounds))
+      double bounds[6];
+      grid->GetCellBounds(id, bounds);
+      grid->GetCell(id, cell);
+      if (!nodes[r]->IntersectsCell(cell, 0, -1, bounds))
       {
         missing[r].push_back(id);
       }

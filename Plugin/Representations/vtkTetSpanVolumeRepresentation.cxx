@@ -15,6 +15,8 @@
 #include "vtkPVRenderViewDataDeliveryManager.h"
 #include "vtkTetSpanVolumeMapper.h"
 
+#include <chrono>
+
 namespace
 {
 constexpr const char* MapperName = "TetSpan";
@@ -270,11 +272,13 @@ void vtkTetSpanVolumeRepresentation::CompleteCutCells(
   if (anyStale)
   {
     long long added = 0;
+    const auto start = std::chrono::steady_clock::now();
     this->CutPiece = tetspan::cuts::CompleteCutCells(piece, delivery->GetCuts(), controller, added);
     this->CutSource = piece;
     this->CutSourceTime = time;
     vtkVLogF(PARAVIEW_LOG_DATA_MOVEMENT_VERBOSITY(),
-      "TetSpan: %lld cells crossing this rank's cut added to its piece", added);
+      "TetSpan: %lld cells crossing this rank's cut added to its piece (%.3f s)", added,
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
   if (this->CutPiece && this->CutPiece != piece)
   {

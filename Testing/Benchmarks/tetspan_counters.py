@@ -1,0 +1,150 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
+"""Where a frame's time goes: instructions, cache misses, mispredicted branches and cycles per
+ray-cell intersection, for every algorithm and sampling mode.
+
+    Testing/Benchmarks/tetspan_counters.py [--build BUILD] [--datasets bf,op] [--size 600]
+        [--out FILE]
+
+For each dataset (view V1, the camera turned by 1 degree about the view up before each frame:
+tetspan-render --orbit 1, so nothing view-dependent is reused) and each algorithm x sampling:
+- cycles per intersection, measured: one thread, fastest of 5 frames, times the clock rate that
+  /proc/cpuinfo reports, over the frame's intersections;
+- instructions, level-1 data misses, last-level data misses and mispredicted branches per
+  intersection, from valgrind's cachegrind (its simulated caches and branch predictor, one
+  thread): a run of two frames minus a run of one, so that loading and the mesh build are left
+  out. Cachegrind models a cache of this machine's sizes, not its timing; read the misses as
+  traffic, the cycles as the measured cost.
+The cachegrind runs go two at a time (one per core), after all timed runs. Writes
+Testing/Benchmarks/RESULTS-counters.md.
+"""
+import argparse
+import json
+import os
+import re
+import subprocess
+import sys
+import tempfile
+from concurrent.futures import ThreadPoolExecutor
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, HERE)
+from tetspan_ab import DATA, DATASETS  # noqa: E402
+
+# --algorithm key: the algorithm_used it reports when it does not fall back to another.
+ALGORITHMS = {"koyamada": "Koyamada", "sbrc": "SBRC", "hsbrc-ea": "HSBRC_EA",
+              "hsbrc-bba": "HSBRC_BBA", "mc": "MeltingCells"}
+SAMPLINGS = ["midpoint", "exact"]
+EVENTS = {"I": "I\\s+refs", "D1": "D1\\s+misses", "LLd": "LLd\\s+misses",
+          "Mis": "Mispredicts"}
+
+
+def command(args, dataset, algorithm, sampling, threads, repeat, stats=None):
+    cmd = [args.render] + [os.path.join(DATA, a) if a.endswith(".bin") else a
+                           for a in DATASETS[dataset][1]]
+    cmd += ["--algorithm", algorithm, "--sampling", sampling, "--size",
+            "%dx%d" % (args.size, args.size), "--view", "0,0,0", "--orbit", "1", "--threads",
+            str(threads), "--repeat", str(repeat)]
+    return cmd + (["--stats", stats] if stats else [])
+
+
+def timed(args, dataset, algorithm, sampling, work):
+    """Fastest of 5 one-thread frames and that frame's intersections (the last frame's)."""
+    stats = os.path.join(work, "stats.json")
+    subprocess.run(command(args, dataset, algorithm, sampling, 1, 5, stats), check=True,
+                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    with open(stats) as f:
+        report = json.load(f)
+    return {"seconds": report["min"], "intersections": report["statistics"]["Intersections"],
+            "used": report["algorithm_used"]}
+
+
+def counted(args, dataset, algorithm, sampling):
+    """Cachegrind's events of one frame: two frames' run minus one frame's."""
+    totals = []
+    for repeat in (1, 2):
+        cmd = ["valgrind", "--tool=cachegrind", "--cache-sim=yes", "--branch-sim=yes",
+               "--cachegrind-out-file=/dev/null"] + command(args, dataset, algorithm, sampling,
+                                                           1, repeat)
+        r = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                           check=True)
+        events = {}
+        for key, label in EVENTS.items():
+            m = re.search(r"%s:\s+([\d,]+)" % label, r.stderr)
+            events[key] = int(m.group(1).replace(",", "")) if m else 0
+        totals.append(events)
+    return {k: totals[1][k] - totals[0][k] for k in EVENTS}
+
+
+def clock_hz():
+    with open("/proc/cpuinfo") as f:
+        mhz = [float(line.split(":")[1]) for line in f if line.startswith("cpu MHz")]
+    return 1e6 * max(mhz) if mhz else 0.0
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--build", default=os.path.join(ROOT, "build"))
+    p.add_argument("--datasets", default="bf")
+    p.add_argument("--size", type=int, default=600)
+    p.add_argument("--out", default=os.path.join(HERE, "RESULTS-counters.md"))
+    args = p.parse_args()
+    args.render = os.path.join(args.build, "bin", "tetspan-render")
+    import benchlib as bl
+    datasets = args.datasets.split(",")
+    cases = [(d, a, s) for d in datasets for s in SAMPLINGS for a in ALGORITHMS]
+    work = tempfile.mkdtemp(prefix="tetspan-counters-")
+    times = {}
+    for case in cases:
+        print("timing %s %s %s" % case, flush=True)
+        times[case] = timed(args, *case, work)
+    with ThreadPoolExecutor(max_workers=max(1, min(2, os.cpu_count() or 1))) as pool:
+        events = dict(zip(cases, pool.map(lambda c: counted(args, *c), cases)))
+    hz = clock_hz()
+
+    class Runner:
+        @staticmethod
+        def version():
+            return subprocess.run([args.render, "--version"], capture_output=True,
+                                  text=True).stdout.strip()
+    info = bl.machine_info(Runner())
+    lines = ["# Where a frame's time goes: counters per ray-cell intersection", "",
+             "Generated by `Testing/Benchmarks/tetspan_counters.py` on commit %s: %s (%d logical "
+             "CPUs, %s cores, %.0f GB, %.0f MHz), %s; %s." % (
+                 info["commit"], info["cpu"], info["cpus"], info["cores"],
+                 info["memory_gb"] or 0, hz / 1e6, info["os"], info["software"]), "",
+             "tetspan-render, %dx%d, view V1 turned by 1 degree before each frame (`--orbit 1`), "
+             "one thread, the tool's 3-node transfer function. Cycles: the fastest of 5 frames "
+             "times the clock rate, over the frame's intersections I. Instructions, level-1 "
+             "and last-level data misses and mispredicted branches: valgrind cachegrind's "
+             "counts for one frame (a two-frame run minus a one-frame run), over I. "
+             "Cachegrind simulates caches of this machine's sizes and a simple branch "
+             "predictor: read its misses as traffic, the cycles as the measured cost." % (
+                 args.size, args.size), ""]
+    for dataset in datasets:
+        lines += ["## %s" % DATASETS[dataset][0], ""]
+        rows = []
+        for sampling in SAMPLINGS:
+            for algorithm in ALGORITHMS:
+                case = (dataset, algorithm, sampling)
+                t, e = times[case], events[case]
+                n = float(t["intersections"]) or 1.0
+                label = algorithm if t["used"] == ALGORITHMS[algorithm] else "%s (ran %s)" % (
+                    algorithm, t["used"])
+                rows.append([label, sampling, bl.ms(t["seconds"]),
+                    "{:,}".format(t["intersections"]), "%.0f" % (t["seconds"] * hz / n),
+                    "%.0f" % (e["I"] / n), "%.2f" % (e["D1"] / n), "%.3f" % (e["LLd"] / n),
+                    "%.2f" % (e["Mis"] / n)])
+        lines += bl.table(["algorithm", "sampling", "frame (ms, 1 thread)", "intersections I",
+                           "cycles / I", "instructions / I", "L1 data misses / I",
+                           "last-level data misses / I", "mispredicted branches / I"], rows)
+        lines.append("")
+    with open(args.out, "w") as f:
+        f.write("\n".join(lines))
+    print("wrote " + args.out)
+
+
+if __name__ == "__main__":
+    main()
