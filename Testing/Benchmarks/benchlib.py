@@ -162,7 +162,7 @@ def source_commit():
 
 def machine_info(runner):
     """CPU model, logical CPUs, memory, OS, the source commit, and the tool's VTK/ParaView/compiler
-    versions."""
+    versions (`runner.version()`, or `runner --version` where runner is a program's path)."""
     info = {"cpu": platform.processor() or "unknown", "cpus": os.cpu_count() or 1,
             "os": platform.platform(), "memory_gb": None, "cores": None, "gl": None,
             "commit": source_commit()}
@@ -183,7 +183,8 @@ def machine_info(runner):
         info["memory_gb"] = kb / 1024.0 ** 2
     except (OSError, AttributeError):
         pass
-    info["software"] = runner.version()
+    info["software"] = (subprocess.run([runner, "--version"], capture_output=True, text=True)
+                        .stdout.strip() if isinstance(runner, str) else runner.version())
     if os.environ.get("DISPLAY"):
         try:
             out = subprocess.run(["glxinfo", "-B"], stdout=subprocess.PIPE,
