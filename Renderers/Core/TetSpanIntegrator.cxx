@@ -151,6 +151,12 @@ void SegmentIntegrator::CompositeOutside(
   CompositePiece(held, flat, 0.0, sb - sa, length, acc);
 }
 
+int SegmentIntegrator::IntegrateExact(
+  double s0, double s1, double t0, double t1, RayAccumulator& acc) const
+{
+  return this->IntegrateAs(SamplingMode::Exact, s0, s1, t0, t1, acc);
+}
+
 int SegmentIntegrator::IntegrateCrossing(
   double s0, double s1, double length, int low, RayAccumulator& acc) const
 {

@@ -220,6 +220,11 @@ public:
     return this->IntegrateEquidistant(s0, s1, t0, t1, acc);
   }
 
+  /// IntegrateAs(Exact, ...) out of line (TetSpanIntegrator.cxx), for the AVX2 span kernels:
+  /// called there inline, its body would be compiled for AVX2 and could become the copy that
+  /// every caller links to.
+  int IntegrateExact(double s0, double s1, double t0, double t1, RayAccumulator& acc) const;
+
   /// IntegrateCrossing of a segment whose scalars cross one node, node low + 1, with both sides
   /// inside the node range (TransferFunction::IsOneNode): the pieces that IntegrateCrossing's
   /// walk makes of it, with the same arithmetic, in straight-line code.

@@ -168,13 +168,14 @@ struct FaceCounts
 // That file is compiled for AVX2 as a whole: its functions run only where CpuHasAvx2().
 
 /// A transfer function of at most five nodes (four pieces) as four-lane tables, so that the
-/// piece of each lane is a count of node comparisons and a permutation (MeltFaceMidPoint).
+/// piece of each lane is a count of node comparisons and a permutation (the span kernels).
 struct LaneTable
 {
   bool Valid = false;
   int Interior = 0; // nodes strictly between the first and the last
   double FirstS = 0.0, LastS = 0.0, InteriorS[3] = { 0.0, 0.0, 0.0 };
   alignas(32) double S[4] = {}, R[4] = {}, G[4] = {}, B[4] = {}, Tau[4] = {};
+  alignas(32) double NextS[4] = {}; // each piece's end node
   alignas(32) double DR[4] = {}, DG[4] = {}, DB[4] = {}, DTau[4] = {};
 };
 
@@ -252,6 +253,14 @@ void NarrowTriangleSpans(const ProjectedVertex* pv, int32_t u, int32_t v, int32_
  */
 int MeltFaceMidPoint(PixelState* tilePixels, const FacePixels& face, int32_t cell,
   int32_t next, const FaceInterpolator::AffineTerms& plane, const TransferFunction& tf,
+  const LaneTable& table, double terminationAlpha, StoppedPixel* ends, FaceCounts& counts);
+
+/// MeltFaceMidPoint for Step<UsualFrame<Exact>>: the same pixels, exits and stores, again
+/// bit-identical. A segment inside one transfer-function interval whose piece is thin (the
+/// integrator's usual case) is integrated on four lanes, ThinPiece and CompositePieceTerms
+/// operation by operation; any other lane by SegmentIntegrator::IntegrateExact.
+int MeltFaceExact(PixelState* tilePixels, const FacePixels& face, int32_t cell, int32_t next,
+  const FaceInterpolator::AffineTerms& plane, const SegmentIntegrator& integrator,
   const LaneTable& table, double terminationAlpha, StoppedPixel* ends, FaceCounts& counts);
 #endif
 

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Melting Cells' span kernels: a back face's pixels stepped four at a time (MeltFaceMidPoint) and
+// Melting Cells' span kernels: a back face's pixels stepped four at a time (MeltFaceMidPoint,
+// MeltFaceExact) and
 // the narrow-frame scan conversion of its spans, each operation the scalar step's, in the same
 // order, so that the image is the same to the bit. This file alone is compiled for AVX2 (without
 // FMA, and with no contraction of products and sums: CMakeLists.txt); the melter calls it only
@@ -20,6 +21,13 @@
 
 namespace tetspan
 {
+/// ThinPiece and ExpNegSmall's constants on four lanes (only this file instantiates them).
+template <>
+TETSPAN_STEP_INLINE __m256d Splat<__m256d>(double v)
+{
+  return _mm256_set1_pd(v);
+}
+
 namespace mc
 {
 
@@ -227,6 +235,135 @@ inline void EvaluateMidPoints(const TransferFunction& tf, const LaneTable& table
     tau = _mm256_load_pd(v[3]);
   }
 }
+/**
+ * SegmentIntegrator::IntegrateAs(Exact, s, s1, z lengthPerDepth, z1 lengthPerDepth) for the
+ * lanes of `lanes` (their length > 0, scalars not NaN), bit for bit: where the segment stays in
+ * one interval (FindLowInterval, IsOnePiece) and its piece is thin (CompositePiece's test), the
+ * lane takes ThinPiece and CompositePieceTerms on four lanes; the others IntegrateExact, each on
+ * its own accumulator. Returns the pieces integrated.
+ */
+inline int64_t IntegrateExactLanes(const TransferFunction& tf, const LaneTable& table,
+  const SegmentIntegrator& integrator, int lanes, __m256d z, __m256d s, __m256d lengthPerDepth,
+  __m256d z1, __m256d s1, __m256d length, __m256d& r, __m256d& g, __m256d& b, __m256d& t)
+{
+  // std::min(s, s1) and std::max(s, s1), as the integrator takes them.
+  const __m256d lo = _mm256_min_pd(s1, s), hi = _mm256_max_pd(s1, s);
+  __m256d start, nextS, nr, ng, nb, ntau, dr, dg, db, dtau;
+  int inside;
+  if (table.Valid)
+  {
+    inside = lanes & LanesWhere<_CMP_GE_OQ>(lo, Splat(table.FirstS)) &
+      LanesWhere<_CMP_LT_OQ>(lo, Splat(table.LastS));
+    __m256i count = _mm256_setzero_si256();
+    for (int q = 0; q < table.Interior; ++q)
+    {
+      count = _mm256_add_epi64(count,
+        _mm256_castpd_si256(_mm256_cmp_pd(Splat(table.InteriorS[q]), lo, _CMP_LE_OQ)));
+    }
+    const __m256i piece = _mm256_sub_epi64(_mm256_setzero_si256(), count);
+    const __m256i twice =
+      _mm256_slli_epi32(_mm256_or_si256(piece, _mm256_slli_epi64(piece, 32)), 1);
+    const __m256i index = _mm256_add_epi32(twice, _mm256_set_epi32(1, 0, 1, 0, 1, 0, 1, 0));
+    start = PickLanes(table.S, index);
+    nextS = PickLanes(table.NextS, index);
+    nr = PickLanes(table.R, index);
+    ng = PickLanes(table.G, index);
+    nb = PickLanes(table.B, index);
+    ntau = PickLanes(table.Tau, index);
+    dr = PickLanes(table.DR, index);
+    dg = PickLanes(table.DG, index);
+    db = PickLanes(table.DB, index);
+    dtau = PickLanes(table.DTau, index);
+  }
+  else
+  {
+    alignas(32) double los[4], starts[4], nexts[4];
+    _mm256_store_pd(los, lo);
+    static const double zeros[4] = { 0.0, 0.0, 0.0, 0.0 };
+    const double* node[4];
+    const double* slope[4];
+    inside = 0;
+    for (int l = 0; l < 4; ++l)
+    {
+      const int i = (lanes & (1 << l)) ? tf.FindLowInterval(los[l]) : -1;
+      inside |= i >= 0 ? (1 << l) : 0;
+      node[l] = i >= 0 ? &tf.PieceStart(i).R : zeros;
+      slope[l] = i >= 0 ? &tf.PieceSlope(i).R : zeros;
+      starts[l] = i >= 0 ? tf.PieceStart(i).S : 0.0;
+      nexts[l] = i >= 0 ? tf.PieceStart(i + 1).S : 0.0;
+    }
+    nr = _mm256_loadu_pd(node[0]);
+    ng = _mm256_loadu_pd(node[1]);
+    nb = _mm256_loadu_pd(node[2]);
+    ntau = _mm256_loadu_pd(node[3]);
+    Transpose4(nr, ng, nb, ntau);
+    dr = _mm256_loadu_pd(slope[0]);
+    dg = _mm256_loadu_pd(slope[1]);
+    db = _mm256_loadu_pd(slope[2]);
+    dtau = _mm256_loadu_pd(slope[3]);
+    Transpose4(dr, dg, db, dtau);
+    start = _mm256_load_pd(starts);
+    nextS = _mm256_load_pd(nexts);
+  }
+  const int onePiece = inside & LanesWhere<_CMP_GE_OQ>(nextS, hi);
+  // CompositePiece: Depth (std::max(x, 0.0) and std::max(a, a + 2 b) as max_pd(0, x) and
+  // max_pd(a + 2 b, a): the same operand on ties and NaN), then the thin test.
+  const __m256d ds0 = s - start, ds = s1 - s;
+  const __m256d tau = ntau + ds0 * dtau;
+  const __m256d tau0 = _mm256_max_pd(_mm256_setzero_pd(), tau);
+  const __m256d tau1 = _mm256_max_pd(_mm256_setzero_pd(), tau + ds * dtau);
+  const __m256d a = tau0 * length, half = Splat(0.5) * (tau1 - tau0) * length;
+  const __m256d depth = _mm256_max_pd(a + Splat(2.0) * half, a);
+  const int thin = onePiece & LanesWhere<_CMP_LE_OQ>(depth, Splat(ThinPieceSlope));
+  if (thin)
+  {
+    __m256d j, transmittance;
+    ThinPiece(a, half, j, transmittance);
+    const __m256d opacity = Splat(1.0) - transmittance;
+    const __m256d w0 = t * opacity;
+    const __m256d w1 = t * (opacity * ds0 + (j - transmittance) * ds);
+    const __m256d mask = LaneMask(thin);
+    r = _mm256_blendv_pd(r, r + (w0 * nr + w1 * dr), mask);
+    g = _mm256_blendv_pd(g, g + (w0 * ng + w1 * dg), mask);
+    b = _mm256_blendv_pd(b, b + (w0 * nb + w1 * db), mask);
+    t = _mm256_blendv_pd(t, t * transmittance, mask);
+  }
+  int64_t pieces = __builtin_popcount(thin);
+  if (const int other = lanes & ~thin)
+  {
+    alignas(32) double zs[4], ss[4], ls[4], z1s[4], s1s[4], v[4][4];
+    _mm256_store_pd(zs, z);
+    _mm256_store_pd(ss, s);
+    _mm256_store_pd(ls, lengthPerDepth);
+    _mm256_store_pd(z1s, z1);
+    _mm256_store_pd(s1s, s1);
+    _mm256_store_pd(v[0], r);
+    _mm256_store_pd(v[1], g);
+    _mm256_store_pd(v[2], b);
+    _mm256_store_pd(v[3], t);
+    for (int l = 0; l < 4; ++l)
+    {
+      if (other & (1 << l))
+      {
+        RayAccumulator acc;
+        acc.R = v[0][l];
+        acc.G = v[1][l];
+        acc.B = v[2][l];
+        acc.T = v[3][l];
+        pieces += integrator.IntegrateExact(ss[l], s1s[l], zs[l] * ls[l], z1s[l] * ls[l], acc);
+        v[0][l] = acc.R;
+        v[1][l] = acc.G;
+        v[2][l] = acc.B;
+        v[3][l] = acc.T;
+      }
+    }
+    r = _mm256_load_pd(v[0]);
+    g = _mm256_load_pd(v[1]);
+    b = _mm256_load_pd(v[2]);
+    t = _mm256_load_pd(v[3]);
+  }
+  return pieces;
+}
 } // namespace
 
 LaneTable MakeLaneTable(const TransferFunction& tf)
@@ -254,6 +391,7 @@ LaneTable MakeLaneTable(const TransferFunction& tf)
     t.DG[i] = d.G;
     t.DB[i] = d.B;
     t.DTau[i] = d.Tau;
+    t.NextS[i] = tf.PieceStart(i + 1).S;
     if (i > 0)
     {
       t.InteriorS[i - 1] = a.S;
@@ -310,9 +448,18 @@ void NarrowTriangleSpans(const ProjectedVertex* pv, int32_t u, int32_t v, int32_
   }
 }
 
-int MeltFaceMidPoint(PixelState* tilePixels, const FacePixels& face, int32_t cell,
-  int32_t next, const FaceInterpolator::AffineTerms& plane, const TransferFunction& tf,
-  const LaneTable& table, double terminationAlpha, StoppedPixel* ends, FaceCounts& counts)
+namespace
+{
+/**
+ * The kernels' common part: the face's pixels four at a time, their exits on its plane, the
+ * termination test and the stores. `integrate(lanes, z, s, lengthPerDepth, z1, s1, length, r,
+ * g, b, t)` composites the segments of the lanes set in `lanes` into the accumulators (r, g, b,
+ * t: the four lanes' channels) and returns the pieces.
+ */
+template <typename Integrate>
+TETSPAN_STEP_INLINE int MeltFaceLanes(PixelState* tilePixels, const FacePixels& face,
+  int32_t cell, int32_t next, const FaceInterpolator::AffineTerms& plane,
+  double terminationAlpha, StoppedPixel* ends, FaceCounts& counts, Integrate integrate)
 {
   const __m256d planeX = _mm256_set1_pd(plane.AX), planeY = _mm256_set1_pd(plane.AY);
   const __m256d z0 = _mm256_set1_pd(plane.Z0), zx = _mm256_set1_pd(plane.ZX);
@@ -369,23 +516,11 @@ int MeltFaceMidPoint(PixelState* tilePixels, const FacePixels& face, int32_t cel
     const __m256d s1 = s0 + (sx * dx + sy * dy);
     const __m256d z1 = _mm256_blendv_pd(zExit, z, _mm256_cmp_pd(zExit, z, _CMP_LT_OQ));
     const __m256d length = z1 * lengthPerDepth - z * lengthPerDepth;
-    const int integrate = active & LanesWhere<_CMP_ORD_Q>(s, s1) &
+    const int lanes = active & LanesWhere<_CMP_ORD_Q>(s, s1) &
       LanesWhere<_CMP_GT_OQ>(length, _mm256_setzero_pd());
-    samples += __builtin_popcount(integrate);
-    if (integrate)
+    if (lanes)
     {
-      __m256d cr, cg, cb, tau;
-      EvaluateMidPoints(tf, table, _mm256_set1_pd(0.5) * (s + s1), integrate, cr, cg, cb, tau);
-      const int composite = integrate & LanesWhere<_CMP_GT_OQ>(tau, _mm256_setzero_pd());
-      if (composite)
-      {
-        const __m256d w = t * OneMinusExpNeg4(tau * length, composite);
-        const __m256d mask = LaneMask(composite);
-        r = _mm256_blendv_pd(r, r + w * cr, mask);
-        g = _mm256_blendv_pd(g, g + w * cg, mask);
-        b = _mm256_blendv_pd(b, b + w * cb, mask);
-        t = _mm256_blendv_pd(t, t - w, mask);
-      }
+      samples += integrate(lanes, z, s, lengthPerDepth, z1, s1, length, r, g, b, t);
     }
     const int terminated = active &
       LanesWhere<_CMP_GE_OQ>(_mm256_set1_pd(1.0) - t, _mm256_set1_pd(terminationAlpha));
@@ -437,6 +572,44 @@ int MeltFaceMidPoint(PixelState* tilePixels, const FacePixels& face, int32_t cel
   counts.Terminated += terminatedRays;
   counts.SkippedOpaque += skippedOpaque;
   return numEnds;
+}
+} // namespace
+
+int MeltFaceMidPoint(PixelState* tilePixels, const FacePixels& face, int32_t cell,
+  int32_t next, const FaceInterpolator::AffineTerms& plane, const TransferFunction& tf,
+  const LaneTable& table, double terminationAlpha, StoppedPixel* ends, FaceCounts& counts)
+{
+  return MeltFaceLanes(tilePixels, face, cell, next, plane, terminationAlpha, ends, counts,
+    [&](int lanes, __m256d, __m256d s, __m256d, __m256d, __m256d s1,
+      __m256d length, __m256d& r, __m256d& g, __m256d& b, __m256d& t) TETSPAN_LAMBDA_INLINE {
+      __m256d cr, cg, cb, tau;
+      EvaluateMidPoints(tf, table, _mm256_set1_pd(0.5) * (s + s1), lanes, cr, cg, cb, tau);
+      const int composite = lanes & LanesWhere<_CMP_GT_OQ>(tau, _mm256_setzero_pd());
+      if (composite)
+      {
+        const __m256d w = t * OneMinusExpNeg4(tau * length, composite);
+        const __m256d mask = LaneMask(composite);
+        r = _mm256_blendv_pd(r, r + w * cr, mask);
+        g = _mm256_blendv_pd(g, g + w * cg, mask);
+        b = _mm256_blendv_pd(b, b + w * cb, mask);
+        t = _mm256_blendv_pd(t, t - w, mask);
+      }
+      return static_cast<int64_t>(__builtin_popcount(lanes));
+    });
+}
+
+int MeltFaceExact(PixelState* tilePixels, const FacePixels& face, int32_t cell, int32_t next,
+  const FaceInterpolator::AffineTerms& plane, const SegmentIntegrator& integrator,
+  const LaneTable& table, double terminationAlpha, StoppedPixel* ends, FaceCounts& counts)
+{
+  const TransferFunction& tf = integrator.GetTransferFunction();
+  return MeltFaceLanes(tilePixels, face, cell, next, plane, terminationAlpha, ends, counts,
+    [&](int lanes, __m256d z, __m256d s, __m256d lengthPerDepth,
+      __m256d z1, __m256d s1, __m256d length, __m256d& r, __m256d& g, __m256d& b,
+      __m256d& t) TETSPAN_LAMBDA_INLINE {
+      return IntegrateExactLanes(
+        tf, table, integrator, lanes, z, s, lengthPerDepth, z1, s1, length, r, g, b, t);
+    });
 }
 
 } // namespace mc

@@ -72,8 +72,10 @@ TileMelter::TileMelter(const BandContext& ctx, const ViewCache& view, const Imag
   this->ProcessFn = ProcessFor(ctx);
   this->WalkFn = WalkFor(ctx);
 #if TETSPAN_MC_AVX2
+  this->ExactKernel = UsualFrame<SamplingMode::Exact>::Fits(ctx);
   this->SpanKernel = fc.Options.MeltingCells.Vectorized &&
-    UsualFrame<SamplingMode::MidPoint>::Fits(ctx) && !ctx.MaxDepth && CpuHasAvx2();
+    (UsualFrame<SamplingMode::MidPoint>::Fits(ctx) || this->ExactKernel) && !ctx.MaxDepth &&
+    CpuHasAvx2();
   if (this->SpanKernel)
   {
     this->Table = MakeLaneTable(ctx.Integrator.GetTransferFunction());
@@ -235,7 +237,8 @@ void TileMelter::Process(int32_t cell, int32_t e, bool knownOpen)
       this->Release(info.Behind[f]); // the neighbour behind this internal back face
     }
     const int* fv = TetFaceVertices[f];
-    if constexpr (std::is_same<Frames, UsualFrame<SamplingMode::MidPoint>>::value)
+    if constexpr (std::is_same<Frames, UsualFrame<SamplingMode::MidPoint>>::value ||
+      std::is_same<Frames, UsualFrame<SamplingMode::Exact>>::value)
     {
       if (this->SpanKernel && !degenerate && this->MeltFace(cell, f))
       {
@@ -319,10 +322,15 @@ bool TileMelter::MeltFace(int32_t cell, int f)
   std::fill_n(face.Offset.begin() + face.Count, 3, face.Offset[face.Count - 1]);
   std::vector<StoppedPixel>& ends = this->TS.StoppedPixels; // as many as the tile's pixels
   FaceCounts counts;
-  const int numEnds = MeltFaceMidPoint(this->TS.Pixels.data(), face, cell,
-    this->Cells[cell].Next[f], plane, this->Ctx.Integrator.GetTransferFunction(), this->Table,
-    this->Ctx.TerminationAlpha, ends.data(), counts);
+  const int32_t next = this->Cells[cell].Next[f];
+  const int numEnds = this->ExactKernel
+    ? MeltFaceExact(this->TS.Pixels.data(), face, cell, next, plane, this->Ctx.Integrator,
+        this->Table, this->Ctx.TerminationAlpha, ends.data(), counts)
+    : MeltFaceMidPoint(this->TS.Pixels.data(), face, cell, next, plane,
+        this->Ctx.Integrator.GetTransferFunction(), this->Table, this->Ctx.TerminationAlpha,
+        ends.data(), counts);
   this->Cnt.Intersections += counts.Intersections;
+  this->Cnt.VectorIntersections += counts.Intersections;
   this->Cnt.Samples += counts.Samples;
   this->Cnt.TerminatedRays += counts.Terminated;
   this->Cnt.SkippedOpaqueSamples += counts.SkippedOpaque;

@@ -249,10 +249,11 @@ private:
       }
     });
   }
-  /// Steps the pixels in cell through its back face f (MeltFaceMidPoint, on the face's plane),
-  /// then terminates or advances those whose ray does not go on into the neighbour. False, with
-  /// nothing done, for a face with pixels but no plane (FaceInterpolator::ComputePlane).
-  /// Inlined into its one caller (Process for MidPoint frames): it runs once per back face.
+  /// Steps the pixels in cell through its back face f (MeltFaceMidPoint or MeltFaceExact, on the
+  /// face's plane), then terminates or advances those whose ray does not go on into the
+  /// neighbour. False, with nothing done, for a face with pixels but no plane
+  /// (FaceInterpolator::ComputePlane). Inlined into its callers (Process for the usual frames):
+  /// it runs once per back face.
   TETSPAN_STEP_INLINE bool MeltFace(int32_t cell, int f);
 
   const BandContext& Ctx;
@@ -282,8 +283,9 @@ private:
   size_t ForcePos = 0;
   ProcessFunction ProcessFn = &TileMelter::Process<AnyFrame>;
   WalkFunction WalkFn = &TileMelter::WalkAs<WideInt, AnyFrame>;
-  bool SpanKernel = false; // MeltFace applies (MidPoint usual frame, no opaque geometry, AVX2)
-  LaneTable Table;         // its transfer function, when small
+  bool SpanKernel = false;  // MeltFace applies (usual frame, no opaque geometry, AVX2)
+  bool ExactKernel = false; // with Exact sampling (MeltFaceExact), else MidPoint
+  LaneTable Table;          // its transfer function, when small
 };
 
 } // namespace mc

@@ -3,8 +3,8 @@
 """Where a frame's time goes: instructions, cache misses, mispredicted branches and cycles per
 ray-cell intersection, for every algorithm and sampling mode.
 
-    Testing/Benchmarks/tetspan_counters.py [--build BUILD] [--datasets bf,op] [--size 600]
-        [--out FILE]
+    Testing/Benchmarks/tetspan_counters.py [--build BUILD] [--baseline OTHER/bin/tetspan-render]
+        [--datasets bf,op] [--size 600] [--out FILE]
 
 For each dataset (view V1, the camera turned by 1 degree about the view up before each frame:
 tetspan-render --orbit 1, so nothing view-dependent is reused) and each algorithm x sampling:
@@ -15,8 +15,9 @@ tetspan-render --orbit 1, so nothing view-dependent is reused) and each algorith
   thread): a run of two frames minus a run of one, so that loading and the mesh build are left
   out. Cachegrind models a cache of this machine's sizes, not its timing; read the misses as
   traffic, the cycles as the measured cost.
-The cachegrind runs go two at a time (one per core), after all timed runs. Writes
-Testing/Benchmarks/RESULTS-counters.md.
+With --baseline, every case is also run with that binary (an older build) and the table gives
+its figures in brackets, so that a change shows where its time went. The cachegrind runs go two
+at a time (one per core), after all timed runs. Writes Testing/Benchmarks/RESULTS-counters.md.
 """
 import argparse
 import json
@@ -40,8 +41,8 @@ EVENTS = {"I": "I\\s+refs", "D1": "D1\\s+misses", "LLd": "LLd\\s+misses",
           "Mis": "Mispredicts"}
 
 
-def command(args, dataset, algorithm, sampling, threads, repeat, stats=None):
-    cmd = [args.render] + [os.path.join(DATA, a) if a.endswith(".bin") else a
+def command(binary, args, dataset, algorithm, sampling, threads, repeat, stats=None):
+    cmd = [binary] + [os.path.join(DATA, a) if a.endswith(".bin") else a
                            for a in DATASETS[dataset][1]]
     cmd += ["--algorithm", algorithm, "--sampling", sampling, "--size",
             "%dx%d" % (args.size, args.size), "--view", "0,0,0", "--orbit", "1", "--threads",
@@ -49,10 +50,10 @@ def command(args, dataset, algorithm, sampling, threads, repeat, stats=None):
     return cmd + (["--stats", stats] if stats else [])
 
 
-def timed(args, dataset, algorithm, sampling, work):
+def timed(binary, args, dataset, algorithm, sampling, work):
     """Fastest of 5 one-thread frames and that frame's intersections (the last frame's)."""
     stats = os.path.join(work, "stats.json")
-    subprocess.run(command(args, dataset, algorithm, sampling, 1, 5, stats), check=True,
+    subprocess.run(command(binary, args, dataset, algorithm, sampling, 1, 5, stats), check=True,
                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     with open(stats) as f:
         report = json.load(f)
@@ -60,13 +61,13 @@ def timed(args, dataset, algorithm, sampling, work):
             "used": report["algorithm_used"]}
 
 
-def counted(args, dataset, algorithm, sampling):
+def counted(binary, args, dataset, algorithm, sampling):
     """Cachegrind's events of one frame: two frames' run minus one frame's."""
     totals = []
     for repeat in (1, 2):
         cmd = ["valgrind", "--tool=cachegrind", "--cache-sim=yes", "--branch-sim=yes",
-               "--cachegrind-out-file=/dev/null"] + command(args, dataset, algorithm, sampling,
-                                                           1, repeat)
+               "--cachegrind-out-file=/dev/null"] + command(binary, args, dataset, algorithm,
+                                                           sampling, 1, repeat)
         r = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
                            check=True)
         events = {}
@@ -87,6 +88,8 @@ def main():
     p = argparse.ArgumentParser(description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--build", default=os.path.join(ROOT, "build"))
+    p.add_argument("--baseline", default="", help="another tetspan-render, shown in brackets")
+    p.add_argument("--baseline-label", default="", help="what the report calls it (a commit)")
     p.add_argument("--datasets", default="bf")
     p.add_argument("--size", type=int, default=600)
     p.add_argument("--out", default=os.path.join(HERE, "RESULTS-counters.md"))
@@ -94,14 +97,16 @@ def main():
     args.render = os.path.join(args.build, "bin", "tetspan-render")
     import benchlib as bl
     datasets = args.datasets.split(",")
-    cases = [(d, a, s) for d in datasets for s in SAMPLINGS for a in ALGORITHMS]
+    binaries = [args.render] + ([os.path.abspath(args.baseline)] if args.baseline else [])
+    cases = [(b, d, a, s) for d in datasets for s in SAMPLINGS for a in ALGORITHMS
+             for b in binaries]
     work = tempfile.mkdtemp(prefix="tetspan-counters-")
     times = {}
-    for case in cases:
-        print("timing %s %s %s" % case, flush=True)
-        times[case] = timed(args, *case, work)
+    for case in cases:  # each baseline run right after its own: the machine drifts
+        print("timing %s %s %s %s" % case, flush=True)
+        times[case] = timed(case[0], args, *case[1:], work)
     with ThreadPoolExecutor(max_workers=max(1, min(2, os.cpu_count() or 1))) as pool:
-        events = dict(zip(cases, pool.map(lambda c: counted(args, *c), cases)))
+        events = dict(zip(cases, pool.map(lambda c: counted(c[0], args, *c[1:]), cases)))
     hz = clock_hz()
 
     info = bl.machine_info(args.render)
@@ -118,21 +123,34 @@ def main():
              "Cachegrind simulates caches of this machine's sizes and a simple branch "
              "predictor: read its misses as traffic, the cycles as the measured cost." % (
                  args.size, args.size), ""]
+    if args.baseline:
+        lines += ["Figures in brackets: the same runs of %s, each timed right after this "
+                  "build's." % (args.baseline_label or "`%s`" % args.baseline), ""]
+
+    def figures(binary, dataset, algorithm, sampling):
+        t, e = times[(binary, dataset, algorithm, sampling)], events[(binary, dataset, algorithm,
+                                                                      sampling)]
+        n = float(t["intersections"]) or 1.0
+        return {"ms": t["seconds"] * 1e3, "cycles": t["seconds"] * hz / n, "I": e["I"] / n,
+                "D1": e["D1"] / n, "LLd": e["LLd"] / n, "Mis": e["Mis"] / n,
+                "used": t["used"], "intersections": t["intersections"]}
+
+    formats = {"ms": "%.1f", "cycles": "%.0f", "I": "%.0f", "D1": "%.2f", "LLd": "%.3f",
+               "Mis": "%.2f"}
     for dataset in datasets:
         lines += ["## %s" % DATASETS[dataset][0], ""]
         rows = []
         for sampling in SAMPLINGS:
             for algorithm in ALGORITHMS:
-                case = (dataset, algorithm, sampling)
-                t, e = times[case], events[case]
-                n = float(t["intersections"]) or 1.0
-                label = algorithm if t["used"] == ALGORITHMS[algorithm] else "%s (ran %s)" % (
-                    algorithm, t["used"])
-                rows.append([label, sampling, bl.ms(t["seconds"]),
-                    "{:,}".format(t["intersections"]), "%.0f" % (t["seconds"] * hz / n),
-                    "%.0f" % (e["I"] / n), "%.2f" % (e["D1"] / n), "%.3f" % (e["LLd"] / n),
-                    "%.2f" % (e["Mis"] / n)])
-        lines += bl.table(["algorithm", "sampling", "frame (ms, 1 thread)", "intersections I",
+                now = figures(args.render, dataset, algorithm, sampling)
+                old = (figures(binaries[1], dataset, algorithm, sampling) if args.baseline
+                       else None)
+                label = algorithm if now["used"] == ALGORITHMS[algorithm] else "%s (ran %s)" % (
+                    algorithm, now["used"])
+                rows.append([label, sampling, "{:,}".format(now["intersections"])] + [
+                    formats[k] % now[k] + (" (%s)" % (formats[k] % old[k]) if old else "")
+                    for k in ("ms", "cycles", "I", "D1", "LLd", "Mis")])
+        lines += bl.table(["algorithm", "sampling", "intersections I", "frame (ms, 1 thread)",
                            "cycles / I", "instructions / I", "L1 data misses / I",
                            "last-level data misses / I", "mispredicted branches / I"], rows)
         lines.append("")

@@ -674,7 +674,10 @@ void TestAbortedFrame()
   }
 }
 
-/// Four-pixel steps against per-pixel steps: the same operations, so the same bits.
+/// Four-pixel steps against per-pixel steps, MidPoint and Exact: the same operations, so the
+/// same bits. The transfer functions give Exact's four-lane thin pieces and every other lane
+/// kind: segments outside the nodes, across nodes and a jump, thick pieces, tables of up to five
+/// nodes and longer searches.
 void TestVectorSteps()
 {
   std::printf("vector steps: %s\n", MeltingCellsHasVectorSteps() ? "AVX2" : "not available");
@@ -704,10 +707,12 @@ void TestVectorSteps()
   {
     for (double ert : { 0.99, 2.0 })
     {
-      for (int threads : { 1, 2 })
+      for (int variant = 0; variant < 4; ++variant)
       {
+        const int threads = 1 + variant % 2;
+        const SamplingMode mode = variant < 2 ? SamplingMode::MidPoint : SamplingMode::Exact;
         const Camera cam = Camera::Orbit(b, 35, 20 + 40 * (cases % 7), 10, 83, 61);
-        RenderOptions opt = Options(SamplingMode::MidPoint, ert, threads);
+        RenderOptions opt = Options(mode, ert, threads);
         opt.Method = Algorithm::MeltingCells;
         RenderStatistics sv, ss;
         opt.MeltingCells.Vectorized = true;
@@ -721,6 +726,9 @@ void TestVectorSteps()
         TETSPAN_CHECK(sv.SkippedOpaqueSamples == ss.SkippedOpaqueSamples &&
           sv.SkippedOpaqueCells == ss.SkippedOpaqueCells);
         TETSPAN_CHECK(sv.Intersections > 0);
+        // The kernels ran where the processor has them; the scalar steps never do.
+        TETSPAN_CHECK(ss.VectorIntersections == 0 &&
+          (sv.VectorIntersections > 0) == MeltingCellsHasVectorSteps());
         terminated += sv.TerminatedRays;
         ++cases;
       }

@@ -200,6 +200,7 @@ struct Image
   X(SkippedOpaqueSamples, Sum, "Melting Cells: samples skipped behind finished pixels")          \
   X(SkippedOpaqueCells, Sum, "Melting Cells: cells over finished pixels only, not scanned")      \
   X(PeakQueue, Max, "Melting Cells: longest cell queue")                                         \
+  X(VectorIntersections, Sum, "Melting Cells: intersections stepped four pixels at a time")     \
   X(MeltingCellsBytes, Max, "Melting Cells: own arrays (pixel entries, in-degrees, tiles)")      \
   X(MeltingCellsScreenBytes, Max, "Melting Cells: the flattened Screen")                         \
   X(SecPasses, Sum, "3.6.2 variant: passes over the SortedExternalCells list")                   \
