@@ -130,7 +130,7 @@ struct MeltingCellsOptions
   /// Reuse the visibility preprocessing between frames (ViewBuilds, ImageBuilds count rebuilds).
   bool CachePreprocessing = true;
   /// Step the rows of a back face four pixels at a time with AVX2, where the CPU has it and the
-  /// frame is the usual MidPoint one: the same operations as the per-pixel steps.
+  /// frame is the usual MidPoint or Exact one: the same operations as the per-pixel steps.
   bool Vectorized = true;
 };
 /// Whether MeltingCellsOptions::Vectorized can take effect here (an x86-64 build, AVX2 CPU).
