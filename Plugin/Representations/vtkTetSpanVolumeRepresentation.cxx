@@ -15,6 +15,7 @@
 #include "vtkPVRenderViewDataDeliveryManager.h"
 #include "vtkTetSpanVolumeMapper.h"
 
+#include <algorithm>
 #include <chrono>
 
 namespace
@@ -249,6 +250,7 @@ void vtkTetSpanVolumeRepresentation::CropToRankCut(vtkInformation* inInfo)
   {
     this->CutPiece = nullptr;
     this->CutSource = nullptr;
+    this->CutCellsAdded = 0;
   }
   this->CroppedToCut = cut;
   // IceT composites images of one size: every rank casts the same rays, so a rank does not size
@@ -264,20 +266,22 @@ void vtkTetSpanVolumeRepresentation::CompleteCutCells(
   vtkAlgorithmOutput* port = vtkPVRenderView::GetPieceProducer(inInfo, this);
   vtkDataObject* piece =
     port ? port->GetProducer()->GetOutputDataObject(port->GetIndex()) : nullptr;
-  const vtkMTimeType time = std::max(piece ? piece->GetMTime() : 0, delivery->GetCutsMTime().GetMTime());
+  const vtkMTimeType time =
+    std::max(piece ? piece->GetMTime() : 0, delivery->GetCutsMTime().GetMTime());
   int stale = (piece != this->CutSource || time != this->CutSourceTime) ? 1 : 0;
   int anyStale = 0;
   vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
   controller->AllReduce(&stale, &anyStale, 1, vtkCommunicator::MAX_OP);
   if (anyStale)
   {
-    long long added = 0;
     const auto start = std::chrono::steady_clock::now();
-    this->CutPiece = tetspan::cuts::CompleteCutCells(piece, delivery->GetCuts(), controller, added);
+    this->CutPiece = tetspan::cuts::CompleteCutCells(
+      piece, delivery->GetCuts(), controller, this->CutCellsAdded);
     this->CutSource = piece;
     this->CutSourceTime = time;
     vtkVLogF(PARAVIEW_LOG_DATA_MOVEMENT_VERBOSITY(),
-      "TetSpan: %lld cells crossing this rank's cut added to its piece (%.3f s)", added,
+      "TetSpan: %lld cells crossing this rank's cut added to its piece (%.3f s)",
+      this->CutCellsAdded,
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
   if (this->CutPiece && this->CutPiece != piece)
@@ -293,6 +297,7 @@ void vtkTetSpanVolumeRepresentation::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "InteractiveImageSampleDistance: " << this->InteractiveImageSampleDistance
      << "\n";
   os << indent << "CropToRankCuts: " << (this->CropToRankCuts ? "On" : "Off") << "\n";
+  os << indent << "CutCellsAdded: " << this->CutCellsAdded << "\n";
   os << indent << "AutoAdjustSampleDistances: " << (this->AutoAdjustSampleDistances ? "On" : "Off")
      << "\n";
   os << indent << "TetSpanMapper:\n";

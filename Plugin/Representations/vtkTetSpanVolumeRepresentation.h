@@ -114,6 +114,7 @@ protected:
   vtkWeakPointer<vtkDataObject> CutSource; ///< the view's piece that CutPiece completes
   vtkMTimeType CutSourceTime = 0;          ///< its time, and the cuts', when CutPiece was made
   vtkSmartPointer<vtkDataObject> CutPiece; ///< the piece with the cells the view's cuts missed
+  long long CutCellsAdded = 0;             ///< how many cells CutPiece added to the view's piece
 
   /// Crops the mapper to this rank's cut when the view composites several ranks in order.
   void CropToRankCut(vtkInformation* inInfo);

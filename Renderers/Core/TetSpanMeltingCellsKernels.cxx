@@ -135,80 +135,95 @@ inline __m256d PickLanes(const double* column, __m256i index)
     _mm256_permutevar8x32_ps(_mm256_castpd_ps(_mm256_load_pd(column)), index));
 }
 
-/**
- * TransferFunction::Evaluate at the lanes of `lanes` of mid, bit for bit: its in-piece arithmetic
- * (EvaluateInPiece) on four lanes, each lane's piece the one Evaluate finds (the last node at or
- * below it: a count of comparisons with the table's nodes, else FindInterval per lane); lanes
- * outside the nodes (or NaN) call Evaluate. The other lanes are garbage.
- */
-inline void EvaluateMidPoints(const TransferFunction& tf, const LaneTable& table,
-  __m256d mid, int lanes, __m256d& r, __m256d& g, __m256d& b, __m256d& tau)
+/// The transfer-function piece of each lane of `lanes` at scalar v, as FindLowInterval finds it
+/// (S_i <= v < S_i+1 inside the node range): its start node and slopes, and its end node's
+/// scalar. Inside: the lanes that have one; the other lanes are garbage.
+struct LanePieces
 {
-  __m256d start, dr, dg, db, dtau;
-  int outside;
+  int Inside;
+  __m256d S, NextS, R, G, B, Tau, DR, DG, DB, DTau;
+};
+
+/// LanePieces from the four-lane table (a count of comparisons with its nodes and a
+/// permutation) or, for longer functions, FindLowInterval per lane.
+inline LanePieces FindPieces(
+  const TransferFunction& tf, const LaneTable& table, __m256d v, int lanes)
+{
+  LanePieces p;
   if (table.Valid)
   {
-    outside = lanes &
-      ~(LanesWhere<_CMP_GE_OQ>(mid, Splat(table.FirstS)) &
-        LanesWhere<_CMP_LT_OQ>(mid, Splat(table.LastS)));
+    p.Inside = lanes & LanesWhere<_CMP_GE_OQ>(v, Splat(table.FirstS)) &
+      LanesWhere<_CMP_LT_OQ>(v, Splat(table.LastS));
     // Each comparison true is -1 in its lane: the piece is minus the sum.
     __m256i count = _mm256_setzero_si256();
     for (int q = 0; q < table.Interior; ++q)
     {
       count = _mm256_add_epi64(count,
-        _mm256_castpd_si256(_mm256_cmp_pd(Splat(table.InteriorS[q]), mid, _CMP_LE_OQ)));
+        _mm256_castpd_si256(_mm256_cmp_pd(Splat(table.InteriorS[q]), v, _CMP_LE_OQ)));
     }
     const __m256i piece = _mm256_sub_epi64(_mm256_setzero_si256(), count);
     // Double i of a table is floats 2i and 2i + 1.
     const __m256i twice =
       _mm256_slli_epi32(_mm256_or_si256(piece, _mm256_slli_epi64(piece, 32)), 1);
     const __m256i index = _mm256_add_epi32(twice, _mm256_set_epi32(1, 0, 1, 0, 1, 0, 1, 0));
-    start = PickLanes(table.S, index);
-    r = PickLanes(table.R, index);
-    g = PickLanes(table.G, index);
-    b = PickLanes(table.B, index);
-    tau = PickLanes(table.Tau, index);
-    dr = PickLanes(table.DR, index);
-    dg = PickLanes(table.DG, index);
-    db = PickLanes(table.DB, index);
-    dtau = PickLanes(table.DTau, index);
+    p.S = PickLanes(table.S, index);
+    p.NextS = PickLanes(table.NextS, index);
+    p.R = PickLanes(table.R, index);
+    p.G = PickLanes(table.G, index);
+    p.B = PickLanes(table.B, index);
+    p.Tau = PickLanes(table.Tau, index);
+    p.DR = PickLanes(table.DR, index);
+    p.DG = PickLanes(table.DG, index);
+    p.DB = PickLanes(table.DB, index);
+    p.DTau = PickLanes(table.DTau, index);
+    return p;
   }
-  else
+  alignas(32) double vs[4], starts[4], nexts[4];
+  _mm256_store_pd(vs, v);
+  static const double zeros[4] = { 0.0, 0.0, 0.0, 0.0 };
+  const double* node[4]; // each lane's piece: R, G, B, Tau of its start, and its slopes
+  const double* slope[4];
+  p.Inside = 0;
+  for (int l = 0; l < 4; ++l)
   {
-    alignas(32) double ms[4], starts[4];
-    _mm256_store_pd(ms, mid);
-    static const double zeros[4] = { 0.0, 0.0, 0.0, 0.0 };
-    const double* node[4]; // each lane's piece: R, G, B, Tau of its start, and its slopes
-    const double* slope[4];
-    const int last = static_cast<int>(tf.GetNodes().size()) - 1;
-    outside = 0;
-    for (int l = 0; l < 4; ++l)
-    {
-      const int i = (lanes & (1 << l)) ? tf.FindInterval(ms[l]) : -1;
-      const bool piece = i >= 0 && i < last;
-      outside |= piece ? 0 : (lanes & (1 << l));
-      node[l] = piece ? &tf.PieceStart(i).R : zeros;
-      slope[l] = piece ? &tf.PieceSlope(i).R : zeros;
-      starts[l] = piece ? tf.PieceStart(i).S : 0.0;
-    }
-    r = _mm256_loadu_pd(node[0]);
-    g = _mm256_loadu_pd(node[1]);
-    b = _mm256_loadu_pd(node[2]);
-    tau = _mm256_loadu_pd(node[3]);
-    Transpose4(r, g, b, tau);
-    dr = _mm256_loadu_pd(slope[0]);
-    dg = _mm256_loadu_pd(slope[1]);
-    db = _mm256_loadu_pd(slope[2]);
-    dtau = _mm256_loadu_pd(slope[3]);
-    Transpose4(dr, dg, db, dtau);
-    start = _mm256_load_pd(starts);
+    const int i = (lanes & (1 << l)) ? tf.FindLowInterval(vs[l]) : -1;
+    p.Inside |= i >= 0 ? (1 << l) : 0;
+    node[l] = i >= 0 ? &tf.PieceStart(i).R : zeros;
+    slope[l] = i >= 0 ? &tf.PieceSlope(i).R : zeros;
+    starts[l] = i >= 0 ? tf.PieceStart(i).S : 0.0;
+    nexts[l] = i >= 0 ? tf.PieceStart(i + 1).S : 0.0;
   }
+  p.R = _mm256_loadu_pd(node[0]);
+  p.G = _mm256_loadu_pd(node[1]);
+  p.B = _mm256_loadu_pd(node[2]);
+  p.Tau = _mm256_loadu_pd(node[3]);
+  Transpose4(p.R, p.G, p.B, p.Tau);
+  p.DR = _mm256_loadu_pd(slope[0]);
+  p.DG = _mm256_loadu_pd(slope[1]);
+  p.DB = _mm256_loadu_pd(slope[2]);
+  p.DTau = _mm256_loadu_pd(slope[3]);
+  Transpose4(p.DR, p.DG, p.DB, p.DTau);
+  p.S = _mm256_load_pd(starts);
+  p.NextS = _mm256_load_pd(nexts);
+  return p;
+}
+
+/**
+ * TransferFunction::Evaluate at the lanes of `lanes` of mid, bit for bit: its in-piece arithmetic
+ * (EvaluateInPiece) on four lanes, each lane's piece the one Evaluate finds (FindPieces); lanes
+ * outside the nodes (or NaN) call Evaluate. The other lanes are garbage.
+ */
+inline void EvaluateMidPoints(const TransferFunction& tf, const LaneTable& table,
+  __m256d mid, int lanes, __m256d& r, __m256d& g, __m256d& b, __m256d& tau)
+{
+  const LanePieces p = FindPieces(tf, table, mid, lanes);
+  const int outside = lanes & ~p.Inside;
   // EvaluateInPiece: ds = s - S_i, then start + ds * slope per channel.
-  const __m256d ds = mid - start;
-  r = r + ds * dr;
-  g = g + ds * dg;
-  b = b + ds * db;
-  tau = tau + ds * dtau;
+  const __m256d ds = mid - p.S;
+  r = p.R + ds * p.DR;
+  g = p.G + ds * p.DG;
+  b = p.B + ds * p.DB;
+  tau = p.Tau + ds * p.DTau;
   if (outside)
   {
     alignas(32) double ms[4], v[4][4];
@@ -235,6 +250,7 @@ inline void EvaluateMidPoints(const TransferFunction& tf, const LaneTable& table
     tau = _mm256_load_pd(v[3]);
   }
 }
+
 /**
  * SegmentIntegrator::IntegrateAs(Exact, s, s1, z lengthPerDepth, z1 lengthPerDepth) for the
  * lanes of `lanes` (their length > 0, scalars not NaN), bit for bit: where the segment stays in
@@ -248,70 +264,14 @@ inline int64_t IntegrateExactLanes(const TransferFunction& tf, const LaneTable& 
 {
   // std::min(s, s1) and std::max(s, s1), as the integrator takes them.
   const __m256d lo = _mm256_min_pd(s1, s), hi = _mm256_max_pd(s1, s);
-  __m256d start, nextS, nr, ng, nb, ntau, dr, dg, db, dtau;
-  int inside;
-  if (table.Valid)
-  {
-    inside = lanes & LanesWhere<_CMP_GE_OQ>(lo, Splat(table.FirstS)) &
-      LanesWhere<_CMP_LT_OQ>(lo, Splat(table.LastS));
-    __m256i count = _mm256_setzero_si256();
-    for (int q = 0; q < table.Interior; ++q)
-    {
-      count = _mm256_add_epi64(count,
-        _mm256_castpd_si256(_mm256_cmp_pd(Splat(table.InteriorS[q]), lo, _CMP_LE_OQ)));
-    }
-    const __m256i piece = _mm256_sub_epi64(_mm256_setzero_si256(), count);
-    const __m256i twice =
-      _mm256_slli_epi32(_mm256_or_si256(piece, _mm256_slli_epi64(piece, 32)), 1);
-    const __m256i index = _mm256_add_epi32(twice, _mm256_set_epi32(1, 0, 1, 0, 1, 0, 1, 0));
-    start = PickLanes(table.S, index);
-    nextS = PickLanes(table.NextS, index);
-    nr = PickLanes(table.R, index);
-    ng = PickLanes(table.G, index);
-    nb = PickLanes(table.B, index);
-    ntau = PickLanes(table.Tau, index);
-    dr = PickLanes(table.DR, index);
-    dg = PickLanes(table.DG, index);
-    db = PickLanes(table.DB, index);
-    dtau = PickLanes(table.DTau, index);
-  }
-  else
-  {
-    alignas(32) double los[4], starts[4], nexts[4];
-    _mm256_store_pd(los, lo);
-    static const double zeros[4] = { 0.0, 0.0, 0.0, 0.0 };
-    const double* node[4];
-    const double* slope[4];
-    inside = 0;
-    for (int l = 0; l < 4; ++l)
-    {
-      const int i = (lanes & (1 << l)) ? tf.FindLowInterval(los[l]) : -1;
-      inside |= i >= 0 ? (1 << l) : 0;
-      node[l] = i >= 0 ? &tf.PieceStart(i).R : zeros;
-      slope[l] = i >= 0 ? &tf.PieceSlope(i).R : zeros;
-      starts[l] = i >= 0 ? tf.PieceStart(i).S : 0.0;
-      nexts[l] = i >= 0 ? tf.PieceStart(i + 1).S : 0.0;
-    }
-    nr = _mm256_loadu_pd(node[0]);
-    ng = _mm256_loadu_pd(node[1]);
-    nb = _mm256_loadu_pd(node[2]);
-    ntau = _mm256_loadu_pd(node[3]);
-    Transpose4(nr, ng, nb, ntau);
-    dr = _mm256_loadu_pd(slope[0]);
-    dg = _mm256_loadu_pd(slope[1]);
-    db = _mm256_loadu_pd(slope[2]);
-    dtau = _mm256_loadu_pd(slope[3]);
-    Transpose4(dr, dg, db, dtau);
-    start = _mm256_load_pd(starts);
-    nextS = _mm256_load_pd(nexts);
-  }
-  const int onePiece = inside & LanesWhere<_CMP_GE_OQ>(nextS, hi);
+  const LanePieces p = FindPieces(tf, table, lo, lanes);
+  const int onePiece = p.Inside & LanesWhere<_CMP_GE_OQ>(p.NextS, hi);
   // CompositePiece: Depth (std::max(x, 0.0) and std::max(a, a + 2 b) as max_pd(0, x) and
   // max_pd(a + 2 b, a): the same operand on ties and NaN), then the thin test.
-  const __m256d ds0 = s - start, ds = s1 - s;
-  const __m256d tau = ntau + ds0 * dtau;
+  const __m256d ds0 = s - p.S, ds = s1 - s;
+  const __m256d tau = p.Tau + ds0 * p.DTau;
   const __m256d tau0 = _mm256_max_pd(_mm256_setzero_pd(), tau);
-  const __m256d tau1 = _mm256_max_pd(_mm256_setzero_pd(), tau + ds * dtau);
+  const __m256d tau1 = _mm256_max_pd(_mm256_setzero_pd(), tau + ds * p.DTau);
   const __m256d a = tau0 * length, half = Splat(0.5) * (tau1 - tau0) * length;
   const __m256d depth = _mm256_max_pd(a + Splat(2.0) * half, a);
   const int thin = onePiece & LanesWhere<_CMP_LE_OQ>(depth, Splat(ThinPieceSlope));
@@ -323,9 +283,9 @@ inline int64_t IntegrateExactLanes(const TransferFunction& tf, const LaneTable& 
     const __m256d w0 = t * opacity;
     const __m256d w1 = t * (opacity * ds0 + (j - transmittance) * ds);
     const __m256d mask = LaneMask(thin);
-    r = _mm256_blendv_pd(r, r + (w0 * nr + w1 * dr), mask);
-    g = _mm256_blendv_pd(g, g + (w0 * ng + w1 * dg), mask);
-    b = _mm256_blendv_pd(b, b + (w0 * nb + w1 * db), mask);
+    r = _mm256_blendv_pd(r, r + (w0 * p.R + w1 * p.DR), mask);
+    g = _mm256_blendv_pd(g, g + (w0 * p.G + w1 * p.DG), mask);
+    b = _mm256_blendv_pd(b, b + (w0 * p.B + w1 * p.DB), mask);
     t = _mm256_blendv_pd(t, t * transmittance, mask);
   }
   int64_t pieces = __builtin_popcount(thin);
