@@ -33,7 +33,8 @@ double Dot(const double a[3], const double b[3])
   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 
-// Whether the open intervals [lo0, hi0] and [lo1, hi1] overlap by more than `slack`.
+// Whether the intervals [lo0, hi0] and [lo1, hi1] overlap by more than `slack` (touching is not
+// overlapping).
 bool Overlap(double lo0, double hi0, double lo1, double hi1, double slack)
 {
   return hi0 > lo1 + slack && hi1 > lo0 + slack;

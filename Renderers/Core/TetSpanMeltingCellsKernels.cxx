@@ -1,12 +1,11 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Melting Cells' span kernels: a back face's pixels stepped four at a time (MeltFaceMidPoint,
-// MeltFaceExact) and
-// the narrow-frame scan conversion of its spans, each operation the scalar step's, in the same
-// order, so that the image is the same to the bit. This file alone is compiled for AVX2 (without
-// FMA, and with no contraction of products and sums: CMakeLists.txt); the melter calls it only
-// where CpuHasAvx2(), and steps the pixels one by one elsewhere. Only the functions declared in
-// TetSpanMeltingCells.h leave it: a header's inline function that this file emitted rather than
-// inlined would be AVX2 code that the linker may keep for every caller.
+// MeltFaceExact) and the narrow-frame scan conversion of its spans, each operation the scalar
+// step's, in the same order, so that the image is the same to the bit. This file alone is
+// compiled for AVX2 (without FMA, and with no contraction of products and sums: CMakeLists.txt);
+// the melter calls it only where CpuHasAvx2(), and steps the pixels one by one elsewhere. Only
+// the functions declared in TetSpanMeltingCells.h leave it: a header's inline function that this
+// file emitted rather than inlined would be AVX2 code that the linker may keep for every caller.
 #include "TetSpanMeltingCells.h"
 
 #include "TetSpanExp.h"

@@ -33,30 +33,29 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 DATA = os.path.join(ROOT, "Testing", "Data")
 sys.path.insert(0, os.path.join(ROOT, "Testing", "Python"))
-from tetspan_pvtest import child_env  # noqa: E402
+from tetspan_pvtest import child_env, plot3d_reader  # noqa: E402
 SIZE = 600
 FRAMES = 6
-# key: (title, source factory, array, colour range); one pvbatch run per scene and configuration,
-# so that the peak memory is the scene's. The wavelets are split like the Plot3D grids
-# (five tets per hexahedron); 170^3 points give the benchmark's 24.1M-tet size.
+# key: (title, the grid to split (from paraview.simple's names), array, colour range); one pvbatch
+# run per scene and configuration, so that the peak memory is the scene's. Every grid is split
+# into five tets per hexahedron; 170^3 points give the benchmark's 24.1M-tet size.
 SCENES = {
-    "bluntfin": ("Blunt Fin", lambda ns, Wavelet, reader: ns["StructuredToTetrahedra"](
-        Input=reader(DATA, "bluntfin")), "Density", (0.197, 4.336)),
-    "wavelet64": ("Wavelet 64^3", lambda ns, Wavelet, reader: ns["StructuredToTetrahedra"](
-        Input=Wavelet(WholeExtent=[0, 63] * 3, Center=[31.5] * 3)), "RTData", (37.4, 276.8)),
-    "wavelet170": ("Wavelet 170^3", lambda ns, Wavelet, reader: ns["StructuredToTetrahedra"](
-        Input=Wavelet(WholeExtent=[0, 169] * 3, Center=[84.5] * 3)), "RTData", (37.4, 276.8)),
+    "bluntfin": ("Blunt Fin", lambda ns: plot3d_reader(DATA, "bluntfin"), "Density",
+                 (0.197, 4.336)),
+    "wavelet64": ("Wavelet 64^3", lambda ns: ns["Wavelet"](
+        WholeExtent=[0, 63] * 3, Center=[31.5] * 3), "RTData", (37.4, 276.8)),
+    "wavelet170": ("Wavelet 170^3", lambda ns: ns["Wavelet"](
+        WholeExtent=[0, 169] * 3, Center=[84.5] * 3), "RTData", (37.4, 276.8)),
 }
 
 
 def worker(args):
     """Runs on every rank (pvbatch --symmetric): renders and writes this rank's timings."""
     import resource
-    from paraview.simple import (Calculator, CreateView, GetColorTransferFunction,  # noqa
-                                 GetOpacityTransferFunction, LoadPlugin, Render, Show,
-                                 Wavelet, ColorBy)
+    from paraview.simple import (ColorBy, CreateView, GetColorTransferFunction,
+                                 GetOpacityTransferFunction, LoadPlugin, Render, Show)
     from vtkmodules.vtkParallelCore import vtkMultiProcessController
-    from tetspan_pvtest import import_wrapped_modules, plot3d_reader
+    from tetspan_pvtest import import_wrapped_modules
     args.python_dir = ""
     import_wrapped_modules(args)
     import paraview.simple as simple
@@ -69,7 +68,7 @@ def worker(args):
     view.UseFXAA = 0
     # Fixed colour ranges (the data's): every rank maps its piece with the same function.
     name, make, array, value_range = SCENES[args.scene]
-    source = make(ns, Wavelet, plot3d_reader)
+    source = ns["StructuredToTetrahedra"](Input=make(ns))
     disp = Show(source, view)
     disp.SetRepresentationType("TetSpan Volume")
     ColorBy(disp, ("POINTS", array))
