@@ -44,8 +44,9 @@ struct Frame
   static constexpr int64_t NarrowLimit = int64_t(1) << 30;
 
   std::vector<ProjectedVertex> Vertices;
-  /// Eye coordinates of every vertex (3 per vertex), kept for the camera-inside walk whose rays
-  /// start at the eye and meet vertices behind it.
+  /// Eye coordinates of every vertex (3 per vertex), for the camera-inside walk whose rays start
+  /// at the eye and meet vertices behind it: ProjectEye fills them for such a frame only, and
+  /// Project empties them (24 bytes a vertex that other frames neither write nor keep).
   std::vector<double> Eye;
   bool Perspective = false;
   /// Every projectable vertex and every pixel centre lies within NarrowLimit of the origin, so
@@ -58,6 +59,8 @@ struct Frame
   /// Projects all vertices (threaded) and attaches the point scalars (may be null). Returns false
   /// if some vertex cannot be projected.
   bool Project(const Mesh& mesh, const Camera& camera, const double* pointScalars, ThreadPool& pool);
+  /// Fills Eye for the camera of the last Project (threaded), with Project's arithmetic.
+  void ProjectEye(const Mesh& mesh, const Camera& camera, ThreadPool& pool);
   /// Replaces the point scalars of the projected vertices (may be null), keeping the projection.
   void AttachScalars(const double* pointScalars, ThreadPool& pool);
 };
@@ -72,6 +75,8 @@ public:
   /// the vertices' scalars. `projected` is Frame::Project's answer.
   const Frame& Update(const Mesh& mesh, const Camera& camera, const double* pointScalars,
     uint64_t meshGeneration, uint64_t sceneGeneration, ThreadPool& pool, bool& projected);
+  /// The last frame's Eye coordinates, computed once for its camera (the camera inside the mesh).
+  void ProjectEye(const Mesh& mesh, ThreadPool& pool);
 
 private:
   Frame Current;

@@ -367,6 +367,7 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
     inside = true;
     method = Algorithm::Koyamada;
     stats.AlgorithmUsed = AlgorithmName(method);
+    in.Projection.ProjectEye(*mesh, in.Pool);
     double eye[3];
     EyeInMesh(camera, *mesh, eye);
     LocateEye(*mesh, frame, eye, insideStart);

@@ -620,21 +620,57 @@ bool SameCamera(const Camera& a, const Camera& b)
     a.Fy == b.Fy && a.Cx == b.Cx && a.Cy == b.Cy && a.NearDepth == b.NearDepth;
 }
 
+namespace
+{
+/// Eye coordinates of the mesh's points, with the mesh origin folded into the translation:
+/// eye = R (p + o) + t = R p + (R o + t).
+struct EyeTransform
+{
+  const double* M;
+  double T[3];
+
+  EyeTransform(const Mesh& mesh, const Camera& camera)
+    : M(camera.EyeFromWorld)
+  {
+    for (int r = 0; r < 3; ++r)
+    {
+      this->T[r] = M[4 * r + 3] + M[4 * r] * mesh.Origin[0] + M[4 * r + 1] * mesh.Origin[1] +
+        M[4 * r + 2] * mesh.Origin[2];
+    }
+  }
+  void Apply(const double* p, double& xe, double& ye, double& ze) const
+  {
+    const double* m = this->M;
+    xe = m[0] * p[0] + m[1] * p[1] + m[2] * p[2] + this->T[0];
+    ye = m[4] * p[0] + m[5] * p[1] + m[6] * p[2] + this->T[1];
+    ze = m[8] * p[0] + m[9] * p[1] + m[10] * p[2] + this->T[2];
+  }
+};
+}
+
+void Frame::ProjectEye(const Mesh& mesh, const Camera& camera, ThreadPool& pool)
+{
+  const int64_t n = mesh.NumPoints;
+  this->Eye.resize(3 * n);
+  const EyeTransform eye(mesh, camera);
+  const int64_t chunk = 65536;
+  pool.ParallelFor((n + chunk - 1) / chunk, [&](int64_t c, int) {
+    const int64_t end = std::min(n, (c + 1) * chunk);
+    for (int64_t i = c * chunk; i < end; ++i)
+    {
+      eye.Apply(&mesh.Points[3 * i], this->Eye[3 * i], this->Eye[3 * i + 1], this->Eye[3 * i + 2]);
+    }
+  });
+}
+
 bool Frame::Project(
   const Mesh& mesh, const Camera& camera, const double* pointScalars, ThreadPool& pool)
 {
   const int64_t n = mesh.NumPoints;
   this->Vertices.resize(n);
-  this->Eye.resize(3 * n);
+  std::vector<double>().swap(this->Eye); // another view's, and most frames need none
   this->Perspective = camera.Perspective;
-  const double* m = camera.EyeFromWorld;
-  // Fold the mesh origin into the translation: eye = R (p + o) + t = R p + (R o + t).
-  double t[3];
-  for (int r = 0; r < 3; ++r)
-  {
-    t[r] = m[4 * r + 3] + m[4 * r] * mesh.Origin[0] + m[4 * r + 1] * mesh.Origin[1] +
-      m[4 * r + 2] * mesh.Origin[2];
-  }
+  const EyeTransform eye(mesh, camera);
   const int64_t chunk = 8192;
   const int64_t numChunks = (n + chunk - 1) / chunk;
   std::vector<int64_t> outside(numChunks, 0);
@@ -650,10 +686,8 @@ bool Frame::Project(
     double chunkMax = -std::numeric_limits<double>::max();
     for (int64_t i = c * chunk; i < end; ++i)
     {
-      const double* p = &mesh.Points[3 * i];
-      const double xe = m[0] * p[0] + m[1] * p[1] + m[2] * p[2] + t[0];
-      const double ye = m[4] * p[0] + m[5] * p[1] + m[6] * p[2] + t[1];
-      const double ze = m[8] * p[0] + m[9] * p[1] + m[10] * p[2] + t[2];
+      double xe, ye, ze;
+      eye.Apply(&mesh.Points[3 * i], xe, ye, ze);
       const double depth = -ze;
       ProjectedVertex& pv = this->Vertices[i];
       pv.InvDepth = 1.0;
@@ -677,9 +711,6 @@ bool Frame::Project(
       }
       ok = ok && std::fabs(x) < guard && std::fabs(y) < guard;
       pv.Projectable = ok ? 1 : 0;
-      this->Eye[3 * i] = xe;
-      this->Eye[3 * i + 1] = ye;
-      this->Eye[3 * i + 2] = ze;
       if (!ok)
       {
         // Points no rendered tet uses (or non-finite ones, which only such tets use) do not
@@ -752,6 +783,14 @@ const Frame& ProjectionCache::Update(const Mesh& mesh, const Camera& camera,
   this->Generation = sceneGeneration;
   projected = this->Projected;
   return this->Current;
+}
+
+void ProjectionCache::ProjectEye(const Mesh& mesh, ThreadPool& pool)
+{
+  if (this->Current.Eye.empty())
+  {
+    this->Current.ProjectEye(mesh, this->View, pool);
+  }
 }
 
 } // namespace tetspan
