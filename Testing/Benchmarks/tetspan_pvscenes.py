@@ -153,7 +153,10 @@ def estimate(plan, frames):
         px = (size * size / 360000.0) ** 0.9
         total += len(ROUND_MAPS) * (frames + 1) * (BASE_600[ds] * px * FACTOR["Exact"] + 0.3)
     total += 25.0  # time steps: writing, reading, 2 x frames
-    total += len(set((c.ds, c.size) for c in plan)) * 3 * (frames + 1) * 0.1  # frame floors
+    for ds, size in sorted(set((c.ds, c.size) for c in plan)):
+        px = (size * size / 360000.0) ** 0.9
+        # Frame floors: 4 x (frames + 1) without TetSpan's work, 2 x (frames + 1) Exact.
+        total += (frames + 1) * (4 * 0.1 + 2 * BASE_600[ds] * px * FACTOR["Exact"])
     return total, len(refs)
 
 
@@ -361,6 +364,11 @@ def error(a, b):
             "max": float(np.max(np.abs(d)))}
 
 
+def fxaa_default(floors):
+    """Whether the view's FXAA was on in the timed frames (ParaView's setting)."""
+    return any(f.get("fxaa") for f in floors.values())
+
+
 def summary(values):
     return {"min": min(values), "median": statistics.median(values), "max": max(values),
             "n": len(values)}
@@ -470,24 +478,38 @@ def run_same_view(bench, ds, size, frames):
 
 def run_floor(bench, ds, size, frames):
     """What a frame costs without TetSpan's work: Render() with the volume shown but fully
-    transparent (the core skips every ray; the mapper still reads its input, packs and draws
-    its image), with the data shown as ParaView's Outline instead (a frame with one visible
-    prop and next to nothing to draw), and with the data hidden. The opacity is restored."""
+    transparent (the core skips every ray; the mapper still packs and draws its image), with
+    the view's FXAA
+    as ParaView sets it and off, in alternating frames; with the data shown as ParaView's
+    Outline instead (a frame with one visible prop and next to nothing to draw), and with the
+    data hidden. Then the 3-node map's Exact Koyamada frames with FXAA on and off, alternating:
+    the overhead target without the view's post-processing. The opacity is restored."""
     src = bench.show(ds, size)
     bench.apply_map(src, RGB3)
     bench.set_rendering("Exact", "Koyamada")
     pwf = bench.pv.GetOpacityTransferFunction(src["scalar"])
     lo, hi = src["range"]
+    fxaa = bench.view.UseFXAA
+    def fxaa_frames(key, first_angle):
+        res = {f: {"wall": [], "mapper": [], "core": []} for f in (key, key + "_nofxaa")}
+        for k in range(frames + 1):
+            bench.set_angle(first_angle + k)
+            for f in ((key, key + "_nofxaa") if k % 2 else (key + "_nofxaa", key)):
+                bench.view.UseFXAA = fxaa if f == key else 0
+                wall, s = bench.frame()
+                if k:
+                    res[f]["wall"].append(wall)
+                    res[f]["mapper"].append(s["MapperTime"])
+                    res[f]["core"].append(s["TimeTotal"])
+        bench.view.UseFXAA = fxaa
+        return res
     pwf.Points = [lo, 0.0, 0.5, 0.0, hi, 0.0, 0.5, 0.0]
-    out = {"transparent": {"wall": [], "mapper": [], "core": []}, "outline": [], "empty": []}
-    for k in range(frames + 1):
-        bench.set_angle(200.0 + k)
-        wall, s = bench.frame()
-        if k:
-            t = out["transparent"]
-            t["wall"].append(wall)
-            t["mapper"].append(s["MapperTime"])
-            t["core"].append(s["TimeTotal"])
+    out = fxaa_frames("transparent", 200.0)
+    bench.apply_map(src, RGB3)
+    frames_fxaa = fxaa_frames("volume", 350.0)
+    out.update(frames_fxaa)
+    pwf.Points = [lo, 0.0, 0.5, 0.0, hi, 0.0, 0.5, 0.0]
+    out.update({"outline": [], "empty": []})
     def view_frames(key, first_angle):
         for k in range(frames + 1):
             bench.set_angle(first_angle + k)
@@ -502,8 +524,13 @@ def run_floor(bench, ds, size, frames):
     view_frames("empty", 300.0)
     bench.pv.Show(src["tets"], bench.view)
     bench.apply_map(src, RGB3)
-    return {"transparent": {k: summary(v) for k, v in out["transparent"].items()},
-            "outline": summary(out["outline"]), "empty": summary(out["empty"])}
+    res = {"outline": summary(out["outline"]), "empty": summary(out["empty"]), "fxaa": fxaa}
+    for key in ("transparent", "transparent_nofxaa", "volume", "volume_nofxaa"):
+        res[key] = {k: summary(v) for k, v in out[key].items()}
+        res[key]["ok"] = [w <= 1.1 * t + 0.005 for w, t in zip(out[key]["wall"],
+                                                              out[key]["core"])]
+        res[key]["overhead"] = [w - t for w, t in zip(out[key]["wall"], out[key]["core"])]
+    return res
 
 
 def run_time_steps(bench, frames, size):
@@ -707,9 +734,18 @@ def write_report(path, quick, machine, plugin, frames, rows, refs, rounds, same,
     n_ok = sum(sum(r["overhead_ok"]) for r in rows)
     n_all = sum(len(r["overhead_ok"]) for r in rows)
     worst = max((max(r["overhead"]) for r in rows), default=0.0)
-    trows.append([TARGETS["overhead"], "all timed frames", "%d of %d frames; largest "
+    trows.append([TARGETS["overhead"], "all timed frames (the view's FXAA %s)" % (
+                  "on" if fxaa_default(floors) else "off"), "%d of %d frames; largest "
                   "Render() - TimeTotal %s ms" % (n_ok, n_all, fmt_ms(worst)),
                   "yes" if n_ok == n_all else "no"])
+    for key, label in (("volume", "FXAA as above"), ("volume_nofxaa", "the view's FXAA off")):
+        ok = [o for f in floors.values() for o in f[key]["ok"]]
+        over = [o for f in floors.values() for o in f[key]["overhead"]]
+        if ok:
+            trows.append([TARGETS["overhead"], "3-node map, Exact, Koyamada, alternating "
+                          "frames, %s" % label, "%d of %d frames; largest Render() - "
+                          "TimeTotal %s ms" % (sum(ok), len(ok), fmt_ms(max(over))),
+                          "yes" if all(ok) else "no"])
     L += bl.table(["target", "case", "measured", "met"], trows)
     L.append("")
 
@@ -809,17 +845,28 @@ def write_report(path, quick, machine, plugin, frames, rows, refs, rounds, same,
     L.append("")
     L.append("The same views without TetSpan's work (medians): the volume shown fully "
              "transparent (the core skips every ray, the mapper still packs and draws its "
-             "image), the data shown as ParaView's Outline (one visible prop, next to nothing "
-             "to draw: what any frame costs the view), and the data hidden.")
+             "image), with the view's FXAA (ParaView's "
+             "anti-aliasing pass over the whole frame, a view setting) as ParaView sets it "
+             "and off, in alternating frames; the data shown as ParaView's Outline (one "
+             "visible prop, next to nothing to draw: what any frame costs the view), and the "
+             "data hidden. Then frames of the volume (3-node map, Exact, Koyamada) with FXAA "
+             "on and off, alternating: Render() less the core's time.")
     L.append("")
     frows = []
     for (ds, size), f in sorted(floors.items()):
-        t = f["transparent"]
+        t, tn = f["transparent"], f["transparent_nofxaa"]
+        v, vn = f["volume"], f["volume_nofxaa"]
         frows.append([dataset(ds)[0], "%dx%d" % (size, size), fmt_ms(t["wall"]["median"]),
-                      fmt_ms(t["mapper"]["median"]), fmt_ms(t["core"]["median"]),
-                      fmt_ms(f["outline"]["median"]), fmt_ms(f["empty"]["median"])])
-    L += bl.table(["dataset", "size", "transparent volume: Render() ms", "mapper ms",
-                   "core ms", "Outline: Render() ms", "hidden: Render() ms"], frows)
+                      fmt_ms(tn["wall"]["median"]), fmt_ms(t["mapper"]["median"]),
+                      fmt_ms(t["core"]["median"]), fmt_ms(f["outline"]["median"]),
+                      fmt_ms(f["empty"]["median"]),
+                      fmt_ms(statistics.median(v["overhead"])),
+                      fmt_ms(statistics.median(vn["overhead"])),
+                      "%d/%d" % (sum(vn["ok"]), len(vn["ok"]))])
+    L += bl.table(["dataset", "size", "transparent volume: Render() ms",
+                   "the same, FXAA off ms", "mapper ms", "core ms", "Outline: Render() ms",
+                   "hidden: Render() ms", "volume: Render() - core ms",
+                   "the same, FXAA off ms", "FXAA off: frames within target"], frows)
     L.append("")
 
     # References.
@@ -948,10 +995,14 @@ def main():
     for ds, size in sorted(set((c.ds, c.size) for c in plan)):
         floors[(ds, size)] = run_floor(bench, ds, size, frames)
         f = floors[(ds, size)]
-        print("floor %s %dx%d: transparent volume %s ms (mapper %s ms), outline %s ms, hidden %s "
-              "ms" % (ds, size, size, fmt_ms(f["transparent"]["wall"]["median"]),
-                      fmt_ms(f["transparent"]["mapper"]["median"]),
-                      fmt_ms(f["outline"]["median"]), fmt_ms(f["empty"]["median"])))
+        print("floor %s %dx%d: transparent volume %s ms (FXAA off %s ms, mapper %s ms), "
+              "outline %s ms, hidden %s ms; volume Render() - core %s ms, FXAA off %s ms" % (
+                  ds, size, size, fmt_ms(f["transparent"]["wall"]["median"]),
+                  fmt_ms(f["transparent_nofxaa"]["wall"]["median"]),
+                  fmt_ms(f["transparent"]["mapper"]["median"]),
+                  fmt_ms(f["outline"]["median"]), fmt_ms(f["empty"]["median"]),
+                  fmt_ms(statistics.median(f["volume"]["overhead"])),
+                  fmt_ms(statistics.median(f["volume_nofxaa"]["overhead"]))))
     same = run_same_view(bench, "bf", 600, frames)
     same.update({"ds": "bf", "size": 600})
     print("same view: median %s ms, turned %s ms" % (fmt_ms(same["same"]["wall"]["median"]),
