@@ -306,7 +306,9 @@ private:
     const TransferFunction::Node* nodes = this->TF.GetNodes().data();
     const TransferFunction::Slope* slopes = this->TF.GetSlopes().data();
     const double ds = s1 - s0;
-    const int first = ds > 0.0 ? low : low + 1, second = ds > 0.0 ? low + 1 : low;
+    // The direction as arithmetic, not a branch: it is a coin toss from segment to segment.
+    const int up = static_cast<int>(ds > 0.0);
+    const int first = low + 1 - up, second = low + up;
     const double sm = nodes[low + 1].S;
     const double tm = length * ((sm - s0) / ds);
     const TransferFunction::Node &na = nodes[first], &nb = nodes[second];

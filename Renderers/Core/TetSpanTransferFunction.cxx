@@ -142,7 +142,7 @@ void TransferFunction::Finalize()
     const double range = this->Nodes.back().S - s0;
     if (range > 0.0)
     {
-      const size_t numBuckets = 2 * n;
+      const size_t numBuckets = 16 * n;
       this->BucketScale = static_cast<double>(numBuckets) / range;
       this->Buckets.resize(numBuckets + 1);
       size_t interval = 0;
