@@ -58,7 +58,8 @@ struct Frame
 
   /// Projects all vertices (threaded) and attaches the point scalars (may be null). Returns false
   /// if some vertex cannot be projected.
-  bool Project(const Mesh& mesh, const Camera& camera, const double* pointScalars, ThreadPool& pool);
+  bool Project(
+    const Mesh& mesh, const Camera& camera, const double* pointScalars, ThreadPool& pool);
   /// Fills Eye for the camera of the last Project (threaded), with Project's arithmetic.
   void ProjectEye(const Mesh& mesh, const Camera& camera, ThreadPool& pool);
   /// Replaces the point scalars of the projected vertices (may be null), keeping the projection.

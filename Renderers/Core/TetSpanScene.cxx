@@ -632,10 +632,11 @@ struct EyeTransform
   EyeTransform(const Mesh& mesh, const Camera& camera)
     : M(camera.EyeFromWorld)
   {
+    const double* m = this->M;
     for (int r = 0; r < 3; ++r)
     {
-      this->T[r] = M[4 * r + 3] + M[4 * r] * mesh.Origin[0] + M[4 * r + 1] * mesh.Origin[1] +
-        M[4 * r + 2] * mesh.Origin[2];
+      this->T[r] = m[4 * r + 3] + m[4 * r] * mesh.Origin[0] + m[4 * r + 1] * mesh.Origin[1] +
+        m[4 * r + 2] * mesh.Origin[2];
     }
   }
   void Apply(const double* p, double& xe, double& ye, double& ze) const

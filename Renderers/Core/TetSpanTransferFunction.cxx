@@ -142,7 +142,8 @@ void TransferFunction::Finalize()
     const double range = this->Nodes.back().S - s0;
     if (range > 0.0)
     {
-      const size_t numBuckets = 16 * n;
+      // 16 a node, up to 2^16 buckets (256 KB), and never fewer than 2 a node.
+      const size_t numBuckets = std::max(2 * n, std::min(16 * n, size_t(1) << 16));
       this->BucketScale = static_cast<double>(numBuckets) / range;
       this->Buckets.resize(numBuckets + 1);
       size_t interval = 0;

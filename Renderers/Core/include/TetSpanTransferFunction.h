@@ -232,8 +232,8 @@ private:
   double MaxTau = 0.0;
   uint64_t Version = 0;
   // Uniform buckets over [S_0, S_n-1] pointing at the first interval of each bucket, so that a
-  // dense function is searched in O(1) on average: 16 per node, so that a bucket rarely holds a
-  // node even where a fitted map's nodes crowd (the scan's first test then predicts).
+  // dense function is searched in O(1) on average: 16 per node (up to 2^16), so that a bucket
+  // rarely holds a node even where a fitted map's nodes crowd (the scan's first test predicts).
   std::vector<int> Buckets;
   double BucketScale = 0.0;
   size_t LastBucket = 0;
