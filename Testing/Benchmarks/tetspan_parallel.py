@@ -7,9 +7,11 @@
 For every (ranks, threads per rank) of 1, 2, 4 x 1, 2 and every scene it runs `mpiexec -np R
 pvbatch --symmetric` on this file (the worker), which renders the scene through "TetSpan Volume",
 Exact, 600x600, the camera turned by 2 degrees about the view up before each of the timed frames.
-The scenes: the Blunt Fin (Structured To Tetrahedra, 187,395 tets) and wavelet grids split the
-same way, 64^3 points (1.25M tets) and 170^3 points (24.1M tets, the size of the benchmark's
-synthetic grid; 2.4 GB per rank at 4 ranks, 5.9 GB on one). Every
+The scenes: the Blunt Fin (Structured To Tetrahedra, 187,395 tets), the Blunt Fin refined twice
+per axis (1.5M tets, the thesis's Delta Wing scale; refined on rank 0, as a serial reader
+delivers it) and wavelet grids split the same way, 64^3 points (1.25M tets) and 170^3 points
+(24.1M tets, the size of the benchmark's synthetic grid; 2.4 GB per rank at 4 ranks, 5.9 GB on
+one). Every
 rank writes, per frame, the time of its own TetSpan render (the mapper's TimeTotal) and its
 peak resident memory; rank 0 also writes the wall time of the whole Render() (redistribution
 done before the timed frames, so it is rendering, compositing and ParaView's frame). The report
@@ -42,11 +44,68 @@ FRAMES = 6
 SCENES = {
     "bluntfin": ("Blunt Fin", lambda ns: plot3d_reader(DATA, "bluntfin"), "Density",
                  (0.197, 4.336)),
+    "bluntfin2": ("Blunt Fin refined x2", lambda ns: refined_bluntfin(ns, 2), "Density",
+                  (0.197, 4.336)),
     "wavelet64": ("Wavelet 64^3", lambda ns: ns["Wavelet"](
         WholeExtent=[0, 63] * 3, Center=[31.5] * 3), "RTData", (37.4, 276.8)),
     "wavelet170": ("Wavelet 170^3", lambda ns: ns["Wavelet"](
         WholeExtent=[0, 169] * 3, Center=[84.5] * 3), "RTData", (37.4, 276.8)),
 }
+
+
+def refine_index_space(a, r):
+    """Array a (k, j, i[, c]) refined r times along its three index axes, linearly on each
+    (trilinear in index space, as tetspan-render --refine)."""
+    import numpy as np
+    for axis in range(3):
+        n = a.shape[axis]
+        t = np.linspace(0.0, n - 1.0, (n - 1) * r + 1)
+        i0 = np.minimum(np.floor(t).astype(int), n - 2)
+        w = (t - i0).reshape([-1 if d == axis else 1 for d in range(a.ndim)])
+        a = np.take(a, i0, axis=axis) * (1.0 - w) + np.take(a, i0 + 1, axis=axis) * w
+    return a
+
+
+def refined_bluntfin(ns, r):
+    """The Blunt Fin's grid refined r times per axis (points and Density), on rank 0 only, for
+    Structured To Tetrahedra: a serial source, which "TetSpan Volume" redistributes. The other
+    ranks hold empty grids of the same extent's type."""
+    from vtkmodules.vtkCommonCore import vtkPoints
+    from vtkmodules.vtkCommonDataModel import vtkStructuredGrid
+    from vtkmodules.vtkIOParallel import vtkMultiBlockPLOT3DReader
+    from vtkmodules.vtkParallelCore import vtkDummyController, vtkMultiProcessController
+    from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
+    grid = vtkStructuredGrid()
+    if vtkMultiProcessController.GetGlobalController().GetLocalProcessId() == 0:
+        # VTK's reader itself, with a controller of its own: this rank alone reads.
+        reader = vtkMultiBlockPLOT3DReader()
+        reader.SetController(vtkDummyController())
+        reader.SetXYZFileName(os.path.join(DATA, "bluntfinxyz.bin"))
+        reader.SetQFileName(os.path.join(DATA, "bluntfinq.bin"))
+        reader.AutoDetectFormatOff()
+        reader.BinaryFileOn()
+        reader.MultiGridOff()
+        reader.HasByteCountOff()
+        reader.SetByteOrderToBigEndian()
+        reader.IBlankingOff()
+        reader.TwoDimensionalGeometryOff()
+        reader.ForceReadOn()
+        reader.Update()
+        block = reader.GetOutput().GetBlock(0)
+        ni, nj, nk = block.GetDimensions()
+        pts = vtk_to_numpy(block.GetPoints().GetData()).reshape(nk, nj, ni, 3)
+        rho = vtk_to_numpy(block.GetPointData().GetArray("Density")).reshape(nk, nj, ni)
+        pts, rho = refine_index_space(pts.astype(float), r), refine_index_space(rho, r)
+        grid.SetDimensions(pts.shape[2], pts.shape[1], pts.shape[0])
+        points = vtkPoints()
+        points.SetData(numpy_to_vtk(pts.reshape(-1, 3).copy(), deep=True))
+        grid.SetPoints(points)
+        density = numpy_to_vtk(rho.reshape(-1).copy(), deep=True)
+        density.SetName("Density")
+        grid.GetPointData().AddArray(density)
+    source = ns["PVTrivialProducer"]()
+    source.GetClientSideObject().SetOutput(grid)
+    return source
 
 
 def worker(args):
@@ -169,7 +228,7 @@ def main():
     parser.add_argument("--threads", type=int, default=0)
     parser.add_argument("--scene", default="bluntfin", choices=sorted(SCENES))
     parser.add_argument("--scenes", default="", help="comma-separated keys of SCENES (default: "
-                        "bluntfin,wavelet64,wavelet170; --quick: bluntfin)")
+                        "all of them; --quick: bluntfin)")
     parser.add_argument("--build", default=os.path.join(ROOT, "build"))
     parser.add_argument("--quick", action="store_true")
     parser.add_argument("--out", default="")
@@ -189,7 +248,7 @@ def main():
     configs = {}
     temp = tempfile.mkdtemp(prefix="tetspan-parallel-")
     scene_keys = (args.scenes.split(",") if args.scenes else
-                  ["bluntfin"] if args.quick else ["bluntfin", "wavelet64", "wavelet170"])
+                  ["bluntfin"] if args.quick else list(SCENES))
     for ranks in rank_counts:
         for threads in (1, 2):
             configs[(ranks, threads)] = {}
