@@ -478,12 +478,11 @@ def run_same_view(bench, ds, size, frames):
 
 def run_floor(bench, ds, size, frames):
     """What a frame costs without TetSpan's work: Render() with the volume shown but fully
-    transparent (the core skips every ray; the mapper still packs and draws its image), with
-    the view's FXAA
-    as ParaView sets it and off, in alternating frames; with the data shown as ParaView's
-    Outline instead (a frame with one visible prop and next to nothing to draw), and with the
-    data hidden. Then the 3-node map's Exact Koyamada frames with FXAA on and off, alternating:
-    the overhead target without the view's post-processing. The opacity is restored."""
+    transparent (the core skips every ray; the mapper still packs and draws its image), with the
+    view's FXAA as ParaView sets it and off, in alternating frames; then the 3-node map's Exact
+    Koyamada frames the same two ways (the overhead target without the view's post-processing);
+    then the data shown as ParaView's Outline instead (a frame with one visible prop and next to
+    nothing to draw), and hidden. The opacity is restored."""
     src = bench.show(ds, size)
     bench.apply_map(src, RGB3)
     bench.set_rendering("Exact", "Koyamada")
@@ -506,9 +505,7 @@ def run_floor(bench, ds, size, frames):
     pwf.Points = [lo, 0.0, 0.5, 0.0, hi, 0.0, 0.5, 0.0]
     out = fxaa_frames("transparent", 200.0)
     bench.apply_map(src, RGB3)
-    frames_fxaa = fxaa_frames("volume", 350.0)
-    out.update(frames_fxaa)
-    pwf.Points = [lo, 0.0, 0.5, 0.0, hi, 0.0, 0.5, 0.0]
+    out.update(fxaa_frames("volume", 350.0))
     out.update({"outline": [], "empty": []})
     def view_frames(key, first_angle):
         for k in range(frames + 1):
@@ -845,9 +842,9 @@ def write_report(path, quick, machine, plugin, frames, rows, refs, rounds, same,
     L.append("")
     L.append("The same views without TetSpan's work (medians): the volume shown fully "
              "transparent (the core skips every ray, the mapper still packs and draws its "
-             "image), with the view's FXAA (ParaView's "
-             "anti-aliasing pass over the whole frame, a view setting) as ParaView sets it "
-             "and off, in alternating frames; the data shown as ParaView's Outline (one "
+             "image), with the view's FXAA (ParaView's anti-aliasing pass over the whole "
+             "frame, a view setting) as ParaView sets it and off, in alternating frames; the "
+             "data shown as ParaView's Outline (one "
              "visible prop, next to nothing to draw: what any frame costs the view), and the "
              "data hidden. Then frames of the volume (3-node map, Exact, Koyamada) with FXAA "
              "on and off, alternating: Render() less the core's time.")
