@@ -11,9 +11,8 @@ The scenes: the Blunt Fin (Structured To Tetrahedra, 187,395 tets), the Blunt Fi
 per axis (1.5M tets, the thesis's Delta Wing scale; refined on rank 0, as a serial reader
 delivers it) and wavelet grids split the same way, 64^3 points (1.25M tets) and 170^3 points
 (24.1M tets, the size of the benchmark's synthetic grid; 2.4 GB per rank at 4 ranks, 5.9 GB on
-one). Every
-rank writes, per frame, the time of its own TetSpan render (the mapper's TimeTotal) and its
-peak resident memory; rank 0 also writes the wall time of the whole Render() (redistribution
+one). Every rank writes, per frame, the time of its own TetSpan render (the mapper's TimeTotal)
+and its peak resident memory; rank 0 also writes the wall time of the whole Render() (redistribution
 done before the timed frames, so it is rendering, compositing and ParaView's frame). The report
 gives per configuration the frame time (median and min), the slowest rank's TetSpan time, the
 rest (IceT compositing and ParaView's frame), the load imbalance (slowest over mean rank time)
@@ -69,7 +68,7 @@ def refine_index_space(a, r):
 def refined_bluntfin(ns, r):
     """The Blunt Fin's grid refined r times per axis (points and Density), on rank 0 only, for
     Structured To Tetrahedra: a serial source, which "TetSpan Volume" redistributes. The other
-    ranks hold empty grids of the same extent's type."""
+    ranks hold empty structured grids."""
     from vtkmodules.vtkCommonCore import vtkPoints
     from vtkmodules.vtkCommonDataModel import vtkStructuredGrid
     from vtkmodules.vtkIOParallel import vtkMultiBlockPLOT3DReader
