@@ -113,7 +113,8 @@ def worker(args):
     from paraview.simple import (ColorBy, CreateView, GetColorTransferFunction,
                                  GetOpacityTransferFunction, LoadPlugin, Render, Show)
     from vtkmodules.vtkParallelCore import vtkMultiProcessController
-    from tetspan_pvtest import import_wrapped_modules
+    from tetspan_pvtest import end_all_ranks_on_error, import_wrapped_modules
+    end_all_ranks_on_error()
     args.python_dir = ""
     import_wrapped_modules(args)
     import paraview.simple as simple

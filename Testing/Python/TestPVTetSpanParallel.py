@@ -3,22 +3,28 @@
 
 Runs tetspan_parallel_render.py (every algorithm on the Blunt Fin, the blanked LOX Post and SPX,
 parallel and perspective cameras, and two opaque halves seen from both sides) with pvbatch on
-one rank, with `mpiexec -np 2` and `-np 3 pvbatch`, and as a pvpython client of
-`mpiexec -np 2 pvserver` (the plugin loaded on both sides), and compares each multi-rank screenshot
-with the one-rank screenshot: PSNR >= 50 dB and no channel more than 3 levels apart (each rank's
-image and every IceT blend of it is rounded or truncated to 8 bits: 2 levels at 2 ranks, 3 at
-3, measured). Controls:
+one rank, with `mpiexec -np 2` (with and without --symmetric) and `-np 3 pvbatch`, and as a
+pvpython client of `mpiexec -np 2 pvserver` (the plugin loaded on both sides), and compares each
+multi-rank screenshot with the one-rank image: PSNR >= 50 dB against its screenshot, and no
+channel further from its float image (the mapper's, before rounding) than its own rounding to 8
+bits (half a level) plus 2 levels at 2 ranks, 3 at 3. Each rank's image is rounded to 8 bits
+(half a level in colour and alpha) and IceT blends them in 8 bits, truncating (under one level a
+blend): at 2 ranks that adds up to less than 2.5 levels in all, so the bound holds by arithmetic;
+a third rank adds a second truncating blend. The one-rank screenshot is checked to be its float
+image rounded, so that the float image is the one-rank image.
+Controls:
 - the halves: the two views differ by far more than that bound in every run (red in front from
   -x, blue from +x), so compositing the ranks in the reverse order would fail the comparison;
 - with Use Data Partitions on a tilted grid whose pieces' bounds overlap, a warning says so;
   without it (redistribution) there is none;
 - a 2-rank run with TetSpanCropToRankCuts off (each cell on one rank, no cropping) must show the
-  error the cropping removes: on the seam scene it is more than the bound (8 levels, measured),
-  where the cropped run is within it.
+  error the cropping removes: on the seam scene it is more than the bound (7.1 levels beyond
+  rounding, measured), where the cropped run is within it.
 At 3 ranks the kd-tree's cut boxes have edges inside the data, where ParaView 5.11's duplication
 of boundary cells (vtkKdNode::IntersectsCell) misses cells that cross a box near an edge; the
 representation adds them (TetSpanCutCells), and the seam scene, whose big turned cells cross
-those edges, holds the 3-rank run to the same bound (11 levels off without them, measured).
+those edges, holds the 3-rank run to its bound (11 levels between the screenshots without them,
+measured).
 
 The MPI runs get OpenMPI's run-as-root and oversubscription variables in their own environment
 (CI runs as root on 2 cores). Each run has a time limit, so a hang fails the test. Under a
@@ -54,21 +60,27 @@ from vtkmodules.util.numpy_support import vtk_to_numpy  # noqa: E402
 
 NAME = "TestPVTetSpanParallel"
 MINIMUM_PSNR = 50.0
-MAXIMUM_LEVELS = 3
+# Per channel, beyond the one-rank image's own rounding, by number of ranks (see above).
+MAXIMUM_LEVELS = {2: 2, 3: 3}
 RENDER = os.path.join(os.path.dirname(os.path.abspath(__file__)), "tetspan_parallel_render.py")
 os.makedirs(args.temp, exist_ok=True)
 
 
-def run(prefix, ranks, extra=(), server=None):
-    """One run of the render script, by pvbatch on `ranks` ranks or, with server (HOST:PORT), by
-    a pvpython client of that pvserver; returns its list of images (None on failure)."""
-    command = [args.pvpython if server else args.pvbatch, RENDER, "--plugin", args.plugin,
-               "--data", args.data, "--temp", args.temp, "--prefix", prefix] + list(extra)
+def run(prefix, ranks, extra=(), server=None, symmetric=False):
+    """One run of the render script, by pvbatch on `ranks` ranks (every rank running the script
+    with symmetric) or, with server (HOST:PORT), by a pvpython client of that pvserver; returns
+    its list of images (None on failure)."""
+    command = [args.pvpython if server else args.pvbatch] + (["--symmetric"] if symmetric else [])
+    command += [RENDER, "--plugin", args.plugin, "--data", args.data, "--temp", args.temp,
+                "--prefix", prefix] + list(extra)
     if server:
         command += ["--server", server]
     elif ranks > 1:
         command = [args.mpiexec, "-np", str(ranks)] + command
     env = child_env(ranks > 1 and not server)
+    report_path = os.path.join(args.temp, prefix + ".json")
+    if os.path.exists(report_path):  # an earlier run's report must not stand in for this one's
+        os.remove(report_path)
     try:
         done = subprocess.run(command, env=env, capture_output=True, text=True,
                               timeout=args.run_timeout)
@@ -80,7 +92,7 @@ def run(prefix, ranks, extra=(), server=None):
     check(done.returncode == 0, "%s: pvbatch on %d rank(s) exits with 0 (%d)" % (
         prefix, ranks, done.returncode))
     try:
-        with open(os.path.join(args.temp, prefix + ".json")) as f:
+        with open(report_path) as f:
             report = json.load(f)
     except (OSError, ValueError):
         check(False, "%s: the render script wrote its report" % prefix)
@@ -150,6 +162,10 @@ def run_client_server(prefix, ranks):
             server.kill()
 
 
+def read_float(prefix, name):
+    return np.load(os.path.join(args.temp, "%s_%s.npy" % (prefix, name)))
+
+
 def read(prefix, name):
     r = vtkPNGReader()
     r.SetFileName(os.path.join(args.temp, "%s_%s.png" % (prefix, name)))
@@ -165,42 +181,66 @@ def compare(a, b):
     return (float("inf") if mse == 0 else -10.0 * np.log10(mse)), float(d.max())
 
 
-serial = run(NAME + "_1", 1)
+def beyond_rounding(reference, image):
+    """Levels by which an 8-bit image is further from the float reference (x 255) than the
+    reference's own rounding to 8 bits (half a level) takes it."""
+    return max(0.0, float(np.abs(image - reference).max()) - 0.5)
+
+
+serial = run(NAME + "_1", 1, ("--float",))
 if serial:
+    reference = {image: read_float(NAME + "_1", image) for image in serial}
     for image in serial:
-        covered = float(np.mean(read(NAME + "_1", image).max(axis=2) > 0))
+        one = read(NAME + "_1", image)
+        covered = float(np.mean(one.max(axis=2) > 0))
         check(covered > 0.02, "%s: the volume covers %.1f%% of the view" % (image, 100 * covered),
               quiet=True)
+        # The float reference is what one rank displays: its screenshot is the rounded image.
+        check(beyond_rounding(reference[image], one) <= 1e-3,
+              "%s: the one-rank screenshot is its float image rounded" % image, quiet=True)
     front = {side: read(NAME + "_1", "halves_Koyamada_" + side) for side in ("plusx", "minusx")}
     _, apart = compare(front["plusx"], front["minusx"])
     red, blue = (float(front[s][:, :, c].sum()) for s, c in (("minusx", 0), ("plusx", 2)))
-    check(apart > 50 * MAXIMUM_LEVELS and red > 0 and blue > 0,
+    check(apart > 50 * MAXIMUM_LEVELS[3] and red > 0 and blue > 0,
           "halves: the two sides differ by %d levels (red in front from -x, blue from +x): a "
           "reversed compositing order would fail" % apart)
-    for ranks, prefix, extra, strict in ((2, NAME + "_2", (), True), (3, NAME + "_3", (), True),
-                                         (2, NAME + "_2_nocrop", ("--no-crop",), False),
-                                         (2, NAME + "_cs2", None, True)):
-        images = run_client_server(prefix, ranks) if extra is None else run(prefix, ranks, extra)
+    for ranks, prefix, extra, strict in (
+            (2, NAME + "_2", (), True), (2, NAME + "_2_symmetric", "symmetric", True),
+            (3, NAME + "_3", (), True), (2, NAME + "_2_nocrop", ("--no-crop",), False),
+            (2, NAME + "_cs2", None, True)):
+        if extra is None:
+            images = run_client_server(prefix, ranks)
+        elif extra == "symmetric":
+            images = run(prefix, ranks, symmetric=True)
+        else:
+            images = run(prefix, ranks, extra)
         if not images:
             continue
         check(images == serial, "%s: the same %d scenes" % (prefix, len(serial)))
         worst_psnr, worst_levels = float("inf"), 0.0
         for image in serial:
-            p, levels = compare(read(NAME + "_1", image), read(prefix, image))
+            multi = read(prefix, image)
+            p, _ = compare(read(NAME + "_1", image), multi)
+            levels = beyond_rounding(reference[image], multi)
             worst_psnr, worst_levels = min(worst_psnr, p), max(worst_levels, levels)
             if strict:
-                check(p >= MINIMUM_PSNR and levels <= MAXIMUM_LEVELS,
-                      "%s %s: %.1f dB, %d levels" % (prefix, image, p, levels), quiet=True)
-        print("%s (%d ranks%s): against one rank, lowest %.1f dB, largest %d levels over %d "
-              "images" % (prefix, ranks, ", cropping off" if not strict else "", worst_psnr,
-                          worst_levels, len(serial)))
+                check(p >= MINIMUM_PSNR and levels <= MAXIMUM_LEVELS[ranks],
+                      "%s %s: %.1f dB, %.2f levels beyond rounding" % (prefix, image, p, levels),
+                      quiet=True)
+        print("%s (%d ranks%s): against one rank, lowest %.1f dB, largest %.2f levels beyond "
+              "the one-rank image's rounding over %d images" % (
+                  prefix, ranks, ", cropping off" if not strict else "", worst_psnr,
+                  worst_levels, len(serial)))
         if strict:
-            check(worst_psnr >= MINIMUM_PSNR and worst_levels <= MAXIMUM_LEVELS,
-                  "%s: every image within %.0f dB and %d levels of one rank's" % (
-                      prefix, MINIMUM_PSNR, MAXIMUM_LEVELS))
+            check(worst_psnr >= MINIMUM_PSNR and worst_levels <= MAXIMUM_LEVELS[ranks],
+                  "%s: every image within %.0f dB of one rank's and %d levels beyond its "
+                  "rounding" % (prefix, MINIMUM_PSNR, MAXIMUM_LEVELS[ranks]))
         else:
-            p, levels = compare(read(NAME + "_1", "seam_Koyamada"), read(prefix, "seam_Koyamada"))
-            check(levels > MAXIMUM_LEVELS, "%s: without cropping the seam is %d levels off "
-                  "(%.1f dB): the control fails where cropping passes" % (prefix, levels, p))
+            seam = "seam_Koyamada"
+            p, _ = compare(read(NAME + "_1", seam), read(prefix, seam))
+            levels = beyond_rounding(reference[seam], read(prefix, seam))
+            check(levels > MAXIMUM_LEVELS[ranks], "%s: without cropping the seam is %.2f levels "
+                  "beyond rounding (%.1f dB): the control fails where cropping passes" % (
+                      prefix, levels, p))
 check_data_partitions()
 finish(NAME)

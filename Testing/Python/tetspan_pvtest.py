@@ -4,7 +4,8 @@ import_wrapped_modules() makes TetSpan's wrapped classes known, check() prints a
 assertion, finish() reports and exits non-zero if any failed (ctest reads the exit status),
 plot3d_reader() and bluntfin_reader() open the thesis's Plot3D files with ParaView's reader and
 the settings their binary files need, child_env() is the environment of a ParaView process that
-a test or benchmark starts."""
+a test or benchmark starts, end_all_ranks_on_error() makes an error on one rank of a symmetric
+job end the job."""
 import argparse
 import os
 import sys
@@ -61,6 +62,20 @@ def finish(name):
         print("%s: %d failure(s)" % (name, len(failures)), file=sys.stderr)
         sys.exit(1)
     print("%s: all checks passed" % name)
+
+
+def end_all_ranks_on_error():
+    """For a script that every rank runs (pvbatch --symmetric): an uncaught exception on one rank
+    ends that process without MPI_Finalize, so that mpiexec stops the whole job. Otherwise pvbatch
+    prints the traceback and finalizes, while the other ranks wait in the next collective call
+    (a render's compositing, a data-information gather); OpenMPI's progress engine polls while it
+    waits, so the job spins at 100% CPU instead of failing."""
+    def hook(kind, value, traceback):
+        sys.__excepthook__(kind, value, traceback)
+        sys.stderr.flush()
+        sys.stdout.flush()
+        os._exit(1)
+    sys.excepthook = hook
 
 
 def child_env(mpiexec):
