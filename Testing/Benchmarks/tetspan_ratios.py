@@ -17,12 +17,17 @@ by up to 30%; a VTK mapper's pair runs as two processes.
                                                                     averaged over the views
   mc-full    the same, Melting Cells redoing its visibility         for reference (no target)
              preprocessing every frame (--mc-no-cache)
+  bunyk-fastest      VTK Bunyk (default) / Auto MidPoint,           target: at least 20
+                     both with a turning camera (--orbit 1)
+  bunyk-lin-fastest  VTK Bunyk (linear) / Auto Exact, --orbit 1     target: at least 60
+(Auto picks the fastest TetSpan path for the scene; the report names what it used.)
 
 Usage (VTK's mappers need an X display, e.g. under xvfb-run):
-  tetspan_ratios.py [--pairs bunyk,bunyk-lin,mc] [--datasets bf,cc,op] [--sizes 600,900]
+  tetspan_ratios.py [--pairs bunyk,bunyk-lin,...] [--datasets bf,cc,op] [--sizes 600,900]
                     [--views V1,V2] [--rounds 5] [--repeat 3] [--results FILE.md]
 --sizes and --views replace each pair's own scenes (600x600 V1 for the Bunyk pairs,
-900x900 V1-V4 for Melting Cells).
+900x900 V1-V4 for Melting Cells). The default pairs are the Bunyk ones (RESULTS-ratios.md);
+RESULTS-ratios-mc.md is `--pairs mc,mc-full --results Testing/Benchmarks/RESULTS-ratios-mc.md`.
 """
 import argparse
 import os
@@ -40,22 +45,30 @@ PAIRS = {
     "bunyk-lin": (("vtk-bunyk-linear", "exact"), ("koyamada", "exact"), 15.0, "min", "600", "V1"),
     "mc": (("mc", "midpoint"), ("koyamada", "midpoint"), 0.5, "max", "900", "V1,V2,V3,V4"),
     "mc-full": (("mc", "midpoint"), ("koyamada", "midpoint"), None, "max", "900", "V1,V2,V3,V4"),
+    "bunyk-fastest": (("vtk-bunyk", "midpoint"), ("auto", "midpoint"), 20.0, "min", "600", "V1"),
+    "bunyk-lin-fastest": (("vtk-bunyk-linear", "exact"), ("auto", "exact"), 60.0, "min", "600",
+                          "V1"),
 }
-# Options of the numerator's runs.
-EXTRA = {"mc-full": ("--mc-no-cache",)}
+# Further tetspan-render options of the numerator's and the denominator's runs.
+EXTRA = {"mc-full": (("--mc-no-cache",), ()),
+         "bunyk-fastest": (("--orbit", "1"), ("--orbit", "1")),
+         "bunyk-lin-fastest": (("--orbit", "1"), ("--orbit", "1"))}
 LABEL = {
     "bunyk": "VTK Bunyk default / Koyamada MidPoint",
     "bunyk-lin": "VTK Bunyk linear / Koyamada Exact",
     "mc": "Melting Cells / Koyamada (MidPoint)",
     "mc-full": "Melting Cells full frames / Koyamada (MidPoint)",
+    "bunyk-fastest": "VTK Bunyk default / Auto MidPoint, turning camera",
+    "bunyk-lin-fastest": "VTK Bunyk linear / Auto Exact, turning camera",
 }
 
 
-def run(runner, ds, size, view, method, sampling, repeat, tag):
-    """Median and min of the timed frames of one run."""
-    job = tb.Job(ds, size, view, method, sampling=sampling, repeat=repeat + 1)
-    t = bl.timing(runner.render(tag, job.args({})))
-    return t["median"], t["min"]
+def run(runner, ds, size, view, method, sampling, repeat, tag, extra=()):
+    """Median and min of the timed frames of one run, and the algorithm the core used."""
+    job = tb.Job(ds, size, view, method, sampling=sampling, repeat=repeat + 1, extra=extra)
+    stats = runner.render(tag, job.args({}))
+    t = bl.timing(stats)
+    return t["median"], t["min"], stats.get("algorithm_used", method)
 
 
 def run_interleaved(runner, ds, size, view, a, b, sampling, repeat, tag, extra=()):
@@ -72,7 +85,7 @@ def run_interleaved(runner, ds, size, view, a, b, sampling, repeat, tag, extra=(
 
 def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    p.add_argument("--pairs", default="bunyk,bunyk-lin,mc")
+    p.add_argument("--pairs", default="bunyk,bunyk-lin,bunyk-fastest,bunyk-lin-fastest")
     p.add_argument("--datasets", default="bf,cc,op")
     p.add_argument("--sizes", default=None)
     p.add_argument("--views", default=None)
@@ -98,9 +111,10 @@ def main():
     for name in pairs:
         (na, sa), (nb, sb), target, kind, own_sizes, own_views = PAIRS[name]
         interleaved = not na.startswith("vtk") and not nb.startswith("vtk") and sa == sb
-        extra = EXTRA.get(name, ())
-        if extra and not interleaved:
-            sys.exit("pair %s: options only for interleaved pairs" % name)
+        extra, extra_b = EXTRA.get(name, ((), ()))
+        if extra_b and interleaved:
+            sys.exit("pair %s: an interleaved pair's options are the numerator's" % name)
+        used = set()  # the algorithms the core reports for the denominator (Auto's choice)
         sizes = [bl.parse_size(x) for x in (o.sizes or own_sizes).split(",")]
         views = (o.views or own_views).split(",")
         for ds in datasets:
@@ -122,16 +136,18 @@ def main():
                                 name, ds, bl.size_text(size), view, r + 1, ratio, ratio_min),
                                 flush=True)
                             continue
-                        order = [(na, sa, times_a), (nb, sb, times_b)]
+                        order = [(na, sa, times_a, extra), (nb, sb, times_b, extra_b)]
                         if r % 2:
                             order.reverse()
                         got = {}
-                        for method, sampling, sink in order:
-                            tag = "%s_%s_%s_%s_%s_r%d" % (ds, bl.size_text(size), view, method,
-                                                          sampling, r)
+                        for method, sampling, sink, options in order:
+                            tag = "%s_%s_%s_%s_%s%s_r%d" % (
+                                ds, bl.size_text(size), view, method, sampling,
+                                "".join(x.lstrip("-") for x in options), r)
                             got[method] = run(runner, ds, size, view, method, sampling,
-                                              o.repeat, tag)
+                                              o.repeat, tag, options)
                             sink.append(got[method][0])
+                        used.add(got[nb][2])
                         per_view.append(got[na][0] / got[nb][0])
                         per_view_min.append(got[na][1] / got[nb][1])
                         print("%s %s %s %s round %d: %.3f (mins %.3f)" % (
@@ -146,7 +162,9 @@ def main():
                 mean_min = statistics.mean(statistics.median(v) for v in min_ratios)
                 met = None if target is None else (
                     mean >= target if kind == "min" else mean <= target)
-                rows.append([LABEL[name], tb.dataset(ds)["label"], bl.size_label(size),
+                label = LABEL[name] + (" (Auto used %s)" % ", ".join(sorted(used))
+                                       if nb == "auto" else "")
+                rows.append([label, tb.dataset(ds)["label"], bl.size_label(size),
                              ",".join(views), "%.2f" % mean,
                              "%.2f-%.2f" % (min(flat), max(flat)), "%.2f" % mean_min,
                              " ".join("%.2f" % m for m in view_medians),
@@ -181,7 +199,9 @@ def main():
              "Melting Cells' timed frames reuse the visibility preprocessing its warm-up frame "
              "built (face orientations, Screen, tiles, dependencies), as frames of an unchanged "
              "view do (a transfer-function edit, a still camera); the mc-full pair "
-             "(--mc-no-cache) redoes it every frame, as a new view (a rotating camera) does."
+             "(--mc-no-cache) redoes it every frame, as a new view (a rotating camera) does. "
+             "The turning-camera pairs (--orbit 1) turn the camera by one degree before "
+             "every frame, for both renderers, so that nothing view-dependent is reused."
              % (o.repeat, o.repeat), ""]
     lines += bl.table(header, rows)
     text = "\n".join(lines) + "\n"
