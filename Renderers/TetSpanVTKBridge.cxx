@@ -333,11 +333,28 @@ void PackTextureRGBA8(const Image& image, std::vector<unsigned char>& texture, i
     _mm_storeu_si128(reinterpret_cast<__m128i*>(dst + k), _mm_packus_epi16(lo, hi));
   }
 #endif
+  auto clamped = [](float v) { return v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f; };
   for (; k < count; ++k)
   {
     // Rounded to the nearest 8-bit value; NaN (never produced) gives 0.
-    const float v = src[k] > 0.0f ? (src[k] < 1.0f ? src[k] : 1.0f) : 0.0f;
-    dst[k] = static_cast<unsigned char>(v * 255.0f + 0.5f);
+    dst[k] = static_cast<unsigned char>(clamped(src[k]) * 255.0f + 0.5f);
+  }
+  if (image.Behind.size() * 4 != count)
+  {
+    return;
+  }
+  // Under another part's image, IceT's 8-bit blend, back * (255 - front alpha) / 255 + front,
+  // truncates: less than a level each time, half a level on average. The pixels it will blend
+  // under another part (those this rank draws) are rounded half a level up to cancel that.
+  for (size_t p = 0; p < image.Behind.size(); ++p)
+  {
+    if (image.Behind[p] && src[4 * p + 3] > 0.0f)
+    {
+      for (size_t c = 4 * p; c < 4 * p + 4; ++c)
+      {
+        dst[c] = static_cast<unsigned char>(std::min(255.0f, clamped(src[c]) * 255.0f + 1.0f));
+      }
+    }
   }
 }
 

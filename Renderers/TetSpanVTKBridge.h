@@ -124,7 +124,9 @@ TETSPANRENDERERS_EXPORT bool DepthLimitsFromRenderer(vtkRenderer* renderer, floa
  * Converts the core's premultiplied float image into the RGBA8 texture the mapper draws
  * (TetSpanImageDisplay.h): textureSize is the image's size (OpenGL
  * takes any texture size, so there is no power-of-two padding to clear and upload), rows from
- * the bottom, values clamped to [0, 1] and rounded to the nearest 8-bit value.
+ * the bottom, values clamped to [0, 1] and rounded to the nearest 8-bit value; where
+ * image.Behind marks a drawn pixel (one rank's part of a composited image, under another part),
+ * rounded half a level up, to cancel the truncation of the compositor's 8-bit blend.
  */
 TETSPANRENDERERS_EXPORT void PackTextureRGBA8(
   const Image& image, std::vector<unsigned char>& texture, int textureSize[2]);

@@ -498,6 +498,8 @@ void vtkTetSpanVolumeMapper::SetUpOptions(vtkUnstructuredGrid* grid, Frame& fram
   options.ScanlineScreen = this->ScanlineScreen != 0;
   options.CrossingCacheBytes = static_cast<int64_t>(this->TransferFunctionCacheSize) << 20;
   options.ClipBounds = this->Cropping ? this->CroppingBounds : nullptr;
+  options.WholeBounds =
+    this->Cropping && this->CompensateTruncatingBlend ? this->CompositeBounds : nullptr;
   this->UpdateHybridCost();
   options.Cost = this->Internal->Cost;
 }
@@ -688,6 +690,11 @@ void vtkTetSpanVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "CroppingBounds: (" << this->CroppingBounds[0] << ", " << this->CroppingBounds[1]
      << ", " << this->CroppingBounds[2] << ", " << this->CroppingBounds[3] << ", "
      << this->CroppingBounds[4] << ", " << this->CroppingBounds[5] << ")\n";
+  os << indent << "CompensateTruncatingBlend: " << onOff(this->CompensateTruncatingBlend) << "\n";
+  os << indent << "CompositeBounds: (" << this->CompositeBounds[0] << ", "
+     << this->CompositeBounds[1] << ", " << this->CompositeBounds[2] << ", "
+     << this->CompositeBounds[3] << ", " << this->CompositeBounds[4] << ", "
+     << this->CompositeBounds[5] << ")\n";
   os << indent << "ImageInUseSize: " << this->ImageInUseSize[0] << " " << this->ImageInUseSize[1]
      << "\n";
 }

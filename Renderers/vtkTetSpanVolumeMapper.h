@@ -250,6 +250,23 @@ public:
   ///@}
 
   ///@{
+  /**
+   * With Cropping, compensate the truncation of the 8-bit blend that composites the parts
+   * (default off). IceT blends the ranks' 8-bit images as back * (255 - front alpha) / 255 +
+   * front, truncating: less than a level per blend, half a level on average, so a composited
+   * image comes out darker than the one-rank image. With this on, the pixels whose ray enters
+   * CroppingBounds behind another part of CompositeBounds (the whole data set's box, of which
+   * CroppingBounds is one part: under ParaView the union of the ranks' cuts) are rounded half a
+   * level up. vtkTetSpanVolumeRepresentation turns it on with its cuts.
+   */
+  vtkSetMacro(CompensateTruncatingBlend, vtkTypeBool);
+  vtkGetMacro(CompensateTruncatingBlend, vtkTypeBool);
+  vtkBooleanMacro(CompensateTruncatingBlend, vtkTypeBool);
+  vtkSetVector6Macro(CompositeBounds, double);
+  vtkGetVector6Macro(CompositeBounds, double);
+  ///@}
+
+  ///@{
   /// Cast rays through pixel corners like vtkUnstructuredGridVolumeRayCastMapper (so that both
   /// mappers cast the same rays), or through pixel centres (default: each pixel then shows the
   /// ray through its centre, the image tetspan-render computes for the same view).
@@ -309,6 +326,8 @@ protected:
   vtkTypeBool VTKPixelConvention = 0;
   vtkTypeBool Cropping = 0;
   double CroppingBounds[6] = { 0, 1, 0, 1, 0, 1 };
+  vtkTypeBool CompensateTruncatingBlend = 0;
+  double CompositeBounds[6] = { 0, 1, 0, 1, 0, 1 };
   int ImageInUseSize[2] = { 0, 0 };
   char* HybridCostFile = nullptr;
 

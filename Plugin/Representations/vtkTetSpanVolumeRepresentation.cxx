@@ -217,6 +217,16 @@ void vtkTetSpanVolumeRepresentation::CropToRankCut(vtkInformation* inInfo)
     cuts[rank].GetBounds(bounds);
     this->TetSpanMapper->SetCroppingBounds(bounds);
     this->TetSpanMapper->SetCropping(1);
+    vtkBoundingBox whole;
+    for (const vtkBoundingBox& box : cuts)
+    {
+      whole.AddBox(box);
+    }
+    whole.GetBounds(bounds);
+    this->TetSpanMapper->SetCompositeBounds(bounds);
+    // The redistributed cuts tile the whole box: IceT blends a rank's image under those of the
+    // boxes in front of it. The ranks' own partitions may overlap and leave gaps.
+    this->TetSpanMapper->SetCompensateTruncatingBlend(!this->GetUseDataPartitions());
     if (!this->GetUseDataPartitions())
     {
       this->CompleteCutCells(inInfo, delivery);

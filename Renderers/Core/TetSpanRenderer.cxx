@@ -26,37 +26,49 @@ bool ValidImageSize(const Camera& camera)
   return camera.Width > 0 && camera.Height > 0 && camera.Width <= 65536 && camera.Height <= 65536;
 }
 
+/// The ray parameters [t0, t1] of the ray o + t d inside the world box (t0 > t1: it misses).
+void SlabRange(const double box[6], const double o[3], const double d[3], double& t0, double& t1)
+{
+  t0 = -HUGE_VAL;
+  t1 = HUGE_VAL;
+  for (int k = 0; k < 3; ++k)
+  {
+    if (d[k] != 0.0)
+    {
+      const double a = (box[2 * k] - o[k]) / d[k], b = (box[2 * k + 1] - o[k]) / d[k];
+      t0 = std::max(t0, std::min(a, b));
+      t1 = std::min(t1, std::max(a, b));
+    }
+    else if (!(o[k] >= box[2 * k] && o[k] <= box[2 * k + 1]))
+    {
+      t0 = HUGE_VAL;
+      t1 = -HUGE_VAL;
+    }
+  }
+}
+
 /**
  * The depth range of the part of each pixel-centre ray inside the world box `box`, its far end
  * no farther than maxDepth's (opaque geometry) when given; a ray that misses the box gets an
  * empty range. Two boxes that share a face give its rays the same depth there, bit for bit.
+ * With `whole` (a box that contains `box`), behind[p] is 1 where the ray enters `box` after
+ * `whole`: where the entry face is also the whole box's, both divisions are the same and equal.
  */
-void ClipDepths(const Camera& camera, const double box[6], const float* maxDepth,
-  ThreadPool& pool, std::vector<float>& nearDepth, std::vector<float>& farDepth)
+void ClipDepths(const Camera& camera, const double box[6], const double* whole,
+  const float* maxDepth, ThreadPool& pool, std::vector<float>& nearDepth,
+  std::vector<float>& farDepth, std::vector<uint8_t>& behind)
 {
   const int w = camera.Width;
   nearDepth.resize(static_cast<size_t>(w) * camera.Height);
   farDepth.resize(nearDepth.size());
+  behind.assign(whole ? nearDepth.size() : 0, 0);
   pool.ParallelFor(camera.Height, [&](int64_t j, int) {
     for (int i = 0; i < w; ++i)
     {
       double o[3], d[3];
       camera.PixelRay(i + 0.5, j + 0.5, o, d);
-      double t0 = -HUGE_VAL, t1 = HUGE_VAL;
-      for (int k = 0; k < 3; ++k)
-      {
-        if (d[k] != 0.0)
-        {
-          const double a = (box[2 * k] - o[k]) / d[k], b = (box[2 * k + 1] - o[k]) / d[k];
-          t0 = std::max(t0, std::min(a, b));
-          t1 = std::min(t1, std::max(a, b));
-        }
-        else if (!(o[k] >= box[2 * k] && o[k] <= box[2 * k + 1]))
-        {
-          t0 = HUGE_VAL;
-          t1 = -HUGE_VAL;
-        }
-      }
+      double t0, t1;
+      SlabRange(box, o, d, t0, t1);
       // PixelRay's direction is a unit vector: depth is distance over LengthPerDepth.
       const double perDepth = camera.LengthPerDepth(i + 0.5, j + 0.5);
       const size_t p = static_cast<size_t>(j) * w + i;
@@ -66,6 +78,12 @@ void ClipDepths(const Camera& camera, const double box[6], const float* maxDepth
       if (maxDepth)
       {
         farDepth[p] = std::min(farDepth[p], maxDepth[p]);
+      }
+      if (whole && hit)
+      {
+        double w0, w1;
+        SlabRange(whole, o, d, w0, w1);
+        behind[p] = t0 > w0 ? 1 : 0;
       }
     }
   });
@@ -92,15 +110,21 @@ std::string ValidateFrame(const Camera& camera, const Mesh* mesh, int64_t scalar
   {
     return "equidistant sampling needs a positive sample distance";
   }
-  if (const double* b = options.ClipBounds)
+  for (const double* b : { options.ClipBounds, options.WholeBounds })
   {
-    for (int k = 0; k < 3; ++k)
+    for (int k = 0; b && k < 3; ++k)
     {
       if (std::isnan(b[2 * k]) || std::isnan(b[2 * k + 1]) || !(b[2 * k] <= b[2 * k + 1]))
       {
-        return "invalid clip bounds (each minimum must be at most its maximum)";
+        return b == options.ClipBounds
+          ? "invalid clip bounds (each minimum must be at most its maximum)"
+          : "invalid whole bounds (each minimum must be at most its maximum)";
       }
     }
+  }
+  if (options.WholeBounds && !options.ClipBounds)
+  {
+    return "whole bounds without clip bounds";
   }
   if (!(camera.Fx > 0.0) || !(camera.Fy > 0.0) || !std::isfinite(camera.Cx) ||
     !std::isfinite(camera.Cy))
@@ -292,6 +316,7 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
     image.Height = camera.Height;
     image.RGBA.resize(static_cast<size_t>(camera.Width) * camera.Height * 4); // cleared below
   }
+  image.Behind.clear(); // filled with the clip depths, when asked
   if (!invalid.empty())
   {
     return fail(invalid);
@@ -390,7 +415,8 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
   const float* minDepth = nullptr;
   if (options.ClipBounds)
   {
-    ClipDepths(camera, options.ClipBounds, options.MaxDepth, in.Pool, in.ClipNear, in.ClipFar);
+    ClipDepths(camera, options.ClipBounds, options.WholeBounds, options.MaxDepth, in.Pool,
+      in.ClipNear, in.ClipFar, image.Behind);
     minDepth = in.ClipNear.data();
     maxDepth = in.ClipFar.data();
   }

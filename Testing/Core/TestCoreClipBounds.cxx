@@ -8,6 +8,9 @@
 //   and y = 0.29 on either side), and two boxes cut on a grid plane (x = 0.5, faces on the cut):
 //   the composite is within 1e-6 of the whole image in every channel (measured: 5.2e-7);
 // - a negative control: compositing the pieces in the reverse order is more than 0.05 off;
+// - with WholeBounds (the tiling's union), Image::Behind marks exactly the pixels whose ray
+//   enters another of the tiling's boxes first (the reference sorts the boxes along the ray),
+//   for every box of every tiling; without WholeBounds it is empty;
 // - a box around the whole mesh gives the unclipped image bit for bit;
 // - a box that holds no cell gives an empty image; invalid bounds are refused with a message.
 #include "TetSpanCoreMeshes.h"
@@ -63,6 +66,41 @@ Image Composite(const Camera& cam, const std::vector<Box>& boxes, const std::vec
     }
   }
   return out;
+}
+
+/// Pixels whose ray hits box `b` where Image::Behind disagrees with the reference (behind where
+/// the ray enters another box of the tiling first); `marked` counts the reference's behind.
+int64_t BehindMismatches(const Camera& cam, const std::vector<Box>& boxes, size_t b,
+  const Image& part, int64_t& marked)
+{
+  int64_t wrong = 0;
+  for (int j = 0; j < cam.Height; ++j)
+  {
+    for (int i = 0; i < cam.Width; ++i)
+    {
+      double o[3], d[3];
+      cam.PixelRay(i + 0.5, j + 0.5, o, d);
+      double first = HUGE_VAL, own = HUGE_VAL;
+      for (size_t k = 0; k < boxes.size(); ++k)
+      {
+        const double lo[3] = { boxes[k][0], boxes[k][2], boxes[k][4] };
+        const double hi[3] = { boxes[k][1], boxes[k][3], boxes[k][5] };
+        double t0, t1;
+        if (BoxInterval(lo, hi, o, d, t0, t1))
+        {
+          first = std::min(first, t0);
+          own = k == b ? t0 : own;
+        }
+      }
+      if (own != HUGE_VAL)
+      {
+        const bool behind = own > first;
+        marked += behind ? 1 : 0;
+        wrong += (part.Behind[static_cast<size_t>(j) * cam.Width + i] != 0) != behind ? 1 : 0;
+      }
+    }
+  }
+  return wrong;
 }
 
 /// The two halves of `box` at coordinate `value` of axis `axis`.
@@ -132,6 +170,7 @@ int main()
       for (const auto& tiling : tilings)
       {
         std::vector<Image> parts;
+        int64_t wrong = 0, marked = 0;
         for (const Box& box : tiling.second)
         {
           RenderOptions clipped = opt;
@@ -139,12 +178,24 @@ int main()
           RenderStatistics stats;
           parts.push_back(Render(r, cam, tf, clipped, &stats));
           TETSPAN_CHECK(stats.AlgorithmUsed == AlgorithmName(opt.Method));
+          TETSPAN_CHECK(parts.back().Behind.empty());
+          clipped.WholeBounds = whole.data();
+          const Image marking = Render(r, cam, tf, clipped);
+          TETSPAN_CHECK(marking.Behind.size() == marking.RGBA.size() / 4);
+          TETSPAN_CHECK(MaxDiff(marking, parts.back()) == 0.0);
+          if (marking.Behind.size() == marking.RGBA.size() / 4)
+          {
+            wrong += BehindMismatches(cam, tiling.second, parts.size() - 1, marking, marked);
+          }
         }
+        TETSPAN_CHECK(wrong == 0 && marked > 0);
         const double d = MaxDiff(full, Composite(cam, tiling.second, parts, false));
         const double reversed = MaxDiff(full, Composite(cam, tiling.second, parts, true));
-        std::printf("%s, %s, %s: composite %.3g from the whole image, reversed order %.3g\n",
+        std::printf("%s, %s, %s: composite %.3g from the whole image, reversed order %.3g; "
+                    "%lld pixels behind another box, %lld marked otherwise\n",
           AlgorithmName(opt.Method), cam.Perspective ? "perspective" : "parallel",
-          tiling.first, d, reversed);
+          tiling.first, d, reversed, static_cast<long long>(marked),
+          static_cast<long long>(wrong));
         TETSPAN_CHECK(d <= 1e-6);
         TETSPAN_CHECK(reversed > 0.05);
         worst = std::max(worst, d);
@@ -176,6 +227,12 @@ int main()
     TETSPAN_CHECK(!r.Render(cameras[0], tf, opt, img, stats, &error));
     std::printf("inverted bounds: %s\n", error.c_str());
     TETSPAN_CHECK(error.find("clip bounds") != std::string::npos);
+    // Whole bounds need the clip bounds they contain.
+    opt.ClipBounds = nullptr;
+    opt.WholeBounds = whole.data();
+    TETSPAN_CHECK(!r.Render(cameras[0], tf, opt, img, stats, &error));
+    std::printf("whole bounds alone: %s\n", error.c_str());
+    TETSPAN_CHECK(error.find("whole bounds") != std::string::npos);
   }
   std::printf("largest composite difference %.3g (at most 1e-6), smallest reversed %.3g\n", worst,
     worstReversed);

@@ -5,6 +5,9 @@
 // truncated. Floats from a sweep over every 997th bit pattern (both signs, subnormals, NaNs,
 // infinities), every level boundary of [0, 1] at 64 points per level, and the values around
 // 0, 1 and the rounding points; image sizes whose channel counts leave every remainder of 16.
+// With Image::Behind (a part under another in a truncating 8-bit composite), the marked pixels
+// that have alpha are rounded half a level up, v * 255 + 1 truncated (at most 255), every
+// channel; marked pixels without alpha and unmarked ones keep the rule.
 #include "TetSpanTestChecks.h"
 #include "TetSpanTypes.h"
 #include "TetSpanVTKBridge.h"
@@ -17,10 +20,10 @@
 
 namespace
 {
-unsigned char Level(float v)
+unsigned char Level(float v, float offset = 0.5f)
 {
   const float c = v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f;
-  return static_cast<unsigned char>(c * 255.0f + 0.5f);
+  return static_cast<unsigned char>(std::fmin(255.0f, c * 255.0f + offset));
 }
 }
 
@@ -95,5 +98,25 @@ int TestTetSpanTexturePacking(int, char*[])
   std::printf("%zu values in %d images and one of %d pixels: %d channels differ from the rule\n",
     values.size(), images, big.Width, wrong);
   TETSPAN_CHECK(wrong == 0);
+
+  // The same image with every third pixel behind another part.
+  big.Behind.assign(big.Width, 0);
+  for (size_t p = 0; p < big.Behind.size(); p += 3)
+  {
+    big.Behind[p] = 1;
+  }
+  tetspan::bridge::PackTextureRGBA8(big, texture, size);
+  int wrongBehind = 0, raised = 0;
+  for (size_t c = 0; c < big.RGBA.size(); ++c)
+  {
+    const size_t p = c / 4;
+    const bool up = big.Behind[p] && big.RGBA[4 * p + 3] > 0.0f;
+    const unsigned char want = Level(big.RGBA[c], up ? 1.0f : 0.5f);
+    wrongBehind += texture[c] != want ? 1 : 0;
+    raised += want != Level(big.RGBA[c]) ? 1 : 0;
+  }
+  std::printf("behind other parts: %d channels raised half a level into the next, %d differ from "
+              "the rule\n", raised, wrongBehind);
+  TETSPAN_CHECK(wrongBehind == 0 && raised > 1000);
   return tetspan_test::TestResult("TestTetSpanTexturePacking");
 }

@@ -7,11 +7,13 @@ one rank, with `mpiexec -np 2` (with and without --symmetric) and `-np 3 pvbatch
 pvpython client of `mpiexec -np 2 pvserver` (the plugin loaded on both sides), and compares each
 multi-rank screenshot with the one-rank image: PSNR >= 50 dB against its screenshot, and no
 channel further from its float image (the mapper's, before rounding) than its own rounding to 8
-bits (half a level) plus 2 levels at 2 ranks, 3 at 3. Each rank's image is rounded to 8 bits
-(half a level in colour and alpha) and IceT blends them in 8 bits, truncating (under one level a
-blend): at 2 ranks that adds up to less than 2.5 levels in all, so the bound holds by arithmetic;
-a third rank adds a second truncating blend. The one-rank screenshot is checked to be its float
-image rounded, so that the float image is the one-rank image.
+bits (half a level) plus 2 levels. Each rank's image is rounded to 8 bits (half a level in colour
+and alpha) and IceT blends them in 8 bits, truncating (under a level per blend); the ranks round
+the pixels that IceT blends under another rank's half a level up (the mapper's
+CompensateTruncatingBlend), so that at 2 ranks the error beyond rounding stays under 1.5 levels
+by arithmetic. At 3 ranks, where a pixel can pass two truncating blends, the bound holds as
+measured, not by arithmetic (1.64 levels; 2.17 without the compensation). The one-rank screenshot is checked to be its float image rounded, so that the
+float image is the one-rank image.
 Controls:
 - the halves: the two views differ by far more than that bound in every run (red in front from
   -x, blue from +x), so compositing the ranks in the reverse order would fail the comparison;
@@ -60,8 +62,7 @@ from vtkmodules.util.numpy_support import vtk_to_numpy  # noqa: E402
 
 NAME = "TestPVTetSpanParallel"
 MINIMUM_PSNR = 50.0
-# Per channel, beyond the one-rank image's own rounding, by number of ranks (see above).
-MAXIMUM_LEVELS = {2: 2, 3: 3}
+MAXIMUM_LEVELS = 2  # per channel, beyond the one-rank image's own rounding
 RENDER = os.path.join(os.path.dirname(os.path.abspath(__file__)), "tetspan_parallel_render.py")
 os.makedirs(args.temp, exist_ok=True)
 
@@ -201,7 +202,7 @@ if serial:
     front = {side: read(NAME + "_1", "halves_Koyamada_" + side) for side in ("plusx", "minusx")}
     _, apart = compare(front["plusx"], front["minusx"])
     red, blue = (float(front[s][:, :, c].sum()) for s, c in (("minusx", 0), ("plusx", 2)))
-    check(apart > 50 * MAXIMUM_LEVELS[3] and red > 0 and blue > 0,
+    check(apart > 50 * MAXIMUM_LEVELS and red > 0 and blue > 0,
           "halves: the two sides differ by %d levels (red in front from -x, blue from +x): a "
           "reversed compositing order would fail" % apart)
     for ranks, prefix, extra, strict in (
@@ -224,7 +225,7 @@ if serial:
             levels = beyond_rounding(reference[image], multi)
             worst_psnr, worst_levels = min(worst_psnr, p), max(worst_levels, levels)
             if strict:
-                check(p >= MINIMUM_PSNR and levels <= MAXIMUM_LEVELS[ranks],
+                check(p >= MINIMUM_PSNR and levels <= MAXIMUM_LEVELS,
                       "%s %s: %.1f dB, %.2f levels beyond rounding" % (prefix, image, p, levels),
                       quiet=True)
         print("%s (%d ranks%s): against one rank, lowest %.1f dB, largest %.2f levels beyond "
@@ -232,14 +233,14 @@ if serial:
                   prefix, ranks, ", cropping off" if not strict else "", worst_psnr,
                   worst_levels, len(serial)))
         if strict:
-            check(worst_psnr >= MINIMUM_PSNR and worst_levels <= MAXIMUM_LEVELS[ranks],
+            check(worst_psnr >= MINIMUM_PSNR and worst_levels <= MAXIMUM_LEVELS,
                   "%s: every image within %.0f dB of one rank's and %d levels beyond its "
-                  "rounding" % (prefix, MINIMUM_PSNR, MAXIMUM_LEVELS[ranks]))
+                  "rounding" % (prefix, MINIMUM_PSNR, MAXIMUM_LEVELS))
         else:
             seam = "seam_Koyamada"
             p, _ = compare(read(NAME + "_1", seam), read(prefix, seam))
             levels = beyond_rounding(reference[seam], read(prefix, seam))
-            check(levels > MAXIMUM_LEVELS[ranks], "%s: without cropping the seam is %.2f levels "
+            check(levels > MAXIMUM_LEVELS, "%s: without cropping the seam is %.2f levels "
                   "beyond rounding (%.1f dB): the control fails where cropping passes" % (
                       prefix, levels, p))
 check_data_partitions()

@@ -149,6 +149,10 @@ struct RenderOptions
   /// the image of the whole mesh (sort-last rendering of a mesh whose cells straddling the
   /// boxes' faces are held by both ranks). The crossing cache is not used with it.
   const double* ClipBounds = nullptr;
+  /// With ClipBounds, the box that it is one part of (the union of the rank boxes), or null:
+  /// the image then marks in Image::Behind the pixels whose ray enters ClipBounds behind
+  /// another part, where the rank's image is blended under another's.
+  const double* WholeBounds = nullptr;
   bool CountTouchedCells = false;        ///< distinct cells touched (costs a byte per cell)
   bool Dissect = false;                  ///< split the walk time into T_I and T_S (slower)
   int BandHeight = 8;                    ///< rows per work item
@@ -170,6 +174,9 @@ struct Image
 {
   int Width = 0, Height = 0;
   std::vector<float> RGBA;
+  /// Per pixel, 1 where the ray enters RenderOptions::ClipBounds behind another part of
+  /// RenderOptions::WholeBounds; empty without WholeBounds.
+  std::vector<uint8_t> Behind;
 };
 
 /**
