@@ -10,7 +10,7 @@ channel further from its float image (the mapper's, before rounding) than its ow
 bits (half a level) plus 2 levels. Each rank's image is rounded to 8 bits (half a level in colour
 and alpha) and IceT blends them in 8 bits, truncating (under a level per blend); the ranks round
 the pixels that IceT blends under another rank's half a level up (the mapper's
-CompensateTruncatingBlend), so that at 2 ranks the error beyond rounding stays under 1.5 levels
+CompensateTruncatingBlend), so that at 2 ranks the error beyond rounding is at most 1.5 levels
 by arithmetic. At 3 ranks, where a pixel can pass two truncating blends, the bound holds as
 measured, not by arithmetic (1.64 levels; 2.17 without the compensation). The one-rank screenshot is checked to be its float image rounded, so that the
 float image is the one-rank image.
