@@ -12,8 +12,9 @@ and alpha) and IceT blends them in 8 bits, truncating (under a level per blend);
 the pixels that IceT blends under another rank's half a level up (the mapper's
 CompensateTruncatingBlend), so that at 2 ranks the error beyond rounding is at most 1.5 levels
 by arithmetic. At 3 ranks, where a pixel can pass two truncating blends, the bound holds as
-measured, not by arithmetic (1.64 levels; 2.17 without the compensation). The one-rank screenshot is checked to be its float image rounded, so that the
-float image is the one-rank image.
+measured, not by arithmetic (1.64 levels; 2.17 without the compensation). The one-rank
+screenshot is checked to be its float image rounded, so that the float image is the one-rank
+image.
 Controls:
 - the halves: the two views differ by far more than that bound in every run (red in front from
   -x, blue from +x), so compositing the ranks in the reverse order would fail the comparison;
@@ -191,38 +192,37 @@ def beyond_rounding(reference, image):
 serial = run(NAME + "_1", 1, ("--float",))
 if serial:
     reference = {image: read_float(NAME + "_1", image) for image in serial}
+    one_rank = {image: read(NAME + "_1", image) for image in serial}
     for image in serial:
-        one = read(NAME + "_1", image)
-        covered = float(np.mean(one.max(axis=2) > 0))
+        covered = float(np.mean(one_rank[image].max(axis=2) > 0))
         check(covered > 0.02, "%s: the volume covers %.1f%% of the view" % (image, 100 * covered),
               quiet=True)
         # The float reference is what one rank displays: its screenshot is the rounded image.
-        check(beyond_rounding(reference[image], one) <= 1e-3,
+        check(beyond_rounding(reference[image], one_rank[image]) <= 1e-3,
               "%s: the one-rank screenshot is its float image rounded" % image, quiet=True)
-    front = {side: read(NAME + "_1", "halves_Koyamada_" + side) for side in ("plusx", "minusx")}
+    front = {side: one_rank["halves_Koyamada_" + side] for side in ("plusx", "minusx")}
     _, apart = compare(front["plusx"], front["minusx"])
     red, blue = (float(front[s][:, :, c].sum()) for s, c in (("minusx", 0), ("plusx", 2)))
     check(apart > 50 * MAXIMUM_LEVELS and red > 0 and blue > 0,
           "halves: the two sides differ by %d levels (red in front from -x, blue from +x): a "
           "reversed compositing order would fail" % apart)
-    for ranks, prefix, extra, strict in (
-            (2, NAME + "_2", (), True), (2, NAME + "_2_symmetric", "symmetric", True),
-            (3, NAME + "_3", (), True), (2, NAME + "_2_nocrop", ("--no-crop",), False),
-            (2, NAME + "_cs2", None, True)):
-        if extra is None:
-            images = run_client_server(prefix, ranks)
-        elif extra == "symmetric":
-            images = run(prefix, ranks, symmetric=True)
-        else:
-            images = run(prefix, ranks, extra)
+    # (ranks, prefix, how, the render script's options, held to the bound)
+    for ranks, prefix, how, extra, strict in (
+            (2, NAME + "_2", "pvbatch", (), True),
+            (2, NAME + "_2_symmetric", "symmetric", (), True),
+            (3, NAME + "_3", "pvbatch", (), True),
+            (2, NAME + "_2_nocrop", "pvbatch", ("--no-crop",), False),
+            (2, NAME + "_cs2", "pvserver", (), True)):
+        images = (run_client_server(prefix, ranks) if how == "pvserver" else
+                  run(prefix, ranks, extra, symmetric=how == "symmetric"))
         if not images:
             continue
         check(images == serial, "%s: the same %d scenes" % (prefix, len(serial)))
+        multi = {image: read(prefix, image) for image in serial}
         worst_psnr, worst_levels = float("inf"), 0.0
         for image in serial:
-            multi = read(prefix, image)
-            p, _ = compare(read(NAME + "_1", image), multi)
-            levels = beyond_rounding(reference[image], multi)
+            p, _ = compare(one_rank[image], multi[image])
+            levels = beyond_rounding(reference[image], multi[image])
             worst_psnr, worst_levels = min(worst_psnr, p), max(worst_levels, levels)
             if strict:
                 check(p >= MINIMUM_PSNR and levels <= MAXIMUM_LEVELS,
@@ -238,8 +238,8 @@ if serial:
                   "rounding" % (prefix, MINIMUM_PSNR, MAXIMUM_LEVELS))
         else:
             seam = "seam_Koyamada"
-            p, _ = compare(read(NAME + "_1", seam), read(prefix, seam))
-            levels = beyond_rounding(reference[seam], read(prefix, seam))
+            p, _ = compare(one_rank[seam], multi[seam])
+            levels = beyond_rounding(reference[seam], multi[seam])
             check(levels > MAXIMUM_LEVELS, "%s: without cropping the seam is %.2f levels "
                   "beyond rounding (%.1f dB): the control fails where cropping passes" % (
                       prefix, levels, p))
