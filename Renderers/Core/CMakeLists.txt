@@ -8,6 +8,7 @@ add_library(TetSpanCore STATIC
   TetSpanTransferFunction.cxx
   TetSpanTransferFunctionModel.cxx
   TetSpanIntegrator.cxx
+  TetSpanIntegratorKernels.cxx
   TetSpanScene.cxx
   TetSpanScreen.cxx
   TetSpanRenderer.cxx
@@ -34,14 +35,15 @@ target_link_libraries(TetSpanCore PUBLIC Threads::Threads)
 if (CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(TetSpanCore PRIVATE -Wall -Wextra $<$<CONFIG:Release>:-O3>)
 endif ()
-# Melting Cells' span kernels: their file alone is compiled for AVX2 and chosen at run time by the
-# CPU check (elsewhere the melter steps pixels one by one). Without FMA and without contraction:
-# each operation must round as the scalar step's does, or the image would change.
+# The AVX2 kernels (Melting Cells' span steps, the Exact integrator's thin-piece batches): their
+# files alone are compiled for AVX2 and chosen at run time by the CPU check (elsewhere the
+# portable code runs). Without FMA and without contraction: each operation must round as the
+# portable code's does, or the image would change.
 if (CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND CMAKE_SIZEOF_VOID_P EQUAL 8 AND
     CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
-  set_source_files_properties(TetSpanMeltingCellsKernels.cxx
+  set_source_files_properties(TetSpanMeltingCellsKernels.cxx TetSpanIntegratorKernels.cxx
     PROPERTIES COMPILE_OPTIONS "-mavx2;-ffp-contract=off")
-  target_compile_definitions(TetSpanCore PRIVATE TETSPAN_MC_AVX2=1)
+  target_compile_definitions(TetSpanCore PRIVATE TETSPAN_AVX2=1)
 endif ()
 
 # The core's private headers, for its own tests and benchmarks only (white-box tests of the

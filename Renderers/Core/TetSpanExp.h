@@ -20,6 +20,9 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#if defined(__AVX2__)
+#include <immintrin.h>
+#endif
 
 namespace tetspan
 {
@@ -79,6 +82,14 @@ template <>
 TETSPAN_STEP_INLINE DoublePair Splat<DoublePair>(double v)
 {
   return DoublePair{ v, v };
+}
+#endif
+#if defined(__AVX2__)
+/// On four lanes: only the AVX2 kernel files (TetSpanCpu.h) are compiled where this is defined.
+template <>
+TETSPAN_STEP_INLINE __m256d Splat<__m256d>(double v)
+{
+  return _mm256_set1_pd(v);
 }
 #endif
 

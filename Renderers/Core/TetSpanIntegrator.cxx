@@ -27,12 +27,51 @@ inline void Composite(RayAccumulator& acc, const double c[3], double transmittan
 }
 }
 
+#if TETSPAN_AVX2
+bool CpuHasAvx2()
+{
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+#endif
+
+void ThinPieces(const double* a, const double* b, double* j, double* transmittance, int n)
+{
+  int i = 0;
+  for (; i + 1 < n; i += 2)
+  {
+    ThinPiecePair(a[i], b[i], a[i + 1], b[i + 1], j + i, transmittance + i);
+  }
+  if (i < n)
+  {
+    ThinPiece(a[i], b[i], j[i], transmittance[i]);
+  }
+}
+
 SegmentIntegrator::SegmentIntegrator(
-  const TransferFunction& tf, SamplingMode mode, double sampleDistance)
+  const TransferFunction& tf, SamplingMode mode, double sampleDistance, bool vectorKernels)
   : TF(tf)
   , Mode(mode)
   , SampleDistance(sampleDistance > 0.0 ? sampleDistance : 1.0)
+  , Batch(ThinPieces)
 {
+#if TETSPAN_AVX2
+  if (vectorKernels && CpuHasAvx2())
+  {
+    this->Batch = ThinPiecesAvx2;
+  }
+#else
+  (void)vectorKernels;
+#endif
+}
+
+bool SegmentIntegrator::UsesAvx2() const
+{
+#if TETSPAN_AVX2
+  return this->Batch == ThinPiecesAvx2;
+#else
+  return false;
+#endif
 }
 
 double SegmentIntegrator::GaussianIntegral(double a, double b)
@@ -157,6 +196,98 @@ int SegmentIntegrator::IntegrateExact(
   return this->IntegrateAs(SamplingMode::Exact, s0, s1, t0, t1, acc);
 }
 
+int SegmentIntegrator::IntegrateByParts(
+  double s0, double s1, double length, int low, RayAccumulator& acc) const
+{
+  const double hi = std::max(s0, s1);
+  const int top = this->TF.FindLowInterval(hi);
+  // At least one node crossed (so s1 != s0), and no jump.
+  if (top <= low || !this->TF.IsContinuous(low, top))
+  {
+    return -1;
+  }
+  const TransferFunction::Node* nodes = this->TF.GetNodes().data();
+  const TransferFunction::Slope* slopes = this->TF.GetSlopes().data();
+  const double ds = s1 - s0, inv = 1.0 / ds;
+  const bool rising = ds > 0.0;
+  double v0[4], v1[4];
+  this->TF.EvaluateInPiece(rising ? low : top, s0, v0);
+  this->TF.EvaluateInPiece(rising ? top : low, s1, v1);
+  const double tau0 = std::max(v0[3], 0.0), tau1 = std::max(v1[3], 0.0), dtau = tau1 - tau0;
+  // D(u) = A u + B u^2 on u in [0, 1]; its slope A + 2 B u is tau times the length.
+  const double a = tau0 * length, b = 0.5 * dtau * length;
+  // The nodes crossed, m of them, and the m + 1 pieces, in ray order: node i is
+  // nodes[firstNode + i * step], at u = at(i) (at(m) = 1, the segment's end); piece p, in
+  // interval firstInterval + p * step, ends there.
+  const int m = top - low, step = rising ? 1 : -1;
+  const int firstNode = rising ? low + 1 : top, firstInterval = rising ? low : top;
+  auto at = [&](int i) TETSPAN_LAMBDA_INLINE
+  { return i < m ? (nodes[firstNode + i * step].S - s0) * inv : 1.0; };
+  // tau linear: every node on the line between the ends (the first one decides most refusals,
+  // those of a shaped opacity function, before any work).
+  auto off = [&](int i, double u) TETSPAN_LAMBDA_INLINE
+  { return std::fabs(nodes[firstNode + i * step].Tau - (tau0 + u * dtau)); };
+  if (!(off(0, at(0)) * length <= ByPartsTauDeviation))
+  {
+    return -1;
+  }
+  // In batches of pieces, in ray order: their ends u and ThinPiece's a, b (each piece thin, and
+  // each node on the line), then their J and transmittance (Batch), then the sum over the
+  // pieces of the colour's slope times the integral of 1 - e^-D over the piece,
+  // h (1 - e^-D(ua) J), where e^-D(ua) is the product of the transmittances before it.
+  constexpr int BatchSize = 32;
+  double u[BatchSize], pa[BatchSize], pb[BatchSize], pj[BatchSize], pt[BatchSize];
+  double sum[3] = { 0.0, 0.0, 0.0 }, e = 1.0, worst = 0.0, ua = 0.0;
+  for (int p0 = 0; p0 <= m; p0 += BatchSize)
+  {
+    const int n = std::min(BatchSize, m + 1 - p0);
+    double start = ua;
+    for (int q = 0; q < n; ++q)
+    {
+      const int p = p0 + q;
+      const double ub = at(p), h = ub - start;
+      pa[q] = (a + 2.0 * b * start) * h;
+      pb[q] = b * h * h;
+      if (!(std::max(pa[q], pa[q] + 2.0 * pb[q]) <= ThinPieceSlope))
+      {
+        return -1;
+      }
+      if (p < m)
+      {
+        worst = std::max(worst, off(p, ub));
+      }
+      u[q] = ub;
+      start = ub;
+    }
+    // Whole vectors: the lanes past the last piece take a piece of zero depth.
+    const int lanes = (n + 3) & ~3;
+    std::fill(pa + n, pa + lanes, 0.0);
+    std::fill(pb + n, pb + lanes, 0.0);
+    this->Batch(pa, pb, pj, pt, lanes);
+    for (int q = 0; q < n; ++q)
+    {
+      const TransferFunction::Slope& d = slopes[firstInterval + (p0 + q) * step];
+      const double dg = (u[q] - ua) * (1.0 - e * pj[q]);
+      sum[0] += d.R * dg;
+      sum[1] += d.G * dg;
+      sum[2] += d.B * dg;
+      e *= pt[q];
+      ua = u[q];
+    }
+  }
+  if (!(worst * length <= ByPartsTauDeviation))
+  {
+    return -1;
+  }
+  const double opacity = 1.0 - e;
+  acc.R += acc.T * (v1[0] * opacity - ds * sum[0]);
+  acc.G += acc.T * (v1[1] * opacity - ds * sum[1]);
+  acc.B += acc.T * (v1[2] * opacity - ds * sum[2]);
+  acc.T *= e;
+  // The pieces of non-zero length: one per interval, the last empty when s1 lies on its node.
+  return m + (nodes[top].S < hi ? 1 : 0);
+}
+
 int SegmentIntegrator::IntegrateCrossing(
   double s0, double s1, double length, int low, RayAccumulator& acc) const
 {
@@ -164,6 +295,14 @@ int SegmentIntegrator::IntegrateCrossing(
   if (!std::isfinite(ds))
   {
     return 0; // NaN or infinite scalars are transparent (the renderer turns infinities to NaN)
+  }
+  if (low >= 0)
+  {
+    const int pieces = this->IntegrateByParts(s0, s1, length, low, acc);
+    if (pieces >= 0)
+    {
+      return pieces;
+    }
   }
   // Locals, so that the per-piece loop reads no vector sizes after the out-of-line calls.
   const TransferFunction::Node* nodes = this->TF.GetNodes().data();

@@ -28,10 +28,22 @@
  *   by at most 0.5; absolute error below 1e-11 (TestCoreIntegrator); the integrand beyond
  *   optical depth 60 is dropped (< 1e-26). Outside the node range a piece takes the transfer
  *   function's outside values (EvaluateInInterval(-1) or (n - 1)), constant on each side.
+ * - Exact, by parts: a segment that crosses several nodes while tau stays linear (a colour map
+ *   of many nodes over a linear opacity ramp) is one piece for the optical depth D(u) = A u +
+ *   B u^2 (u in [0, 1] along it) and many for the colour. By parts, with c continuous and its
+ *   slope c' (per unit u) constant on each piece p from u_p to u_p+1:
+ *     C = c1 (1 - e^-T) - sum_p c'_p int_p (1 - e^-D) du,
+ *     int_p (1 - e^-D) du = h_p (1 - e^-D(u_p) J_p),   h_p = u_p+1 - u_p,
+ *   with J_p the piece's J (ThinPiece) and e^-D(u_p) the product of the transmittances before
+ *   it. A piece then costs its ThinPiece (two pieces to a vector) and a few multiply-adds, with
+ *   only that product carried from piece to piece, where compositing piece after piece carries
+ *   the colour and the transmittance. Every piece must be thin; no large terms cancel (each is
+ *   at most the colour's change over its piece).
  */
 #ifndef TetSpanIntegrator_h
 #define TetSpanIntegrator_h
 
+#include "TetSpanCpu.h"
 #include "TetSpanExp.h"
 #include "TetSpanInline.h"
 #include "TetSpanTransferFunction.h"
@@ -62,6 +74,9 @@ struct RayAccumulator
   double Alpha() const { return 1.0 - this->T; }
 };
 
+/// The most a segment's optical depth may differ from that of linear tau between its ends for
+/// IntegrateByParts to take tau as linear.
+constexpr double ByPartsTauDeviation = 1e-13;
 /// A piece over which the optical depth grows by at most this much (a thin cell, the usual case)
 /// takes ThinPiece.
 constexpr double ThinPieceSlope = 0.1;
@@ -118,6 +133,18 @@ TETSPAN_STEP_INLINE void ThinPiecePair(
 }
 
 /**
+ * ThinPiece of n pieces, (a[i], b[i]) into j[i] and transmittance[i], each bit for bit
+ * ThinPiece's: two at a time in the lanes of a DoublePair (ThinPiecesAvx2: four at a time; n a
+ * multiple of 4 takes no scalar steps).
+ */
+void ThinPieces(const double* a, const double* b, double* j, double* transmittance, int n);
+#if TETSPAN_AVX2
+/// ThinPieces compiled for AVX2 (TetSpanIntegratorKernels.cxx), only where CpuHasAvx2().
+void ThinPiecesAvx2(const double* a, const double* b, double* j, double* transmittance, int n);
+#endif
+using ThinPiecesFunction = void (*)(const double*, const double*, double*, double*, int);
+
+/**
  * Composites a piece of the transfer function's interval starting at node n with slopes d,
  * whose scalar goes from n.S + ds0 to n.S + ds0 + ds, from its J and transmittance (ThinPiece's,
  * or a thick piece's closed form or quadrature):
@@ -156,7 +183,10 @@ struct PieceDepth
 class SegmentIntegrator
 {
 public:
-  SegmentIntegrator(const TransferFunction& tf, SamplingMode mode, double sampleDistance);
+  /// vectorKernels: the AVX2 kernel for batches of thin pieces where the processor has it (the
+  /// same results to the bit as the portable one, which `false` forces).
+  SegmentIntegrator(const TransferFunction& tf, SamplingMode mode, double sampleDistance,
+    bool vectorKernels = true);
 
   /**
    * Integrates a segment where the scalar goes linearly from s0 to s1 while the distance along the
@@ -225,10 +255,13 @@ public:
   /// every caller links to.
   int IntegrateExact(double s0, double s1, double t0, double t1, RayAccumulator& acc) const;
 
-  /// IntegrateCrossing of a segment whose scalars cross one node, node low + 1, with both sides
-  /// inside the node range (TransferFunction::IsOneNode): the pieces that IntegrateCrossing's
-  /// walk makes of it, with the same arithmetic, in straight-line code.
-
+  /// IntegrateCrossing of a segment inside the node range, with no jump, whose tau is linear
+  /// along it (every node crossed lies on the line between the ends, to ByPartsTauDeviation of
+  /// optical depth) and whose pieces are all thin: ParaView's default opacity ramp under a colour
+  /// map of many nodes. Integrated by parts (see the file's description); -1, with acc untouched,
+  /// where that does not apply. low: FindLowInterval(min(s0, s1)), >= 0. Public for the tests.
+  int IntegrateByParts(
+    double s0, double s1, double length, int low, RayAccumulator& acc) const;
 
   /// Exact contribution of a piece with linear colour/tau (exposed for the tests).
   static void IntegrateLinearPiece(const double c0[3], const double c1[3], double tau0,
@@ -238,6 +271,8 @@ public:
   static double GaussianIntegral(double a, double b);
 
   SamplingMode GetMode() const { return this->Mode; }
+  /// Whether batches of thin pieces take the AVX2 kernel.
+  bool UsesAvx2() const;
   const TransferFunction& GetTransferFunction() const { return this->TF; }
 
   /**
@@ -346,8 +381,8 @@ private:
     return 2;
   }
   /// A segment that crosses transfer-function nodes or leaves the node range (low: the
-  /// FindLowInterval of its smaller scalar): its pieces, one per interval met, in ray order.
-  /// Returns the number of pieces of non-zero length.
+  /// FindLowInterval of its smaller scalar): IntegrateByParts where it applies, else its pieces,
+  /// one per interval met, in ray order. Returns the number of pieces of non-zero length.
   int IntegrateCrossing(
     double s0, double s1, double length, int low, RayAccumulator& acc) const;
   /// The piece sa..sb of interval k outside the node range (k = -1 or n - 1 as FindInterval
@@ -358,6 +393,7 @@ private:
   const TransferFunction& TF;
   SamplingMode Mode;
   double SampleDistance;
+  ThinPiecesFunction Batch;
 };
 
 } // namespace tetspan

@@ -20,14 +20,6 @@ namespace tetspan
 namespace mc
 {
 
-#if TETSPAN_MC_AVX2
-bool CpuHasAvx2()
-{
-  static const bool has = __builtin_cpu_supports("avx2");
-  return has;
-}
-#endif
-
 namespace
 {
 /// Melting Cells' frame: the visibility preprocessing (kept between frames in Cache while the
@@ -255,8 +247,8 @@ void MeltingCellsAlgorithm::RenderFrame(FrameContext& fc)
 
 bool MeltingCellsHasVectorSteps()
 {
-#if TETSPAN_MC_AVX2
-  return mc::CpuHasAvx2();
+#if TETSPAN_AVX2
+  return CpuHasAvx2();
 #else
   return false;
 #endif

@@ -64,12 +64,9 @@
 #include <cstdint>
 #include <vector>
 
-// The span kernels are built (TetSpanMeltingCellsKernels.cxx compiled for AVX2: CMakeLists.txt
-// defines this where the compiler and the target processor allow it) and chosen at run time.
-#ifndef TETSPAN_MC_AVX2
-#define TETSPAN_MC_AVX2 0
-#endif
-#if TETSPAN_MC_AVX2
+// The span kernels are built where TETSPAN_AVX2 (TetSpanCpu.h) and chosen at run time.
+#include "TetSpanCpu.h"
+#if TETSPAN_AVX2
 #include <emmintrin.h>
 #endif
 
@@ -185,9 +182,7 @@ constexpr int64_t NarrowSpanColumns = 32;
 /// less (A/B on the three datasets: 40 against 24 and against no limit).
 constexpr int64_t NarrowSpanTests = 40;
 
-#if TETSPAN_MC_AVX2
-/// Whether the processor runs the span kernels (defined outside their file: it runs anywhere).
-bool CpuHasAvx2();
+#if TETSPAN_AVX2
 
 /// Appends the spans of a back face to FacePixels, for MeltFaceMidPoint (the columns, rows and
 /// tile offsets of their pixels in scan order).

@@ -12,7 +12,7 @@
 
 #include <algorithm>
 
-#if TETSPAN_MC_AVX2
+#if TETSPAN_AVX2
 #ifndef __AVX2__
 #error "TetSpanMeltingCellsKernels.cxx is to be compiled for AVX2 (-mavx2)"
 #endif
@@ -20,13 +20,6 @@
 
 namespace tetspan
 {
-/// ThinPiece and ExpNegSmall's constants on four lanes (only this file instantiates them).
-template <>
-TETSPAN_STEP_INLINE __m256d Splat<__m256d>(double v)
-{
-  return _mm256_set1_pd(v);
-}
-
 namespace mc
 {
 

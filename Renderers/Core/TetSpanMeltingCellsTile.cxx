@@ -71,7 +71,7 @@ TileMelter::TileMelter(const BandContext& ctx, const ViewCache& view, const Imag
   this->Y1 = std::min(image.Height, this->Y0 + image.TileRows);
   this->ProcessFn = ProcessFor(ctx);
   this->WalkFn = WalkFor(ctx);
-#if TETSPAN_MC_AVX2
+#if TETSPAN_AVX2
   this->ExactKernel = UsualFrame<SamplingMode::Exact>::Fits(ctx);
   this->SpanKernel = fc.Options.MeltingCells.Vectorized &&
     (UsualFrame<SamplingMode::MidPoint>::Fits(ctx) || this->ExactKernel) && !ctx.MaxDepth &&
@@ -281,7 +281,7 @@ void TileMelter::Process(int32_t cell, int32_t e, bool knownOpen)
 
 bool TileMelter::MeltFace(int32_t cell, int f)
 {
-#if TETSPAN_MC_AVX2
+#if TETSPAN_AVX2
   FacePixels& face = this->TS.Face; // Run reserved a tile's pixels
   FaceSpanAppender append{ face.Column.data(), face.Row.data(), face.Offset.data(), 0, this->Y0,
     this->W };

@@ -29,6 +29,8 @@ TransferFunction::RangeEnd Cleaned(const TransferFunction::RangeEnd& e)
 void TransferFunction::Clear()
 {
   this->Nodes.clear();
+  this->Slopes.clear();
+  this->EmptyBefore.clear();
   this->Buckets.clear();
   this->BucketScale = 0.0;
   this->NumNodes = 0;
@@ -132,6 +134,12 @@ void TransferFunction::Finalize()
     {
       this->Slopes[i] = { (b.R - a.R) / w, (b.G - a.G) / w, (b.B - a.B) / w, (b.Tau - a.Tau) / w };
     }
+  }
+  this->EmptyBefore.assign(this->Nodes.size(), 0);
+  for (size_t i = 1; i < this->Nodes.size(); ++i)
+  {
+    this->EmptyBefore[i] =
+      this->EmptyBefore[i - 1] + (this->Nodes[i].S == this->Nodes[i - 1].S ? 1 : 0);
   }
   this->Buckets.clear();
   this->BucketScale = 0.0;

@@ -3,8 +3,9 @@
 // over the whole range of optical depths, the Gaussian integral J(A, B) against fine Simpson
 // quadrature, a constant-colour piece against c (1 - e^-T), whole Exact segments that cross
 // transfer-function nodes and a jump against fine Equidistant sampling, and segments that cross
-// many nodes (both directions, jumps, thick pieces, outside the node range) against fine
-// quadrature of the emission-absorption integral in long double.
+// many nodes (both directions, jumps, thick pieces, outside the node range, and those integrated
+// by parts over a linear opacity ramp) against fine quadrature of the emission-absorption
+// integral in long double.
 #include "TetSpanIntegrator.h"
 #include "TetSpanTestChecks.h"
 
@@ -617,6 +618,112 @@ void TestPiecesAsSegments()
   TETSPAN_CHECK(piecesSeen[1] > 100 && piecesSeen[2] > 20 && piecesSeen[3] > 300);
 }
 
+/// A ParaView-like scene's function: 64 unevenly spaced colour nodes on [0, 1] (smooth colours
+/// with kinks, as a fitted Viridis or Cool to Warm) over a linear opacity ramp, its tau computed
+/// at each node as VTK's linear piecewise function would (rounded there).
+std::vector<TestNode> RampNodes(double tau0, double tau1)
+{
+  std::vector<TestNode> nodes;
+  const int n = 64;
+  for (int k = 0; k < n; ++k)
+  {
+    const double s = k == n - 1 ? 1.0 : (k + 0.4 * std::sin(2.3 * k) * (k > 0)) / (n - 1);
+    nodes.push_back({ s, 0.5 + 0.5 * std::sin(9.0 * s), 0.5 + 0.45 * std::cos(13.0 * s),
+      std::fabs(std::sin(5.0 * s + 0.3)), tau0 + s * (tau1 - tau0) });
+  }
+  return nodes;
+}
+
+void TestByPartsSegments()
+{
+  // Segments that cross several nodes of a colour map over a linear opacity ramp, integrated
+  // whole by parts (IntegrateByParts), against the long double reference that integrates them
+  // piece by piece; it takes exactly the segments inside the node range that cross a node with
+  // every piece thin, and Integrate takes it, bit for bit, for those that cross two or more; the
+  // AVX2 kernel for its batches gives the portable kernel's results bit for bit. Then the refusals: thick segments, a jump, a kink in tau.
+  int kinds[4] = { 0, 0, 0, 0 }, wrongCounts = 0, byParts = 0, wrongPath = 0, thin = 0;
+  int wrongLanes = 0; // results of the AVX2 kernel (where it runs) that differ from two lanes'
+  bool avx2 = false;
+  double worst = 0.0;
+  Lcg rng;
+  for (const auto& ramp : { std::array<double, 2>{ 0.0, 8.0 }, std::array<double, 2>{ 30.0, 2.0 } })
+  {
+    const std::vector<TestNode> nodes = RampNodes(ramp[0], ramp[1]);
+    const TransferFunction tf = MakeFunction(nodes, true);
+    const SegmentIntegrator exact(tf, SamplingMode::Exact, 0.0);
+    const SegmentIntegrator portable(tf, SamplingMode::Exact, 0.0, false);
+    avx2 = exact.UsesAvx2();
+    std::vector<std::array<double, 3>> segments;
+    for (int k = 0; k < 2000; ++k)
+    {
+      const double s0 = rng.Next(), s1 = s0 + (k % 2 ? 0.3 : 0.05) * (rng.Next() - 0.5);
+      segments.push_back({ s0, s1, std::pow(10.0, -4.5 + 4.0 * rng.Next()) });
+    }
+    worst = std::max(worst, AgainstReference(nodes, true, segments, kinds, wrongCounts));
+    for (const auto& sg : segments)
+    {
+      const double lo = std::min(sg[0], sg[1]), hi = std::max(sg[0], sg[1]);
+      const int low = tf.FindLowInterval(lo), top = tf.FindLowInterval(hi);
+      // Eligible: inside the node range, a node or more crossed, every piece thin (tau at its
+      // larger end times its length); Integrate takes the path from two nodes on (one node is
+      // its inline crossing).
+      bool thinPieces = true;
+      for (int k = low; low >= 0 && k <= top; ++k)
+      {
+        const double sa = std::max(lo, nodes[k].S), sb = std::min(hi, nodes[k + 1].S);
+        const double tau = std::max(tf.EvaluateTau(sa), tf.EvaluateTau(sb));
+        thinPieces = thinPieces && tau * sg[2] * (sb - sa) / (hi - lo) <= ThinPieceSlope;
+      }
+      const bool eligible = low >= 0 && top > low && thinPieces;
+      const bool taken = eligible && top >= low + 2;
+      thin += eligible;
+      RayAccumulator whole, parts, lanes;
+      whole.T = parts.T = lanes.T = 0.6;
+      exact.Integrate(sg[0], sg[1], 0.0, sg[2], whole);
+      portable.Integrate(sg[0], sg[1], 0.0, sg[2], lanes);
+      wrongLanes += whole.R != lanes.R || whole.G != lanes.G || whole.B != lanes.B ||
+        whole.T != lanes.T;
+      const int pieces = low >= 0 ? exact.IntegrateByParts(sg[0], sg[1], sg[2], low, parts) : -1;
+      byParts += pieces >= 0;
+      wrongPath += eligible != (pieces >= 0) ||
+        (taken && (whole.R != parts.R || whole.G != parts.G || whole.B != parts.B ||
+                       whole.T != parts.T));
+    }
+  }
+  std::printf("segments integrated by parts: %d of %d eligible, %d on the wrong path; max abs "
+              "error %.3g against long double quadrature; %d piece counts wrong; %s: %d "
+              "results differ from the portable kernel's\n",
+    byParts, thin, wrongPath, worst, wrongCounts,
+    avx2 ? "AVX2 kernel" : "no AVX2 kernel here", wrongLanes);
+  TETSPAN_CHECK(wrongLanes == 0);
+  TETSPAN_CHECK(byParts > 1000);
+  TETSPAN_CHECK(wrongPath == 0);
+  TETSPAN_CHECK(worst <= 1e-12);
+  TETSPAN_CHECK(wrongCounts == 0);
+
+  // Refused, with acc untouched: a jump crossed, a kink in tau crossed, thick pieces.
+  std::vector<TestNode> nodes = RampNodes(0.0, 8.0);
+  std::vector<TestNode> jump = nodes, kink = nodes;
+  jump.insert(jump.begin() + 33, { jump[32].S, 0.9, 0.1, 0.2, jump[32].Tau });
+  for (TestNode& n : kink)
+  {
+    n.Tau = 4.0 * std::fabs(n.S - nodes[40].S);
+  }
+  const double s0 = nodes[25].S + 1e-3, s1 = nodes[45].S - 1e-3;
+  for (const auto* list : { &jump, &kink, &nodes })
+  {
+    const TransferFunction tf = MakeFunction(*list, true);
+    const SegmentIntegrator exact(tf, SamplingMode::Exact, 0.0);
+    RayAccumulator acc;
+    const double length = list == &nodes ? 5.0 : 1e-3; // thick pieces only on the plain ramp
+    TETSPAN_CHECK(exact.IntegrateByParts(s0, s1, length, tf.FindLowInterval(s0), acc) == -1);
+    TETSPAN_CHECK(acc.R == 0.0 && acc.G == 0.0 && acc.B == 0.0 && acc.T == 1.0);
+    // The same segment thin on the plain ramp is taken: nodes 26 to 44 crossed, 20 pieces.
+    TETSPAN_CHECK(list != &nodes ||
+      exact.IntegrateByParts(s0, s1, 1e-3, tf.FindLowInterval(s0), acc) == 20);
+  }
+}
+
 void TestNonFiniteScalars()
 {
   // Infinite scalars (or a difference that overflows): transparent, never NaN.
@@ -644,6 +751,7 @@ int main()
   TestExactAgainstFineSampling();
   TestMultiPieceSegments();
   TestPiecesAsSegments();
+  TestByPartsSegments();
   TestNonFiniteScalars();
   return tetspan_test::TestResult("TestCoreIntegrator");
 }

@@ -175,6 +175,13 @@ public:
   /// The slopes of every interval (NumNodes - 1 of them).
   const std::vector<Slope>& GetSlopes() const { return this->Slopes; }
 
+  /// No interval from i to k (i <= k, both from FindInterval inside the node range) is the empty
+  /// interval of a jump: the channels are continuous from S_i to S_k+1.
+  bool IsContinuous(int i, int k) const
+  {
+    return this->EmptyBefore.data()[k + 1] == this->EmptyBefore.data()[i];
+  }
+
   /// Attenuation only (cheaper; used to skip fully transparent cells).
   double EvaluateTau(double s) const;
 
@@ -226,6 +233,7 @@ private:
 
   std::vector<Node> Nodes;
   std::vector<Slope> Slopes;
+  std::vector<int> EmptyBefore; // per node i: the empty intervals among 0 .. i - 1
   RangeEnd Below, Above;
   double NanColor[3] = { 0.0, 0.0, 0.0 };
   double ModelError = 0.0;

@@ -1,0 +1,24 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file TetSpanCpu.h
+ * @brief The AVX2 kernels' switch: TETSPAN_AVX2 is 1 where CMakeLists.txt compiles the kernel
+ * files for AVX2 (TetSpanMeltingCellsKernels.cxx, TetSpanIntegratorKernels.cxx: GCC or Clang on
+ * x86-64, without FMA and without contraction, so that every operation rounds as the portable
+ * code's does), and CpuHasAvx2 tells at run time whether this processor may call them.
+ */
+#ifndef TetSpanCpu_h
+#define TetSpanCpu_h
+
+#ifndef TETSPAN_AVX2
+#define TETSPAN_AVX2 0
+#endif
+
+namespace tetspan
+{
+#if TETSPAN_AVX2
+/// Whether the processor runs the AVX2 kernels (defined outside their files: it runs anywhere).
+bool CpuHasAvx2();
+#endif
+} // namespace tetspan
+
+#endif
