@@ -144,32 +144,29 @@ void TransferFunction::Finalize()
   this->Buckets.clear();
   this->BucketScale = 0.0;
   const size_t n = this->Nodes.size();
-  if (n >= 16)
-  {
-    const double s0 = this->Nodes.front().S;
-    const double range = this->Nodes.back().S - s0;
-    if (range > 0.0)
-    {
-      // 16 a node, up to 2^16 buckets (256 KB), and never fewer than 2 a node.
-      const size_t numBuckets = std::max(2 * n, std::min(16 * n, size_t(1) << 16));
-      this->BucketScale = static_cast<double>(numBuckets) / range;
-      this->Buckets.resize(numBuckets + 1);
-      size_t interval = 0;
-      for (size_t b = 0; b <= numBuckets; ++b)
-      {
-        const double sb = s0 + static_cast<double>(b) / this->BucketScale;
-        while (interval + 2 < n && this->Nodes[interval + 1].S <= sb)
-        {
-          ++interval;
-        }
-        this->Buckets[b] = static_cast<int>(interval);
-      }
-      this->LastBucket = numBuckets;
-    }
-  }
   this->NumNodes = static_cast<int>(n);
   this->FirstS = n ? this->Nodes.front().S : HUGE_VAL;
   this->LastS = n ? this->Nodes.back().S : HUGE_VAL;
+  const double range = n ? this->LastS - this->FirstS : 0.0;
+  // 16 a node, up to 2^16 buckets (256 KB), and never fewer than 2 a node; none for a range so
+  // narrow that the scale overflows.
+  const size_t numBuckets = std::max(2 * n, std::min(16 * n, size_t(1) << 16));
+  const double scale = range > 0.0 ? static_cast<double>(numBuckets) / range : 0.0;
+  if (n >= 16 && std::isfinite(scale) && scale > 0.0)
+  {
+    this->BucketScale = scale;
+    this->LastBucket = static_cast<int>(numBuckets);
+    this->Buckets.resize(numBuckets + 1);
+    size_t k = 0; // the last node (up to n - 2) whose bucket is below b
+    for (int b = 0; b <= this->LastBucket; ++b)
+    {
+      while (k + 2 < n && this->Bucket(this->Nodes[k + 1].S) < b)
+      {
+        ++k;
+      }
+      this->Buckets[b] = static_cast<int>(k);
+    }
+  }
   ++this->Version;
 }
 

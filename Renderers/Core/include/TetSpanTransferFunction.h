@@ -195,21 +195,19 @@ private:
   void EvaluateSide(bool above, double rgbTau[4]) const;
   void UpdateMaxTau();
 
-  /// FindInterval for FirstS <= s < LastS (so at least two nodes): the bucket, then a scan that
-  /// stops before the last node; S_i <= s < S_i+1 exactly.
+  /// The bucket of s, FirstS <= s < LastS (up to LastBucket, which rounding may pass): monotonic
+  /// in s, as every step rounds monotonically.
+  int Bucket(double s) const { return static_cast<int>((s - this->FirstS) * this->BucketScale); }
+
+  /// FindInterval for FirstS <= s < LastS (so at least two nodes): the bucket, then a scan up
+  /// that stops before the last node; S_i <= s < S_i+1 exactly.
   int FindInside(double s) const
   {
     const Node* nodes = this->Nodes.data();
     int i = 0;
     if (this->BucketScale > 0.0)
     {
-      const size_t b = static_cast<size_t>((s - this->FirstS) * this->BucketScale);
-      i = this->Buckets.data()[std::min(b, this->LastBucket)];
-      // (s - S_0) * scale can round up to a bucket that starts just above s, past a node.
-      while (i > 0 && nodes[i].S > s)
-      {
-        --i;
-      }
+      i = this->Buckets.data()[std::min(this->Bucket(s), this->LastBucket)];
     }
     while (nodes[i + 1].S <= s)
     {
@@ -239,12 +237,14 @@ private:
   double ModelError = 0.0;
   double MaxTau = 0.0;
   uint64_t Version = 0;
-  // Uniform buckets over [S_0, S_n-1] pointing at the first interval of each bucket, so that a
-  // dense function is searched in O(1) on average: 16 per node (up to 2^16), so that a bucket
-  // rarely holds a node even where a fitted map's nodes crowd (the scan's first test predicts).
+  // Uniform buckets over [S_0, S_n-1], each pointing at the last node whose own bucket is below
+  // it (no later than n - 2): every s of the bucket lies above that node, so the scan from there
+  // only goes up, and a dense function is searched in O(1) on average. 16 per node (up to 2^16),
+  // so that a bucket rarely holds a node even where a fitted map's nodes crowd (the scan's first
+  // test predicts).
   std::vector<int> Buckets;
   double BucketScale = 0.0;
-  size_t LastBucket = 0;
+  int LastBucket = 0;
   // Copies of the node range for Evaluate (set by Finalize; Clear empties the range).
   int NumNodes = 0;
   double FirstS = HUGE_VAL, LastS = HUGE_VAL;
