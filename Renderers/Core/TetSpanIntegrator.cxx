@@ -218,8 +218,13 @@ int SegmentIntegrator::IntegrateByParts(
   const double a = tau0 * length, b = 0.5 * dtau * length;
   // The nodes crossed, m of them, and the m + 1 pieces, in ray order: node i is
   // nodes[firstNode + i * step], at u = at(i) (at(m) = 1, the segment's end); piece p, in
-  // interval firstInterval + p * step, ends there.
+  // interval firstInterval + p * step, ends there. Thin pieces add up to at most m + 1 times
+  // ThinPieceSlope: a deeper segment is refused before any work.
   const int m = top - low, step = rising ? 1 : -1;
+  if (!(a + b <= ThinPieceSlope * (m + 1)))
+  {
+    return -1;
+  }
   const int firstNode = rising ? low + 1 : top, firstInterval = rising ? low : top;
   auto at = [&](int i) TETSPAN_LAMBDA_INLINE
   { return i < m ? (nodes[firstNode + i * step].S - s0) * inv : 1.0; };
