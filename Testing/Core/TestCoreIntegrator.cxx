@@ -640,7 +640,8 @@ void TestByPartsSegments()
   // whole by parts (IntegrateByParts), against the long double reference that integrates them
   // piece by piece; it takes exactly the segments inside the node range that cross a node with
   // every piece thin, and Integrate takes it, bit for bit, for those that cross two or more; the
-  // AVX2 kernel for its batches gives the portable kernel's results bit for bit. Then the refusals: thick segments, a jump, a kink in tau.
+  // AVX2 kernel for its batches gives the portable kernel's results bit for bit. Then the
+  // refusals: thick segments, a jump, a kink in tau.
   int kinds[4] = { 0, 0, 0, 0 }, wrongCounts = 0, byParts = 0, wrongPath = 0, thin = 0;
   int wrongLanes = 0; // results of the AVX2 kernel (where it runs) that differ from two lanes'
   bool avx2 = false;
