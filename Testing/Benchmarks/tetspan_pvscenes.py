@@ -151,7 +151,8 @@ def estimate(plan, frames):
     total += sum(6.0 if ds == "op" else 3.0 for ds in datasets)  # reading and splitting
     for ds, size in sorted(set((c.ds, c.size) for c in plan)):
         px = (size * size / 360000.0) ** 0.9
-        total += len(ROUND_MAPS) * (frames + 1) * (BASE_600[ds] * px * FACTOR["Exact"] + 0.3)
+        total += len(ROUND_MAPS) * (map_rounds(frames) + 1) * (
+            BASE_600[ds] * px * FACTOR["Exact"] + 0.3)
     total += 25.0  # time steps: writing, reading, 2 x frames
     for ds, size in sorted(set((c.ds, c.size) for c in plan)):
         px = (size * size / 360000.0) ** 0.9
@@ -416,6 +417,12 @@ def run_config(bench, c, frames, reference):
     return row
 
 
+def map_rounds(frames):
+    """Rounds of the colour-map target: three times a configuration's frames, as its ratio of
+    two frame times is noisier than one time."""
+    return 3 * frames
+
+
 def run_map_rounds(bench, ds, size, frames):
     """Exact, Koyamada: `frames` rounds in which every map of ROUND_MAPS renders one frame (the
     order rotating from round to round), each at a view not rendered before (turned 1 degree
@@ -440,7 +447,8 @@ def run_map_rounds(bench, ds, size, frames):
     out = {}
     for m in ROUND_MAPS:
         out[m] = {"core": summary(times[m]["core"]), "wall": summary(times[m]["wall"]),
-                  "ratios": [a / b for a, b in zip(times[m]["core"], base)]}
+                  "ratios": [a / b for a, b in zip(times[m]["core"], base)],
+                  "fastest_ratio": min(times[m]["core"]) / min(base)}
     return out
 
 
@@ -707,11 +715,11 @@ def write_report(path, quick, machine, plugin, frames, rows, refs, rounds, same,
     by_key = {r["config"].key(): r for r in rows}
     for (ds, size), maps in rounds.items():
         for cmap in ("Cool to Warm", "Viridis (matplotlib)"):
-            ratio = statistics.median(maps[cmap]["ratios"])
-            trows.append([TARGETS["maps"], "%s %dx%d %s (median of the rounds' core-time "
-                          "ratios)" % (
-                dataset(ds)[0], size, size, cmap), "%.2fx (rounds %.2f-%.2f)" % (
-                ratio, min(maps[cmap]["ratios"]), max(maps[cmap]["ratios"])),
+            ratio = maps[cmap]["fastest_ratio"]
+            trows.append([TARGETS["maps"], "%s %dx%d %s (fastest core times of the rounds)" % (
+                dataset(ds)[0], size, size, cmap), "%.2fx (rounds' ratios: median %.2f, "
+                "%.2f-%.2f)" % (ratio, statistics.median(maps[cmap]["ratios"]),
+                                min(maps[cmap]["ratios"]), max(maps[cmap]["ratios"])),
                 "yes" if ratio <= 1.3 else "no"])
     for r in rows:
         c = r["config"]
@@ -779,19 +787,22 @@ def write_report(path, quick, machine, plugin, frames, rows, refs, rounds, same,
     L.append("")
     L.append("%d rounds per scene; in each, every map renders one frame at a new view (the "
              "order rotating), after a round that warms them up. Core = TimeTotal (the map "
-             "change's transfer-function update is outside it, inside Render()); the ratio is "
-             "against the 3-node map of the same round." % frames)
+             "change's transfer-function update is outside it, inside Render()). The target's "
+             "ratio is that of the fastest core times (a shared machine's load only adds time); "
+             "the ratios of the rounds are each map's frame against the 3-node map's frame of "
+             "the same round." % map_rounds(frames))
     L.append("")
     qrows = []
     for (ds, size), maps in rounds.items():
         for m, v in maps.items():
             qrows.append([dataset(ds)[0], "%dx%d" % (size, size), m,
                           fmt_ms(v["core"]["min"]), fmt_ms(v["core"]["median"]),
-                          fmt_ms(v["wall"]["median"]),
+                          fmt_ms(v["wall"]["median"]), "%.2f" % v["fastest_ratio"],
                           "%.2f (%.2f-%.2f)" % (statistics.median(v["ratios"]), min(v["ratios"]),
                                                 max(v["ratios"]))])
     L += bl.table(["dataset", "size", "map", "core min ms", "core median ms",
-                   "Render() median ms", "/ 3-node, median (range)"], qrows)
+                   "Render() median ms", "/ 3-node, fastest", "/ 3-node by round, median "
+                   "(range)"], qrows)
     L.append("")
 
     # Sampling and algorithms.
@@ -983,7 +994,7 @@ def main():
                            "%.2f" % (r["pieces"] / r["intersections"]) if r["intersections"]
                            else "-", psnr_cell(r["error"])))
         if i + 1 == len(plan) or (plan[i + 1].ds, plan[i + 1].size) != (c.ds, c.size):
-            rounds[(c.ds, c.size)] = run_map_rounds(bench, c.ds, c.size, frames)
+            rounds[(c.ds, c.size)] = run_map_rounds(bench, c.ds, c.size, map_rounds(frames))
             print("rounds %s %dx%d: %s" % (c.ds, c.size, c.size, ", ".join(
                 "%s %s ms" % (m, fmt_ms(v["core"]["median"]))
                 for m, v in rounds[(c.ds, c.size)].items())))
