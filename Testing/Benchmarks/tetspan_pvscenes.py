@@ -418,7 +418,7 @@ def run_config(bench, c, frames, reference):
 
 
 def map_rounds(frames):
-    """Rounds of the colour-map target: three times a configuration's frames, as its ratio of
+    """Rounds of the colour-map target: three times a configuration's frames, as the ratio of
     two frame times is noisier than one time."""
     return 3 * frames
 
@@ -447,8 +447,7 @@ def run_map_rounds(bench, ds, size, frames):
     out = {}
     for m in ROUND_MAPS:
         out[m] = {"core": summary(times[m]["core"]), "wall": summary(times[m]["wall"]),
-                  "ratios": [a / b for a, b in zip(times[m]["core"], base)],
-                  "fastest_ratio": min(times[m]["core"]) / min(base)}
+                  "ratios": [a / b for a, b in zip(times[m]["core"], base)]}
     return out
 
 
@@ -715,11 +714,11 @@ def write_report(path, quick, machine, plugin, frames, rows, refs, rounds, same,
     by_key = {r["config"].key(): r for r in rows}
     for (ds, size), maps in rounds.items():
         for cmap in ("Cool to Warm", "Viridis (matplotlib)"):
-            ratio = maps[cmap]["fastest_ratio"]
-            trows.append([TARGETS["maps"], "%s %dx%d %s (fastest core times of the rounds)" % (
-                dataset(ds)[0], size, size, cmap), "%.2fx (rounds' ratios: median %.2f, "
-                "%.2f-%.2f)" % (ratio, statistics.median(maps[cmap]["ratios"]),
-                                min(maps[cmap]["ratios"]), max(maps[cmap]["ratios"])),
+            ratio = statistics.median(maps[cmap]["ratios"])
+            trows.append([TARGETS["maps"], "%s %dx%d %s (median of the rounds' core-time "
+                          "ratios)" % (
+                dataset(ds)[0], size, size, cmap), "%.2fx (rounds %.2f-%.2f)" % (
+                ratio, min(maps[cmap]["ratios"]), max(maps[cmap]["ratios"])),
                 "yes" if ratio <= 1.3 else "no"])
     for r in rows:
         c = r["config"]
@@ -787,22 +786,21 @@ def write_report(path, quick, machine, plugin, frames, rows, refs, rounds, same,
     L.append("")
     L.append("%d rounds per scene; in each, every map renders one frame at a new view (the "
              "order rotating), after a round that warms them up. Core = TimeTotal (the map "
-             "change's transfer-function update is outside it, inside Render()). The target's "
-             "ratio is that of the fastest core times (a shared machine's load only adds time); "
-             "the ratios of the rounds are each map's frame against the 3-node map's frame of "
-             "the same round." % map_rounds(frames))
+             "change's transfer-function update is outside it, inside Render()); the ratio is "
+             "against the 3-node map of the same round, whose view is 1 or 2 degrees away (the "
+             "fastest times of the maps come from views up to %d degrees apart, so they are not "
+             "compared)." % (map_rounds(frames), len(ROUND_MAPS) * map_rounds(frames)))
     L.append("")
     qrows = []
     for (ds, size), maps in rounds.items():
         for m, v in maps.items():
             qrows.append([dataset(ds)[0], "%dx%d" % (size, size), m,
                           fmt_ms(v["core"]["min"]), fmt_ms(v["core"]["median"]),
-                          fmt_ms(v["wall"]["median"]), "%.2f" % v["fastest_ratio"],
+                          fmt_ms(v["wall"]["median"]),
                           "%.2f (%.2f-%.2f)" % (statistics.median(v["ratios"]), min(v["ratios"]),
                                                 max(v["ratios"]))])
     L += bl.table(["dataset", "size", "map", "core min ms", "core median ms",
-                   "Render() median ms", "/ 3-node, fastest", "/ 3-node by round, median "
-                   "(range)"], qrows)
+                   "Render() median ms", "/ 3-node, median (range)"], qrows)
     L.append("")
 
     # Sampling and algorithms.
