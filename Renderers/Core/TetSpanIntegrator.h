@@ -36,10 +36,10 @@
  *     int_p (1 - e^-D) du = h_p (1 - e^-D(u_p) J_p),   h_p = u_p+1 - u_p,
  *   with J_p the piece's J (ThinPiece) and e^-D(u_p) the product of the transmittances before
  *   it. A piece then costs its ThinPiece (in batches: ThinPieces, four to a vector with AVX2,
- *   two without; the same bits either way) and a few multiply-adds, with
- *   only that product carried from piece to piece, where compositing piece after piece carries
- *   the colour and the transmittance. Every piece must be thin. No large terms cancel: each is
- *   at most the colour's change over its piece times the segment's opacity.
+ *   two without; the same bits either way) and a few multiply-adds, and only that product is
+ *   carried from piece to piece, where compositing piece after piece carries the colour and
+ *   the transmittance. Every piece must be thin. No large terms cancel: each is at most the
+ *   colour's change over its piece times the segment's opacity.
  */
 #ifndef TetSpanIntegrator_h
 #define TetSpanIntegrator_h
