@@ -14,7 +14,7 @@ speed-vs-error.png and scaling.png. --quick (a few minutes: Blunt Fin and SPX at
 so the committed report is only replaced by a full run.
 
 What is measured (tetspan-render, one process per run, --repeat: 1 warm-up + 5 timed renders
-in full mode; times are the median with min-max of the timed ones, every ratio is between runs
+in full mode, Auto's four trial frames instead of the warm-up; times are the median with min-max of the timed ones, every ratio is between runs
 of the same invocation of this script):
   - Datasets: Blunt Fin, Combustor, LOX Post (the thesis's), SPX (non-convex, LLNL); full mode
     adds the Blunt Fin refined 2x per axis (1.5M tets, standing in for the thesis's Delta Wing)
@@ -103,13 +103,23 @@ def dataset(key):
             "t600": t600, "vtk": key in fixed, "load": 0.3 + cells * 0.7e-6}
 
 
+# Auto's first frames of a scene try its candidates (AutoChooser::Explore: Koyamada, H-SBRC BBA,
+# Melting Cells, Koyamada); its choice renders from the fifth frame on.
+AUTO_TRIAL_FRAMES = 4
+
+
 class Job:
-    """One tetspan-render run."""
+    """One tetspan-render run: `repeat` renders, the first `warmup` of them untimed (none of a
+    single render; one, or Auto's trial frames, for which an Auto run renders AUTO_TRIAL_FRAMES
+    - 1 more, so that it times as many frames of its choice as the others time)."""
 
     def __init__(self, ds, size, view, method, sampling="midpoint", threads=0, repeat=6,
                  dissect=False, image=None, ert=None, corner=False, kind="time", extra=()):
         self.extra = tuple(extra)  # further tetspan-render options (the memory variants)
         self.ds, self.size, self.view, self.method = ds, size, view, method
+        if repeat > 1 and method == "auto":
+            repeat += AUTO_TRIAL_FRAMES - 1
+        self.warmup = 0 if repeat == 1 else (AUTO_TRIAL_FRAMES if method == "auto" else 1)
         self.sampling, self.threads, self.repeat = sampling, threads, repeat
         self.dissect, self.image, self.ert, self.corner, self.kind = (
             dissect, image, ert, corner, kind)
@@ -172,6 +182,11 @@ class Plan:
             self.order.append(job.tag)
         return job.tag
 
+
+
+def run_timing(stats):
+    """The timed frames of a run's statistics (benchlib.timing after its job's warm-up)."""
+    return bl.timing(stats, stats["job"].warmup)
 
 def build_plan(opts, cores):
     """Every run, in order; returns the plan and the configuration the report needs."""
@@ -303,7 +318,7 @@ def run_plan(plan, cfg, runner, cores):
         diag.setdefault(job.ds, math.dist(b[0::2], b[1::2]))
         done_est += job.estimate(cores)
         elapsed = time.time() - started
-        t = bl.timing(stats, 0 if job.repeat == 1 else 1)
+        t = bl.timing(stats, job.warmup)
         print("[%4d/%d %5.0f s, est. %4.0f s left] %-60s %9s ms%s" % (
             i + 1, len(order), elapsed, max(0.0, total_est - done_est) *
             (elapsed / max(done_est, 1e-9) if done_est > 30 else 1.0),
@@ -326,7 +341,7 @@ class Results:
         s = self.get(*a, **kw)
         if s is None:
             return None
-        return bl.timing(s, 0 if s["job"].repeat == 1 else 1)
+        return run_timing(s)
 
     def ref(self, ds, size, corner=False):
         return self.get(ds, size, "V1", "koyamada", "exact", repeat=1, ert=1.0, corner=corner)
@@ -392,7 +407,7 @@ def write_csv(R, path):
         for tag in sorted(R.r):
             s = R.r[tag]
             j = s["job"]
-            t = bl.timing(s, 0 if j.repeat == 1 else 1)
+            t = run_timing(s)
             st = s.get("statistics") or {}
             mem = s["memory"]
             c = None
@@ -550,7 +565,7 @@ def write_report(R, cfg, info, opts, elapsed, loads, out_dir, results_path, keep
         others = {a: R.t(j.ds, j.size, j.view, a, threads=j.threads) for a in ALGS[:-1]}
         if not all(others.values()):
             continue
-        at = bl.timing(s)
+        at = run_timing(s)
         best = min(others, key=lambda a: others[a]["median"])
         best_min = min(o["min"] for o in others.values())
         auto_rows.append((j, at, best, others[best], at["median"] / others[best]["median"],
@@ -610,7 +625,7 @@ def write_report(R, cfg, info, opts, elapsed, loads, out_dir, results_path, keep
                 cells = []
                 for size, ds in cols:
                     s = R.get(ds, size, view, alg)
-                    c = dissect_components(s, bl.timing(s))
+                    c = dissect_components(s, run_timing(s))
                     th = thesis.dissection(view, alg, name, size[0], dataset(ds)["thesis"]) \
                         if size[0] == size[1] else None
                     v = c.get(name)
@@ -701,7 +716,7 @@ def write_report(R, cfg, info, opts, elapsed, loads, out_dir, results_path, keep
             s = R.get(ds, size, "V1", alg, extra=extra)
             if s is None:
                 continue
-            t = bl.timing(s, 1)
+            t = run_timing(s)
             st = s["statistics"]
             key = alg
             if not extra:
@@ -892,7 +907,7 @@ def write_report(R, cfg, info, opts, elapsed, loads, out_dir, results_path, keep
             if len(pts) < 2:
                 continue
             cs = [s["mesh"]["C"] for _, s in pts]
-            ts = [bl.timing(s)["median"] for _, s in pts]
+            ts = [run_timing(s)["median"] for _, s in pts]
             k = bl.fit_exponent(cs, ts)
             cell_fits[(label, a)] = (cs, ts, k)
             rows.append([label, LABELS[a]] + ["%s: %s" % (
@@ -1145,7 +1160,7 @@ def plot(R, cfg, out_dir):
             if len(pts) < 2:
                 continue
             cs = [s["mesh"]["C"] for s in pts]
-            ts = [bl.timing(s)["median"] for s in pts]
+            ts = [run_timing(s)["median"] for s in pts]
             k = bl.fit_exponent(cs, ts)
             axes[2].plot(cs, ts, style, marker="o", color="C%d" % i,
                          label="%s %s (k=%.2f)" % (LABELS[a], "synthetic" if style == "-"

@@ -63,18 +63,12 @@ LABEL = {
 }
 
 
-# Auto's first frames of a scene try its candidates (AutoChooser::Explore: Koyamada, H-SBRC BBA,
-# Melting Cells, Koyamada); its choice renders from the fifth frame on.
-AUTO_TRIAL_FRAMES = 4
-
-
 def run(runner, ds, size, view, method, sampling, repeat, tag, extra=()):
     """Median and min of the timed frames of one run (after one warm-up frame, or Auto's trial
-    frames), and the algorithm the core used for the last."""
-    warmup = AUTO_TRIAL_FRAMES if method == "auto" else 1
-    job = tb.Job(ds, size, view, method, sampling=sampling, repeat=repeat + warmup, extra=extra)
+    frames: tetspan_bench.Job), and the algorithm the core used for the last."""
+    job = tb.Job(ds, size, view, method, sampling=sampling, repeat=repeat + 1, extra=extra)
     stats = runner.render(tag, job.args({}))
-    t = bl.timing(stats, warmup)
+    t = bl.timing(stats, job.warmup)
     return t["median"], t["min"], stats.get("algorithm_used", method)
 
 
@@ -210,7 +204,7 @@ def main():
              "The turning-camera pairs (--orbit 1) turn the camera by one degree before "
              "every frame, for both renderers, so that nothing view-dependent is reused; Auto's "
              "runs time the frames after its %d trial frames, those rendered with its choice."
-             % (o.repeat, o.repeat, AUTO_TRIAL_FRAMES), ""]
+             % (o.repeat, o.repeat, tb.AUTO_TRIAL_FRAMES), ""]
     lines += bl.table(header, rows)
     text = "\n".join(lines) + "\n"
     with open(o.results, "w") as f:
