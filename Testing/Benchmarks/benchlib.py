@@ -147,14 +147,17 @@ def fit_exponent(xs, ys):
 
 
 def source_commit():
-    """The commit of the source tree that measures ("-modified" when it has local changes)."""
+    """The commit of the source tree that measures ("-modified" when it has local changes; the
+    benchmark reports and their plots, which a run rewrites, do not count)."""
     try:
         head = subprocess.run(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"],
                               stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True,
                               check=True).stdout.strip()
-        dirty = subprocess.run(["git", "-C", ROOT, "status", "--porcelain", "--untracked-files=no"],
-                               stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
-                               text=True).stdout.strip()
+        status = subprocess.run(["git", "-C", ROOT, "status", "--porcelain",
+                                 "--untracked-files=no"], stdout=subprocess.PIPE,
+                                stderr=subprocess.DEVNULL, text=True).stdout.splitlines()
+        outputs = re.compile(r"Testing/Benchmarks/([^/]+\.md|[^/]+\.png|bench-runs\.csv)$")
+        dirty = [line for line in status if not outputs.match(line[3:].strip())]
         return head + ("-modified" if dirty else "")
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
