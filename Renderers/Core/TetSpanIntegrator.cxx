@@ -210,9 +210,10 @@ int SegmentIntegrator::IntegrateByParts(
   const TransferFunction::Slope* slopes = this->TF.GetSlopes().data();
   const double ds = s1 - s0, inv = 1.0 / ds;
   const bool rising = ds > 0.0;
+  const int firstInterval = rising ? low : top, lastInterval = rising ? top : low;
   double v0[4], v1[4];
-  this->TF.EvaluateInPiece(rising ? low : top, s0, v0);
-  this->TF.EvaluateInPiece(rising ? top : low, s1, v1);
+  this->TF.EvaluateInPiece(firstInterval, s0, v0);
+  this->TF.EvaluateInPiece(lastInterval, s1, v1);
   const double tau0 = std::max(v0[3], 0.0), tau1 = std::max(v1[3], 0.0), dtau = tau1 - tau0;
   // D(u) = A u + B u^2 on u in [0, 1]; its slope A + 2 B u is tau times the length.
   const double a = tau0 * length, b = 0.5 * dtau * length;
@@ -225,7 +226,7 @@ int SegmentIntegrator::IntegrateByParts(
   {
     return -1;
   }
-  const int firstNode = rising ? low + 1 : top, firstInterval = rising ? low : top;
+  const int firstNode = rising ? low + 1 : top;
   auto at = [&](int i) TETSPAN_LAMBDA_INLINE
   { return i < m ? (nodes[firstNode + i * step].S - s0) * inv : 1.0; };
   // tau linear: every node on the line between the ends (the first one decides most refusals,

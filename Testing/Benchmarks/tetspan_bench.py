@@ -14,8 +14,8 @@ speed-vs-error.png and scaling.png. --quick (a few minutes: Blunt Fin and SPX at
 so the committed report is only replaced by a full run.
 
 What is measured (tetspan-render, one process per run, --repeat: 1 warm-up + 5 timed renders
-in full mode, Auto's four trial frames instead of the warm-up; times are the median with min-max of the timed ones, every ratio is between runs
-of the same invocation of this script):
+in full mode, Auto's four trial frames instead of the warm-up; times are the median with min-max
+of the timed ones, every ratio is between runs of the same invocation of this script):
   - Datasets: Blunt Fin, Combustor, LOX Post (the thesis's), SPX (non-convex, LLNL); full mode
     adds the Blunt Fin refined 2x per axis (1.5M tets, standing in for the thesis's Delta Wing)
     and a synthetic 170^3-point curvilinear grid (24.1M tets, tetspan-render --synthetic 170).
@@ -183,10 +183,10 @@ class Plan:
         return job.tag
 
 
-
 def run_timing(stats):
     """The timed frames of a run's statistics (benchlib.timing after its job's warm-up)."""
     return bl.timing(stats, stats["job"].warmup)
+
 
 def build_plan(opts, cores):
     """Every run, in order; returns the plan and the configuration the report needs."""
@@ -318,7 +318,7 @@ def run_plan(plan, cfg, runner, cores):
         diag.setdefault(job.ds, math.dist(b[0::2], b[1::2]))
         done_est += job.estimate(cores)
         elapsed = time.time() - started
-        t = bl.timing(stats, job.warmup)
+        t = run_timing(stats)
         print("[%4d/%d %5.0f s, est. %4.0f s left] %-60s %9s ms%s" % (
             i + 1, len(order), elapsed, max(0.0, total_est - done_est) *
             (elapsed / max(done_est, 1e-9) if done_est > 30 else 1.0),

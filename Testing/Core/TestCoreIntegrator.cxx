@@ -647,6 +647,8 @@ void TestByPartsSegments()
   bool avx2 = false;
   double worst = 0.0;
   Lcg rng;
+  auto differ = [](const RayAccumulator& x, const RayAccumulator& y)
+  { return x.R != y.R || x.G != y.G || x.B != y.B || x.T != y.T; };
   for (const auto& ramp : { std::array<double, 2>{ 0.0, 8.0 }, std::array<double, 2>{ 30.0, 2.0 } })
   {
     const std::vector<TestNode> nodes = RampNodes(ramp[0], ramp[1]);
@@ -682,13 +684,10 @@ void TestByPartsSegments()
       whole.T = parts.T = lanes.T = 0.6;
       exact.Integrate(sg[0], sg[1], 0.0, sg[2], whole);
       portable.Integrate(sg[0], sg[1], 0.0, sg[2], lanes);
-      wrongLanes += whole.R != lanes.R || whole.G != lanes.G || whole.B != lanes.B ||
-        whole.T != lanes.T;
+      wrongLanes += differ(whole, lanes);
       const int pieces = low >= 0 ? exact.IntegrateByParts(sg[0], sg[1], sg[2], low, parts) : -1;
       byParts += pieces >= 0;
-      wrongPath += eligible != (pieces >= 0) ||
-        (taken && (whole.R != parts.R || whole.G != parts.G || whole.B != parts.B ||
-                       whole.T != parts.T));
+      wrongPath += eligible != (pieces >= 0) || (taken && differ(whole, parts));
     }
   }
   std::printf("segments integrated by parts: %d of %d eligible, %d on the wrong path; max abs "
