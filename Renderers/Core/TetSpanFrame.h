@@ -10,23 +10,30 @@
 
 #include "TetSpanScene.h"
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace tetspan
 {
 
 class ThreadPool;
 
-/// One projected vertex, one cache line: what a walk step reads of a vertex.
-struct alignas(64) ProjectedVertex
+/// One projected vertex: what a walk step reads of a vertex besides its scalar. 24 bytes (the
+/// snapped coordinates are recomputed from X and Y: two instructions each), so the projection of
+/// a large mesh takes a fraction of the mesh's own memory.
+struct ProjectedVertex
 {
-  int64_t FX, FY;  ///< snapped pixel coordinates * SubPixel
-  double X, Y;     ///< pixel coordinates
-  double Depth;    ///< along the view direction (world units)
-  double InvDepth; ///< 1 / Depth (perspective only)
-  double Scalar;   ///< point scalar (0 with cell scalars)
-  int32_t Projectable; ///< 0 when behind the eye or outside the guard band (FX, FY meaningless)
+  double X, Y;  ///< pixel coordinates (0 when the vertex is not projectable)
+  double Depth; ///< along the view direction (world units)
+
+  /// Snapped pixel coordinates * SubPixel (Frame::Snap of X and Y), for the coverage decisions.
+  int64_t FX() const;
+  int64_t FY() const;
 };
 
 /// Per-frame projection of the mesh vertices.
@@ -43,7 +50,28 @@ struct Frame
   /// edge functions in int64_t.
   static constexpr int64_t NarrowLimit = int64_t(1) << 30;
 
+  /// Snapped fixed-point coordinate of a pixel coordinate: round to nearest (ties to even, the
+  /// CPU's default rounding) of x * SubPixel. Exact arithmetic on it decides every coverage test;
+  /// any deterministic rounding would do, since every reader snaps with this one function.
+  static int64_t Snap(double x)
+  {
+#if defined(__SSE2__)
+    return _mm_cvtsd_si64(_mm_set_sd(x * static_cast<double>(SubPixel)));
+#else
+    return std::llrint(x * static_cast<double>(SubPixel));
+#endif
+  }
+
   std::vector<ProjectedVertex> Vertices;
+  /// The scene's point scalars, by vertex (null with cell scalars: ScalarAt is then 0). The frame
+  /// points at them rather than copying them: a time step on the same geometry replaces only
+  /// this pointer.
+  const double* Scalars = nullptr;
+  /// 1 / Depth of every vertex, for perspective frames only (empty otherwise).
+  std::vector<double> InvDepth;
+  /// 0 for a vertex behind the eye or outside the guard band (its X, Y are then 0 and
+  /// meaningless), 1 otherwise.
+  std::vector<uint8_t> Projectable;
   /// Eye coordinates of every vertex (3 per vertex), for the camera-inside walk whose rays start
   /// at the eye and meet vertices behind it: ProjectEye fills them for such a frame only, and
   /// Project empties them (24 bytes a vertex that other frames neither write nor keep).
@@ -63,8 +91,29 @@ struct Frame
   /// Fills Eye for the camera of the last Project (threaded), with Project's arithmetic.
   void ProjectEye(const Mesh& mesh, const Camera& camera, ThreadPool& pool);
   /// Replaces the point scalars of the projected vertices (may be null), keeping the projection.
-  void AttachScalars(const double* pointScalars, ThreadPool& pool);
+  void AttachScalars(const double* pointScalars) { this->Scalars = pointScalars; }
+
+  double ScalarAt(int32_t v) const { return this->Scalars ? this->Scalars[v] : 0.0; }
+
+  /// Bytes the frame holds (the scene's scalars are not the frame's).
+  int64_t Bytes() const
+  {
+    return static_cast<int64_t>(this->Vertices.size() * sizeof(ProjectedVertex) +
+      (this->InvDepth.size() + this->Eye.size()) * sizeof(double) + this->Projectable.size());
+  }
 };
+
+static_assert(sizeof(ProjectedVertex) == 24, "three doubles a vertex");
+
+inline int64_t ProjectedVertex::FX() const
+{
+  return Frame::Snap(this->X);
+}
+
+inline int64_t ProjectedVertex::FY() const
+{
+  return Frame::Snap(this->Y);
+}
 
 /// The renderer's last projection: a frame of the same scene and camera (a transfer-function
 /// edit, a redraw) reuses it.
@@ -72,10 +121,10 @@ class ProjectionCache
 {
 public:
   /// The frame for `camera`, projected again only when the mesh generation or the camera
-  /// changed; new scalars on the same mesh (a new scene generation: a time step) only replace
-  /// the vertices' scalars. `projected` is Frame::Project's answer.
+  /// changed; new scalars on the same mesh (a time step) only replace the frame's scalar
+  /// pointer. `projected` is Frame::Project's answer.
   const Frame& Update(const Mesh& mesh, const Camera& camera, const double* pointScalars,
-    uint64_t meshGeneration, uint64_t sceneGeneration, ThreadPool& pool, bool& projected);
+    uint64_t meshGeneration, ThreadPool& pool, bool& projected);
   /// The last frame's Eye coordinates, computed once for its camera (the camera inside the mesh).
   void ProjectEye(const Mesh& mesh, ThreadPool& pool);
 
@@ -84,7 +133,6 @@ private:
   bool Valid = false;
   bool Projected = false;
   uint64_t MeshGeneration = 0;
-  uint64_t Generation = 0;
   Camera View;
 };
 

@@ -80,7 +80,8 @@ int FindExitFace3D(const CellRecord& cell, int fin, const double* eye, const dou
 
 /// Exit of a ray that starts inside the cell: the face whose outward edges all have the back
 /// sign.
-int FirstExitFace3D(const CellRecord& cell, const double* eye, const double d[3], int64_t& edgeTests)
+int FirstExitFace3D(
+  const CellRecord& cell, const double* eye, const double d[3], int64_t& edgeTests)
 {
   for (int f = 0; f < 4; ++f)
   {
@@ -116,7 +117,7 @@ bool Interpolate3D(const Frame& frame, const CellRecord& cell, int f, const doub
   }
   const ProjectedVertex* pv = frame.Vertices.data();
   depth = (eu * pv[u].Depth + ev * pv[v].Depth + ew * pv[w].Depth) / sum;
-  scalar = (eu * pv[u].Scalar + ev * pv[v].Scalar + ew * pv[w].Scalar) / sum;
+  scalar = (eu * frame.ScalarAt(u) + ev * frame.ScalarAt(v) + ew * frame.ScalarAt(w)) / sum;
   return true;
 }
 }
@@ -155,7 +156,7 @@ bool LocateEye(const Mesh& mesh, const Frame& frame, const double eyeLocal[3], I
       double s = 0.0;
       for (int k = 0; k < 4; ++k)
       {
-        s += b[k] * frame.Vertices[c.Vertex[k]].Scalar;
+        s += b[k] * frame.ScalarAt(c.Vertex[k]);
       }
       out.Scalar = s;
     }

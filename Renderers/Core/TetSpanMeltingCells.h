@@ -80,13 +80,13 @@ namespace mc
 inline PixelBox CellPixelBox(
   const ProjectedVertex* pv, const int32_t* tv, int width, int y0, int y1)
 {
-  int64_t x0 = pv[tv[0]].FX, x1 = x0, yLo = pv[tv[0]].FY, yHi = yLo;
+  int64_t x0 = pv[tv[0]].FX(), x1 = x0, yLo = pv[tv[0]].FY(), yHi = yLo;
   for (int q = 1; q < 4; ++q)
   {
-    x0 = std::min(x0, pv[tv[q]].FX);
-    x1 = std::max(x1, pv[tv[q]].FX);
-    yLo = std::min(yLo, pv[tv[q]].FY);
-    yHi = std::max(yHi, pv[tv[q]].FY);
+    x0 = std::min(x0, pv[tv[q]].FX());
+    x1 = std::max(x1, pv[tv[q]].FX());
+    yLo = std::min(yLo, pv[tv[q]].FY());
+    yHi = std::max(yHi, pv[tv[q]].FY());
   }
   return { std::max<int64_t>(0, FirstPixelFrom(x0)),
     std::min<int64_t>(width - 1, LastPixelTo(x1)), std::max<int64_t>(y0, FirstPixelFrom(yLo)),

@@ -130,13 +130,14 @@ void BuildView(const Mesh& mesh, const Frame& frame, ThreadPool& pool, ViewCache
   });
   // The faces FaceBins gives the Screen: boundary, counter-clockwise, wholly in front of the eye.
   view.FrontBoundary.assign(mesh.NumTets, 0);
+  const uint8_t* projectable = frame.Projectable.data();
   for (const int32_t face : mesh.BoundaryFaces)
   {
     const int32_t cell = face >> 2, f = face & 3;
     const int32_t* tv = mesh.Cells[cell].Vertex;
     const int* fv = TetFaceVertices[f];
-    if ((view.Mask[cell] & (1u << f)) && pv[tv[fv[0]]].Projectable &&
-      pv[tv[fv[1]]].Projectable && pv[tv[fv[2]]].Projectable)
+    if ((view.Mask[cell] & (1u << f)) && projectable[tv[fv[0]]] && projectable[tv[fv[1]]] &&
+      projectable[tv[fv[2]]])
     {
       view.FrontBoundary[cell] |= uint8_t(1u << f);
     }
@@ -242,6 +243,7 @@ void BuildDependencies(FrameContext& fc, const std::vector<uint8_t>& degenerate,
   const BandContext& ctx = fc.Band;
   const Mesh& mesh = ctx.M;
   const ProjectedVertex* pv = ctx.F.Vertices.data();
+  const uint8_t* projectable = ctx.F.Projectable.data();
   const int W = img.Width, H = img.Height, R = img.TileRows;
   img.Tiles.resize(mesh.NumTets);
   // Boxes in 16 bits: larger images leave them out (AnyOpenPixel then projects the vertices).
@@ -269,8 +271,8 @@ void BuildDependencies(FrameContext& fc, const std::vector<uint8_t>& degenerate,
       t.T0 = static_cast<int32_t>(box.J0 / R);
       t.T1 = static_cast<int32_t>(box.J1 / R);
       CellBox& cb = boxes[c];
-      cb.Projectable = narrowImage && pv[tv[0]].Projectable && pv[tv[1]].Projectable &&
-        pv[tv[2]].Projectable && pv[tv[3]].Projectable;
+      cb.Projectable = narrowImage && projectable[tv[0]] && projectable[tv[1]] &&
+        projectable[tv[2]] && projectable[tv[3]];
       cb.I0 = static_cast<uint16_t>(box.I0);
       cb.I1 = static_cast<uint16_t>(box.I1);
       cb.J0 = static_cast<uint16_t>(box.J0);

@@ -51,6 +51,7 @@ TileMelter::TileMelter(const BandContext& ctx, const ViewCache& view, const Imag
   : Ctx(ctx)
   , Cells(ctx.M.Cells.data())
   , PV(ctx.F.Vertices.data())
+  , Projectable(ctx.F.Projectable.data())
   , Mask(view.Mask.data())
   , Img(image)
   , Info(image.Info.data())
@@ -364,7 +365,7 @@ bool TileMelter::AnyOpenPixel(int32_t cell, const EntryInfo& info)
     const int32_t* tv = this->Cells[cell].Vertex;
     for (int q = 0; q < 4; ++q)
     {
-      if (!this->PV[tv[q]].Projectable)
+      if (!this->Projectable[tv[q]])
       {
         return true; // no bounds to trust
       }

@@ -259,6 +259,7 @@ private:
   const BandContext& Ctx;
   const CellRecord* Cells;
   const ProjectedVertex* PV;
+  const uint8_t* Projectable; ///< Frame::Projectable
   const uint8_t* Mask;
   const ImageCache& Img;
   const EntryInfo* Info;

@@ -35,9 +35,8 @@ using WideInt = __int128;
 template <typename Int = WideInt>
 inline Int EdgeFunction(const ProjectedVertex* pv, int32_t u, int32_t v, int64_t px, int64_t py)
 {
-  const ProjectedVertex& a = pv[u];
-  const ProjectedVertex& b = pv[v];
-  return Int(b.FX - a.FX) * Int(py - a.FY) - Int(b.FY - a.FY) * Int(px - a.FX);
+  const int64_t ax = pv[u].FX(), ay = pv[u].FY();
+  return Int(pv[v].FX() - ax) * Int(py - ay) - Int(pv[v].FY() - ay) * Int(px - ax);
 }
 
 /// Twice the signed area of the projected triangle (u, v, w), exact: the edge function of u->v at
@@ -45,7 +44,7 @@ inline Int EdgeFunction(const ProjectedVertex* pv, int32_t u, int32_t v, int64_t
 template <typename Int = WideInt>
 inline Int TriangleArea2(const ProjectedVertex* pv, int32_t u, int32_t v, int32_t w)
 {
-  return EdgeFunction<Int>(pv, u, v, pv[w].FX, pv[w].FY);
+  return EdgeFunction<Int>(pv, u, v, pv[w].FX(), pv[w].FY());
 }
 
 /// Sign given to a zero edge function of u->v (a pixel centre on the edge's line): the sign the
@@ -53,7 +52,7 @@ inline Int TriangleArea2(const ProjectedVertex* pv, int32_t u, int32_t v, int32_
 /// horizontal edge; 0 for an edge of zero length. Antisymmetric like the edge function itself.
 inline int TieSign(const ProjectedVertex* pv, int32_t u, int32_t v)
 {
-  const int64_t dx = pv[v].FX - pv[u].FX, dy = pv[v].FY - pv[u].FY;
+  const int64_t dx = pv[v].FX() - pv[u].FX(), dy = pv[v].FY() - pv[u].FY();
   if (dy != 0)
   {
     return dy < 0 ? 1 : -1;
@@ -70,36 +69,39 @@ inline double EdgeValue(const ProjectedVertex* pv, int32_t u, int32_t v, double 
   return (b.X - a.X) * (py - a.Y) - (b.Y - a.Y) * (px - a.X);
 }
 
-/// Depth and scalar at the point of the projected triangle (a, b, c) with the unnormalised
-/// barycentric weights wa, wb, wc (edge values; sum = wa + wb + wc, not 0), perspective-correct
-/// when perspective. Returns false when the perspective weights vanish.
-inline bool BlendOnFace(bool perspective, const ProjectedVertex& a, const ProjectedVertex& b,
-  const ProjectedVertex& c, double wa, double wb, double wc, double sum, double& depth,
-  double& scalar)
+/// Depth and scalar at the point of the frame's projected triangle (a, b, c) with the
+/// unnormalised barycentric weights wa, wb, wc (edge values; sum = wa + wb + wc, not 0),
+/// perspective-correct when perspective; the scalar is 0 without point scalars. Returns false
+/// when the perspective weights vanish.
+inline bool BlendOnFace(const Frame& frame, bool perspective, int32_t a, int32_t b, int32_t c,
+  double wa, double wb, double wc, double sum, double& depth, double& scalar)
 {
+  const double* s = frame.Scalars;
   if (perspective)
   {
-    wa *= a.InvDepth;
-    wb *= b.InvDepth;
-    wc *= c.InvDepth;
+    const double* inv = frame.InvDepth.data();
+    wa *= inv[a];
+    wb *= inv[b];
+    wc *= inv[c];
     const double q = wa + wb + wc;
     if (q == 0.0)
     {
       return false;
     }
     depth = sum / q;
-    scalar = (wa * a.Scalar + wb * b.Scalar + wc * c.Scalar) / q;
+    scalar = s ? (wa * s[a] + wb * s[b] + wc * s[c]) / q : 0.0;
     return true;
   }
+  const ProjectedVertex* pv = frame.Vertices.data();
   const double inv = 1.0 / sum;
-  depth = (wa * a.Depth + wb * b.Depth + wc * c.Depth) * inv;
-  scalar = (wa * a.Scalar + wb * b.Scalar + wc * c.Scalar) * inv;
+  depth = (wa * pv[a].Depth + wb * pv[b].Depth + wc * pv[c].Depth) * inv;
+  scalar = s ? (wa * s[a] + wb * s[b] + wc * s[c]) * inv : 0.0;
   return true;
 }
 
-/// Depth and scalar (the vertices' Scalar) where the ray of pixel (px, py) crosses the plane of
-/// triangle (u, v, w), perspective-correct when the frame is perspective. Returns false for a
-/// degenerate triangle.
+/// Depth and scalar (of the frame's point scalars) where the ray of pixel (px, py) crosses the
+/// plane of triangle (u, v, w), perspective-correct when the frame is perspective. Returns false
+/// for a degenerate triangle.
 inline bool InterpolateOnFace(const Frame& frame, int32_t u, int32_t v, int32_t w, double px,
   double py, double& depth, double& scalar)
 {
@@ -109,7 +111,7 @@ inline bool InterpolateOnFace(const Frame& frame, int32_t u, int32_t v, int32_t 
   const double ew = EdgeValue(pv, u, v, px, py);
   const double sum = eu + ev + ew;
   return sum != 0.0 &&
-    BlendOnFace(frame.Perspective, pv[u], pv[v], pv[w], eu, ev, ew, sum, depth, scalar);
+    BlendOnFace(frame, frame.Perspective, u, v, w, eu, ev, ew, sum, depth, scalar);
 }
 
 /**
@@ -144,15 +146,15 @@ public:
     const double dx2 = p1.X - p0.X, dy2 = p1.Y - p0.Y;
     // Twice the signed area; the weights' sum at every pixel.
     const double area2 = dx2 * (p2.Y - p0.Y) - dy2 * (p2.X - p0.X);
-    if (frame.Perspective || !(std::fabs(area2) >= 1.0) ||
-      !std::isfinite(p0.Scalar + p1.Scalar + p2.Scalar))
+    const double s0 = frame.ScalarAt(u), s1 = frame.ScalarAt(v), s2 = frame.ScalarAt(w);
+    if (frame.Perspective || !(std::fabs(area2) >= 1.0) || !std::isfinite(s0 + s1 + s2))
     {
       return false;
     }
     // z(p) = z_u + grad . (p - u): the weights of v and w are the edge values of w -> u and
     // u -> v, zero at u, with gradients (-(u_y - w_y), u_x - w_x) and (-(v_y - u_y), v_x - u_x).
     const double dzv = p1.Depth - p0.Depth, dzw = p2.Depth - p0.Depth;
-    const double dsv = p1.Scalar - p0.Scalar, dsw = p2.Scalar - p0.Scalar;
+    const double dsv = s1 - s0, dsw = s2 - s0;
     const double gvx = -dy1, gvy = dx1; // edge w -> u
     const double gwx = -dy2, gwy = dx2; // edge u -> v
     t.AX = p0.X;
@@ -160,7 +162,7 @@ public:
     t.Z0 = p0.Depth;
     t.ZX = (gvx * dzv + gwx * dzw) / area2;
     t.ZY = (gvy * dzv + gwy * dzw) / area2;
-    t.S0 = p0.Scalar;
+    t.S0 = s0;
     t.SX = (gvx * dsv + gwx * dsw) / area2;
     t.SY = (gvy * dsv + gwy * dsw) / area2;
     return true;
@@ -177,6 +179,7 @@ public:
       return; // the per-pixel data below is not used
     }
     const ProjectedVertex* pv = frame.Vertices.data();
+    const int32_t id[3] = { u, v, w };
     const ProjectedVertex* p[3] = { &pv[u], &pv[v], &pv[w] };
     for (int k = 0; k < 3; ++k)
     {
@@ -189,8 +192,8 @@ public:
       this->DX[k] = b.X - a.X;
       this->DY[k] = b.Y - a.Y;
       this->Depth[k] = p[k]->Depth;
-      this->Scalar[k] = p[k]->Scalar;
-      this->InvDepth[k] = p[k]->InvDepth;
+      this->Scalar[k] = frame.ScalarAt(id[k]);
+      this->InvDepth[k] = this->Perspective ? frame.InvDepth[id[k]] : 1.0;
     }
   }
 

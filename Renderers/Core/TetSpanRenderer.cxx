@@ -359,9 +359,8 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
   // View-dependent work: vertex projection.
   const auto t0 = Clock::now();
   bool projected = false;
-  const Frame& frame = in.Projection.Update(
-    *mesh, camera, in.CellScalars ? nullptr : in.Scalars.data(), in.MeshGeneration,
-    in.SceneGeneration, in.Pool, projected);
+  const Frame& frame = in.Projection.Update(*mesh, camera,
+    in.CellScalars ? nullptr : in.Scalars.data(), in.MeshGeneration, in.Pool, projected);
   if (plan == CrossingCacheController::Plan::Replay)
   {
     // A frame of the recorded view: integration only (the projection above is the view's own,
@@ -398,7 +397,7 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
     LocateEye(*mesh, frame, eye, insideStart);
   }
   stats.TimeProjection = Seconds(t0, Clock::now());
-  stats.FrameBytes = static_cast<int64_t>(frame.Vertices.size() * sizeof(ProjectedVertex));
+  stats.FrameBytes = frame.Bytes();
 
   FrameAlgorithm& algorithm = in.Get(method);
   LazyFaceBins bins(in.Bins, *mesh, frame, camera,

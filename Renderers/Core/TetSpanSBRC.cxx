@@ -101,24 +101,25 @@ inline T CeilDiv(T n, T d)
  */
 int32_t CrossingColumn(const ProjectedVertex& a, const ProjectedVertex& b, int64_t py)
 {
-  const int64_t dx = b.FX - a.FX, dy = b.FY - a.FY;
+  const int64_t ax = a.FX(), ay = a.FY();
+  const int64_t dx = b.FX() - ax, dy = b.FY() - ay;
   const int64_t s = Frame::SubPixel;
   // Pixel i is right of the edge when (i S + S/2 - xa) |dy| >= dx (py - ya) sign(dy).
   const int64_t d = dy > 0 ? dy : -dy;
-  const int64_t ey = py - a.FY;
+  const int64_t ey = py - ay;
   WideInt c;
   constexpr int64_t small = int64_t(1) << 30;
-  if (std::abs(dx) < small && std::abs(ey) < small && d < small && std::abs(a.FX) < small)
+  if (std::abs(dx) < small && std::abs(ey) < small && d < small && std::abs(ax) < small)
   {
     // Everything fits in 64 bits (the usual case: a few thousand pixels, 2^18 sub-pixels).
     const int64_t k = dx * ey;
-    const int64_t n = (dy > 0 ? k : -k) + (a.FX - s / 2) * d;
+    const int64_t n = (dy > 0 ? k : -k) + (ax - s / 2) * d;
     c = CeilDiv<int64_t>(n, s * d);
   }
   else
   {
     const WideInt k = WideInt(dx) * ey;
-    const WideInt n = (dy > 0 ? k : -k) + (WideInt(a.FX) - s / 2) * d;
+    const WideInt n = (dy > 0 ? k : -k) + (WideInt(ax) - s / 2) * d;
     c = CeilDiv<WideInt>(n, WideInt(s) * d);
   }
   const WideInt lo = -(WideInt(1) << 30), hi = WideInt(1) << 30;
@@ -185,7 +186,8 @@ public:
     ++cnt.EdgesInserted;
     const ProjectedVertex& va = pv[a];
     const ProjectedVertex& vb = pv[b];
-    const Entry entry{ key, CrossingColumn(va, vb, py), row, LowestRow(std::min(va.FY, vb.FY)) };
+    const Entry entry{ key, CrossingColumn(va, vb, py), row,
+      LowestRow(std::min(va.FY(), vb.FY())) };
     this->Index[h] = static_cast<int32_t>(this->Entries.size());
     this->Entries.push_back(entry);
     if (2 * this->Entries.size() > this->Index.size())
@@ -316,10 +318,10 @@ void CellFootprint(
   for (int k = 0; k < 4; ++k)
   {
     const ProjectedVertex& v = pv[c.Vertex[k]];
-    minX = std::min(minX, v.FX);
-    maxX = std::max(maxX, v.FX);
-    minY = std::min(minY, v.FY);
-    maxY = std::max(maxY, v.FY);
+    minX = std::min(minX, v.FX());
+    maxX = std::max(maxX, v.FX());
+    minY = std::min(minY, v.FY());
+    maxY = std::max(maxY, v.FY());
   }
   rows = double(maxY - minY) / Frame::SubPixel + 1.0;
   if (!exactArea)
@@ -334,8 +336,8 @@ void CellFootprint(
     const ProjectedVertex& a = pv[c.Vertex[fv[0]]];
     const ProjectedVertex& b = pv[c.Vertex[fv[1]]];
     const ProjectedVertex& d = pv[c.Vertex[fv[2]]];
-    sum += std::fabs(double(b.FX - a.FX) * double(d.FY - a.FY) -
-      double(b.FY - a.FY) * double(d.FX - a.FX));
+    sum += std::fabs(double(b.FX() - a.FX()) * double(d.FY() - a.FY()) -
+      double(b.FY() - a.FY()) * double(d.FX() - a.FX()));
   }
   // Each face's |cross| is twice its area; front and back faces both cover the footprint.
   area = 0.25 * sum / s2;
@@ -477,7 +479,7 @@ private:
     int64_t minY = std::numeric_limits<int64_t>::max();
     for (int k = 0; k < 4; ++k)
     {
-      minY = std::min(minY, this->PV[c.Vertex[k]].FY);
+      minY = std::min(minY, this->PV[c.Vertex[k]].FY());
     }
     for (int f = 0; f < 4; ++f)
     {
@@ -562,7 +564,7 @@ private:
       {
         const int le = FaceEdges.Edges[f][e];
         const int32_t va = c.Vertex[EdgeVertices[le][0]], vb = c.Vertex[EdgeVertices[le][1]];
-        const int64_t ya = this->PV[va].FY, yb = this->PV[vb].FY;
+        const int64_t ya = this->PV[va].FY(), yb = this->PV[vb].FY();
         // Active on this row: one end at or below the row centre, the other above it (the row is
         // perturbed upwards by the tie-break, so an end exactly on it counts as below).
         if (std::min(ya, yb) <= py && py < std::max(ya, yb))
@@ -611,8 +613,8 @@ private:
       const int32_t u = c.Vertex[fv[0]], v = c.Vertex[fv[1]], w = c.Vertex[fv[2]];
       const int face = iv[k].Face;
       const int32_t x0 = iv[k].Lo, x1 = iv[k].Hi;
-      const ProjectedVertex* pv = frame.Vertices.data();
-      const bool finite = std::isfinite(pv[u].Scalar + pv[v].Scalar + pv[w].Scalar);
+      const bool finite =
+        std::isfinite(frame.ScalarAt(u) + frame.ScalarAt(v) + frame.ScalarAt(w));
       // Where the sampling needs it (ExitOnExactFace), where depth is not affine (perspective)
       // or a scalar is infinite, interpolate every pixel exactly as Koyamada's test does, for
       // bit-identical exits.

@@ -601,18 +601,6 @@ Camera Camera::TurnedAboutViewUp(const double center[3], double degrees) const
   return turned;
 }
 
-namespace
-{
-/// std::llround for |v| < 2^62 (the guard band's fixed-point range), inlined: the library call
-/// was most of the projection's time.
-inline int64_t RoundHalfAway(double v)
-{
-  const int64_t t = static_cast<int64_t>(v); // exact from 2^52 on, where v is an integer
-  const double rest = v - static_cast<double>(t);
-  return t + (rest >= 0.5) - (rest <= -0.5);
-}
-}
-
 bool SameCamera(const Camera& a, const Camera& b)
 {
   return a.Width == b.Width && a.Height == b.Height && a.Perspective == b.Perspective &&
@@ -669,8 +657,18 @@ bool Frame::Project(
 {
   const int64_t n = mesh.NumPoints;
   this->Vertices.resize(n);
+  this->Projectable.resize(n);
   std::vector<double>().swap(this->Eye); // another view's, and most frames need none
   this->Perspective = camera.Perspective;
+  if (camera.Perspective)
+  {
+    this->InvDepth.resize(n);
+  }
+  else
+  {
+    std::vector<double>().swap(this->InvDepth);
+  }
+  this->Scalars = pointScalars;
   const EyeTransform eye(mesh, camera);
   const int64_t chunk = 8192;
   const int64_t numChunks = (n + chunk - 1) / chunk;
@@ -691,8 +689,6 @@ bool Frame::Project(
       eye.Apply(&mesh.Points[3 * i], xe, ye, ze);
       const double depth = -ze;
       ProjectedVertex& pv = this->Vertices[i];
-      pv.InvDepth = 1.0;
-      pv.Scalar = pointScalars ? pointScalars[i] : 0.0;
       double x, y;
       // Non-finite points only belong to tets the mesh already excluded from rendering.
       const bool finitePoint = std::isfinite(xe) && std::isfinite(ye) && std::isfinite(ze);
@@ -701,7 +697,7 @@ bool Frame::Project(
       {
         ok = ok && depth > camera.NearDepth;
         const double inv = ok ? 1.0 / depth : 0.0;
-        pv.InvDepth = inv;
+        this->InvDepth[i] = inv;
         x = camera.Cx + camera.Fx * xe * inv;
         y = camera.Cy + camera.Fy * ye * inv;
       }
@@ -711,7 +707,7 @@ bool Frame::Project(
         y = camera.Cy + camera.Fy * ye;
       }
       ok = ok && std::fabs(x) < guard && std::fabs(y) < guard;
-      pv.Projectable = ok ? 1 : 0;
+      this->Projectable[i] = ok ? 1 : 0;
       if (!ok)
       {
         // Points no rendered tet uses (or non-finite ones, which only such tets use) do not
@@ -721,14 +717,12 @@ bool Frame::Project(
       }
       pv.X = x;
       pv.Y = y;
-      pv.FX = RoundHalfAway(x * SubPixel);
-      pv.FY = RoundHalfAway(y * SubPixel);
       pv.Depth = depth;
       if (ok)
       {
         chunkMin = std::min(chunkMin, depth);
         chunkMax = std::max(chunkMax, depth);
-        chunkExtent = std::max({ chunkExtent, std::abs(pv.FX), std::abs(pv.FY) });
+        chunkExtent = std::max({ chunkExtent, std::abs(Snap(x)), std::abs(Snap(y)) });
       }
     }
     outside[c] = chunkOutside;
@@ -751,22 +745,8 @@ bool Frame::Project(
   return this->VerticesOutsideGuardBand == 0;
 }
 
-void Frame::AttachScalars(const double* pointScalars, ThreadPool& pool)
-{
-  const int64_t n = static_cast<int64_t>(this->Vertices.size());
-  const int64_t chunk = 65536;
-  pool.ParallelFor((n + chunk - 1) / chunk, [&](int64_t c, int) {
-    const int64_t end = std::min(n, (c + 1) * chunk);
-    for (int64_t i = c * chunk; i < end; ++i)
-    {
-      this->Vertices[i].Scalar = pointScalars ? pointScalars[i] : 0.0;
-    }
-  });
-}
-
 const Frame& ProjectionCache::Update(const Mesh& mesh, const Camera& camera,
-  const double* pointScalars, uint64_t meshGeneration, uint64_t sceneGeneration, ThreadPool& pool,
-  bool& projected)
+  const double* pointScalars, uint64_t meshGeneration, ThreadPool& pool, bool& projected)
 {
   const bool sameView =
     this->Valid && this->MeshGeneration == meshGeneration && SameCamera(this->View, camera);
@@ -776,12 +756,9 @@ const Frame& ProjectionCache::Update(const Mesh& mesh, const Camera& camera,
     this->Valid = true;
     this->View = camera;
   }
-  else if (this->Generation != sceneGeneration)
-  {
-    this->Current.AttachScalars(pointScalars, pool); // new scalars on the same geometry
-  }
+  // The scene's scalars, new ones on the same geometry (a time step) included: only a pointer.
+  this->Current.AttachScalars(pointScalars);
   this->MeshGeneration = meshGeneration;
-  this->Generation = sceneGeneration;
   projected = this->Projected;
   return this->Current;
 }

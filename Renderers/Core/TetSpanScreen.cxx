@@ -26,9 +26,9 @@ inline void FaceVertices(const Mesh& mesh, int32_t face, int32_t out[3])
 inline void TriangleRows(const ProjectedVertex* pv, const int32_t v[3], int height, int64_t& j0,
   int64_t& j1)
 {
-  j0 = std::max<int64_t>(0, FirstPixelFrom(std::min({ pv[v[0]].FY, pv[v[1]].FY, pv[v[2]].FY })));
-  j1 = std::min<int64_t>(
-    height - 1, LastPixelTo(std::max({ pv[v[0]].FY, pv[v[1]].FY, pv[v[2]].FY })));
+  const int64_t y[3] = { pv[v[0]].FY(), pv[v[1]].FY(), pv[v[2]].FY() };
+  j0 = std::max<int64_t>(0, FirstPixelFrom(std::min({ y[0], y[1], y[2] })));
+  j1 = std::min<int64_t>(height - 1, LastPixelTo(std::max({ y[0], y[1], y[2] })));
 }
 }
 
@@ -48,7 +48,8 @@ void FaceBins::Build(const Mesh& mesh, const Frame& frame, const Camera& camera,
   {
     int32_t v[3];
     FaceVertices(mesh, face, v);
-    if (!pv[v[0]].Projectable || !pv[v[1]].Projectable || !pv[v[2]].Projectable)
+    const uint8_t* projectable = frame.Projectable.data();
+    if (!projectable[v[0]] || !projectable[v[1]] || !projectable[v[2]])
     {
       continue; // partly behind the eye: only the camera-inside walk can see it
     }
@@ -59,8 +60,8 @@ void FaceBins::Build(const Mesh& mesh, const Frame& frame, const Camera& camera,
     }
     int64_t j0, j1;
     TriangleRows(pv, v, camera.Height, j0, j1);
-    const int64_t xmin = std::min({ pv[v[0]].FX, pv[v[1]].FX, pv[v[2]].FX });
-    const int64_t xmax = std::max({ pv[v[0]].FX, pv[v[1]].FX, pv[v[2]].FX });
+    const int64_t x[3] = { pv[v[0]].FX(), pv[v[1]].FX(), pv[v[2]].FX() };
+    const int64_t xmin = std::min({ x[0], x[1], x[2] }), xmax = std::max({ x[0], x[1], x[2] });
     if (j0 > j1 || xmax < S / 2 || xmin > camera.Width * S)
     {
       continue;

@@ -31,8 +31,8 @@ struct DirectedEdge
     const ProjectedVertex* pv, int32_t u, int32_t v, int64_t px, int64_t py)
   {
     this->E = EdgeFunction<Int>(pv, u, v, px, py);
-    this->StepX = -Int(pv[v].FY - pv[u].FY) * Frame::SubPixel;
-    this->StepY = Int(pv[v].FX - pv[u].FX) * Frame::SubPixel;
+    this->StepX = -Int(pv[v].FY() - pv[u].FY()) * Frame::SubPixel;
+    this->StepY = Int(pv[v].FX() - pv[u].FX()) * Frame::SubPixel;
     this->TieInside = TieSign(pv, u, v) > 0;
   }
   /// Before ClipRow (a division, which the per-pixel tests of narrow triangles do not need).
@@ -245,11 +245,11 @@ TETSPAN_STEP_INLINE void ScanConvertSpansStepped(const ProjectedVertex* pv, cons
     const int32_t a = vertex[k], b = vertex[(k + 1) % 3];
     Edge& edge = edges[k];
     edge.E = EdgeFunction<int64_t>(pv, a, b, px0, PixelCenterFixed(static_cast<int>(j0)));
-    edge.StepX = -(pv[b].FY - pv[a].FY) * Frame::SubPixel;
-    edge.StepY = (pv[b].FX - pv[a].FX) * Frame::SubPixel;
+    edge.StepX = -(pv[b].FY() - pv[a].FY()) * Frame::SubPixel;
+    edge.StepY = (pv[b].FX() - pv[a].FX()) * Frame::SubPixel;
     edge.Threshold = TieSign(pv, a, b) > 0 ? -1 : 0;
-    edge.YMin = std::min(pv[a].FY, pv[b].FY);
-    edge.YMax = std::max(pv[a].FY, pv[b].FY);
+    edge.YMin = std::min(pv[a].FY(), pv[b].FY());
+    edge.YMax = std::max(pv[a].FY(), pv[b].FY());
     if (edge.StepX != 0)
     {
       sloped[numSloped++] = k;
@@ -367,9 +367,9 @@ TETSPAN_STEP_INLINE bool FrontTriangleBox(const ProjectedVertex* pv, int32_t u, 
   {
     return false;
   }
-  const int64_t ux = pv[u].FX, uy = pv[u].FY;
-  const int64_t vx = pv[v].FX, vy = pv[v].FY;
-  const int64_t wx = pv[w].FX, wy = pv[w].FY;
+  const int64_t ux = pv[u].FX(), uy = pv[u].FY();
+  const int64_t vx = pv[v].FX(), vy = pv[v].FY();
+  const int64_t wx = pv[w].FX(), wy = pv[w].FY();
   const int64_t minX = std::min({ ux, vx, wx }), maxX = std::max({ ux, vx, wx });
   const int64_t minY = std::min({ uy, vy, wy }), maxY = std::max({ uy, vy, wy });
   box.I0 = std::max<int64_t>(0, FirstPixelFrom(minX));

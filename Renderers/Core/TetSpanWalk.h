@@ -95,8 +95,8 @@ TETSPAN_STEP_INLINE int FindExitFace(const CellRecord& cell, int fin, const Proj
   const int la = (fin + 1) & 3, lb = (fin + 2) & 3, lc = (fin + 3) & 3;
   const int32_t apex = cell.Vertex[fin];
   const int32_t a = cell.Vertex[la], b = cell.Vertex[lb], c = cell.Vertex[lc];
-  const ProjectedVertex& p = pv[apex];
-  const Int dx = Int(px - p.FX), dy = Int(py - p.FY);
+  const int64_t apexX = pv[apex].FX(), apexY = pv[apex].FY();
+  const Int dx = Int(px - apexX), dy = Int(py - apexY);
   // s = -1 multiplies the signs: E(x -> apex) = -E(apex -> x) and A(apex, y, x) = -A(apex, x, y)
   // exactly, ties included, and every edge keeps the apex as its origin (shared differences).
   // The parity of fin is random: a branch on it mispredicts.
@@ -108,8 +108,8 @@ TETSPAN_STEP_INLINE int FindExitFace(const CellRecord& cell, int fin, const Proj
   };
   auto edge = [&](int32_t x) {
     Edge r;
-    r.U = Int(pv[x].FX - p.FX);
-    r.V = Int(pv[x].FY - p.FY);
+    r.U = Int(pv[x].FX() - apexX);
+    r.V = Int(pv[x].FY() - apexY);
     r.T = s * (r.U * dy - r.V * dx); // EdgeFunction(apex, x), its operations
     if (r.T == 0)
     {
@@ -177,7 +177,8 @@ TETSPAN_STEP_INLINE bool InterpolateExit(const Frame& frame, bool perspective,
   }
   // E(apex -> u) weighs v, E(v -> apex) weighs u, and the three sum to the area.
   const double wv = ux * dy - uy * dx, wu = dx * vy - dy * vx;
-  return BlendOnFace(perspective, p, u, v, area - wu - wv, wu, wv, area, depth, scalar);
+  return BlendOnFace(
+    frame, perspective, tri.Apex, tri.U, tri.V, area - wu - wv, wu, wv, area, depth, scalar);
 }
 
 /**

@@ -57,14 +57,14 @@ Pixels Scanned(const ProjectedVertex* pv, int width, int y0, int y1)
   return out;
 }
 
+/// The vertex whose snapped coordinates are (fx, fy): the pixel coordinates fx / SubPixel are
+/// exact in double, so Frame::Snap gives them back.
 void SetVertex(ProjectedVertex& v, int64_t fx, int64_t fy)
 {
   v = ProjectedVertex();
-  v.FX = fx;
-  v.FY = fy;
   v.X = double(fx) / Frame::SubPixel;
   v.Y = double(fy) / Frame::SubPixel;
-  v.Projectable = 1;
+  TETSPAN_CHECK(v.FX() == fx && v.FY() == fy);
 }
 }
 
@@ -96,8 +96,8 @@ int main()
       if (n % 7 == 0)
       {
         // Slivers: the third vertex (nearly) on the line of the first two.
-        const int64_t dx = pv[1].FX - pv[0].FX, dy = pv[1].FY - pv[0].FY;
-        SetVertex(pv[2], pv[0].FX + 3 * dx + (n % 3) - 1, pv[0].FY + 3 * dy);
+        const int64_t dx = pv[1].FX() - pv[0].FX(), dy = pv[1].FY() - pv[0].FY();
+        SetVertex(pv[2], pv[0].FX() + 3 * dx + (n % 3) - 1, pv[0].FY() + 3 * dy);
       }
       if (TriangleArea2(pv, 0, 1, 2) < 0)
       {
@@ -118,9 +118,9 @@ int main()
           std::fprintf(stderr,
             "lattice %d triangle %d: (%lld,%lld) (%lld,%lld) (%lld,%lld): %zu reference pixels, "
             "%zu wide, %zu narrow\n",
-            lattice, n, static_cast<long long>(pv[0].FX), static_cast<long long>(pv[0].FY),
-            static_cast<long long>(pv[1].FX), static_cast<long long>(pv[1].FY),
-            static_cast<long long>(pv[2].FX), static_cast<long long>(pv[2].FY), ref.size(),
+            lattice, n, static_cast<long long>(pv[0].FX()), static_cast<long long>(pv[0].FY()),
+            static_cast<long long>(pv[1].FX()), static_cast<long long>(pv[1].FY()),
+            static_cast<long long>(pv[2].FX()), static_cast<long long>(pv[2].FY()), ref.size(),
             wide.size(), nar.size());
         }
       }
