@@ -14,24 +14,24 @@
 #include <cstdint>
 #include <vector>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
 namespace tetspan
 {
 
 class ThreadPool;
 
-/// One projected vertex: what a walk step reads of a vertex besides its scalar. 24 bytes (the
-/// snapped coordinates are recomputed from X and Y: two instructions each), so the projection of
-/// a large mesh takes a fraction of the mesh's own memory.
+/// One projected vertex: what a walk step reads of a vertex besides its scalar, 24 bytes, so that
+/// the projection of a large mesh takes a fraction of the mesh's own memory. The pixel
+/// coordinates are kept in sub-pixel units (times Frame::SubPixel, a power of two, so X() and Y()
+/// are exact): snapping them is then one instruction on the stored value.
 struct ProjectedVertex
 {
-  double X, Y;  ///< pixel coordinates (0 when the vertex is not projectable)
-  double Depth; ///< along the view direction (world units)
+  double XSub, YSub; ///< pixel coordinates * SubPixel (0 when the vertex is not projectable)
+  double Depth;      ///< along the view direction (world units)
 
-  /// Snapped pixel coordinates * SubPixel (Frame::Snap of X and Y), for the coverage decisions.
+  /// Pixel coordinates.
+  double X() const;
+  double Y() const;
+  /// Snapped pixel coordinates * SubPixel (Frame::Snap), for the coverage decisions.
   int64_t FX() const;
   int64_t FY() const;
 };
@@ -50,23 +50,29 @@ struct Frame
   /// edge functions in int64_t.
   static constexpr int64_t NarrowLimit = int64_t(1) << 30;
 
-  /// Snapped fixed-point coordinate of a pixel coordinate: round to nearest (ties to even, the
-  /// CPU's default rounding) of x * SubPixel. Exact arithmetic on it decides every coverage test;
-  /// any deterministic rounding would do, since every reader snaps with this one function.
-  static int64_t Snap(double x)
+  /// Snapped fixed-point coordinate of a coordinate in sub-pixel units (pixels * SubPixel): round
+  /// to nearest (ties to even, the CPU's default rounding). Exact arithmetic on it decides every
+  /// coverage test; any deterministic rounding would do, since every reader snaps with this one
+  /// function.
+  static int64_t Snap(double sub)
   {
-#if defined(__SSE2__)
-    return _mm_cvtsd_si64(_mm_set_sd(x * static_cast<double>(SubPixel)));
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+    // One instruction on the register (the intrinsic adds a move); not volatile, so repeated
+    // snaps of one coordinate are computed once.
+    int64_t r;
+    __asm__("cvtsd2siq %1, %0" : "=r"(r) : "xm"(sub));
+    return r;
 #else
-    return std::llrint(x * static_cast<double>(SubPixel));
+    return std::llrint(sub);
 #endif
   }
 
   std::vector<ProjectedVertex> Vertices;
-  /// The scene's point scalars, by vertex (null with cell scalars: ScalarAt is then 0). The frame
-  /// points at them rather than copying them: a time step on the same geometry replaces only
-  /// this pointer.
+  /// The scene's point scalars, by vertex, or zeros (Zeros) with cell scalars: never null, so
+  /// that the walk's interpolation needs no test. The frame points at them rather than copying
+  /// them: a time step on the same geometry replaces only this pointer.
   const double* Scalars = nullptr;
+  std::vector<double> Zeros;
   /// 1 / Depth of every vertex, for perspective frames only (empty otherwise).
   std::vector<double> InvDepth;
   /// 0 for a vertex behind the eye or outside the guard band (its X, Y are then 0 and
@@ -90,29 +96,40 @@ struct Frame
     const Mesh& mesh, const Camera& camera, const double* pointScalars, ThreadPool& pool);
   /// Fills Eye for the camera of the last Project (threaded), with Project's arithmetic.
   void ProjectEye(const Mesh& mesh, const Camera& camera, ThreadPool& pool);
-  /// Replaces the point scalars of the projected vertices (may be null), keeping the projection.
-  void AttachScalars(const double* pointScalars) { this->Scalars = pointScalars; }
+  /// Replaces the point scalars of the projected vertices (null: zeros), keeping the projection.
+  void AttachScalars(const double* pointScalars);
 
-  double ScalarAt(int32_t v) const { return this->Scalars ? this->Scalars[v] : 0.0; }
+  double ScalarAt(int32_t v) const { return this->Scalars[v]; }
 
   /// Bytes the frame holds (the scene's scalars are not the frame's).
   int64_t Bytes() const
   {
     return static_cast<int64_t>(this->Vertices.size() * sizeof(ProjectedVertex) +
-      (this->InvDepth.size() + this->Eye.size()) * sizeof(double) + this->Projectable.size());
+      (this->InvDepth.size() + this->Eye.size() + this->Zeros.size()) * sizeof(double) +
+      this->Projectable.size());
   }
 };
 
 static_assert(sizeof(ProjectedVertex) == 24, "three doubles a vertex");
 
+inline double ProjectedVertex::X() const
+{
+  return this->XSub * (1.0 / Frame::SubPixel);
+}
+
+inline double ProjectedVertex::Y() const
+{
+  return this->YSub * (1.0 / Frame::SubPixel);
+}
+
 inline int64_t ProjectedVertex::FX() const
 {
-  return Frame::Snap(this->X);
+  return Frame::Snap(this->XSub);
 }
 
 inline int64_t ProjectedVertex::FY() const
 {
-  return Frame::Snap(this->Y);
+  return Frame::Snap(this->YSub);
 }
 
 /// The renderer's last projection: a frame of the same scene and camera (a transfer-function

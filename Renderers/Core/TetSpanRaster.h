@@ -50,14 +50,20 @@ inline Int TriangleArea2(const ProjectedVertex* pv, int32_t u, int32_t v, int32_
 /// Sign given to a zero edge function of u->v (a pixel centre on the edge's line): the sign the
 /// function takes at the centre moved by (eps, eps^2), sign(ya - yb), or sign(xb - xa) for a
 /// horizontal edge; 0 for an edge of zero length. Antisymmetric like the edge function itself.
-inline int TieSign(const ProjectedVertex* pv, int32_t u, int32_t v)
+/// (dx, dy) = (xb - xa, yb - ya), the edge's fixed-point differences.
+inline int TieSign(int64_t dx, int64_t dy)
 {
-  const int64_t dx = pv[v].FX() - pv[u].FX(), dy = pv[v].FY() - pv[u].FY();
   if (dy != 0)
   {
     return dy < 0 ? 1 : -1;
   }
   return (dx > 0) - (dx < 0);
+}
+
+/// TieSign of the edge u->v, from its fixed-point differences (dx, dy) = v - u.
+inline int TieSign(const ProjectedVertex* pv, int32_t u, int32_t v)
+{
+  return TieSign(pv[v].FX() - pv[u].FX(), pv[v].FY() - pv[u].FY());
 }
 
 /// Edge function of u->v at the double pixel centre (px, py), for interpolation weights. The
@@ -66,13 +72,12 @@ inline double EdgeValue(const ProjectedVertex* pv, int32_t u, int32_t v, double 
 {
   const ProjectedVertex& a = pv[u];
   const ProjectedVertex& b = pv[v];
-  return (b.X - a.X) * (py - a.Y) - (b.Y - a.Y) * (px - a.X);
+  return (b.X() - a.X()) * (py - a.Y()) - (b.Y() - a.Y()) * (px - a.X());
 }
 
 /// Depth and scalar at the point of the frame's projected triangle (a, b, c) with the
 /// unnormalised barycentric weights wa, wb, wc (edge values; sum = wa + wb + wc, not 0),
-/// perspective-correct when perspective; the scalar is 0 without point scalars. Returns false
-/// when the perspective weights vanish.
+/// perspective-correct when perspective. Returns false when the perspective weights vanish.
 inline bool BlendOnFace(const Frame& frame, bool perspective, int32_t a, int32_t b, int32_t c,
   double wa, double wb, double wc, double sum, double& depth, double& scalar)
 {
@@ -89,13 +94,13 @@ inline bool BlendOnFace(const Frame& frame, bool perspective, int32_t a, int32_t
       return false;
     }
     depth = sum / q;
-    scalar = s ? (wa * s[a] + wb * s[b] + wc * s[c]) / q : 0.0;
+    scalar = (wa * s[a] + wb * s[b] + wc * s[c]) / q;
     return true;
   }
   const ProjectedVertex* pv = frame.Vertices.data();
   const double inv = 1.0 / sum;
   depth = (wa * pv[a].Depth + wb * pv[b].Depth + wc * pv[c].Depth) * inv;
-  scalar = s ? (wa * s[a] + wb * s[b] + wc * s[c]) * inv : 0.0;
+  scalar = (wa * s[a] + wb * s[b] + wc * s[c]) * inv;
   return true;
 }
 
@@ -142,10 +147,10 @@ public:
     const ProjectedVertex& p1 = pv[v];
     const ProjectedVertex& p2 = pv[w];
     // Edge k runs from vertex k + 1 to vertex k + 2 (weight k, as in InterpolateOnFace).
-    const double dx1 = p0.X - p2.X, dy1 = p0.Y - p2.Y;
-    const double dx2 = p1.X - p0.X, dy2 = p1.Y - p0.Y;
+    const double dx1 = p0.X() - p2.X(), dy1 = p0.Y() - p2.Y();
+    const double dx2 = p1.X() - p0.X(), dy2 = p1.Y() - p0.Y();
     // Twice the signed area; the weights' sum at every pixel.
-    const double area2 = dx2 * (p2.Y - p0.Y) - dy2 * (p2.X - p0.X);
+    const double area2 = dx2 * (p2.Y() - p0.Y()) - dy2 * (p2.X() - p0.X());
     const double s0 = frame.ScalarAt(u), s1 = frame.ScalarAt(v), s2 = frame.ScalarAt(w);
     if (frame.Perspective || !(std::fabs(area2) >= 1.0) || !std::isfinite(s0 + s1 + s2))
     {
@@ -157,8 +162,8 @@ public:
     const double dsv = s1 - s0, dsw = s2 - s0;
     const double gvx = -dy1, gvy = dx1; // edge w -> u
     const double gwx = -dy2, gwy = dx2; // edge u -> v
-    t.AX = p0.X;
-    t.AY = p0.Y;
+    t.AX = p0.X();
+    t.AY = p0.Y();
     t.Z0 = p0.Depth;
     t.ZX = (gvx * dzv + gwx * dzw) / area2;
     t.ZY = (gvy * dzv + gwy * dzw) / area2;
@@ -187,10 +192,10 @@ public:
       // InterpolateOnFace.
       const ProjectedVertex& a = *p[(k + 1) % 3];
       const ProjectedVertex& b = *p[(k + 2) % 3];
-      this->OX[k] = a.X;
-      this->OY[k] = a.Y;
-      this->DX[k] = b.X - a.X;
-      this->DY[k] = b.Y - a.Y;
+      this->OX[k] = a.X();
+      this->OY[k] = a.Y();
+      this->DX[k] = b.X() - a.X();
+      this->DY[k] = b.Y() - a.Y();
       this->Depth[k] = p[k]->Depth;
       this->Scalar[k] = frame.ScalarAt(id[k]);
       this->InvDepth[k] = this->Perspective ? frame.InvDepth[id[k]] : 1.0;

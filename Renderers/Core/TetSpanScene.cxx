@@ -668,7 +668,7 @@ bool Frame::Project(
   {
     std::vector<double>().swap(this->InvDepth);
   }
-  this->Scalars = pointScalars;
+  this->AttachScalars(pointScalars);
   const EyeTransform eye(mesh, camera);
   const int64_t chunk = 8192;
   const int64_t numChunks = (n + chunk - 1) / chunk;
@@ -715,14 +715,14 @@ bool Frame::Project(
         chunkOutside += (finitePoint && mesh.PointUsed[i]) ? 1 : 0;
         x = y = 0.0;
       }
-      pv.X = x;
-      pv.Y = y;
+      pv.XSub = x * SubPixel;
+      pv.YSub = y * SubPixel;
       pv.Depth = depth;
       if (ok)
       {
         chunkMin = std::min(chunkMin, depth);
         chunkMax = std::max(chunkMax, depth);
-        chunkExtent = std::max({ chunkExtent, std::abs(Snap(x)), std::abs(Snap(y)) });
+        chunkExtent = std::max({ chunkExtent, std::abs(pv.FX()), std::abs(pv.FY()) });
       }
     }
     outside[c] = chunkOutside;
@@ -743,6 +743,21 @@ bool Frame::Project(
   }
   this->Narrow = maxExtent < NarrowLimit;
   return this->VerticesOutsideGuardBand == 0;
+}
+
+void Frame::AttachScalars(const double* pointScalars)
+{
+  if (pointScalars)
+  {
+    std::vector<double>().swap(this->Zeros);
+    this->Scalars = pointScalars;
+    return;
+  }
+  if (this->Zeros.size() != this->Vertices.size())
+  {
+    this->Zeros.assign(this->Vertices.size(), 0.0); // once per mesh, not per frame
+  }
+  this->Scalars = this->Zeros.data();
 }
 
 const Frame& ProjectionCache::Update(const Mesh& mesh, const Camera& camera,

@@ -113,7 +113,7 @@ TETSPAN_STEP_INLINE int FindExitFace(const CellRecord& cell, int fin, const Proj
     r.T = s * (r.U * dy - r.V * dx); // EdgeFunction(apex, x), its operations
     if (r.T == 0)
     {
-      r.T = s * TieSign(pv, apex, x);
+      r.T = s * TieSign(int64_t(r.U), int64_t(r.V)); // the differences at hand
     }
     return r;
   };
@@ -160,12 +160,16 @@ constexpr double SliverLimit = 1.0 / 1024;
  * degenerate or sliver triangle (then ExitOnFace's result is the one to use).
  */
 TETSPAN_STEP_INLINE bool InterpolateExit(const Frame& frame, bool perspective,
-  const ExitTriangle& tri, double x, double y, double& depth, double& scalar)
+  const ExitTriangle& tri, double xSub, double ySub, double& depth, double& scalar)
 {
+  // In sub-pixel units (the pixel centre xSub, ySub too): every difference, product and weight
+  // is the one in pixels times a power of two, exactly, so the weights' ratios (depth, scalar)
+  // and the sliver test are the same to the bit.
   const ProjectedVertex* pv = frame.Vertices.data();
   const ProjectedVertex &p = pv[tri.Apex], &u = pv[tri.U], &v = pv[tri.V];
-  const double dx = x - p.X, dy = y - p.Y;
-  const double ux = u.X - p.X, uy = u.Y - p.Y, vx = v.X - p.X, vy = v.Y - p.Y;
+  const double dx = xSub - p.XSub, dy = ySub - p.YSub;
+  const double ux = u.XSub - p.XSub, uy = u.YSub - p.YSub;
+  const double vx = v.XSub - p.XSub, vy = v.YSub - p.YSub;
   const double area = ux * vy - uy * vx;
   // A sliver (the apex's two edges nearly parallel on screen) is ill-conditioned: rounding moves
   // its exit by far more than elsewhere, so it is left to ExitOnFace, whose operations every
@@ -210,17 +214,21 @@ struct StepRay
   }
 };
 
-/// The centre of pixel (i, j), fixed-point for the exit tests and double for interpolation.
+/// The centre of pixel (i, j), fixed-point for the exit tests and double for interpolation (in
+/// pixels, and in sub-pixel units for InterpolateExit).
 struct PixelCentre
 {
   int64_t FX, FY;
   double X, Y;
+  double XSub, YSub;
 
   PixelCentre(int i, int j)
     : FX(PixelCenterFixed(i))
     , FY(PixelCenterFixed(j))
     , X(i + 0.5)
     , Y(j + 0.5)
+    , XSub(this->X * Frame::SubPixel)
+    , YSub(this->Y * Frame::SubPixel)
   {
   }
 };
@@ -347,7 +355,7 @@ TETSPAN_STEP_INLINE int KoyamadaExit(const BandContext& ctx, const PixelCentre& 
     return -1;
   }
   if (ExitOnExactFace(Frames::Mode(ctx)) ||
-    !InterpolateExit(ctx.F, Frames::Perspective(ctx), tri, ray.X, ray.Y, zExit, sExit))
+    !InterpolateExit(ctx.F, Frames::Perspective(ctx), tri, ray.XSub, ray.YSub, zExit, sExit))
   {
     ExitOnFace(ctx, ray.X, ray.Y, c, exitFace, z0, s0, zExit, sExit);
   }

@@ -57,13 +57,12 @@ Pixels Scanned(const ProjectedVertex* pv, int width, int y0, int y1)
   return out;
 }
 
-/// The vertex whose snapped coordinates are (fx, fy): the pixel coordinates fx / SubPixel are
-/// exact in double, so Frame::Snap gives them back.
+/// The vertex whose snapped coordinates are (fx, fy), exact in double.
 void SetVertex(ProjectedVertex& v, int64_t fx, int64_t fy)
 {
   v = ProjectedVertex();
-  v.X = double(fx) / Frame::SubPixel;
-  v.Y = double(fy) / Frame::SubPixel;
+  v.XSub = double(fx);
+  v.YSub = double(fy);
   TETSPAN_CHECK(v.FX() == fx && v.FY() == fy);
 }
 }
