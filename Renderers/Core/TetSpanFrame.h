@@ -51,9 +51,9 @@ struct Frame
   static constexpr int64_t NarrowLimit = int64_t(1) << 30;
 
   /// Snapped fixed-point coordinate of a coordinate in sub-pixel units (pixels * SubPixel): round
-  /// to nearest (ties to even, the CPU's default rounding). Exact arithmetic on it decides every
-  /// coverage test; any deterministic rounding would do, since every reader snaps with this one
-  /// function.
+  /// to nearest, ties to even (the default rounding mode, which all of the core's arithmetic
+  /// assumes). Exact arithmetic on it decides every coverage test; any deterministic rounding
+  /// would do, since every reader snaps with this one function.
   static int64_t Snap(double sub)
   {
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
