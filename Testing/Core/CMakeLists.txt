@@ -8,6 +8,7 @@ set(core_tests
   TestCoreIntegrator
   TestCoreCrossingCache
   TestCoreRaster
+  TestCoreProjection
   TestCoreTransferFunctionModel
   TestCoreClipBounds)
 
