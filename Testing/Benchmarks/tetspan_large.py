@@ -25,26 +25,25 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, HERE)
 import benchlib as bl  # noqa: E402
-from tetspan_bench import AUTO_TRIAL_FRAMES  # noqa: E402
+import tetspan_bench as tb  # noqa: E402
 
 TARGET_SECONDS = 2.0
 TARGET_MEMORY = 0.20
 
 
 def run(render, args, algorithm, work):
-    """One process; its timed frames are the last --repeat - 1 (after a warm-up frame, or after
-    Auto's trial frames, as tetspan_bench times them)."""
+    """One process (tetspan_bench.Job: its timed frames are the last --repeat - 1, after a
+    warm-up frame or after Auto's trial frames)."""
     stats = os.path.join(work, "%s.json" % algorithm)
-    warmup = AUTO_TRIAL_FRAMES if algorithm == "auto" else 1
-    subprocess.run([render, "--synthetic", str(args.synthetic), "--size", args.size,
-                    "--algorithm", algorithm, "--orbit", "1",
-                    "--repeat", str(args.repeat - 1 + warmup), "--stats", stats], check=True,
+    job = tb.Job("syn%d" % args.synthetic, bl.parse_size(args.size), "V1", algorithm,
+                 repeat=args.repeat, extra=("--orbit", "1"))
+    subprocess.run([render] + job.args({}) + ["--stats", stats], check=True,
                    stdout=subprocess.DEVNULL)
     with open(stats) as f:
         report = json.load(f)
     st, mem = report["statistics"], report["memory"]
     return {"algorithm": algorithm, "used": report["algorithm_used"],
-            "timing": bl.timing(report, warmup),
+            "timing": bl.timing(report, job.warmup),
             "growth": mem["render_peak_rss"] - mem["rss_before_render"],
             "core": st["CoreBytes"], "frame": st["FrameBytes"], "screen": st["ScreenBytes"],
             "mc": st["MeltingCellsBytes"], "intersections": st["Intersections"],
@@ -85,7 +84,7 @@ def main():
              "MeltingCellsBytes); the rest of the growth is the float RGBA image and the "
              "threads' stacks." % (
                  args.synthetic, "{:,}".format(fastest["tets"]),
-                 args.size, args.repeat - 1, AUTO_TRIAL_FRAMES), ""]
+                 args.size, args.repeat - 1, tb.AUTO_TRIAL_FRAMES), ""]
     rows = []
     for r in runs:
         rows.append(["%s (ran %s)" % (r["algorithm"], r["used"]), bl.time_cell(r["timing"]),
