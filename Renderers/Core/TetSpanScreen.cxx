@@ -44,11 +44,11 @@ void FaceBins::Build(const Mesh& mesh, const Frame& frame, const Camera& camera,
   std::vector<int32_t> range; // band0, band1 per front face
   front.reserve(mesh.BoundaryFaces.size() / 2 + 1);
   range.reserve(mesh.BoundaryFaces.size() + 2);
+  const uint8_t* projectable = frame.Projectable.data();
   for (const int32_t face : mesh.BoundaryFaces)
   {
     int32_t v[3];
     FaceVertices(mesh, face, v);
-    const uint8_t* projectable = frame.Projectable.data();
     if (!projectable[v[0]] || !projectable[v[1]] || !projectable[v[2]])
     {
       continue; // partly behind the eye: only the camera-inside walk can see it
