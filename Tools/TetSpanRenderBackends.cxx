@@ -44,6 +44,7 @@ tetspan::RenderOptions CoreOptions(const RenderToolOptions& o)
   options.MeltingCells.CachePreprocessing = !o.MeltingCellsNoCache;
   options.MeltingCells.Lifo = o.MeltingCellsLifo;
   options.MeltingCells.Vectorized = !o.MeltingCellsScalar;
+  options.MeltingCells.Avx512 = !o.MeltingCellsAvx2;
   options.MeltingCells.TileRows = o.MeltingCellsTileRows;
   return options;
 }

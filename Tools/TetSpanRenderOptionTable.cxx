@@ -375,8 +375,11 @@ std::vector<OptionSpec> MeasurementRows()
     Switch("--mc-lifo", &Options::MeltingCellsLifo,
       "Melting Cells: depth-first CellQueue (LIFO) instead of FIFO"),
     Switch("--mc-scalar", &Options::MeltingCellsScalar,
-      "Melting Cells: step back faces pixel by pixel, not four at a time\n"
-      "with AVX2 (the same image, bit for bit)"),
+      "Melting Cells: step back faces pixel by pixel, not eight (AVX-512)\n"
+      "or four (AVX2) at a time (the same image, bit for bit)"),
+    Switch("--mc-avx2", &Options::MeltingCellsAvx2,
+      "Melting Cells: four pixels at a time (AVX2) even where the CPU has\n"
+      "AVX-512's eight (the same image, bit for bit)"),
     Switch("--dissect", &Options::Dissect,
       "TetSpan core only: after the timed renders, render once more with\n"
       "the thesis's time dissection on (T_I, T_S, T_I', T_CA, T_SC; it\n"

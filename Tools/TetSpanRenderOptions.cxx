@@ -77,11 +77,11 @@ std::string CheckCombinations(const Options& o)
     }
   }
   if ((o.MeltingCellsSec || o.MeltingCellsNoCache || o.MeltingCellsLifo ||
-        o.MeltingCellsScalar || o.MeltingCellsTileRows > 0) &&
+        o.MeltingCellsScalar || o.MeltingCellsAvx2 || o.MeltingCellsTileRows > 0) &&
     (o.IsVTK() || o.Method != tetspan::Algorithm::MeltingCells))
   {
-    return "--mc-sec, --mc-no-cache, --mc-lifo, --mc-scalar and --mc-tile-rows apply to "
-           "--algorithm mc only";
+    return "--mc-sec, --mc-no-cache, --mc-lifo, --mc-scalar, --mc-avx2 and --mc-tile-rows "
+           "apply to --algorithm mc only";
   }
   if (o.Refine > 1 && !o.Input.empty())
   {

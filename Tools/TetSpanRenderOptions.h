@@ -42,6 +42,7 @@ struct RenderToolOptions
   bool MeltingCellsNoCache = false;
   bool MeltingCellsLifo = false;
   bool MeltingCellsScalar = false;
+  bool MeltingCellsAvx2 = false;
   int MeltingCellsTileRows = 0;
   std::string Algorithm = "koyamada"; ///< as given: a core key or a vtk-* mapper name
   tetspan::Algorithm Method = tetspan::Algorithm::Koyamada;

@@ -115,6 +115,7 @@ void WriteOptions(std::ostream& j, const RenderToolOptions& o, const RunResult& 
   j << "  \"mc_no_cache\": " << Bool(o.MeltingCellsNoCache) << ",\n";
   j << "  \"mc_lifo\": " << Bool(o.MeltingCellsLifo) << ",\n";
   j << "  \"mc_scalar\": " << Bool(o.MeltingCellsScalar) << ",\n";
+  j << "  \"mc_avx2\": " << Bool(o.MeltingCellsAvx2) << ",\n";
   j << "  \"mc_tile_rows\": " << o.MeltingCellsTileRows << ",\n";
 }
 

@@ -24,6 +24,7 @@ add_library(TetSpanCore STATIC
   TetSpanMeltingCellsTile.cxx
   TetSpanMeltingCellsSec.cxx
   TetSpanMeltingCellsKernels.cxx
+  TetSpanMeltingCellsKernels512.cxx
   TetSpanThreadPool.cxx)
 target_include_directories(TetSpanCore
   PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include"
@@ -43,7 +44,12 @@ if (CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND CMAKE_SIZEOF_VOID_P EQUAL 8 AN
     CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
   set_source_files_properties(TetSpanMeltingCellsKernels.cxx TetSpanIntegratorKernels.cxx
     PROPERTIES COMPILE_OPTIONS "-mavx2;-ffp-contract=off")
-  target_compile_definitions(TetSpanCore PRIVATE TETSPAN_AVX2=1)
+  # Melting Cells' eight-lane kernels: AVX-512 implies FMA, which the no-contraction flag keeps
+  # out of every product and sum. (GCC 12 warns of the undefined vectors inside its own AVX-512
+  # intrinsics, _mm512_undefined_pd: not this file's variables.)
+  set_source_files_properties(TetSpanMeltingCellsKernels512.cxx PROPERTIES COMPILE_OPTIONS
+    "-mavx512f;-mavx512dq;-mavx512vl;-mavx512bw;-ffp-contract=off;-Wno-maybe-uninitialized")
+  target_compile_definitions(TetSpanCore PRIVATE TETSPAN_AVX2=1 TETSPAN_AVX512=1)
 endif ()
 
 # The core's private headers, for its own tests and benchmarks only (white-box tests of the

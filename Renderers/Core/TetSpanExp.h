@@ -92,6 +92,14 @@ TETSPAN_STEP_INLINE __m256d Splat<__m256d>(double v)
   return _mm256_set1_pd(v);
 }
 #endif
+#if defined(__AVX512F__)
+/// On eight lanes: only the AVX-512 kernel file is compiled where this is defined.
+template <>
+TETSPAN_STEP_INLINE __m512d Splat<__m512d>(double v)
+{
+  return _mm512_set1_pd(v);
+}
+#endif
 
 /// exp(-x) for |x| <= 0.1 (the Exact integrator's quadrature nodes): Taylor to x^8, relative
 /// error below 0.1^9 / 9! = 3e-15. T is double or DoublePair (each lane gets the double's

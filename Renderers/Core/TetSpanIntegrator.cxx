@@ -34,6 +34,15 @@ bool CpuHasAvx2()
   return has;
 }
 #endif
+#if TETSPAN_AVX512
+bool CpuHasAvx512()
+{
+  static const bool has = __builtin_cpu_supports("avx512f") &&
+    __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl") &&
+    __builtin_cpu_supports("avx512bw");
+  return has;
+}
+#endif
 
 void ThinPieces(const double* a, const double* b, double* j, double* transmittance, int n)
 {

@@ -254,6 +254,15 @@ bool MeltingCellsHasVectorSteps()
 #endif
 }
 
+bool MeltingCellsHasWideVectorSteps()
+{
+#if TETSPAN_AVX512
+  return MeltingCellsHasVectorSteps() && CpuHasAvx512();
+#else
+  return false;
+#endif
+}
+
 std::unique_ptr<FrameAlgorithm> CreateMeltingCellsAlgorithm()
 {
   return std::unique_ptr<FrameAlgorithm>(new mc::MeltingCellsAlgorithm);

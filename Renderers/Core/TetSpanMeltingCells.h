@@ -29,8 +29,9 @@
  *   whose rays still going on are fewer than 1/32 of its cells left, after walking those rays to
  *   their end with Koyamada's walk (the cells behind early-terminated rays cost queue and
  *   dependency work that a walk does not);
- * - MidPoint frames step a back face's pixels four at a time (AVX2, where the CPU has it), with
- *   the scalar steps' operations in the same order: the image is the same to the bit;
+ * - MidPoint and Exact frames step a back face's pixels eight at a time (AVX-512) or four at a
+ *   time (AVX2), where the CPU has it, with the scalar steps' operations in the same order (one
+ *   lane code for both widths): the image is the same to the bit;
  * - tiles (row bands) are independent (own pixels, own in-degrees, own queue) and run in
  *   parallel; the image does not depend on the tiling or the number of threads;
  * - MeltingCellsOptions::SortedExternalCells selects the memory variant of thesis 3.6.2:
@@ -48,7 +49,8 @@
  * face orientations, the flattened Screen, tiles and in-degrees), TetSpanMeltingCellsTile.h and
  * TetSpanMeltingCellsTile.cxx (one tile: queue, melting, cycles, the walk fallback),
  * TetSpanMeltingCellsSec.cxx (3.6.2's admission of front external cells) and
- * TetSpanMeltingCellsKernels.cxx (the AVX2 span kernels). This header holds what they share:
+ * TetSpanMeltingCellsKernels.cxx and TetSpanMeltingCellsKernels512.cxx (the AVX2 and AVX-512 span
+ * kernels, one lane code: TetSpanMeltingCellsLanes.txx). This header holds what they share:
  * the per-pixel state, the caches and the functions one layer calls in another.
  */
 #ifndef TetSpanMeltingCells_h
@@ -127,7 +129,8 @@ static_assert(offsetof(PixelState, Acc) == 0 && offsetof(PixelState, Z) == 32 &&
   "the span kernel loads Acc and (Z, S, LengthPerDepth) as 4 doubles each");
 
 /// The pixels of a back face in scan order (columns, rows, and their states' offsets in the tile),
-/// with room for eight past the end (where Offset repeats the last pixel's). Reserved for a whole
+/// with room for eight past the end (where Offset repeats the last pixel's, for a vector's lanes
+/// past the end). Reserved for a whole
 /// tile once, so that a span's stores check nothing.
 struct FacePixels
 {
@@ -256,6 +259,21 @@ int MeltFaceMidPoint(PixelState* tilePixels, const FacePixels& face, int32_t cel
 /// operation by operation; any other lane by SegmentIntegrator::IntegrateExact.
 int MeltFaceExact(PixelState* tilePixels, const FacePixels& face, int32_t cell, int32_t next,
   const FaceInterpolator::AffineTerms& plane, const SegmentIntegrator& integrator,
+  const LaneTable& table, double terminationAlpha, StoppedPixel* ends, FaceCounts& counts);
+#endif
+
+#if TETSPAN_AVX512
+// ---- The eight-lane kernels (TetSpanMeltingCellsKernels512.cxx, compiled for AVX-512) ----
+
+/// MeltFaceMidPoint eight pixels at a time, where CpuHasAvx512(): the same pixels, exits and
+/// stores, bit for bit (the same lane code, TetSpanMeltingCellsLanes.txx, on wider vectors).
+int MeltFaceMidPoint512(PixelState* tilePixels, const FacePixels& face, int32_t cell,
+  int32_t next, const FaceInterpolator::AffineTerms& plane, const TransferFunction& tf,
+  const LaneTable& table, double terminationAlpha, StoppedPixel* ends, FaceCounts& counts);
+
+/// MeltFaceExact eight pixels at a time, likewise.
+int MeltFaceExact512(PixelState* tilePixels, const FacePixels& face, int32_t cell,
+  int32_t next, const FaceInterpolator::AffineTerms& plane, const SegmentIntegrator& integrator,
   const LaneTable& table, double terminationAlpha, StoppedPixel* ends, FaceCounts& counts);
 #endif
 

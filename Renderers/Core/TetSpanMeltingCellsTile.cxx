@@ -82,6 +82,9 @@ TileMelter::TileMelter(const BandContext& ctx, const ViewCache& view, const Imag
     this->Table = MakeLaneTable(ctx.Integrator.GetTransferFunction());
   }
 #endif
+#if TETSPAN_AVX512
+  this->WideKernel = this->SpanKernel && fc.Options.MeltingCells.Avx512 && CpuHasAvx512();
+#endif
 }
 
 template <typename Frames>
@@ -320,16 +323,25 @@ bool TileMelter::MeltFace(int32_t cell, int f)
   {
     return false;
   }
-  std::fill_n(face.Offset.begin() + face.Count, 3, face.Offset[face.Count - 1]);
+  std::fill_n(face.Offset.begin() + face.Count, 7, face.Offset[face.Count - 1]);
   std::vector<StoppedPixel>& ends = this->TS.StoppedPixels; // as many as the tile's pixels
   FaceCounts counts;
   const int32_t next = this->Cells[cell].Next[f];
-  const int numEnds = this->ExactKernel
-    ? MeltFaceExact(this->TS.Pixels.data(), face, cell, next, plane, this->Ctx.Integrator,
-        this->Table, this->Ctx.TerminationAlpha, ends.data(), counts)
-    : MeltFaceMidPoint(this->TS.Pixels.data(), face, cell, next, plane,
-        this->Ctx.Integrator.GetTransferFunction(), this->Table, this->Ctx.TerminationAlpha,
-        ends.data(), counts);
+  auto melt = [&](auto exact, auto midPoint) TETSPAN_LAMBDA_INLINE {
+    return this->ExactKernel
+      ? exact(this->TS.Pixels.data(), face, cell, next, plane, this->Ctx.Integrator,
+          this->Table, this->Ctx.TerminationAlpha, ends.data(), counts)
+      : midPoint(this->TS.Pixels.data(), face, cell, next, plane,
+          this->Ctx.Integrator.GetTransferFunction(), this->Table, this->Ctx.TerminationAlpha,
+          ends.data(), counts);
+  };
+#if TETSPAN_AVX512
+  const int numEnds = this->WideKernel ? melt(MeltFaceExact512, MeltFaceMidPoint512)
+                                        : melt(MeltFaceExact, MeltFaceMidPoint);
+  this->Cnt.WideVectorIntersections += this->WideKernel ? counts.Intersections : 0;
+#else
+  const int numEnds = melt(MeltFaceExact, MeltFaceMidPoint);
+#endif
   this->Cnt.Intersections += counts.Intersections;
   this->Cnt.VectorIntersections += counts.Intersections;
   this->Cnt.Samples += counts.Samples;

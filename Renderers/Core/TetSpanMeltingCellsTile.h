@@ -286,6 +286,7 @@ private:
   WalkFunction WalkFn = &TileMelter::WalkAs<WideInt, AnyFrame>;
   bool SpanKernel = false;  // MeltFace applies (usual frame, no opaque geometry, AVX2)
   bool ExactKernel = false; // with Exact sampling (MeltFaceExact), else MidPoint
+  bool WideKernel = false;  // eight lanes (MeltFaceMidPoint512, MeltFaceExact512)
   LaneTable Table;          // its transfer function, when small
 };
 

@@ -674,13 +674,15 @@ void TestAbortedFrame()
   }
 }
 
-/// Four-pixel steps against per-pixel steps, MidPoint and Exact: the same operations, so the
-/// same bits. The transfer functions give Exact's four-lane thin pieces and every other lane
-/// kind: segments outside the nodes, across nodes and a jump, thick pieces, tables of up to five
-/// nodes and longer searches.
+/// Eight-pixel (AVX-512) and four-pixel (AVX2) steps against per-pixel steps, MidPoint and
+/// Exact: the same operations, so the same bits. The transfer functions give Exact's thin pieces
+/// on lanes and every other lane kind: segments outside the nodes, across nodes and a jump, thick
+/// pieces, tables of up to five nodes and longer searches.
 void TestVectorSteps()
 {
-  std::printf("vector steps: %s\n", MeltingCellsHasVectorSteps() ? "AVX2" : "not available");
+  std::printf("vector steps: %s\n",
+    MeltingCellsHasWideVectorSteps() ? "AVX-512 and AVX2"
+                                     : (MeltingCellsHasVectorSteps() ? "AVX2" : "not available"));
   const RawMesh raw = MakeJitteredHoles(9, 5);
   const Scene scene = MakeScene(raw, 0);
   double b[6];
@@ -714,21 +716,33 @@ void TestVectorSteps()
         const Camera cam = Camera::Orbit(b, 35, 20 + 40 * (cases % 7), 10, 83, 61);
         RenderOptions opt = Options(mode, ert, threads);
         opt.Method = Algorithm::MeltingCells;
-        RenderStatistics sv, ss;
+        RenderStatistics sw, sv, ss;
         opt.MeltingCells.Vectorized = true;
+        const Image wide = Render(r, cam, tf, opt, &sw);
+        opt.MeltingCells.Avx512 = false;
         const Image vec = Render(r, cam, tf, opt, &sv);
         opt.MeltingCells.Vectorized = false;
         const Image one = Render(r, cam, tf, opt, &ss);
-        TETSPAN_CHECK(MaxDiff(vec, one) == 0.0);
-        TETSPAN_CHECK(sv.Intersections == ss.Intersections && sv.Samples == ss.Samples);
-        TETSPAN_CHECK(sv.TerminatedRays == ss.TerminatedRays && sv.PeakQueue == ss.PeakQueue);
-        TETSPAN_CHECK(sv.KoyamadaCells == ss.KoyamadaCells); // no pixel left to the final walk
-        TETSPAN_CHECK(sv.SkippedOpaqueSamples == ss.SkippedOpaqueSamples &&
-          sv.SkippedOpaqueCells == ss.SkippedOpaqueCells);
+        TETSPAN_CHECK(MaxDiff(vec, one) == 0.0 && MaxDiff(wide, one) == 0.0);
+        for (const RenderStatistics* s : { &sw, &sv })
+        {
+          TETSPAN_CHECK(s->Intersections == ss.Intersections && s->Samples == ss.Samples);
+          TETSPAN_CHECK(
+            s->TerminatedRays == ss.TerminatedRays && s->PeakQueue == ss.PeakQueue);
+          TETSPAN_CHECK(s->KoyamadaCells == ss.KoyamadaCells); // no pixel left to the final walk
+          TETSPAN_CHECK(s->SkippedOpaqueSamples == ss.SkippedOpaqueSamples &&
+            s->SkippedOpaqueCells == ss.SkippedOpaqueCells);
+        }
         TETSPAN_CHECK(sv.Intersections > 0);
-        // The kernels ran where the processor has them; the scalar steps never do.
+        // The kernels ran where the processor has them (eight lanes unless told not to); the
+        // scalar steps never do.
         TETSPAN_CHECK(ss.VectorIntersections == 0 &&
           (sv.VectorIntersections > 0) == MeltingCellsHasVectorSteps());
+        TETSPAN_CHECK(sv.WideVectorIntersections == 0 && ss.WideVectorIntersections == 0 &&
+          sw.VectorIntersections == sv.VectorIntersections &&
+          (sw.WideVectorIntersections == sw.VectorIntersections) ==
+            MeltingCellsHasWideVectorSteps() &&
+          (sw.WideVectorIntersections > 0) == MeltingCellsHasWideVectorSteps());
         terminated += sv.TerminatedRays;
         ++cases;
       }
@@ -766,9 +780,11 @@ void TestVectorStepsOnLattices()
     RenderStatistics sv, ss;
     opt.MeltingCells.Vectorized = true;
     const Image vec = Render(onLattice, aligned, ThreeNodeTF(), opt, &sv);
+    opt.MeltingCells.Avx512 = false;
+    const Image four = Render(onLattice, aligned, ThreeNodeTF(), opt);
     opt.MeltingCells.Vectorized = false;
     const Image one = Render(onLattice, aligned, ThreeNodeTF(), opt, &ss);
-    TETSPAN_CHECK(MaxDiff(vec, one) == 0.0);
+    TETSPAN_CHECK(MaxDiff(vec, one) == 0.0 && MaxDiff(four, one) == 0.0);
     TETSPAN_CHECK(sv.Intersections == ss.Intersections && sv.Intersections > 0);
     TETSPAN_CHECK(sv.KoyamadaCells == ss.KoyamadaCells && sv.PeakQueue == ss.PeakQueue);
     opt.Method = Algorithm::Koyamada;

@@ -113,6 +113,10 @@ inline void NoVectorSteps(tetspan::RenderOptions& o)
 {
   o.MeltingCells.Vectorized = false;
 }
+inline void FourLanes(tetspan::RenderOptions& o)
+{
+  o.MeltingCells.Avx512 = false;
+}
 inline void NoPreprocessingCache(tetspan::RenderOptions& o)
 {
   o.MeltingCells.CachePreprocessing = false;
@@ -135,6 +139,7 @@ inline const std::vector<Variant>& Variants()
     { "MeltingCells/SortedExternalCells", Algorithm::MeltingCells, set::SortedExternalCells },
     { "MeltingCells/Lifo", Algorithm::MeltingCells, set::Lifo },
     { "MeltingCells/Vectorized off", Algorithm::MeltingCells, set::NoVectorSteps },
+    { "MeltingCells/Avx512 off", Algorithm::MeltingCells, set::FourLanes },
     { "MeltingCells/CachePreprocessing off", Algorithm::MeltingCells, set::NoPreprocessingCache },
     { "Auto", Algorithm::Auto, nullptr },
   };

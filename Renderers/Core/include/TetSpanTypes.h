@@ -132,9 +132,14 @@ struct MeltingCellsOptions
   /// Step the rows of a back face four pixels at a time with AVX2, where the CPU has it and the
   /// frame is the usual MidPoint or Exact one: the same operations as the per-pixel steps.
   bool Vectorized = true;
+  /// With Vectorized: eight pixels at a time with AVX-512 where the CPU has it (else four with
+  /// AVX2); off, four at a time everywhere. The same image either way.
+  bool Avx512 = true;
 };
 /// Whether MeltingCellsOptions::Vectorized can take effect here (an x86-64 build, AVX2 CPU).
 bool MeltingCellsHasVectorSteps();
+/// And MeltingCellsOptions::Avx512 (an x86-64 build, a CPU with AVX-512 F, DQ, VL and BW).
+bool MeltingCellsHasWideVectorSteps();
 
 struct RenderOptions
 {
@@ -207,7 +212,8 @@ struct Image
   X(SkippedOpaqueSamples, Sum, "Melting Cells: samples skipped behind finished pixels")          \
   X(SkippedOpaqueCells, Sum, "Melting Cells: cells over finished pixels only, not scanned")      \
   X(PeakQueue, Max, "Melting Cells: longest cell queue")                                         \
-  X(VectorIntersections, Sum, "Melting Cells: intersections stepped four pixels at a time")     \
+  X(VectorIntersections, Sum, "Melting Cells: intersections stepped on vector lanes")           \
+  X(WideVectorIntersections, Sum, "Melting Cells: of those, on eight AVX-512 lanes")             \
   X(MeltingCellsBytes, Max, "Melting Cells: own arrays (pixel entries, in-degrees, tiles)")      \
   X(MeltingCellsScreenBytes, Max, "Melting Cells: the flattened Screen")                         \
   X(SecPasses, Sum, "3.6.2 variant: passes over the SortedExternalCells list")                   \

@@ -1,0 +1,390 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Melting Cells' span kernels over L::N lanes, written once for every vector width: a back face's
+// pixels stepped L::N at a time (MeltFaceLanes), the exponential, the transfer-function pieces and
+// the Exact thin pieces on lanes, each operation the scalar step's, in the same order, so that the
+// image is the same to the bit whatever the width.
+//
+// Included, inside an anonymous namespace, by each ISA's kernel file after its lane layer L:
+//   N                           lanes; V their doubles, Index a piece index per lane
+//   Splat(v), Zero(), Load(p), Store(p, v)          (aligned to the vector)
+//   Where<Predicate>(a, b)      the lanes where a Predicate b, as bits
+//   Select(lanes, a, b)         a in the lanes set, b elsewhere;  SelectWhere<P>(x, y, a, b): a
+//                               where x P y
+//   Abs, Min, Max               as andnot with -0.0, minpd and maxpd (the second operand on NaN)
+//   ExpScale(y, dk, scale)      k = trunc(y) as int32, dk = k, scale = 2^-k
+//   PieceIndex(table, v), Pick(column, index)       LaneTable's piece of each lane, its values
+//   PixelCentres(int32_t*)      N pixel indices + 0.5
+//   LoadNodes(node[N], a, b, c, d)                  four consecutive doubles from each lane's
+//                                                   pointer, as four vectors
+//   LoadActive(lane, inSpan, cell, skipped, rows)   the lanes' codes: those in `cell` (and the
+//                                                   opaque ones counted); rows loaded if any
+//   WithCode(rest, next)        the Code halves of rest replaced by next
+//   StoreRows(lane, m, rows)    the first m lanes' states back
+// Every helper here is a template on L, so that each width's file has its own code.
+
+template <class L>
+struct LanePieces
+{
+  using V = typename L::V;
+  int Inside;
+  V S, NextS, R, G, B, Tau, DR, DG, DB, DTau;
+};
+
+/// OneMinusExpNeg of the lanes set in `lanes`, bit for bit: the same series and range reduction
+/// (TetSpanExp.h), operation by operation (no FMA in these targets); the scalar function on the
+/// lanes it answers otherwise (opaque, negative, NaN).
+template <class L>
+TETSPAN_STEP_INLINE typename L::V OneMinusExpNegLanes(typename L::V x, int lanes)
+{
+  using V = typename L::V;
+  const V ax = L::Abs(x);
+  const int shortLanes = L::template Where<_CMP_LE_OQ>(ax, L::Splat(ExpShortSeriesLimit));
+  const int seriesLanes = L::template Where<_CMP_LE_OQ>(ax, L::Splat(ExpSeriesLimit));
+  const double* a = OneMinusExpNegTerms;
+  auto c = [](double v) TETSPAN_LAMBDA_INLINE { return L::Splat(v); };
+  const V x2 = x * x, x4 = x2 * x2;
+  const V p0 = (c(a[0]) + c(a[1]) * x) + (c(a[2]) + c(a[3]) * x) * x2;
+  const V p1 = (c(a[4]) + c(a[5]) * x) + (c(a[6]) + c(a[7]) * x) * x2;
+  V r = x * (p0 + p1 * x4);
+  if (lanes & seriesLanes & ~shortLanes)
+  {
+    const V x8 = x4 * x4;
+    const V p2 = (c(a[8]) + c(a[9]) * x) + (c(a[10]) + c(a[11]) * x) * x2;
+    r = L::Select(shortLanes, r, x * ((p0 + p1 * x4) + p2 * x8));
+  }
+  const int beyondLanes = lanes & ~seriesLanes;
+  if (!beyondLanes)
+  {
+    return r;
+  }
+  // OneMinusExpNegReduced, where it applies.
+  const int reducedLanes = beyondLanes & L::template Where<_CMP_GT_OQ>(x, L::Zero()) &
+    L::template Where<_CMP_LT_OQ>(x, c(ExpOpaqueLimit));
+  if (reducedLanes)
+  {
+    V dk, scale;
+    L::ExpScale(x * c(ExpInvLn2) + c(0.5), dk, scale);
+    const V t = (x - dk * c(ExpLn2Hi)) - dk * c(ExpLn2Lo);
+    const double* e = ExpNegTerms;
+    const V t2 = t * t, t4 = t2 * t2, t8 = t4 * t4;
+    const V q0 = (c(e[1]) + c(e[2]) * t) + (c(e[3]) + c(e[4]) * t) * t2;
+    const V q1 = (c(e[5]) + c(e[6]) * t) + (c(e[7]) + c(e[8]) * t) * t2;
+    const V q2 = (c(e[9]) + c(e[10]) * t) + (c(e[11]) + c(e[12]) * t) * t2;
+    const V minusOne = t * ((q0 + q1 * t4) + (q2 + c(e[13]) * t4) * t8);
+    r = L::Select(reducedLanes, (c(1.0) - scale) - scale * minusOne, r);
+  }
+  if (const int otherLanes = beyondLanes & ~reducedLanes)
+  {
+    // Opaque (1), and negative or NaN optical depths (the scalar function's own answer).
+    alignas(64) double xs[L::N], rs[L::N];
+    L::Store(xs, x);
+    L::Store(rs, r);
+    for (int l = 0; l < L::N; ++l)
+    {
+      if (otherLanes & (1 << l))
+      {
+        rs[l] = OneMinusExpNeg(xs[l]);
+      }
+    }
+    r = L::Load(rs);
+  }
+  return r;
+}
+
+/// The transfer-function piece of each lane of `lanes` at scalar v, as FindLowInterval finds it
+/// (S_i <= v < S_i+1 inside the node range): its start node and slopes, and its end node's
+/// scalar, from the LaneTable (a count of comparisons with its nodes and a permutation) or, for
+/// longer functions, FindLowInterval per lane. Inside: the lanes that have one; the other lanes
+/// are garbage.
+template <class L>
+TETSPAN_STEP_INLINE LanePieces<L> FindPieces(
+  const TransferFunction& tf, const LaneTable& table, typename L::V v, int lanes)
+{
+  LanePieces<L> p;
+  if (table.Valid)
+  {
+    p.Inside = lanes & L::template Where<_CMP_GE_OQ>(v, L::Splat(table.FirstS)) &
+      L::template Where<_CMP_LT_OQ>(v, L::Splat(table.LastS));
+    const typename L::Index index = L::PieceIndex(table, v);
+    p.S = L::Pick(table.S, index);
+    p.NextS = L::Pick(table.NextS, index);
+    p.R = L::Pick(table.R, index);
+    p.G = L::Pick(table.G, index);
+    p.B = L::Pick(table.B, index);
+    p.Tau = L::Pick(table.Tau, index);
+    p.DR = L::Pick(table.DR, index);
+    p.DG = L::Pick(table.DG, index);
+    p.DB = L::Pick(table.DB, index);
+    p.DTau = L::Pick(table.DTau, index);
+    return p;
+  }
+  alignas(64) double vs[L::N], starts[L::N], nexts[L::N];
+  L::Store(vs, v);
+  static const double zeros[4] = { 0.0, 0.0, 0.0, 0.0 };
+  const double* node[L::N]; // each lane's piece: R, G, B, Tau of its start, and its slopes
+  const double* slope[L::N];
+  p.Inside = 0;
+  for (int l = 0; l < L::N; ++l)
+  {
+    const int i = (lanes & (1 << l)) ? tf.FindLowInterval(vs[l]) : -1;
+    p.Inside |= i >= 0 ? (1 << l) : 0;
+    node[l] = i >= 0 ? &tf.PieceStart(i).R : zeros;
+    slope[l] = i >= 0 ? &tf.PieceSlope(i).R : zeros;
+    starts[l] = i >= 0 ? tf.PieceStart(i).S : 0.0;
+    nexts[l] = i >= 0 ? tf.PieceStart(i + 1).S : 0.0;
+  }
+  L::LoadNodes(node, p.R, p.G, p.B, p.Tau);
+  L::LoadNodes(slope, p.DR, p.DG, p.DB, p.DTau);
+  p.S = L::Load(starts);
+  p.NextS = L::Load(nexts);
+  return p;
+}
+
+/**
+ * TransferFunction::Evaluate at the lanes of `lanes` of mid, bit for bit: its in-piece arithmetic
+ * (EvaluateInPiece) on the lanes, each lane's piece the one Evaluate finds (FindPieces); lanes
+ * outside the nodes (or NaN) call Evaluate. The other lanes are garbage.
+ */
+template <class L>
+TETSPAN_STEP_INLINE void EvaluateMidPoints(const TransferFunction& tf, const LaneTable& table,
+  typename L::V mid, int lanes, typename L::V& r, typename L::V& g, typename L::V& b,
+  typename L::V& tau)
+{
+  const LanePieces<L> p = FindPieces<L>(tf, table, mid, lanes);
+  const int outside = lanes & ~p.Inside;
+  // EvaluateInPiece: ds = s - S_i, then start + ds * slope per channel.
+  const typename L::V ds = mid - p.S;
+  r = p.R + ds * p.DR;
+  g = p.G + ds * p.DG;
+  b = p.B + ds * p.DB;
+  tau = p.Tau + ds * p.DTau;
+  if (outside)
+  {
+    alignas(64) double ms[L::N], v[4][L::N];
+    L::Store(ms, mid);
+    L::Store(v[0], r);
+    L::Store(v[1], g);
+    L::Store(v[2], b);
+    L::Store(v[3], tau);
+    for (int l = 0; l < L::N; ++l)
+    {
+      if (outside & (1 << l))
+      {
+        double rgbTau[4];
+        tf.Evaluate(ms[l], rgbTau);
+        for (int q = 0; q < 4; ++q)
+        {
+          v[q][l] = rgbTau[q];
+        }
+      }
+    }
+    r = L::Load(v[0]);
+    g = L::Load(v[1]);
+    b = L::Load(v[2]);
+    tau = L::Load(v[3]);
+  }
+}
+
+/**
+ * SegmentIntegrator::IntegrateAs(Exact, s, s1, z lengthPerDepth, z1 lengthPerDepth) for the
+ * lanes of `lanes` (their length > 0, scalars not NaN), bit for bit: where the segment stays in
+ * one interval (FindLowInterval, IsOnePiece) and its piece is thin (CompositePiece's test), the
+ * lane takes ThinPiece and CompositePieceTerms on the lanes; the others IntegrateExact, each on
+ * its own accumulator. Returns the pieces integrated.
+ */
+template <class L>
+TETSPAN_STEP_INLINE int64_t IntegrateExactLanes(const TransferFunction& tf,
+  const LaneTable& table, const SegmentIntegrator& integrator, int lanes, typename L::V z,
+  typename L::V s, typename L::V lengthPerDepth, typename L::V z1, typename L::V s1,
+  typename L::V length, typename L::V& r, typename L::V& g, typename L::V& b, typename L::V& t)
+{
+  using V = typename L::V;
+  // std::min(s, s1) and std::max(s, s1), as the integrator takes them.
+  const V lo = L::Min(s1, s), hi = L::Max(s1, s);
+  const LanePieces<L> p = FindPieces<L>(tf, table, lo, lanes);
+  const int onePiece = p.Inside & L::template Where<_CMP_GE_OQ>(p.NextS, hi);
+  // CompositePiece: Depth (std::max(x, 0.0) and std::max(a, a + 2 b) as maxpd(0, x) and
+  // maxpd(a + 2 b, a): the same operand on ties and NaN), then the thin test.
+  const V ds0 = s - p.S, ds = s1 - s;
+  const V tau = p.Tau + ds0 * p.DTau;
+  const V tau0 = L::Max(L::Zero(), tau);
+  const V tau1 = L::Max(L::Zero(), tau + ds * p.DTau);
+  const V a = tau0 * length, half = L::Splat(0.5) * (tau1 - tau0) * length;
+  const V depth = L::Max(a + L::Splat(2.0) * half, a);
+  const int thin = onePiece & L::template Where<_CMP_LE_OQ>(depth, L::Splat(ThinPieceSlope));
+  if (thin)
+  {
+    V j, transmittance;
+    ThinPiece(a, half, j, transmittance);
+    const V opacity = L::Splat(1.0) - transmittance;
+    const V w0 = t * opacity;
+    const V w1 = t * (opacity * ds0 + (j - transmittance) * ds);
+    r = L::Select(thin, r + (w0 * p.R + w1 * p.DR), r);
+    g = L::Select(thin, g + (w0 * p.G + w1 * p.DG), g);
+    b = L::Select(thin, b + (w0 * p.B + w1 * p.DB), b);
+    t = L::Select(thin, t * transmittance, t);
+  }
+  int64_t pieces = __builtin_popcount(thin);
+  if (const int other = lanes & ~thin)
+  {
+    alignas(64) double zs[L::N], ss[L::N], ls[L::N], z1s[L::N], s1s[L::N], v[4][L::N];
+    L::Store(zs, z);
+    L::Store(ss, s);
+    L::Store(ls, lengthPerDepth);
+    L::Store(z1s, z1);
+    L::Store(s1s, s1);
+    L::Store(v[0], r);
+    L::Store(v[1], g);
+    L::Store(v[2], b);
+    L::Store(v[3], t);
+    for (int l = 0; l < L::N; ++l)
+    {
+      if (other & (1 << l))
+      {
+        RayAccumulator acc;
+        acc.R = v[0][l];
+        acc.G = v[1][l];
+        acc.B = v[2][l];
+        acc.T = v[3][l];
+        pieces += integrator.IntegrateExact(ss[l], s1s[l], zs[l] * ls[l], z1s[l] * ls[l], acc);
+        v[0][l] = acc.R;
+        v[1][l] = acc.G;
+        v[2][l] = acc.B;
+        v[3][l] = acc.T;
+      }
+    }
+    r = L::Load(v[0]);
+    g = L::Load(v[1]);
+    b = L::Load(v[2]);
+    t = L::Load(v[3]);
+  }
+  return pieces;
+}
+
+/**
+ * The kernels' common part: the face's pixels L::N at a time, their exits on its plane, the
+ * termination test and the stores. `integrate(lanes, z, s, lengthPerDepth, z1, s1, length, r,
+ * g, b, t)` composites the segments of the lanes set in `lanes` into the accumulators (r, g, b,
+ * t: the lanes' channels) and returns the pieces.
+ */
+template <class L, typename Integrate>
+TETSPAN_STEP_INLINE int MeltFaceLanes(PixelState* tilePixels, const FacePixels& face,
+  int32_t cell, int32_t next, const FaceInterpolator::AffineTerms& plane,
+  double terminationAlpha, StoppedPixel* ends, FaceCounts& counts, Integrate integrate)
+{
+  using V = typename L::V;
+  constexpr int N = L::N;
+  const V planeX = L::Splat(plane.AX), planeY = L::Splat(plane.AY);
+  const V z0 = L::Splat(plane.Z0), zx = L::Splat(plane.ZX);
+  const V zy = L::Splat(plane.ZY), s0 = L::Splat(plane.S0);
+  const V sx = L::Splat(plane.SX), sy = L::Splat(plane.SY);
+  const int32_t* columns = face.Column.data();
+  const int32_t* rows = face.Row.data();
+  const int32_t* offsets = face.Offset.data();
+  const int n = face.Count;
+  int numEnds = 0;
+  // Counted in registers: the vector stores below may alias anything.
+  int64_t intersections = 0, samples = 0, terminatedRays = 0, skippedOpaque = 0;
+  for (int k = 0; k < n; k += N)
+  {
+    const int m = std::min(N, n - k);
+    PixelState* lane[N];
+    for (int l = 0; l < N; ++l)
+    {
+      lane[l] = tilePixels + offsets[k + l]; // past the end: the last pixel, never stored
+    }
+    const int inSpan = (1 << m) - 1;
+    typename L::Rows state;
+    const int active = L::LoadActive(lane, inSpan, cell, skippedOpaque, state);
+    if (active == 0)
+    {
+      continue;
+    }
+    intersections += __builtin_popcount(active);
+    V& r = state.R;
+    V& g = state.G;
+    V& b = state.B;
+    V& t = state.T;
+    const V z = state.Z, s = state.S, lengthPerDepth = state.LengthPerDepth;
+    // FaceInterpolator's plane at the pixel centres, then ClampExit and IntegrateAs's length.
+    const V dx = L::PixelCentres(columns + k) - planeX;
+    const V dy = L::PixelCentres(rows + k) - planeY;
+    const V zExit = z0 + (zx * dx + zy * dy);
+    const V s1 = s0 + (sx * dx + sy * dy);
+    const V z1 = L::template SelectWhere<_CMP_LT_OQ>(zExit, z, z, zExit);
+    const V length = z1 * lengthPerDepth - z * lengthPerDepth;
+    const int lanes = active & L::template Where<_CMP_ORD_Q>(s, s1) &
+      L::template Where<_CMP_GT_OQ>(length, L::Zero());
+    if (lanes)
+    {
+      samples += integrate(lanes, z, s, lengthPerDepth, z1, s1, length, r, g, b, t);
+    }
+    const int terminated = active &
+      L::template Where<_CMP_GE_OQ>(L::Splat(1.0) - t, L::Splat(terminationAlpha));
+    terminatedRays += __builtin_popcount(terminated);
+    // The pixels that go on take the exit and the neighbour's code; the others keep theirs.
+    const int goOn = next >= 0 ? active & ~terminated : 0;
+    state.Z = L::Select(goOn, z1, z);
+    state.S = L::Select(goOn, s1, s);
+    state.Rest = L::Select(goOn, L::WithCode(state.Rest, next), state.Rest);
+    L::StoreRows(lane, m, state);
+    if (const int stopped = active & ~goOn)
+    {
+      alignas(64) double z1s[N];
+      L::Store(z1s, z1);
+      for (int l = 0; l < m; ++l)
+      {
+        if (stopped & (1 << l))
+        {
+          ends[numEnds++] = { columns[k + l], rows[k + l], (terminated & (1 << l)) != 0,
+            z1s[l] };
+        }
+      }
+    }
+  }
+  counts.Intersections += intersections;
+  counts.Samples += samples;
+  counts.Terminated += terminatedRays;
+  counts.SkippedOpaque += skippedOpaque;
+  return numEnds;
+}
+
+/// MeltFaceMidPoint's body on L's lanes.
+template <class L>
+int MeltFaceMidPointLanes(PixelState* tilePixels, const FacePixels& face, int32_t cell,
+  int32_t next, const FaceInterpolator::AffineTerms& plane, const TransferFunction& tf,
+  const LaneTable& table, double terminationAlpha, StoppedPixel* ends, FaceCounts& counts)
+{
+  using V = typename L::V;
+  return MeltFaceLanes<L>(tilePixels, face, cell, next, plane, terminationAlpha, ends, counts,
+    [&](int lanes, V, V s, V, V, V s1, V length, V& r, V& g, V& b, V& t) TETSPAN_LAMBDA_INLINE {
+      V cr, cg, cb, tau;
+      EvaluateMidPoints<L>(tf, table, L::Splat(0.5) * (s + s1), lanes, cr, cg, cb, tau);
+      const int composite = lanes & L::template Where<_CMP_GT_OQ>(tau, L::Zero());
+      if (composite)
+      {
+        const V w = t * OneMinusExpNegLanes<L>(tau * length, composite);
+        r = L::Select(composite, r + w * cr, r);
+        g = L::Select(composite, g + w * cg, g);
+        b = L::Select(composite, b + w * cb, b);
+        t = L::Select(composite, t - w, t);
+      }
+      return static_cast<int64_t>(__builtin_popcount(lanes));
+    });
+}
+
+/// MeltFaceExact's body on L's lanes.
+template <class L>
+int MeltFaceExactLanes(PixelState* tilePixels, const FacePixels& face, int32_t cell, int32_t next,
+  const FaceInterpolator::AffineTerms& plane, const SegmentIntegrator& integrator,
+  const LaneTable& table, double terminationAlpha, StoppedPixel* ends, FaceCounts& counts)
+{
+  using V = typename L::V;
+  const TransferFunction& tf = integrator.GetTransferFunction();
+  return MeltFaceLanes<L>(tilePixels, face, cell, next, plane, terminationAlpha, ends, counts,
+    [&](int lanes, V z, V s, V lengthPerDepth, V z1, V s1, V length, V& r, V& g, V& b,
+      V& t) TETSPAN_LAMBDA_INLINE {
+      return IntegrateExactLanes<L>(
+        tf, table, integrator, lanes, z, s, lengthPerDepth, z1, s1, length, r, g, b, t);
+    });
+}
