@@ -76,6 +76,7 @@ struct Avx2Lanes
   static V Abs(V x) { return _mm256_andnot_pd(_mm256_set1_pd(-0.0), x); }
   static V Min(V a, V b) { return _mm256_min_pd(a, b); }
   static V Max(V a, V b) { return _mm256_max_pd(a, b); }
+  static V Ceil(V x) { return _mm256_ceil_pd(x); }
   static void ExpScale(V y, V& dk, V& scale)
   {
     const __m128i k = _mm256_cvttpd_epi32(y);

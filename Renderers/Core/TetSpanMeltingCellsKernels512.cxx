@@ -87,6 +87,10 @@ struct Avx512Lanes
   static V Abs(V x) { return _mm512_andnot_pd(_mm512_set1_pd(-0.0), x); }
   static V Min(V a, V b) { return _mm512_min_pd(a, b); }
   static V Max(V a, V b) { return _mm512_max_pd(a, b); }
+  static V Ceil(V x)
+  {
+    return _mm512_roundscale_pd(x, _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC);
+  }
   static void ExpScale(V y, V& dk, V& scale)
   {
     const __m256i k = _mm512_cvttpd_epi32(y);

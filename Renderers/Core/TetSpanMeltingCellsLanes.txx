@@ -212,20 +212,55 @@ TETSPAN_STEP_INLINE int64_t IntegrateExactLanes(const TransferFunction& tf,
   const V a = tau0 * length, half = L::Splat(0.5) * (tau1 - tau0) * length;
   const V depth = L::Max(a + L::Splat(2.0) * half, a);
   const int thin = onePiece & L::template Where<_CMP_LE_OQ>(depth, L::Splat(ThinPieceSlope));
+  // CompositePieceTerms, in the lanes of `which`, of a piece from `from` to `from + by`.
+  auto composite = [&](int which, V from, V by, V j, V transmittance) TETSPAN_LAMBDA_INLINE {
+    const V opacity = L::Splat(1.0) - transmittance;
+    const V w0 = t * opacity;
+    const V w1 = t * (opacity * from + (j - transmittance) * by);
+    r = L::Select(which, r + (w0 * p.R + w1 * p.DR), r);
+    g = L::Select(which, g + (w0 * p.G + w1 * p.DG), g);
+    b = L::Select(which, b + (w0 * p.B + w1 * p.DB), b);
+    t = L::Select(which, t * transmittance, t);
+  };
   if (thin)
   {
     V j, transmittance;
     ThinPiece(a, half, j, transmittance);
-    const V opacity = L::Splat(1.0) - transmittance;
-    const V w0 = t * opacity;
-    const V w1 = t * (opacity * ds0 + (j - transmittance) * ds);
-    r = L::Select(thin, r + (w0 * p.R + w1 * p.DR), r);
-    g = L::Select(thin, g + (w0 * p.G + w1 * p.DG), g);
-    b = L::Select(thin, b + (w0 * p.B + w1 * p.DB), b);
-    t = L::Select(thin, t * transmittance, t);
+    composite(thin, ds0, ds, j, transmittance);
   }
-  int64_t pieces = __builtin_popcount(thin);
-  if (const int other = lanes & ~thin)
+  // CompositeThickerPiece's IntegrateThinSplit: a piece up to MaxThinSplits times too thick,
+  // as equal thin sub-pieces in ray order, each lane with its own count of them.
+  const int split = onePiece & ~thin &
+    L::template Where<_CMP_LE_OQ>(depth, L::Splat(ThinPieceSlope * MaxThinSplits));
+  if (split)
+  {
+    // std::max(1, int(std::ceil(std::max(tau0, tau1) * length / ThinPieceSlope))), in doubles
+    // (a small whole number: exact either way).
+    const V count = L::Max(L::Splat(1.0),
+      L::Ceil((L::Max(tau1, tau0) * length) / L::Splat(ThinPieceSlope)));
+    const V l = length / count;
+    V tauA = tau0, dsA = ds0;
+    for (int k = 1;; ++k)
+    {
+      const V kv = L::Splat(static_cast<double>(k));
+      const int live = split & L::template Where<_CMP_LE_OQ>(kv, count);
+      if (!live)
+      {
+        break;
+      }
+      const int last = split & L::template Where<_CMP_EQ_OQ>(kv, count);
+      const V u = kv / count;
+      const V tauB = L::Select(last, tau1, tau0 + (tau1 - tau0) * u);
+      const V dsB = L::Select(last, ds0 + ds, ds0 + ds * u);
+      V j, transmittance;
+      ThinPiece(tauA * l, L::Splat(0.5) * (tauB - tauA) * l, j, transmittance);
+      composite(live, dsA, dsB - dsA, j, transmittance);
+      tauA = tauB;
+      dsA = dsB;
+    }
+  }
+  int64_t pieces = __builtin_popcount(thin | split);
+  if (const int other = lanes & ~(thin | split))
   {
     alignas(64) double zs[L::N], ss[L::N], ls[L::N], z1s[L::N], s1s[L::N], v[4][L::N];
     L::Store(zs, z);

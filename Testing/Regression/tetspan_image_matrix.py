@@ -14,7 +14,7 @@ The scenes: the Blunt Fin, the Combustor, the LOX Post (the thesis's datasets) a
 V1 (0,0,0) and V4 (45,45,45), 240x240 and 600x600; MidPoint, Equidistant (1/200 of the
 bounding-box diagonal) and Exact; Koyamada, SBRC, H-SBRC EA and BBA, Melting Cells, and the
 memory variants (scanline Screen for Koyamada and SBRC; Melting Cells' 3.6.2 variant, LIFO
-queue, scalar steps and redone preprocessing). Images are raw float EXRs; compare prints the
+queue, scalar steps, four-lane AVX2 steps where the CPU has AVX-512, and redone preprocessing). Images are raw float EXRs; compare prints the
 largest per-channel difference of each pair and fails above the tolerance.
 """
 import argparse
@@ -48,6 +48,7 @@ VARIANTS = {
     "mc-sec": ["--algorithm", "mc", "--mc-sec"],
     "mc-lifo": ["--algorithm", "mc", "--mc-lifo"],
     "mc-scalar": ["--algorithm", "mc", "--mc-scalar"],
+    "mc-avx2": ["--algorithm", "mc", "--mc-avx2"],
     "mc-no-cache": ["--algorithm", "mc", "--mc-no-cache"],
 }
 SAMPLINGS = ["midpoint", "equidistant", "exact"]
