@@ -14,8 +14,9 @@ The scenes: the Blunt Fin, the Combustor, the LOX Post (the thesis's datasets) a
 V1 (0,0,0) and V4 (45,45,45), 240x240 and 600x600; MidPoint, Equidistant (1/200 of the
 bounding-box diagonal) and Exact; Koyamada, SBRC, H-SBRC EA and BBA, Melting Cells, and the
 memory variants (scanline Screen for Koyamada and SBRC; Melting Cells' 3.6.2 variant, LIFO
-queue, scalar steps, four-lane AVX2 steps where the CPU has AVX-512, and redone preprocessing). Images are raw float EXRs; compare prints the
-largest per-channel difference of each pair and fails above the tolerance.
+queue, scalar steps, four-lane AVX2 steps where the CPU has AVX-512, and redone preprocessing).
+Images are raw float EXRs; compare prints the largest per-channel difference of each pair and
+fails above the tolerance.
 """
 import argparse
 import concurrent.futures
