@@ -98,6 +98,7 @@ struct Avx2Lanes
       _mm256_slli_epi32(_mm256_or_si256(piece, _mm256_slli_epi64(piece, 32)), 1);
     return _mm256_add_epi32(twice, _mm256_set_epi32(1, 0, 1, 0, 1, 0, 1, 0));
   }
+  static Index NextIndex(Index index) { return _mm256_add_epi32(index, _mm256_set1_epi32(2)); }
   static V Pick(const double* column, Index index)
   {
     return _mm256_castps_pd(

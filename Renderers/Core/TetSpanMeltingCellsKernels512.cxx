@@ -109,6 +109,7 @@ struct Avx512Lanes
     }
     return piece;
   }
+  static Index NextIndex(Index index) { return _mm512_add_epi64(index, _mm512_set1_epi64(1)); }
   static V Pick(const double* column, Index index)
   {
     // The table's four doubles twice: the piece's three bits always land on its entry.

@@ -28,6 +28,8 @@ struct LanePieces
   using V = typename L::V;
   int Inside;
   V S, NextS, R, G, B, Tau, DR, DG, DB, DTau;
+  typename L::Index Index; // from the LaneTable
+  int Piece[L::N];         // else each lane's, from FindLowInterval
 };
 
 /// OneMinusExpNeg of the lanes set in `lanes`, bit for bit: the same series and range reduction
@@ -106,6 +108,7 @@ TETSPAN_STEP_INLINE LanePieces<L> FindPieces(
     p.Inside = lanes & L::template Where<_CMP_GE_OQ>(v, L::Splat(table.FirstS)) &
       L::template Where<_CMP_LT_OQ>(v, L::Splat(table.LastS));
     const typename L::Index index = L::PieceIndex(table, v);
+    p.Index = index;
     p.S = L::Pick(table.S, index);
     p.NextS = L::Pick(table.NextS, index);
     p.R = L::Pick(table.R, index);
@@ -127,6 +130,7 @@ TETSPAN_STEP_INLINE LanePieces<L> FindPieces(
   for (int l = 0; l < L::N; ++l)
   {
     const int i = (lanes & (1 << l)) ? tf.FindLowInterval(vs[l]) : -1;
+    p.Piece[l] = i;
     p.Inside |= i >= 0 ? (1 << l) : 0;
     node[l] = i >= 0 ? &tf.PieceStart(i).R : zeros;
     slope[l] = i >= 0 ? &tf.PieceSlope(i).R : zeros;
@@ -138,6 +142,60 @@ TETSPAN_STEP_INLINE LanePieces<L> FindPieces(
   p.S = L::Load(starts);
   p.NextS = L::Load(nexts);
   return p;
+}
+
+/**
+ * The pieces after FindPieces' p (at lo) in the lanes of `which`: piece i + 1, and as its NextS
+ * the scalar of node i + 2. Inside: the lanes where node i + 2 exists (IsOneNode's first test);
+ * the other lanes are garbage.
+ */
+template <class L>
+TETSPAN_STEP_INLINE LanePieces<L> NextPieces(const TransferFunction& tf, const LaneTable& table,
+  const LanePieces<L>& p, typename L::V lo, int which)
+{
+  LanePieces<L> q;
+  if (table.Valid)
+  {
+    // Node i + 2 exists where an interior node lies above lo (then i + 1 is a table piece too).
+    q.Inside = table.Interior > 0
+      ? which & L::template Where<_CMP_LT_OQ>(lo, L::Splat(table.InteriorS[table.Interior - 1]))
+      : 0;
+    const typename L::Index index = L::NextIndex(p.Index);
+    q.Index = index;
+    q.S = L::Pick(table.S, index);
+    q.NextS = L::Pick(table.NextS, index);
+    q.R = L::Pick(table.R, index);
+    q.G = L::Pick(table.G, index);
+    q.B = L::Pick(table.B, index);
+    q.Tau = L::Pick(table.Tau, index);
+    q.DR = L::Pick(table.DR, index);
+    q.DG = L::Pick(table.DG, index);
+    q.DB = L::Pick(table.DB, index);
+    q.DTau = L::Pick(table.DTau, index);
+    return q;
+  }
+  const int numNodes = static_cast<int>(tf.GetNodes().size());
+  alignas(64) double starts[L::N], nexts[L::N];
+  static const double zeros[4] = { 0.0, 0.0, 0.0, 0.0 };
+  const double* node[L::N];
+  const double* slope[L::N];
+  q.Inside = 0;
+  for (int l = 0; l < L::N; ++l)
+  {
+    const int k = p.Piece[l] + 1;
+    const bool inside = (which & (1 << l)) && p.Piece[l] >= 0 && k + 1 < numNodes;
+    q.Piece[l] = inside ? k : -1;
+    q.Inside |= inside ? (1 << l) : 0;
+    node[l] = inside ? &tf.PieceStart(k).R : zeros;
+    slope[l] = inside ? &tf.PieceSlope(k).R : zeros;
+    starts[l] = inside ? tf.PieceStart(k).S : 0.0;
+    nexts[l] = inside ? tf.PieceStart(k + 1).S : 0.0;
+  }
+  L::LoadNodes(node, q.R, q.G, q.B, q.Tau);
+  L::LoadNodes(slope, q.DR, q.DG, q.DB, q.DTau);
+  q.S = L::Load(starts);
+  q.NextS = L::Load(nexts);
+  return q;
 }
 
 /**
@@ -212,21 +270,22 @@ TETSPAN_STEP_INLINE int64_t IntegrateExactLanes(const TransferFunction& tf,
   const V a = tau0 * length, half = L::Splat(0.5) * (tau1 - tau0) * length;
   const V depth = L::Max(a + L::Splat(2.0) * half, a);
   const int thin = onePiece & L::template Where<_CMP_LE_OQ>(depth, L::Splat(ThinPieceSlope));
-  // CompositePieceTerms, in the lanes of `which`, of a piece from `from` to `from + by`.
-  auto composite = [&](int which, V from, V by, V j, V transmittance) TETSPAN_LAMBDA_INLINE {
-    const V opacity = L::Splat(1.0) - transmittance;
-    const V w0 = t * opacity;
-    const V w1 = t * (opacity * from + (j - transmittance) * by);
-    r = L::Select(which, r + (w0 * p.R + w1 * p.DR), r);
-    g = L::Select(which, g + (w0 * p.G + w1 * p.DG), g);
-    b = L::Select(which, b + (w0 * p.B + w1 * p.DB), b);
-    t = L::Select(which, t * transmittance, t);
-  };
+  // CompositePieceTerms, in the lanes of `which`, of piece n's part from `from` to `from + by`.
+  auto composite = [&](int which, const LanePieces<L>& n, V from, V by, V j, V transmittance)
+    TETSPAN_LAMBDA_INLINE {
+      const V opacity = L::Splat(1.0) - transmittance;
+      const V w0 = t * opacity;
+      const V w1 = t * (opacity * from + (j - transmittance) * by);
+      r = L::Select(which, r + (w0 * n.R + w1 * n.DR), r);
+      g = L::Select(which, g + (w0 * n.G + w1 * n.DG), g);
+      b = L::Select(which, b + (w0 * n.B + w1 * n.DB), b);
+      t = L::Select(which, t * transmittance, t);
+    };
   if (thin)
   {
     V j, transmittance;
     ThinPiece(a, half, j, transmittance);
-    composite(thin, ds0, ds, j, transmittance);
+    composite(thin, p, ds0, ds, j, transmittance);
   }
   // CompositeThickerPiece's IntegrateThinSplit: a piece up to MaxThinSplits times too thick,
   // as equal thin sub-pieces in ray order, each lane with its own count of them.
@@ -254,13 +313,69 @@ TETSPAN_STEP_INLINE int64_t IntegrateExactLanes(const TransferFunction& tf,
       const V dsB = L::Select(last, ds0 + ds, ds0 + ds * u);
       V j, transmittance;
       ThinPiece(tauA * l, L::Splat(0.5) * (tauB - tauA) * l, j, transmittance);
-      composite(live, dsA, dsB - dsA, j, transmittance);
+      composite(live, p, dsA, dsB - dsA, j, transmittance);
       tauA = tauB;
       dsA = dsB;
     }
   }
-  int64_t pieces = __builtin_popcount(thin | split);
-  if (const int other = lanes & ~(thin | split))
+  // IntegrateOneNode where its two pieces are thin: a segment that crosses one node (i + 1)
+  // and stays below the next (IsOneNode), the node strictly inside it.
+  int twoThin = 0;
+  if (const int crossing = lanes & p.Inside & ~onePiece)
+  {
+    const LanePieces<L> q = NextPieces<L>(tf, table, p, lo, crossing);
+    const int oneNode = q.Inside & L::template Where<_CMP_GT_OQ>(q.NextS, hi);
+    if (oneNode)
+    {
+      // First the piece the ray enters in (interval i rising, i + 1 falling), then the other.
+      const int up = L::template Where<_CMP_GT_OQ>(ds, L::Zero());
+      auto pick = [&](bool first) TETSPAN_LAMBDA_INLINE {
+        const LanePieces<L>&x = first ? p : q, &y = first ? q : p;
+        LanePieces<L> n;
+        n.S = L::Select(up, x.S, y.S);
+        n.R = L::Select(up, x.R, y.R);
+        n.G = L::Select(up, x.G, y.G);
+        n.B = L::Select(up, x.B, y.B);
+        n.Tau = L::Select(up, x.Tau, y.Tau);
+        n.DR = L::Select(up, x.DR, y.DR);
+        n.DG = L::Select(up, x.DG, y.DG);
+        n.DB = L::Select(up, x.DB, y.DB);
+        n.DTau = L::Select(up, x.DTau, y.DTau);
+        return n;
+      };
+      const LanePieces<L> na = pick(true), nb = pick(false);
+      const V sm = p.NextS;
+      const V tm = length * ((sm - s) / ds);
+      const V ds0a = s - na.S, dsa = sm - s, ds0b = sm - nb.S, dsb = s1 - sm;
+      const V la = tm, lb = length - tm;
+      // Depth of each piece, as for one piece above.
+      auto pieceDepth = [&](const LanePieces<L>& n, V from, V by, V len, V& pa, V& pb)
+        TETSPAN_LAMBDA_INLINE {
+          const V tauN = n.Tau + from * n.DTau;
+          const V t0 = L::Max(L::Zero(), tauN), t1 = L::Max(L::Zero(), tauN + by * n.DTau);
+          pa = t0 * len;
+          pb = L::Splat(0.5) * (t1 - t0) * len;
+          return L::Max(pa + L::Splat(2.0) * pb, pa);
+        };
+      V aa, ba, ab, bb;
+      const V depthA = pieceDepth(na, ds0a, dsa, la, aa, ba);
+      const V depthB = pieceDepth(nb, ds0b, dsb, lb, ab, bb);
+      twoThin = oneNode & L::template Where<_CMP_GT_OQ>(la, L::Zero()) &
+        L::template Where<_CMP_GT_OQ>(lb, L::Zero()) &
+        L::template Where<_CMP_LE_OQ>(depthA, L::Splat(ThinPieceSlope)) &
+        L::template Where<_CMP_LE_OQ>(depthB, L::Splat(ThinPieceSlope));
+      if (twoThin)
+      {
+        V j, transmittance;
+        ThinPiece(aa, ba, j, transmittance);
+        composite(twoThin, na, ds0a, dsa, j, transmittance);
+        ThinPiece(ab, bb, j, transmittance);
+        composite(twoThin, nb, ds0b, dsb, j, transmittance);
+      }
+    }
+  }
+  int64_t pieces = __builtin_popcount(thin | split) + 2 * __builtin_popcount(twoThin);
+  if (const int other = lanes & ~(thin | split | twoThin))
   {
     alignas(64) double zs[L::N], ss[L::N], ls[L::N], z1s[L::N], s1s[L::N], v[4][L::N];
     L::Store(zs, z);

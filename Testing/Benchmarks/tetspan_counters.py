@@ -18,6 +18,10 @@ tetspan-render --orbit 1, so nothing view-dependent is reused) and each algorith
 With --baseline, every case is also run with that binary (an older build) and the table gives
 its figures in brackets, so that a change shows where its time went. The cachegrind runs go two
 at a time (one per core), after all timed runs. Writes Testing/Benchmarks/RESULTS-counters.md.
+
+Cachegrind does not execute AVX-512 (the CPU check fails under it): Melting Cells' rows run its
+four-lane AVX2 steps (--mc-avx2) for both the counts and the cycles, so that they describe the
+same code; where the CPU has AVX-512, one more row gives the eight-lane steps' cycles alone.
 """
 import argparse
 import json
@@ -36,14 +40,33 @@ from tetspan_ab import DATA, DATASETS  # noqa: E402
 # --algorithm key: the algorithm_used it reports when it does not fall back to another.
 ALGORITHMS = {"koyamada": "Koyamada", "sbrc": "SBRC", "hsbrc-ea": "HSBRC_EA",
               "hsbrc-bba": "HSBRC_BBA", "mc": "MeltingCells"}
+# The eight-lane Melting Cells row (timed only): its key and label.
+WIDE = "mc-avx512"
+WIDE_LABEL = "mc, eight AVX-512 lanes (cycles only)"
 SAMPLINGS = ["midpoint", "exact"]
 EVENTS = {"I": "I\\s+refs", "D1": "D1\\s+misses", "LLd": "LLd\\s+misses",
           "Mis": "Mispredicts"}
 
 
+def has_option(binary, option):
+    help_text = subprocess.run([binary, "--help"], stdout=subprocess.PIPE,
+                               stderr=subprocess.STDOUT, text=True).stdout
+    return option in help_text
+
+
+def cpu_has_avx512():
+    with open("/proc/cpuinfo") as f:
+        flags = next((line.split(":")[1].split() for line in f if line.startswith("flags")), [])
+    return all(f in flags for f in ("avx512f", "avx512dq", "avx512vl", "avx512bw"))
+
+
 def command(binary, args, dataset, algorithm, sampling, threads, repeat, stats=None):
     cmd = [binary] + [os.path.join(DATA, a) if a.endswith(".bin") else a
                            for a in DATASETS[dataset][1]]
+    if algorithm == WIDE:
+        algorithm = "mc"
+    elif algorithm == "mc" and has_option(binary, "--mc-avx2"):
+        cmd.append("--mc-avx2")  # what cachegrind runs (a build before it had AVX2 only)
     cmd += ["--algorithm", algorithm, "--sampling", sampling, "--size",
             "%dx%d" % (args.size, args.size), "--view", "0,0,0", "--orbit", "1", "--threads",
             str(threads), "--repeat", str(repeat)]
@@ -100,9 +123,11 @@ def main():
     binaries = [args.render] + ([os.path.abspath(args.baseline)] if args.baseline else [])
     cases = [(b, d, a, s) for d in datasets for s in SAMPLINGS for a in ALGORITHMS
              for b in binaries]
+    wide = cpu_has_avx512() and has_option(args.render, "--mc-avx2")
+    wide_cases = [(args.render, d, WIDE, s) for d in datasets for s in SAMPLINGS] if wide else []
     work = tempfile.mkdtemp(prefix="tetspan-counters-")
     times = {}
-    for case in cases:  # each baseline run right after its own: the machine drifts
+    for case in cases + wide_cases:  # each baseline run right after its own: the machine drifts
         print("timing %s %s %s %s" % case, flush=True)
         times[case] = timed(case[0], args, *case[1:], work)
     with ThreadPoolExecutor(max_workers=max(1, min(2, os.cpu_count() or 1))) as pool:
@@ -121,8 +146,12 @@ def main():
              "and last-level data misses and mispredicted branches: valgrind cachegrind's "
              "counts for one frame (a two-frame run minus a one-frame run), over I. "
              "Cachegrind simulates caches of this machine's sizes and a simple branch "
-             "predictor: read its misses as traffic, the cycles as the measured cost." % (
-                 args.size, args.size), ""]
+             "predictor: read its misses as traffic, the cycles as the measured cost. "
+             "Cachegrind does not execute AVX-512: the mc rows are Melting Cells' four-lane "
+             "AVX2 steps (`--mc-avx2`), counted and timed%s." % (
+                 args.size, args.size,
+                 "; the row after them times its eight-lane AVX-512 steps, the default on this "
+                 "CPU (no counts)" if wide else ""), ""]
     if args.baseline:
         lines += ["Figures in brackets: the same runs of %s, each timed right after this "
                   "build's." % (args.baseline_label or "`%s`" % args.baseline), ""]
@@ -150,6 +179,12 @@ def main():
                 rows.append([label, sampling, "{:,}".format(now["intersections"])] + [
                     formats[k] % now[k] + (" (%s)" % (formats[k] % old[k]) if old else "")
                     for k in ("ms", "cycles", "I", "D1", "LLd", "Mis")])
+            if (args.render, dataset, WIDE, sampling) in times:
+                t = times[(args.render, dataset, WIDE, sampling)]
+                n = float(t["intersections"]) or 1.0
+                rows.append([WIDE_LABEL, sampling, "{:,}".format(t["intersections"]),
+                             formats["ms"] % (t["seconds"] * 1e3),
+                             formats["cycles"] % (t["seconds"] * hz / n)] + ["-"] * 4)
         lines += bl.table(["algorithm", "sampling", "intersections I", "frame (ms, 1 thread)",
                            "cycles / I", "instructions / I", "L1 data misses / I",
                            "last-level data misses / I", "mispredicted branches / I"], rows)
