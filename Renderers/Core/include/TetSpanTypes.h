@@ -129,8 +129,8 @@ struct MeltingCellsOptions
   int TileRows = 0;
   /// Reuse the visibility preprocessing between frames (ViewBuilds, ImageBuilds count rebuilds).
   bool CachePreprocessing = true;
-  /// Step the rows of a back face four pixels at a time with AVX2, where the CPU has it and the
-  /// frame is the usual MidPoint or Exact one: the same operations as the per-pixel steps.
+  /// Step the rows of a back face on vector lanes (AVX-512 or AVX2), where the CPU has them and
+  /// the frame is the usual MidPoint or Exact one: the same operations as the per-pixel steps.
   bool Vectorized = true;
   /// With Vectorized: eight pixels at a time with AVX-512 where the CPU has it (else four with
   /// AVX2); off, four at a time everywhere. The same image either way.
@@ -212,7 +212,7 @@ struct Image
   X(SkippedOpaqueSamples, Sum, "Melting Cells: samples skipped behind finished pixels")          \
   X(SkippedOpaqueCells, Sum, "Melting Cells: cells over finished pixels only, not scanned")      \
   X(PeakQueue, Max, "Melting Cells: longest cell queue")                                         \
-  X(VectorIntersections, Sum, "Melting Cells: intersections stepped on vector lanes")           \
+  X(VectorIntersections, Sum, "Melting Cells: intersections stepped on vector lanes")            \
   X(WideVectorIntersections, Sum, "Melting Cells: of those, on eight AVX-512 lanes")             \
   X(MeltingCellsBytes, Max, "Melting Cells: own arrays (pixel entries, in-degrees, tiles)")      \
   X(MeltingCellsScreenBytes, Max, "Melting Cells: the flattened Screen")                         \
