@@ -28,8 +28,6 @@ struct LanePieces
   using V = typename L::V;
   int Inside;
   V S, NextS, R, G, B, Tau, DR, DG, DB, DTau;
-  typename L::Index Index; // from the LaneTable
-  int Piece[L::N];         // else each lane's, from FindLowInterval
 };
 
 /// OneMinusExpNeg of the lanes set in `lanes`, bit for bit: the same series and range reduction
@@ -96,11 +94,12 @@ TETSPAN_STEP_INLINE typename L::V OneMinusExpNegLanes(typename L::V x, int lanes
 /// The transfer-function piece of each lane of `lanes` at scalar v, as FindLowInterval finds it
 /// (S_i <= v < S_i+1 inside the node range): its start node and slopes, and its end node's
 /// scalar, from the LaneTable (a count of comparisons with its nodes and a permutation) or, for
-/// longer functions, FindLowInterval per lane. Inside: the lanes that have one; the other lanes
-/// are garbage.
+/// longer functions, FindLowInterval per lane (then each lane's piece, -1 outside, in `pieces`
+/// unless null: an array apart, so that the result stays in registers). Inside: the lanes that
+/// have one; the other lanes are garbage.
 template <class L>
-TETSPAN_STEP_INLINE LanePieces<L> FindPieces(
-  const TransferFunction& tf, const LaneTable& table, typename L::V v, int lanes)
+TETSPAN_STEP_INLINE LanePieces<L> FindPieces(const TransferFunction& tf, const LaneTable& table,
+  typename L::V v, int lanes, int* pieces = nullptr)
 {
   LanePieces<L> p;
   if (table.Valid)
@@ -108,7 +107,6 @@ TETSPAN_STEP_INLINE LanePieces<L> FindPieces(
     p.Inside = lanes & L::template Where<_CMP_GE_OQ>(v, L::Splat(table.FirstS)) &
       L::template Where<_CMP_LT_OQ>(v, L::Splat(table.LastS));
     const typename L::Index index = L::PieceIndex(table, v);
-    p.Index = index;
     p.S = L::Pick(table.S, index);
     p.NextS = L::Pick(table.NextS, index);
     p.R = L::Pick(table.R, index);
@@ -130,7 +128,10 @@ TETSPAN_STEP_INLINE LanePieces<L> FindPieces(
   for (int l = 0; l < L::N; ++l)
   {
     const int i = (lanes & (1 << l)) ? tf.FindLowInterval(vs[l]) : -1;
-    p.Piece[l] = i;
+    if (pieces)
+    {
+      pieces[l] = i;
+    }
     p.Inside |= i >= 0 ? (1 << l) : 0;
     node[l] = i >= 0 ? &tf.PieceStart(i).R : zeros;
     slope[l] = i >= 0 ? &tf.PieceSlope(i).R : zeros;
@@ -145,13 +146,13 @@ TETSPAN_STEP_INLINE LanePieces<L> FindPieces(
 }
 
 /**
- * The pieces after FindPieces' p (at lo) in the lanes of `which`: piece i + 1, and as its NextS
- * the scalar of node i + 2. Inside: the lanes where node i + 2 exists (IsOneNode's first test);
- * the other lanes are garbage.
+ * The pieces after FindPieces' p (at lo, its pieces in `pieces` without a LaneTable) in the lanes
+ * of `which`: piece i + 1, and as its NextS the scalar of node i + 2. Inside: the lanes where node
+ * i + 2 exists (IsOneNode's first test); the other lanes are garbage.
  */
 template <class L>
 TETSPAN_STEP_INLINE LanePieces<L> NextPieces(const TransferFunction& tf, const LaneTable& table,
-  const LanePieces<L>& p, typename L::V lo, int which)
+  const LanePieces<L>& p, const int* pieces, typename L::V lo, int which)
 {
   LanePieces<L> q;
   if (table.Valid)
@@ -160,8 +161,7 @@ TETSPAN_STEP_INLINE LanePieces<L> NextPieces(const TransferFunction& tf, const L
     q.Inside = table.Interior > 0
       ? which & L::template Where<_CMP_LT_OQ>(lo, L::Splat(table.InteriorS[table.Interior - 1]))
       : 0;
-    const typename L::Index index = L::NextIndex(p.Index);
-    q.Index = index;
+    const typename L::Index index = L::NextIndex(L::PieceIndex(table, lo)); // p's, plus one
     q.S = L::Pick(table.S, index);
     q.NextS = L::Pick(table.NextS, index);
     q.R = L::Pick(table.R, index);
@@ -182,9 +182,8 @@ TETSPAN_STEP_INLINE LanePieces<L> NextPieces(const TransferFunction& tf, const L
   q.Inside = 0;
   for (int l = 0; l < L::N; ++l)
   {
-    const int k = p.Piece[l] + 1;
-    const bool inside = (which & (1 << l)) && p.Piece[l] >= 0 && k + 1 < numNodes;
-    q.Piece[l] = inside ? k : -1;
+    const int k = pieces[l] + 1;
+    const bool inside = (which & (1 << l)) && pieces[l] >= 0 && k + 1 < numNodes;
     q.Inside |= inside ? (1 << l) : 0;
     node[l] = inside ? &tf.PieceStart(k).R : zeros;
     slope[l] = inside ? &tf.PieceSlope(k).R : zeros;
@@ -259,7 +258,8 @@ TETSPAN_STEP_INLINE int64_t IntegrateExactLanes(const TransferFunction& tf,
   using V = typename L::V;
   // std::min(s, s1) and std::max(s, s1), as the integrator takes them.
   const V lo = L::Min(s1, s), hi = L::Max(s1, s);
-  const LanePieces<L> p = FindPieces<L>(tf, table, lo, lanes);
+  int pieces[L::N]; // without a LaneTable: each lane's piece, for NextPieces
+  const LanePieces<L> p = FindPieces<L>(tf, table, lo, lanes, pieces);
   const int onePiece = p.Inside & L::template Where<_CMP_GE_OQ>(p.NextS, hi);
   // CompositePiece: Depth (std::max(x, 0.0) and std::max(a, a + 2 b) as maxpd(0, x) and
   // maxpd(a + 2 b, a): the same operand on ties and NaN), then the thin test.
@@ -323,7 +323,7 @@ TETSPAN_STEP_INLINE int64_t IntegrateExactLanes(const TransferFunction& tf,
   int twoThin = 0;
   if (const int crossing = lanes & p.Inside & ~onePiece)
   {
-    const LanePieces<L> q = NextPieces<L>(tf, table, p, lo, crossing);
+    const LanePieces<L> q = NextPieces<L>(tf, table, p, pieces, lo, crossing);
     const int oneNode = q.Inside & L::template Where<_CMP_GT_OQ>(q.NextS, hi);
     if (oneNode)
     {
@@ -374,7 +374,7 @@ TETSPAN_STEP_INLINE int64_t IntegrateExactLanes(const TransferFunction& tf,
       }
     }
   }
-  int64_t pieces = __builtin_popcount(thin | split) + 2 * __builtin_popcount(twoThin);
+  int64_t integrated = __builtin_popcount(thin | split) + 2 * __builtin_popcount(twoThin);
   if (const int other = lanes & ~(thin | split | twoThin))
   {
     alignas(64) double zs[L::N], ss[L::N], ls[L::N], z1s[L::N], s1s[L::N], v[4][L::N];
@@ -396,7 +396,7 @@ TETSPAN_STEP_INLINE int64_t IntegrateExactLanes(const TransferFunction& tf,
         acc.G = v[1][l];
         acc.B = v[2][l];
         acc.T = v[3][l];
-        pieces += integrator.IntegrateExact(ss[l], s1s[l], zs[l] * ls[l], z1s[l] * ls[l], acc);
+        integrated += integrator.IntegrateExact(ss[l], s1s[l], zs[l] * ls[l], z1s[l] * ls[l], acc);
         v[0][l] = acc.R;
         v[1][l] = acc.G;
         v[2][l] = acc.B;
@@ -408,7 +408,7 @@ TETSPAN_STEP_INLINE int64_t IntegrateExactLanes(const TransferFunction& tf,
     b = L::Load(v[2]);
     t = L::Load(v[3]);
   }
-  return pieces;
+  return integrated;
 }
 
 /**
