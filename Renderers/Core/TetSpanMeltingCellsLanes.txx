@@ -91,6 +91,49 @@ TETSPAN_STEP_INLINE typename L::V OneMinusExpNegLanes(typename L::V x, int lanes
   return r;
 }
 
+/// The LaneTable's pieces at each lane's index into p (all but Inside).
+template <class L>
+TETSPAN_STEP_INLINE void PickPieces(
+  const LaneTable& table, typename L::Index index, LanePieces<L>& p)
+{
+  p.S = L::Pick(table.S, index);
+  p.NextS = L::Pick(table.NextS, index);
+  p.R = L::Pick(table.R, index);
+  p.G = L::Pick(table.G, index);
+  p.B = L::Pick(table.B, index);
+  p.Tau = L::Pick(table.Tau, index);
+  p.DR = L::Pick(table.DR, index);
+  p.DG = L::Pick(table.DG, index);
+  p.DB = L::Pick(table.DB, index);
+  p.DTau = L::Pick(table.DTau, index);
+}
+
+/// Interval piece[l] of tf into lane l of p (-1: none, zeros there), its end node's scalar as
+/// NextS, and Inside the lanes that have one.
+template <class L>
+TETSPAN_STEP_INLINE void GatherPieces(
+  const TransferFunction& tf, const int piece[L::N], LanePieces<L>& p)
+{
+  alignas(64) double starts[L::N], nexts[L::N];
+  static const double zeros[4] = { 0.0, 0.0, 0.0, 0.0 };
+  const double* node[L::N]; // each lane's piece: R, G, B, Tau of its start, and its slopes
+  const double* slope[L::N];
+  p.Inside = 0;
+  for (int l = 0; l < L::N; ++l)
+  {
+    const int i = piece[l];
+    p.Inside |= i >= 0 ? (1 << l) : 0;
+    node[l] = i >= 0 ? &tf.PieceStart(i).R : zeros;
+    slope[l] = i >= 0 ? &tf.PieceSlope(i).R : zeros;
+    starts[l] = i >= 0 ? tf.PieceStart(i).S : 0.0;
+    nexts[l] = i >= 0 ? tf.PieceStart(i + 1).S : 0.0;
+  }
+  L::LoadNodes(node, p.R, p.G, p.B, p.Tau);
+  L::LoadNodes(slope, p.DR, p.DG, p.DB, p.DTau);
+  p.S = L::Load(starts);
+  p.NextS = L::Load(nexts);
+}
+
 /// The transfer-function piece of each lane of `lanes` at scalar v, as FindLowInterval finds it
 /// (S_i <= v < S_i+1 inside the node range): its start node and slopes, and its end node's
 /// scalar, from the LaneTable (a count of comparisons with its nodes and a permutation) or, for
@@ -106,53 +149,29 @@ TETSPAN_STEP_INLINE LanePieces<L> FindPieces(const TransferFunction& tf, const L
   {
     p.Inside = lanes & L::template Where<_CMP_GE_OQ>(v, L::Splat(table.FirstS)) &
       L::template Where<_CMP_LT_OQ>(v, L::Splat(table.LastS));
-    const typename L::Index index = L::PieceIndex(table, v);
-    p.S = L::Pick(table.S, index);
-    p.NextS = L::Pick(table.NextS, index);
-    p.R = L::Pick(table.R, index);
-    p.G = L::Pick(table.G, index);
-    p.B = L::Pick(table.B, index);
-    p.Tau = L::Pick(table.Tau, index);
-    p.DR = L::Pick(table.DR, index);
-    p.DG = L::Pick(table.DG, index);
-    p.DB = L::Pick(table.DB, index);
-    p.DTau = L::Pick(table.DTau, index);
+    PickPieces<L>(table, L::PieceIndex(table, v), p);
     return p;
   }
-  alignas(64) double vs[L::N], starts[L::N], nexts[L::N];
+  alignas(64) double vs[L::N];
   L::Store(vs, v);
-  static const double zeros[4] = { 0.0, 0.0, 0.0, 0.0 };
-  const double* node[L::N]; // each lane's piece: R, G, B, Tau of its start, and its slopes
-  const double* slope[L::N];
-  p.Inside = 0;
+  int found[L::N];
+  int* piece = pieces ? pieces : found;
   for (int l = 0; l < L::N; ++l)
   {
-    const int i = (lanes & (1 << l)) ? tf.FindLowInterval(vs[l]) : -1;
-    if (pieces)
-    {
-      pieces[l] = i;
-    }
-    p.Inside |= i >= 0 ? (1 << l) : 0;
-    node[l] = i >= 0 ? &tf.PieceStart(i).R : zeros;
-    slope[l] = i >= 0 ? &tf.PieceSlope(i).R : zeros;
-    starts[l] = i >= 0 ? tf.PieceStart(i).S : 0.0;
-    nexts[l] = i >= 0 ? tf.PieceStart(i + 1).S : 0.0;
+    piece[l] = (lanes & (1 << l)) ? tf.FindLowInterval(vs[l]) : -1;
   }
-  L::LoadNodes(node, p.R, p.G, p.B, p.Tau);
-  L::LoadNodes(slope, p.DR, p.DG, p.DB, p.DTau);
-  p.S = L::Load(starts);
-  p.NextS = L::Load(nexts);
+  GatherPieces<L>(tf, piece, p);
   return p;
 }
 
 /**
- * The pieces after FindPieces' p (at lo, its pieces in `pieces` without a LaneTable) in the lanes
+ * The pieces after FindPieces' (at lo, its pieces in `pieces` without a LaneTable) in the lanes
  * of `which`: piece i + 1, and as its NextS the scalar of node i + 2. Inside: the lanes where node
  * i + 2 exists (IsOneNode's first test); the other lanes are garbage.
  */
 template <class L>
 TETSPAN_STEP_INLINE LanePieces<L> NextPieces(const TransferFunction& tf, const LaneTable& table,
-  const LanePieces<L>& p, const int* pieces, typename L::V lo, int which)
+  const int* pieces, typename L::V lo, int which)
 {
   LanePieces<L> q;
   if (table.Valid)
@@ -161,39 +180,18 @@ TETSPAN_STEP_INLINE LanePieces<L> NextPieces(const TransferFunction& tf, const L
     q.Inside = table.Interior > 0
       ? which & L::template Where<_CMP_LT_OQ>(lo, L::Splat(table.InteriorS[table.Interior - 1]))
       : 0;
-    const typename L::Index index = L::NextIndex(L::PieceIndex(table, lo)); // p's, plus one
-    q.S = L::Pick(table.S, index);
-    q.NextS = L::Pick(table.NextS, index);
-    q.R = L::Pick(table.R, index);
-    q.G = L::Pick(table.G, index);
-    q.B = L::Pick(table.B, index);
-    q.Tau = L::Pick(table.Tau, index);
-    q.DR = L::Pick(table.DR, index);
-    q.DG = L::Pick(table.DG, index);
-    q.DB = L::Pick(table.DB, index);
-    q.DTau = L::Pick(table.DTau, index);
+    PickPieces<L>(table, L::NextIndex(L::PieceIndex(table, lo)), q); // p's index, plus one
     return q;
   }
+  // Piece i + 1 where node i + 2 exists.
   const int numNodes = static_cast<int>(tf.GetNodes().size());
-  alignas(64) double starts[L::N], nexts[L::N];
-  static const double zeros[4] = { 0.0, 0.0, 0.0, 0.0 };
-  const double* node[L::N];
-  const double* slope[L::N];
-  q.Inside = 0;
+  int next[L::N];
   for (int l = 0; l < L::N; ++l)
   {
-    const int k = pieces[l] + 1;
-    const bool inside = (which & (1 << l)) && pieces[l] >= 0 && k + 1 < numNodes;
-    q.Inside |= inside ? (1 << l) : 0;
-    node[l] = inside ? &tf.PieceStart(k).R : zeros;
-    slope[l] = inside ? &tf.PieceSlope(k).R : zeros;
-    starts[l] = inside ? tf.PieceStart(k).S : 0.0;
-    nexts[l] = inside ? tf.PieceStart(k + 1).S : 0.0;
+    const bool inside = (which & (1 << l)) && pieces[l] >= 0 && pieces[l] + 2 < numNodes;
+    next[l] = inside ? pieces[l] + 1 : -1;
   }
-  L::LoadNodes(node, q.R, q.G, q.B, q.Tau);
-  L::LoadNodes(slope, q.DR, q.DG, q.DB, q.DTau);
-  q.S = L::Load(starts);
-  q.NextS = L::Load(nexts);
+  GatherPieces<L>(tf, next, q);
   return q;
 }
 
@@ -242,12 +240,35 @@ TETSPAN_STEP_INLINE void EvaluateMidPoints(const TransferFunction& tf, const Lan
   }
 }
 
+/// SegmentIntegrator::Depth on the lanes: piece n's part from ds0 to ds0 + ds over `length`
+/// (std::max(x, 0.0) and std::max(a, a + 2 b) as maxpd(0, x) and maxpd(a + 2 b, a): the same
+/// operand on ties and NaN).
+template <class L>
+struct LaneDepth
+{
+  typename L::V Tau0, Tau1, A, B, Slope;
+};
+template <class L>
+TETSPAN_STEP_INLINE LaneDepth<L> DepthLanes(const LanePieces<L>& n, typename L::V ds0,
+  typename L::V ds, typename L::V length)
+{
+  LaneDepth<L> d;
+  const typename L::V tau = n.Tau + ds0 * n.DTau;
+  d.Tau0 = L::Max(L::Zero(), tau);
+  d.Tau1 = L::Max(L::Zero(), tau + ds * n.DTau);
+  d.A = d.Tau0 * length;
+  d.B = L::Splat(0.5) * (d.Tau1 - d.Tau0) * length;
+  d.Slope = L::Max(d.A + L::Splat(2.0) * d.B, d.A);
+  return d;
+}
+
 /**
  * SegmentIntegrator::IntegrateAs(Exact, s, s1, z lengthPerDepth, z1 lengthPerDepth) for the
  * lanes of `lanes` (their length > 0, scalars not NaN), bit for bit: where the segment stays in
- * one interval (FindLowInterval, IsOnePiece) and its piece is thin (CompositePiece's test), the
- * lane takes ThinPiece and CompositePieceTerms on the lanes; the others IntegrateExact, each on
- * its own accumulator. Returns the pieces integrated.
+ * one interval (FindLowInterval, IsOnePiece), the lane takes CompositePiece's thin piece or
+ * IntegrateThinSplit's thin sub-pieces on the lanes; where it crosses one node with two thin
+ * pieces, IntegrateOneNode's two; the others IntegrateExact, each on its own accumulator.
+ * Returns the pieces integrated.
  */
 template <class L>
 TETSPAN_STEP_INLINE int64_t IntegrateExactLanes(const TransferFunction& tf,
@@ -261,15 +282,10 @@ TETSPAN_STEP_INLINE int64_t IntegrateExactLanes(const TransferFunction& tf,
   int pieces[L::N]; // without a LaneTable: each lane's piece, for NextPieces
   const LanePieces<L> p = FindPieces<L>(tf, table, lo, lanes, pieces);
   const int onePiece = p.Inside & L::template Where<_CMP_GE_OQ>(p.NextS, hi);
-  // CompositePiece: Depth (std::max(x, 0.0) and std::max(a, a + 2 b) as maxpd(0, x) and
-  // maxpd(a + 2 b, a): the same operand on ties and NaN), then the thin test.
+  // CompositePiece: Depth, then the thin test.
   const V ds0 = s - p.S, ds = s1 - s;
-  const V tau = p.Tau + ds0 * p.DTau;
-  const V tau0 = L::Max(L::Zero(), tau);
-  const V tau1 = L::Max(L::Zero(), tau + ds * p.DTau);
-  const V a = tau0 * length, half = L::Splat(0.5) * (tau1 - tau0) * length;
-  const V depth = L::Max(a + L::Splat(2.0) * half, a);
-  const int thin = onePiece & L::template Where<_CMP_LE_OQ>(depth, L::Splat(ThinPieceSlope));
+  const LaneDepth<L> d = DepthLanes<L>(p, ds0, ds, length);
+  const int thin = onePiece & L::template Where<_CMP_LE_OQ>(d.Slope, L::Splat(ThinPieceSlope));
   // CompositePieceTerms, in the lanes of `which`, of piece n's part from `from` to `from + by`.
   auto composite = [&](int which, const LanePieces<L>& n, V from, V by, V j, V transmittance)
     TETSPAN_LAMBDA_INLINE {
@@ -284,21 +300,21 @@ TETSPAN_STEP_INLINE int64_t IntegrateExactLanes(const TransferFunction& tf,
   if (thin)
   {
     V j, transmittance;
-    ThinPiece(a, half, j, transmittance);
+    ThinPiece(d.A, d.B, j, transmittance);
     composite(thin, p, ds0, ds, j, transmittance);
   }
   // CompositeThickerPiece's IntegrateThinSplit: a piece up to MaxThinSplits times too thick,
   // as equal thin sub-pieces in ray order, each lane with its own count of them.
   const int split = onePiece & ~thin &
-    L::template Where<_CMP_LE_OQ>(depth, L::Splat(ThinPieceSlope * MaxThinSplits));
+    L::template Where<_CMP_LE_OQ>(d.Slope, L::Splat(ThinPieceSlope * MaxThinSplits));
   if (split)
   {
     // std::max(1, int(std::ceil(std::max(tau0, tau1) * length / ThinPieceSlope))), in doubles
     // (a small whole number: exact either way).
     const V count = L::Max(L::Splat(1.0),
-      L::Ceil((L::Max(tau1, tau0) * length) / L::Splat(ThinPieceSlope)));
+      L::Ceil((L::Max(d.Tau1, d.Tau0) * length) / L::Splat(ThinPieceSlope)));
     const V l = length / count;
-    V tauA = tau0, dsA = ds0;
+    V tauA = d.Tau0, dsA = ds0;
     for (int k = 1;; ++k)
     {
       const V kv = L::Splat(static_cast<double>(k));
@@ -309,7 +325,7 @@ TETSPAN_STEP_INLINE int64_t IntegrateExactLanes(const TransferFunction& tf,
       }
       const int last = split & L::template Where<_CMP_EQ_OQ>(kv, count);
       const V u = kv / count;
-      const V tauB = L::Select(last, tau1, tau0 + (tau1 - tau0) * u);
+      const V tauB = L::Select(last, d.Tau1, d.Tau0 + (d.Tau1 - d.Tau0) * u);
       const V dsB = L::Select(last, ds0 + ds, ds0 + ds * u);
       V j, transmittance;
       ThinPiece(tauA * l, L::Splat(0.5) * (tauB - tauA) * l, j, transmittance);
@@ -323,7 +339,7 @@ TETSPAN_STEP_INLINE int64_t IntegrateExactLanes(const TransferFunction& tf,
   int twoThin = 0;
   if (const int crossing = lanes & p.Inside & ~onePiece)
   {
-    const LanePieces<L> q = NextPieces<L>(tf, table, p, pieces, lo, crossing);
+    const LanePieces<L> q = NextPieces<L>(tf, table, pieces, lo, crossing);
     const int oneNode = q.Inside & L::template Where<_CMP_GT_OQ>(q.NextS, hi);
     if (oneNode)
     {
@@ -348,28 +364,18 @@ TETSPAN_STEP_INLINE int64_t IntegrateExactLanes(const TransferFunction& tf,
       const V tm = length * ((sm - s) / ds);
       const V ds0a = s - na.S, dsa = sm - s, ds0b = sm - nb.S, dsb = s1 - sm;
       const V la = tm, lb = length - tm;
-      // Depth of each piece, as for one piece above.
-      auto pieceDepth = [&](const LanePieces<L>& n, V from, V by, V len, V& pa, V& pb)
-        TETSPAN_LAMBDA_INLINE {
-          const V tauN = n.Tau + from * n.DTau;
-          const V t0 = L::Max(L::Zero(), tauN), t1 = L::Max(L::Zero(), tauN + by * n.DTau);
-          pa = t0 * len;
-          pb = L::Splat(0.5) * (t1 - t0) * len;
-          return L::Max(pa + L::Splat(2.0) * pb, pa);
-        };
-      V aa, ba, ab, bb;
-      const V depthA = pieceDepth(na, ds0a, dsa, la, aa, ba);
-      const V depthB = pieceDepth(nb, ds0b, dsb, lb, ab, bb);
+      const LaneDepth<L> da = DepthLanes<L>(na, ds0a, dsa, la);
+      const LaneDepth<L> db = DepthLanes<L>(nb, ds0b, dsb, lb);
       twoThin = oneNode & L::template Where<_CMP_GT_OQ>(la, L::Zero()) &
         L::template Where<_CMP_GT_OQ>(lb, L::Zero()) &
-        L::template Where<_CMP_LE_OQ>(depthA, L::Splat(ThinPieceSlope)) &
-        L::template Where<_CMP_LE_OQ>(depthB, L::Splat(ThinPieceSlope));
+        L::template Where<_CMP_LE_OQ>(da.Slope, L::Splat(ThinPieceSlope)) &
+        L::template Where<_CMP_LE_OQ>(db.Slope, L::Splat(ThinPieceSlope));
       if (twoThin)
       {
         V j, transmittance;
-        ThinPiece(aa, ba, j, transmittance);
+        ThinPiece(da.A, da.B, j, transmittance);
         composite(twoThin, na, ds0a, dsa, j, transmittance);
-        ThinPiece(ab, bb, j, transmittance);
+        ThinPiece(db.A, db.B, j, transmittance);
         composite(twoThin, nb, ds0b, dsb, j, transmittance);
       }
     }
@@ -501,9 +507,10 @@ TETSPAN_STEP_INLINE int MeltFaceLanes(PixelState* tilePixels, const FacePixels& 
 
 /// MeltFaceMidPoint's body on L's lanes.
 template <class L>
-int MeltFaceMidPointLanes(PixelState* tilePixels, const FacePixels& face, int32_t cell,
-  int32_t next, const FaceInterpolator::AffineTerms& plane, const TransferFunction& tf,
-  const LaneTable& table, double terminationAlpha, StoppedPixel* ends, FaceCounts& counts)
+TETSPAN_STEP_INLINE int MeltFaceMidPointLanes(PixelState* tilePixels, const FacePixels& face,
+  int32_t cell, int32_t next, const FaceInterpolator::AffineTerms& plane,
+  const TransferFunction& tf, const LaneTable& table, double terminationAlpha, StoppedPixel* ends,
+  FaceCounts& counts)
 {
   using V = typename L::V;
   return MeltFaceLanes<L>(tilePixels, face, cell, next, plane, terminationAlpha, ends, counts,
@@ -525,9 +532,10 @@ int MeltFaceMidPointLanes(PixelState* tilePixels, const FacePixels& face, int32_
 
 /// MeltFaceExact's body on L's lanes.
 template <class L>
-int MeltFaceExactLanes(PixelState* tilePixels, const FacePixels& face, int32_t cell, int32_t next,
-  const FaceInterpolator::AffineTerms& plane, const SegmentIntegrator& integrator,
-  const LaneTable& table, double terminationAlpha, StoppedPixel* ends, FaceCounts& counts)
+TETSPAN_STEP_INLINE int MeltFaceExactLanes(PixelState* tilePixels, const FacePixels& face,
+  int32_t cell, int32_t next, const FaceInterpolator::AffineTerms& plane,
+  const SegmentIntegrator& integrator, const LaneTable& table, double terminationAlpha,
+  StoppedPixel* ends, FaceCounts& counts)
 {
   using V = typename L::V;
   const TransferFunction& tf = integrator.GetTransferFunction();
