@@ -46,9 +46,11 @@ if (CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND CMAKE_SIZEOF_VOID_P EQUAL 8 AN
     PROPERTIES COMPILE_OPTIONS "-mavx2;-ffp-contract=off")
   # Melting Cells' eight-lane kernels: AVX-512 implies FMA, which the no-contraction flag keeps
   # out of every product and sum. (GCC 12 warns of the undefined vectors inside its own AVX-512
-  # intrinsics, _mm512_undefined_pd: not this file's variables.)
-  set_source_files_properties(TetSpanMeltingCellsKernels512.cxx PROPERTIES COMPILE_OPTIONS
-    "-mavx512f;-mavx512dq;-mavx512vl;-mavx512bw;-ffp-contract=off;-Wno-maybe-uninitialized")
+  # intrinsics, _mm512_undefined_pd: not this file's variables; Clang has no such warning.)
+  set(avx512_options -mavx512f -mavx512dq -mavx512vl -mavx512bw -ffp-contract=off
+    $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
+  set_source_files_properties(TetSpanMeltingCellsKernels512.cxx
+    PROPERTIES COMPILE_OPTIONS "${avx512_options}")
   target_compile_definitions(TetSpanCore PRIVATE TETSPAN_AVX2=1 TETSPAN_AVX512=1)
 endif ()
 
