@@ -24,6 +24,7 @@ four-lane AVX2 steps (--mc-avx2) for both the counts and the cycles, so that the
 same code; where the CPU has AVX-512, one more row gives the eight-lane steps' cycles alone.
 """
 import argparse
+import functools
 import json
 import os
 import re
@@ -48,7 +49,9 @@ EVENTS = {"I": "I\\s+refs", "D1": "D1\\s+misses", "LLd": "LLd\\s+misses",
           "Mis": "Mispredicts"}
 
 
+@functools.lru_cache(maxsize=None)
 def has_option(binary, option):
+    """Whether the binary's --help names option (asked once per binary and option)."""
     help_text = subprocess.run([binary, "--help"], stdout=subprocess.PIPE,
                                stderr=subprocess.STDOUT, text=True).stdout
     return option in help_text
