@@ -125,6 +125,8 @@ public:
     int band, bool perScanline);
   /// Row j's lists (a Screen whose rows include j). Per scanline, rows must come top-down.
   const BandScreen& Row(int j);
+  /// Whether Row() may be asked for the rows in any order, again and again (not per scanline).
+  bool AnyRowOrder() const { return !this->PerScanline; }
 
   int Y0 = 0, Y1 = 0, Width = 0;
   /// Seconds spent building row Screens in Row() since Begin (ray generation, T_R).

@@ -440,6 +440,18 @@ inline void WalkPixel(const BandContext& ctx, const BandScreen& screen, int i, i
         break;
       }
       ++cnt.Intersections;
+      {
+        // The walk is one chain of loads (a cell's record names the next cell): the records of
+        // the neighbours the ray may go on to are fetched while this step finds its exit.
+        const int32_t* nb = cells[cell].Next;
+        for (int f = 0; f < 4; ++f)
+        {
+          if (f != fin && nb[f] >= 0)
+          {
+            __builtin_prefetch(&cells[nb[f] >> 2]);
+          }
+        }
+      }
       if (uint8_t* touched = Frames::Touched(ctx))
       {
         touched[cell] = 1;
