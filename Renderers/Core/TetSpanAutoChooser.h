@@ -42,10 +42,15 @@ public:
       *this = AutoChooser();
       this->Scene = key;
     }
-    if (this->Explored < ExploreFrames)
-    {
-      return Explore[this->Explored];
-    }
+    return this->Exploring() ? Explore[this->Explored] : this->Fastest();
+  }
+
+  /// Whether the scene's first frames are still trying the candidates.
+  bool Exploring() const { return this->Explored < ExploreFrames; }
+
+  /// The candidate with the fastest recorded frame.
+  int Fastest() const
+  {
     return static_cast<int>(std::min_element(this->Seconds, this->Seconds + NumCandidates) -
       this->Seconds);
   }

@@ -495,7 +495,20 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
   finish();
   if (autoCandidate >= 0 && !stats.Aborted && stats.CrossingCache.empty())
   {
+    const bool exploring = in.Auto.Exploring();
     in.Auto.Record(autoCandidate, stats.TimeTotal);
+    if (exploring && !in.Auto.Exploring())
+    {
+      // The candidates that lost drop what they keep (Melting Cells' arrays are twice the
+      // 24.1M-tet grid's mesh); a new scene's trials make them again.
+      for (int c = 0; c < AutoChooser::NumCandidates; ++c)
+      {
+        if (c != in.Auto.Fastest())
+        {
+          in.Algorithms[static_cast<int>(AutoChooser::Candidates[c])].reset();
+        }
+      }
+    }
   }
   return true;
 }

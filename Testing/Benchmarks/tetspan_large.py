@@ -45,6 +45,7 @@ def run(render, args, algorithm, work):
     return {"algorithm": algorithm, "used": report["algorithm_used"],
             "timing": bl.timing(report, job.warmup),
             "growth": mem["render_peak_rss"] - mem["rss_before_render"],
+            "held": mem["rss_after_render"] - mem["rss_before_render"],
             "core": st["CoreBytes"], "frame": st["FrameBytes"], "screen": st["ScreenBytes"],
             "mc": st["MeltingCellsBytes"], "intersections": st["Intersections"],
             "tets": report["mesh"]["C"]}
@@ -79,10 +80,11 @@ def main():
              "1`), %d frames after a warm-up frame (Auto: after its %d trial frames); one "
              "process per algorithm. Memory beyond the mesh: the resident set's growth from "
              "before the first frame to its peak "
-             "during the frames, over the core mesh (CoreBytes). Frame, Screen and Melting "
-             "Cells: the renderer's own arrays at the end (statistics FrameBytes, ScreenBytes, "
-             "MeltingCellsBytes); the rest of the growth is the float RGBA image and the "
-             "threads' stacks." % (
+             "during the frames, over the core mesh (CoreBytes); held after the frames: its "
+             "growth to the end of the frames (Auto's trials peak higher). Frame, Screen and "
+             "Melting Cells: the renderer's own arrays at the end (statistics FrameBytes, "
+             "ScreenBytes, MeltingCellsBytes); the rest of the growth is the float RGBA image "
+             "and the threads' stacks." % (
                  args.synthetic, "{:,}".format(fastest["tets"]),
                  args.size, args.repeat - 1, tb.AUTO_TRIAL_FRAMES), ""]
     rows = []
@@ -90,10 +92,12 @@ def main():
         rows.append(["%s (ran %s)" % (r["algorithm"], r["used"]), bl.time_cell(r["timing"]),
                      "{:,}".format(r["intersections"]), "%.1f" % bl.mb(r["core"]),
                      "%.1f" % bl.mb(r["growth"]), "%.1f%%" % (100.0 * r["growth"] / r["core"]),
+                     "%.1f" % bl.mb(r["held"]),
                      "%.1f" % bl.mb(r["frame"]), "%.1f" % bl.mb(r["screen"]),
                      "%.1f" % bl.mb(r["mc"])])
     lines += bl.table(["algorithm", "frame (ms, median (min-max))", "intersections",
                        "mesh (MB)", "beyond the mesh (MB)", "beyond / mesh",
+                       "held after the frames (MB)",
                        "frame arrays (MB)", "Screen (MB)", "Melting Cells (MB)"], rows)
     lines += ["", "MB = 2^20 bytes.", "",
               "- Fastest: %s, %s s per frame (min), target under %.0f s: **%s**." % (
