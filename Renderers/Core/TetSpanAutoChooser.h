@@ -21,7 +21,8 @@ namespace tetspan
  * few, by margins that depend on the scene more than any static predictor captured. So Auto
  * measures: the first frames of a scene (same mesh, image size, sampling, threads) try the
  * candidates, Koyamada once more at the end because the very first frame also pays for cold
- * buffers, and later frames use the fastest. The images are the same whichever is used.
+ * buffers, and later frames use the fastest (the renderer then releases the others' caches).
+ * The images are the same whichever is used.
  */
 class AutoChooser
 {

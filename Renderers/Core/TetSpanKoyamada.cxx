@@ -14,7 +14,8 @@ namespace tetspan
 
 namespace
 {
-/// Columns of a band that Koyamada's walk takes before the next ones (the band's rows: 8).
+/// Columns of a band that Koyamada's walk takes before the next ones: square blocks in the
+/// default bands of 8 rows.
 constexpr int WalkBlockColumns = 8;
 
 template <typename Int, bool Dissect, typename Frames>

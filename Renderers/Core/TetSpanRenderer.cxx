@@ -501,9 +501,10 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
     {
       // The candidates that lost drop what they keep (Melting Cells' arrays are twice the
       // 24.1M-tet grid's mesh); a new scene's trials make them again.
+      const int kept = in.Auto.Fastest();
       for (int c = 0; c < AutoChooser::NumCandidates; ++c)
       {
-        if (c != in.Auto.Fastest())
+        if (c != kept)
         {
           in.Algorithms[static_cast<int>(AutoChooser::Candidates[c])].reset();
         }

@@ -442,14 +442,16 @@ inline void WalkPixel(const BandContext& ctx, const BandScreen& screen, int i, i
       ++cnt.Intersections;
       {
         // The walk is one chain of loads (a cell's record names the next cell): the records of
-        // the neighbours the ray may go on to are fetched while this step finds its exit.
+        // the neighbours the ray may go on to are fetched while this step finds its exit. All
+        // four, without a branch (testing for the entry face and the boundary doubled the
+        // mispredicted branches); a boundary's -1 gives the address before the array, which a
+        // prefetch may name (integer arithmetic: no pointer leaves the array).
         const int32_t* nb = cells[cell].Next;
+        const uintptr_t base = reinterpret_cast<uintptr_t>(cells);
         for (int f = 0; f < 4; ++f)
         {
-          if (f != fin && nb[f] >= 0)
-          {
-            __builtin_prefetch(&cells[nb[f] >> 2]);
-          }
+          __builtin_prefetch(reinterpret_cast<const void*>(
+            base + static_cast<uintptr_t>(intptr_t(nb[f] >> 2) * intptr_t(sizeof(CellRecord)))));
         }
       }
       if (uint8_t* touched = Frames::Touched(ctx))
