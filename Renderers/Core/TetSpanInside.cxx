@@ -189,17 +189,12 @@ void RenderBandKoyamadaInside(const BandContext& ctx, BandRays& rays,
     }
     return IntegrateToExit(ctx, ray, cell, z0, s0, zExit, sExit, z1, s1, acc, cnt);
   };
-  for (int j = rays.Y1 - 1; j >= rays.Y0; --j)
-  {
-    const BandScreen& screen = rays.Row(j);
-    for (int i = 0; i < rays.Width; ++i)
-    {
-      d[0] = (i + 0.5 - ctx.C.Cx) / ctx.C.Fx;
-      d[1] = (j + 0.5 - ctx.C.Cy) / ctx.C.Fy;
-      d[2] = -1.0;
-      WalkPixel(ctx, screen, i, j, start.Cell >= 0 ? &fromEye : nullptr, cnt, step);
-    }
-  }
+  ForEachBandPixel(rays, [&](const BandScreen& screen, int i, int j) {
+    d[0] = (i + 0.5 - ctx.C.Cx) / ctx.C.Fx;
+    d[1] = (j + 0.5 - ctx.C.Cy) / ctx.C.Fy;
+    d[2] = -1.0;
+    WalkPixel(ctx, screen, i, j, start.Cell >= 0 ? &fromEye : nullptr, cnt, step);
+  });
   counters.Add(cnt);
 }
 

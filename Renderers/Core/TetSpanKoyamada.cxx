@@ -14,10 +14,6 @@ namespace tetspan
 
 namespace
 {
-/// Columns of a band that Koyamada's walk takes before the next ones: square blocks in the
-/// default bands of 8 rows.
-constexpr int WalkBlockColumns = 8;
-
 template <typename Int, bool Dissect, typename Frames>
 void RenderBand(const BandContext& ctx, BandRays& rays, WalkCounters& counters)
 {
@@ -44,22 +40,9 @@ void RenderBand(const BandContext& ctx, BandRays& rays, WalkCounters& counters)
     }
     return end;
   };
-  // The band in blocks of columns, so that the rays of the rows below a ray follow it within a
-  // block's width while the cells they share are still in the core's cache (whole rows: a row's
-  // cells went out of it before the next row's rays came).
-  const int block = rays.AnyRowOrder() ? WalkBlockColumns : rays.Width;
-  for (int i0 = 0; i0 < rays.Width; i0 += block)
-  {
-    const int i1 = std::min(rays.Width, i0 + block);
-    for (int j = rays.Y1 - 1; j >= rays.Y0; --j)
-    {
-      const BandScreen& screen = rays.Row(j);
-      for (int i = i0; i < i1; ++i)
-      {
-        WalkPixel<Frames>(ctx, screen, i, j, nullptr, cnt, step);
-      }
-    }
-  }
+  ForEachBandPixel(rays, [&](const BandScreen& screen, int i, int j) {
+    WalkPixel<Frames>(ctx, screen, i, j, nullptr, cnt, step);
+  });
   counters.Add(cnt);
 }
 

@@ -487,6 +487,35 @@ inline void WalkPixel(const BandContext& ctx, const BandScreen& screen, int i, i
   StorePixel(ctx.Out, i, j, acc);
 }
 
+/// Columns of a band that a ray caster walks before the next ones: square blocks in the default
+/// bands of 8 rows.
+constexpr int WalkBlockColumns = 8;
+
+/**
+ * Calls `visit(screen, i, j)` for every pixel of the band, each with the Screen of its row: in
+ * blocks of WalkBlockColumns columns, every row of a block before the next block, so that the
+ * rays below a ray follow it within a block's width while the cells they share are still in the
+ * core's cache (whole rows: a row's cells left it before the next row's rays came). Per scanline
+ * the rows must come top-down: then whole rows.
+ */
+template <typename Visit>
+inline void ForEachBandPixel(BandRays& rays, Visit&& visit)
+{
+  const int block = rays.AnyRowOrder() ? WalkBlockColumns : rays.Width;
+  for (int i0 = 0; i0 < rays.Width; i0 += block)
+  {
+    const int i1 = std::min(rays.Width, i0 + block);
+    for (int j = rays.Y1 - 1; j >= rays.Y0; --j)
+    {
+      const BandScreen& screen = rays.Row(j);
+      for (int i = i0; i < i1; ++i)
+      {
+        visit(screen, i, j);
+      }
+    }
+  }
+}
+
 } // namespace tetspan
 
 #endif
