@@ -199,6 +199,145 @@ void SegmentIntegrator::CompositeOutside(
   CompositePiece(held, flat, 0.0, sb - sa, length, acc);
 }
 
+template <SamplingMode M>
+int SegmentIntegrator::IntegrateSegmentsAs(const RaySegment* segments, int n,
+  double terminationAlpha, RayAccumulator& acc, int64_t& samples, bool& terminated) const
+{
+  for (int q = 0; q < n; ++q)
+  {
+    const RaySegment& g = segments[q];
+    if (!std::isnan(g.S0) && !std::isnan(g.S1))
+    {
+      samples += this->IntegrateAs(M, g.S0, g.S1, g.T0, g.T1, acc);
+    }
+    if (acc.Alpha() >= terminationAlpha)
+    {
+      terminated = true;
+      return q + 1;
+    }
+  }
+  terminated = false;
+  return n;
+}
+
+template <>
+int SegmentIntegrator::IntegrateSegmentsAs<SamplingMode::Exact>(const RaySegment* segments,
+  int n, double terminationAlpha, RayAccumulator& acc, int64_t& samples, bool& terminated) const
+{
+  // A batch at a time. First the pieces of IntegrateAs' usual segments, one thin piece inside an
+  // interval or two across one node (IntegrateOneNode's), whose series then run together in the
+  // vector kernel's lanes (Batch: ThinPiece's results to the bit); then every segment in ray
+  // order, those with their J and transmittance at hand, the others as IntegrateAs takes them.
+  constexpr int BatchSize = 16;
+  constexpr int Other = 0, OnePiece = 1, OneNode = 2;
+  double pa[2 * BatchSize], pb[2 * BatchSize], pj[2 * BatchSize], pt[2 * BatchSize];
+  int kind[BatchSize], interval[BatchSize];
+  OneNodeSplit split[BatchSize];
+  for (int q0 = 0; q0 < n; q0 += BatchSize)
+  {
+    const int m = std::min(BatchSize, n - q0);
+    const RaySegment* batch = segments + q0;
+    int lanes = 0;
+    for (int q = 0; q < m; ++q)
+    {
+      const RaySegment& g = batch[q];
+      const double length = g.T1 - g.T0;
+      kind[q] = Other;
+      const bool visible = !std::isnan(g.S0) && !std::isnan(g.S1);
+      const int i =
+        visible && length > 0.0 ? this->TF.FindLowInterval(std::min(g.S0, g.S1)) : -1;
+      if (i < 0)
+      {
+        continue;
+      }
+      const double hi = std::max(g.S0, g.S1);
+      if (this->TF.IsOnePiece(i, hi))
+      {
+        const TransferFunction::Node& node = this->TF.PieceStart(i);
+        const PieceDepth p =
+          Depth(node, this->TF.PieceSlope(i), g.S0 - node.S, g.S1 - g.S0, length);
+        if (p.Slope <= ThinPieceSlope)
+        {
+          kind[q] = OnePiece;
+          interval[q] = i;
+          pa[lanes] = p.A;
+          pb[lanes++] = p.B;
+        }
+      }
+      else if (this->TF.IsOneNode(i, hi))
+      {
+        const OneNodeSplit& p = split[q] = this->SplitAtNode(g.S0, g.S1, length, i);
+        if (p.La > 0.0 && p.Lb > 0.0)
+        {
+          const PieceDepth da = Depth(*p.Na, *p.Da, p.Ds0a, p.Dsa, p.La);
+          const PieceDepth db = Depth(*p.Nb, *p.Db, p.Ds0b, p.Dsb, p.Lb);
+          if (da.Slope <= ThinPieceSlope && db.Slope <= ThinPieceSlope)
+          {
+            kind[q] = OneNode;
+            pa[lanes] = da.A;
+            pb[lanes++] = da.B;
+            pa[lanes] = db.A;
+            pb[lanes++] = db.B;
+          }
+        }
+      }
+    }
+    const int vectors = (lanes + 3) & ~3; // whole vectors: the lanes past the last take depth 0
+    std::fill(pa + lanes, pa + vectors, 0.0);
+    std::fill(pb + lanes, pb + vectors, 0.0);
+    this->Batch(pa, pb, pj, pt, vectors);
+    int lane = 0;
+    for (int q = 0; q < m; ++q)
+    {
+      const RaySegment& g = batch[q];
+      if (kind[q] == OnePiece)
+      {
+        const TransferFunction::Node& node = this->TF.PieceStart(interval[q]);
+        CompositePieceTerms(node, this->TF.PieceSlope(interval[q]), g.S0 - node.S, g.S1 - g.S0,
+          pj[lane], pt[lane], acc);
+        lane += 1;
+        samples += 1;
+      }
+      else if (kind[q] == OneNode)
+      {
+        const OneNodeSplit& p = split[q];
+        CompositePieceTerms(*p.Na, *p.Da, p.Ds0a, p.Dsa, pj[lane], pt[lane], acc);
+        CompositePieceTerms(*p.Nb, *p.Db, p.Ds0b, p.Dsb, pj[lane + 1], pt[lane + 1], acc);
+        lane += 2;
+        samples += 2;
+      }
+      else if (!std::isnan(g.S0) && !std::isnan(g.S1))
+      {
+        samples += this->IntegrateAs(SamplingMode::Exact, g.S0, g.S1, g.T0, g.T1, acc);
+      }
+      if (acc.Alpha() >= terminationAlpha)
+      {
+        terminated = true;
+        return q0 + q + 1;
+      }
+    }
+  }
+  terminated = false;
+  return n;
+}
+
+int SegmentIntegrator::IntegrateSegments(const RaySegment* segments, int n,
+  double terminationAlpha, RayAccumulator& acc, int64_t& samples, bool& terminated) const
+{
+  switch (this->Mode)
+  {
+    case SamplingMode::Exact:
+      return this->IntegrateSegmentsAs<SamplingMode::Exact>(
+        segments, n, terminationAlpha, acc, samples, terminated);
+    case SamplingMode::MidPoint:
+      return this->IntegrateSegmentsAs<SamplingMode::MidPoint>(
+        segments, n, terminationAlpha, acc, samples, terminated);
+    default:
+      return this->IntegrateSegmentsAs<SamplingMode::Equidistant>(
+        segments, n, terminationAlpha, acc, samples, terminated);
+  }
+}
+
 int SegmentIntegrator::IntegrateExact(
   double s0, double s1, double t0, double t1, RayAccumulator& acc) const
 {

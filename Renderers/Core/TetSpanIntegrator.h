@@ -40,6 +40,10 @@
  *   carried from piece to piece, where compositing piece after piece carries the colour and
  *   the transmittance. Every piece must be thin. No large terms cancel: each is at most the
  *   colour's change over its piece times the segment's opacity.
+ * - Exact, a ray's segments as a batch (IntegrateSegments, for Koyamada's walk, which defers its
+ *   segments): the thin pieces of the usual segments (one piece, or two across one node) take
+ *   their series together, four to a vector with AVX2, then every segment is composited in ray
+ *   order; the same bits as integrating the segments one by one.
  */
 #ifndef TetSpanIntegrator_h
 #define TetSpanIntegrator_h
@@ -73,6 +77,13 @@ struct RayAccumulator
   double R = 0.0, G = 0.0, B = 0.0;
   double T = 1.0; // transmittance = 1 - alpha
   double Alpha() const { return 1.0 - this->T; }
+};
+
+/// A ray segment for SegmentIntegrator::IntegrateSegments: the scalar goes linearly from S0 to S1
+/// while the distance along the ray goes from T0 to T1; NaN scalars make it transparent.
+struct RaySegment
+{
+  double S0, S1, T0, T1;
 };
 
 /// The most a segment's optical depth may differ from that of linear tau between its ends for
@@ -251,6 +262,16 @@ public:
     return this->IntegrateEquidistant(s0, s1, t0, t1, acc);
   }
 
+  /**
+   * Integrates n segments in ray order, each as Integrate does (the same results to the bit),
+   * and stops after the first that brings the accumulated alpha to terminationAlpha (a
+   * transparent segment is tested too). Returns how many it took, adds their Integrate counts
+   * to samples and says in terminated whether it stopped there. For a walk that integrates the
+   * segments it found a batch at a time (DeferredSegments, TetSpanWalk.h).
+   */
+  int IntegrateSegments(const RaySegment* segments, int n, double terminationAlpha,
+    RayAccumulator& acc, int64_t& samples, bool& terminated) const;
+
   /// IntegrateAs(Exact, ...) out of line (TetSpanIntegrator.cxx), for the AVX2 span kernels:
   /// called there inline, its body would be compiled for AVX2 and could become the copy that
   /// every caller links to.
@@ -333,11 +354,15 @@ private:
   static void CompositeThickPiece(const TransferFunction::Node& n,
     const TransferFunction::Slope& d, double ds0, double ds, double a, double b,
     RayAccumulator& acc);
-  /// IntegrateCrossing of a segment whose scalars cross one node, node low + 1, with both sides
-  /// inside the node range (TransferFunction::IsOneNode), the usual crossing: the pieces that
-  /// IntegrateCrossing's walk makes of it, with the same arithmetic, in straight-line code.
-  TETSPAN_STEP_INLINE int IntegrateOneNode(
-    double s0, double s1, double length, int low, RayAccumulator& acc) const
+  /// The two pieces of a segment whose scalars cross one node, node low + 1 (IsOneNode): each
+  /// piece's interval start and slopes, its scalar from start.S + Ds0 over Ds, and its length.
+  struct OneNodeSplit
+  {
+    const TransferFunction::Node *Na, *Nb;
+    const TransferFunction::Slope *Da, *Db;
+    double Ds0a, Dsa, Ds0b, Dsb, La, Lb;
+  };
+  TETSPAN_STEP_INLINE OneNodeSplit SplitAtNode(double s0, double s1, double length, int low) const
   {
     const TransferFunction::Node* nodes = this->TF.GetNodes().data();
     const TransferFunction::Slope* slopes = this->TF.GetSlopes().data();
@@ -347,37 +372,44 @@ private:
     const int first = low + 1 - up, second = low + up;
     const double sm = nodes[low + 1].S;
     const double tm = length * ((sm - s0) / ds);
-    const TransferFunction::Node &na = nodes[first], &nb = nodes[second];
-    const TransferFunction::Slope &da = slopes[first], &db = slopes[second];
-    const double ds0a = s0 - na.S, dsa = sm - s0, ds0b = sm - nb.S, dsb = s1 - sm;
-    const double la = tm, lb = length - tm;
-    if (!(la > 0.0) || !(lb > 0.0))
+    return OneNodeSplit{ nodes + first, nodes + second, slopes + first, slopes + second,
+      s0 - nodes[first].S, sm - s0, sm - nodes[second].S, s1 - sm, tm, length - tm };
+  }
+  /// IntegrateCrossing of a segment whose scalars cross one node, node low + 1, with both sides
+  /// inside the node range (TransferFunction::IsOneNode), the usual crossing: the pieces that
+  /// IntegrateCrossing's walk makes of it, with the same arithmetic, in straight-line code.
+  TETSPAN_STEP_INLINE int IntegrateOneNode(
+    double s0, double s1, double length, int low, RayAccumulator& acc) const
+  {
+    const OneNodeSplit p = this->SplitAtNode(s0, s1, length, low);
+    if (!(p.La > 0.0) || !(p.Lb > 0.0))
     {
       // The node at an end of the segment: one piece of non-zero length, or none.
-      if (la > 0.0)
+      if (p.La > 0.0)
       {
-        CompositePiece(na, da, ds0a, dsa, la, acc);
+        CompositePiece(*p.Na, *p.Da, p.Ds0a, p.Dsa, p.La, acc);
         return 1;
       }
-      if (lb > 0.0)
+      if (p.Lb > 0.0)
       {
-        CompositePiece(nb, db, ds0b, dsb, lb, acc);
+        CompositePiece(*p.Nb, *p.Db, p.Ds0b, p.Dsb, p.Lb, acc);
         return 1;
       }
       return 0;
     }
-    const PieceDepth pa = Depth(na, da, ds0a, dsa, la), pb = Depth(nb, db, ds0b, dsb, lb);
+    const PieceDepth pa = Depth(*p.Na, *p.Da, p.Ds0a, p.Dsa, p.La);
+    const PieceDepth pb = Depth(*p.Nb, *p.Db, p.Ds0b, p.Dsb, p.Lb);
     if (pa.Slope <= ThinPieceSlope && pb.Slope <= ThinPieceSlope)
     {
       double j[2], transmittance[2];
       ThinPiecePair(pa.A, pa.B, pb.A, pb.B, j, transmittance);
-      CompositePieceTerms(na, da, ds0a, dsa, j[0], transmittance[0], acc);
-      CompositePieceTerms(nb, db, ds0b, dsb, j[1], transmittance[1], acc);
+      CompositePieceTerms(*p.Na, *p.Da, p.Ds0a, p.Dsa, j[0], transmittance[0], acc);
+      CompositePieceTerms(*p.Nb, *p.Db, p.Ds0b, p.Dsb, j[1], transmittance[1], acc);
     }
     else
     {
-      CompositePiece(na, da, ds0a, dsa, la, acc);
-      CompositePiece(nb, db, ds0b, dsb, lb, acc);
+      CompositePiece(*p.Na, *p.Da, p.Ds0a, p.Dsa, p.La, acc);
+      CompositePiece(*p.Nb, *p.Db, p.Ds0b, p.Dsb, p.Lb, acc);
     }
     return 2;
   }
@@ -390,6 +422,10 @@ private:
   /// numbers them), where the transfer function's outside values hold.
   void CompositeOutside(int k, double sa, double sb, double length, RayAccumulator& acc) const;
   int IntegrateEquidistant(double s0, double s1, double t0, double t1, RayAccumulator& acc) const;
+  /// IntegrateSegments with the mode (GetMode()) a constant.
+  template <SamplingMode M>
+  int IntegrateSegmentsAs(const RaySegment* segments, int n, double terminationAlpha,
+    RayAccumulator& acc, int64_t& samples, bool& terminated) const;
 
   const TransferFunction& TF;
   SamplingMode Mode;

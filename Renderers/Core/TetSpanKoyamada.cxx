@@ -9,16 +9,19 @@
 #include "TetSpanCrossingCache.h"
 #include "TetSpanWalk.h"
 
+#include <type_traits>
+
 namespace tetspan
 {
 
 namespace
 {
-template <typename Int, bool Dissect, typename Frames>
+template <typename Int, bool Dissect, typename Frames, typename Deferred>
 void RenderBand(const BandContext& ctx, BandRays& rays, WalkCounters& counters)
 {
   const CellRecord* cells = ctx.M.Cells.data();
   WalkCounters cnt;
+  Deferred deferred;
   auto step = [&](const PixelRay& ray, int32_t cell, int fin, double z0, double s0,
                 int& exitFace, double& z1, double& s1, RayAccumulator& acc) {
     const uint64_t t0 = Dissect ? TETSPAN_TICKS() : 0;
@@ -30,8 +33,15 @@ void RenderBand(const BandContext& ctx, BandRays& rays, WalkCounters& counters)
       return StepEnd::Continue;
     }
     const uint64_t t1 = Dissect ? TETSPAN_TICKS() : 0;
-    const StepEnd end =
-      IntegrateToExit<Frames>(ctx, ray, cell, z0, s0, zExit, sExit, z1, s1, acc, cnt);
+    StepEnd end;
+    if constexpr (Deferred::Enabled)
+    {
+      end = DeferToExit<Frames>(ctx, ray, cell, z0, s0, zExit, sExit, z1, s1, acc, cnt, deferred);
+    }
+    else
+    {
+      end = IntegrateToExit<Frames>(ctx, ray, cell, z0, s0, zExit, sExit, z1, s1, acc, cnt);
+    }
     if constexpr (Dissect)
     {
       const uint64_t t2 = TETSPAN_TICKS();
@@ -41,9 +51,25 @@ void RenderBand(const BandContext& ctx, BandRays& rays, WalkCounters& counters)
     return end;
   };
   ForEachBandPixel(rays, [&](const BandScreen& screen, int i, int j) {
-    WalkPixel<Frames>(ctx, screen, i, j, nullptr, cnt, step);
+    WalkPixel<Frames>(ctx, screen, i, j, nullptr, cnt, step, NoSegmentHook(), &deferred);
   });
   counters.Add(cnt);
+}
+
+/// RenderBand<Int, false, Frames, ...> with its integration deferred where that fits ctx (never
+/// in MidPoint: its step's integration is one predictable evaluation, which the batches slowed).
+template <typename Int, typename Frames>
+void RenderBandDeferring(const BandContext& ctx, BandRays& rays, WalkCounters& counters)
+{
+  if (!std::is_same<Frames, UsualFrame<SamplingMode::MidPoint>>::value &&
+    DeferredSegments::Fits(ctx))
+  {
+    RenderBand<Int, false, Frames, DeferredSegments>(ctx, rays, counters);
+  }
+  else
+  {
+    RenderBand<Int, false, Frames, NoDeferral>(ctx, rays, counters);
+  }
 }
 
 /// Koyamada's walk without integration and without early termination, recording each pixel's
@@ -114,17 +140,17 @@ void RenderBandKoyamada(const BandContext& ctx, BandRays& rays, WalkCounters& co
   // the frame's other per-step tests where it is the usual one (UsualFrame).
   if (!ctx.F.Narrow)
   {
-    ctx.Dissect ? RenderBand<WideInt, true, AnyFrame>(ctx, rays, counters)
-                : RenderBand<WideInt, false, AnyFrame>(ctx, rays, counters);
+    ctx.Dissect ? RenderBand<WideInt, true, AnyFrame, NoDeferral>(ctx, rays, counters)
+                : RenderBandDeferring<WideInt, AnyFrame>(ctx, rays, counters);
   }
   else if (ctx.Dissect)
   {
-    RenderBand<int64_t, true, AnyFrame>(ctx, rays, counters);
+    RenderBand<int64_t, true, AnyFrame, NoDeferral>(ctx, rays, counters);
   }
   else
   {
     ForFrames(ctx, [&](auto frames) {
-      RenderBand<int64_t, false, decltype(frames)>(ctx, rays, counters);
+      RenderBandDeferring<int64_t, decltype(frames)>(ctx, rays, counters);
     });
   }
 }

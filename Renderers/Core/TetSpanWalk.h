@@ -273,10 +273,37 @@ TETSPAN_STEP_INLINE bool ClampExit(const StepRay& ray, double z0, double s0, dou
 }
 
 /**
- * Integrates the ray from (z0, s0), or from the ray's MinDepth when that lies behind z0, to the
- * exit (zExit, sExit) of cell `cellId`, returning the exit actually reached in z1, s1
- * (ClampExit); NaN scalars are transparent and cell scalars replace the interpolated ones.
- * Frames: AnyFrame, or a UsualFrame that fits ctx.
+ * The part of a cell's ray segment from (z0, s0) to (z1, s1) (ClampExit's) that is integrated,
+ * as a RaySegment: from the ray's MinDepth when that lies behind z0 (the scalar is linear along
+ * the segment; NaN scalars, transparent, when nothing is left), cell scalars replacing the
+ * interpolated ones. Frames: as for IntegrateToExit.
+ */
+template <typename Frames = AnyFrame>
+TETSPAN_STEP_INLINE RaySegment VisibleSegment(const BandContext& ctx, const StepRay& ray,
+  int32_t cellId, double z0, double s0, double z1, double s1)
+{
+  double za = z0, sa = s0, sb = s1;
+  if (Frames::NearClip(ctx) && z0 < ray.MinDepth)
+  {
+    // In front of the clip box: only the part behind MinDepth.
+    if (!(z1 > ray.MinDepth))
+    {
+      return RaySegment{ NAN, NAN, 0.0, 0.0 };
+    }
+    sa = s0 + (s1 - s0) * ((ray.MinDepth - z0) / (z1 - z0));
+    za = ray.MinDepth;
+  }
+  if (const double* cellScalars = Frames::CellScalars(ctx))
+  {
+    sa = sb = cellScalars[cellId];
+  }
+  return RaySegment{ sa, sb, za * ray.LengthPerDepth, z1 * ray.LengthPerDepth };
+}
+
+/**
+ * Integrates the ray from (z0, s0) to the exit (zExit, sExit) of cell `cellId` (its
+ * VisibleSegment), returning the exit actually reached in z1, s1 (ClampExit); NaN scalars are
+ * transparent. Frames: AnyFrame, or a UsualFrame that fits ctx.
  */
 template <typename Frames = AnyFrame>
 TETSPAN_STEP_INLINE StepEnd IntegrateToExit(const BandContext& ctx, const StepRay& ray,
@@ -284,28 +311,109 @@ TETSPAN_STEP_INLINE StepEnd IntegrateToExit(const BandContext& ctx, const StepRa
   RayAccumulator& acc, WalkCounters& cnt)
 {
   const bool clipped = ClampExit(ray, z0, s0, zExit, sExit, z1, s1);
-  double za = z0, sa = s0, sb = s1;
-  bool visible = true;
-  if (Frames::NearClip(ctx) && z0 < ray.MinDepth)
+  const RaySegment g = VisibleSegment<Frames>(ctx, ray, cellId, z0, s0, z1, s1);
+  if (!std::isnan(g.S0) && !std::isnan(g.S1))
   {
-    // In front of the clip box: only the part behind MinDepth is integrated (the scalar is
-    // linear along the segment).
-    visible = z1 > ray.MinDepth;
-    sa = visible ? s0 + (s1 - s0) * ((ray.MinDepth - z0) / (z1 - z0)) : s0;
-    za = ray.MinDepth;
-  }
-  if (const double* cellScalars = Frames::CellScalars(ctx))
-  {
-    sa = sb = cellScalars[cellId];
-  }
-  if (visible && !std::isnan(sa) && !std::isnan(sb))
-  {
-    cnt.Samples += ctx.Integrator.IntegrateAs(
-      Frames::Mode(ctx), sa, sb, za * ray.LengthPerDepth, z1 * ray.LengthPerDepth, acc);
+    cnt.Samples += ctx.Integrator.IntegrateAs(Frames::Mode(ctx), g.S0, g.S1, g.T0, g.T1, acc);
   }
   if (acc.Alpha() >= ctx.TerminationAlpha)
   {
     ++cnt.TerminatedRays;
+    return StepEnd::Terminated;
+  }
+  if (clipped)
+  {
+    ++cnt.DepthClippedRays;
+    return StepEnd::Clipped;
+  }
+  return StepEnd::Continue;
+}
+
+/// WalkPixel's default: every step integrates its own segment (IntegrateToExit).
+struct NoDeferral
+{
+  static constexpr bool Enabled = false;
+  bool Flush(const BandContext&, RayAccumulator&, WalkCounters&) { return false; }
+};
+
+/**
+ * The segments of one ray that a walk has found and not yet integrated, up to Capacity: the walk
+ * goes on through the next cells and integrates them a batch at a time (IntegrateSegments: the
+ * same calls in the same order as IntegrateToExit's, so the same image to the bit). In Exact
+ * mode under a colour map of many nodes, whether a segment crosses one is a coin toss; inside
+ * the step, each mispredicted branch discarded the walk's loads and exit tests in flight, apart
+ * only integration. A ray that terminates at a segment of a batch takes back the steps walked
+ * past it (the counters as they were after that segment's step), so the statistics are those of
+ * integrating at once. WalkPixel flushes where a segment of the ray ends; the step where the
+ * batch is full or the ray is clipped (DeferToExit).
+ */
+class DeferredSegments
+{
+public:
+  static constexpr bool Enabled = true;
+  static constexpr int Capacity = 16;
+
+  /// Whether a walk of ctx defers: Exact mode, no per-step timers or touched cells (the steps
+  /// past a termination would be timed or marked).
+  static bool Fits(const BandContext& ctx)
+  {
+    return ctx.Integrator.GetMode() == SamplingMode::Exact && !ctx.Dissect && !ctx.Touched;
+  }
+
+  /// Stores the segment of the step just done; true when the batch is full.
+  bool Add(const RaySegment& segment, const WalkCounters& cnt)
+  {
+    this->Segments[this->Count] = segment;
+    this->IntersectionsAfter[this->Count] = cnt.Intersections;
+    this->EdgeTestsAfter[this->Count] = cnt.EdgeTests;
+    return ++this->Count == Capacity;
+  }
+
+  /// Integrates the stored segments; true when the ray terminated at one of them.
+  bool Flush(const BandContext& ctx, RayAccumulator& acc, WalkCounters& cnt)
+  {
+    if (this->Count == 0)
+    {
+      return false;
+    }
+    bool terminated;
+    const int taken = ctx.Integrator.IntegrateSegments(
+      this->Segments, this->Count, ctx.TerminationAlpha, acc, cnt.Samples, terminated);
+    if (terminated)
+    {
+      cnt.Intersections = this->IntersectionsAfter[taken - 1];
+      cnt.EdgeTests = this->EdgeTestsAfter[taken - 1];
+      ++cnt.TerminatedRays;
+    }
+    this->Count = 0;
+    return terminated;
+  }
+
+private:
+  RaySegment Segments[Capacity];
+  int64_t IntersectionsAfter[Capacity];
+  int64_t EdgeTestsAfter[Capacity];
+  int Count = 0;
+};
+
+/**
+ * IntegrateToExit with the segment deferred: stored in `deferred`, integrated with its batch
+ * when the batch is full or the ray is clipped here (then the step ends as IntegrateToExit's
+ * would have, or Continue while the batch waits).
+ */
+template <typename Frames = AnyFrame>
+TETSPAN_STEP_INLINE StepEnd DeferToExit(const BandContext& ctx, const StepRay& ray,
+  int32_t cellId, double z0, double s0, double zExit, double sExit, double& z1, double& s1,
+  RayAccumulator& acc, WalkCounters& cnt, DeferredSegments& deferred)
+{
+  const bool clipped = ClampExit(ray, z0, s0, zExit, sExit, z1, s1);
+  const bool full = deferred.Add(VisibleSegment<Frames>(ctx, ray, cellId, z0, s0, z1, s1), cnt);
+  if (!full && !clipped)
+  {
+    return StepEnd::Continue;
+  }
+  if (deferred.Flush(ctx, acc, cnt))
+  {
     return StepEnd::Terminated;
   }
   if (clipped)
@@ -383,13 +491,16 @@ struct NoSegmentHook
  * (overlaps skipped, opaque geometry respected, an optional first segment from the eye), each
  * followed cell to cell through face neighbours, bounded by the number of cells. What differs
  * between the algorithms is how one cell's exit is found: `step(cell, fin, z0, s0, exitFace, z1,
- * s1, acc)` finds it (exitFace < 0: walk failure), integrates to it and returns how the step ended.
- * `onSegment(ray, z0, s0)` sees where each followed segment starts (the crossing recorder).
- * Frames: as for IntegrateToExit.
+ * s1, acc)` finds it (exitFace < 0: walk failure), integrates to it (or defers: DeferToExit into
+ * `deferred`, whose batch the walk integrates before it leaves a followed segment) and returns
+ * how the step ended. `onSegment(ray, z0, s0)` sees where each followed segment starts (the
+ * crossing recorder). Frames: as for IntegrateToExit.
  */
-template <typename Frames = AnyFrame, typename Step, typename OnSegment = NoSegmentHook>
+template <typename Frames = AnyFrame, typename Step, typename OnSegment = NoSegmentHook,
+  typename Deferred = NoDeferral>
 inline void WalkPixel(const BandContext& ctx, const BandScreen& screen, int i, int j,
-  const SegmentStart* eyeStart, WalkCounters& cnt, Step&& step, OnSegment onSegment = {})
+  const SegmentStart* eyeStart, WalkCounters& cnt, Step&& step, OnSegment onSegment = {},
+  Deferred* deferred = nullptr)
 {
   const int local = (j - screen.Y0) * screen.Width + i;
   const int32_t first = screen.Start[local], last = screen.Start[local + 1];
@@ -401,6 +512,15 @@ inline void WalkPixel(const BandContext& ctx, const BandScreen& screen, int i, i
   const PixelRay ray(ctx, i, j);
   const CellRecord* cells = ctx.M.Cells.data();
   RayAccumulator acc;
+  // Integrates what the steps deferred: true when the ray terminated there (and the steps
+  // since were taken back).
+  auto flush = [&]() TETSPAN_LAMBDA_INLINE {
+    if constexpr (Deferred::Enabled)
+    {
+      return deferred->Flush(ctx, acc, cnt);
+    }
+    return false;
+  };
   double lastExit = eyeStart ? 0.0 : -HUGE_VAL; // nothing behind the eye is seen
   bool rayDone = false;
   for (int32_t k = eyeStart ? first - 1 : first; k < last && !rayDone; ++k)
@@ -436,7 +556,8 @@ inline void WalkPixel(const BandContext& ctx, const BandScreen& screen, int i, i
     {
       if (--stepsLeft < 0)
       {
-        ++cnt.WalkFailures;
+        rayDone = flush();
+        cnt.WalkFailures += rayDone ? 0 : 1;
         break;
       }
       ++cnt.Intersections;
@@ -463,7 +584,8 @@ inline void WalkPixel(const BandContext& ctx, const BandScreen& screen, int i, i
       const StepEnd end = step(ray, cell, fin, z0, s0, exitFace, z1, s1, acc);
       if (exitFace < 0)
       {
-        ++cnt.WalkFailures;
+        rayDone = flush();
+        cnt.WalkFailures += rayDone ? 0 : 1;
         lastExit = z0;
         break;
       }
@@ -475,6 +597,7 @@ inline void WalkPixel(const BandContext& ctx, const BandScreen& screen, int i, i
       const int32_t next = cells[cell].Next[exitFace];
       if (next < 0)
       {
+        rayDone = flush();
         lastExit = z1;
         break;
       }

@@ -5,7 +5,8 @@
 // transfer-function nodes and a jump against fine Equidistant sampling, and segments that cross
 // many nodes (both directions, jumps, thick pieces, outside the node range, and those integrated
 // by parts over a linear opacity ramp) against fine quadrature of the emission-absorption
-// integral in long double.
+// integral in long double; runs of segments integrated as a batch (IntegrateSegments) against
+// the same segments one by one.
 #include "TetSpanIntegrator.h"
 #include "TetSpanTestChecks.h"
 
@@ -724,6 +725,84 @@ void TestByPartsSegments()
   }
 }
 
+void TestSegmentBatches()
+{
+  // IntegrateSegments, the deferred walk's integration, against Integrate called segment after
+  // segment with the walk's termination test after each: the same accumulator to the bit, the
+  // same sample count, the same number of segments taken and the same decision to stop, in
+  // every mode, with the AVX2 and the portable kernel, on runs of segments of every kind (one
+  // thin or thick piece, one node crossed, many, outside the node range, NaN, zero length).
+  struct Case
+  {
+    std::vector<TestNode> Nodes;
+    double Spread; ///< of a segment's scalar change
+  };
+  const Case cases[] = { { DenseNodes(3.0), 0.05 }, { DenseNodes(40.0), 0.2 },
+    { RampNodes(0.0, 8.0), 0.03 }, { RampNodes(30.0, 2.0), 0.3 } };
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  int wrong = 0, runs = 0, stopped = 0, batched = 0;
+  Lcg rng;
+  for (const Case& c : cases)
+  {
+    const TransferFunction tf = MakeFunction(c.Nodes, true);
+    for (const SamplingMode mode : { SamplingMode::Exact, SamplingMode::MidPoint,
+           SamplingMode::Equidistant })
+    {
+      for (const bool vector : { true, false })
+      {
+        const SegmentIntegrator integrator(tf, mode, 0.01, vector);
+        for (int run = 0; run < 300; ++run)
+        {
+          // A ray's run of segments, continuous as a walk's (each starts where the last ended).
+          const int n = 1 + run % 40;
+          std::vector<RaySegment> segments;
+          double s = 1.4 * rng.Next() - 0.2, t = rng.Next();
+          for (int q = 0; q < n; ++q)
+          {
+            const double s1 = s + c.Spread * (rng.Next() - 0.5);
+            const double length = q % 11 == 5 ? 0.0 : std::pow(10.0, -4.0 + 3.5 * rng.Next());
+            segments.push_back({ q % 13 == 7 ? nan : s, s1, t, t + length });
+            s = s1;
+            t += length;
+          }
+          const double alpha = run % 3 == 0 ? 2.0 : 0.2 + 0.79 * rng.Next();
+          RayAccumulator one, batch;
+          int64_t samplesOne = 0, samplesBatch = 0;
+          int takenOne = n;
+          bool stopOne = false, stopBatch = false;
+          for (int q = 0; q < n; ++q)
+          {
+            const RaySegment& g = segments[q];
+            if (!std::isnan(g.S0) && !std::isnan(g.S1))
+            {
+              samplesOne += integrator.Integrate(g.S0, g.S1, g.T0, g.T1, one);
+            }
+            if (one.Alpha() >= alpha)
+            {
+              takenOne = q + 1;
+              stopOne = true;
+              break;
+            }
+          }
+          const int takenBatch = integrator.IntegrateSegments(
+            segments.data(), n, alpha, batch, samplesBatch, stopBatch);
+          wrong += one.R != batch.R || one.G != batch.G || one.B != batch.B ||
+            one.T != batch.T || samplesOne != samplesBatch || takenOne != takenBatch ||
+            stopOne != stopBatch;
+          ++runs;
+          stopped += stopOne;
+          batched += mode == SamplingMode::Exact && samplesOne > 0;
+        }
+      }
+    }
+  }
+  std::printf("segment batches: %d of %d runs differ from Integrate segment by segment (%d "
+              "stopped by the termination test)\n",
+    wrong, runs, stopped);
+  TETSPAN_CHECK(wrong == 0);
+  TETSPAN_CHECK(stopped > runs / 4 && stopped < runs - runs / 4 && batched > 1000);
+}
+
 void TestNonFiniteScalars()
 {
   // Infinite scalars (or a difference that overflows): transparent, never NaN.
@@ -752,6 +831,7 @@ int main()
   TestMultiPieceSegments();
   TestPiecesAsSegments();
   TestByPartsSegments();
+  TestSegmentBatches();
   TestNonFiniteScalars();
   return tetspan_test::TestResult("TestCoreIntegrator");
 }
