@@ -3,11 +3,18 @@
 
 #include "TetSpanFrameAlgorithm.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
 namespace tetspan
 {
+
+namespace
+{
+/// Crossings a replay integrates together (SegmentIntegrator::IntegrateSegments' batches).
+constexpr uint32_t ReplayBatch = 16;
+}
 
 bool CrossingCache::Key::operator==(const Key& o) const
 {
@@ -123,27 +130,23 @@ bool CrossingCache::Replay(const BandContext& ctx, ThreadPool& pool,
       for (bool done = false; seg < segEnd && !done; ++seg)
       {
         ++cnt.RaySegments;
-        double t0 = crossings[c].T, s0 = crossings[c].S;
-        ++c;
+        const Crossing* from = crossings + c; // the segment's start, then one crossing a step
         const uint32_t steps = r.SegmentSteps[seg];
-        for (uint32_t k = 0; k < steps; ++k, ++c)
+        c += 1 + steps;
+        // IntegrateToExit's integration, on the walk's own arguments, a batch at a time.
+        for (uint32_t k0 = 0; k0 < steps && !done; k0 += ReplayBatch)
         {
-          // IntegrateToExit's integration, on the walk's own arguments.
-          const double t1 = crossings[c].T, s1 = crossings[c].S;
-          const double sa = cellScalars ? s1 : s0;
-          ++cnt.Intersections;
-          if (!std::isnan(sa) && !std::isnan(s1))
+          RaySegment batch[ReplayBatch];
+          const int n = static_cast<int>(std::min<uint32_t>(ReplayBatch, steps - k0));
+          for (int q = 0; q < n; ++q)
           {
-            cnt.Samples += ctx.Integrator.Integrate(sa, s1, t0, t1, acc);
+            const Crossing &a = from[k0 + q], &b = from[k0 + q + 1];
+            batch[q] = RaySegment{ cellScalars ? b.S : a.S, b.S, a.T, b.T };
           }
-          if (acc.Alpha() >= ctx.TerminationAlpha)
-          {
-            ++cnt.TerminatedRays;
-            done = true;
-            break;
-          }
-          t0 = t1;
-          s0 = s1;
+          const int taken = ctx.Integrator.IntegrateSegments(
+            batch, n, ctx.TerminationAlpha, acc, cnt.Samples, done);
+          cnt.Intersections += taken;
+          cnt.TerminatedRays += done ? 1 : 0;
         }
       }
       StorePixel(ctx.Out, i, j, acc);
