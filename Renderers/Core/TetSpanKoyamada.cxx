@@ -56,13 +56,21 @@ void RenderBand(const BandContext& ctx, BandRays& rays, WalkCounters& counters)
   counters.Add(cnt);
 }
 
-/// RenderBand<Int, false, Frames, ...> with its integration deferred where that fits ctx (never
-/// in MidPoint: its step's integration is one predictable evaluation, which the batches slowed).
+/// RenderBand<Int, false, Frames, ...> with its integration deferred where that fits ctx: always
+/// in the usual Exact frame, never in the usual MidPoint frame (its step's integration is one
+/// predictable evaluation, which the batches slowed), as DeferredSegments::Fits says in others.
 template <typename Int, typename Frames>
 void RenderBandDeferring(const BandContext& ctx, BandRays& rays, WalkCounters& counters)
 {
-  if (!std::is_same<Frames, UsualFrame<SamplingMode::MidPoint>>::value &&
-    DeferredSegments::Fits(ctx))
+  if constexpr (std::is_same<Frames, UsualFrame<SamplingMode::Exact>>::value)
+  {
+    RenderBand<Int, false, Frames, DeferredSegments>(ctx, rays, counters);
+  }
+  else if constexpr (std::is_same<Frames, UsualFrame<SamplingMode::MidPoint>>::value)
+  {
+    RenderBand<Int, false, Frames, NoDeferral>(ctx, rays, counters);
+  }
+  else if (DeferredSegments::Fits(ctx))
   {
     RenderBand<Int, false, Frames, DeferredSegments>(ctx, rays, counters);
   }
