@@ -92,6 +92,9 @@ struct Variant
   const char* Name;
   tetspan::Algorithm Method;
   void (*Configure)(tetspan::RenderOptions&);
+  /// Another path through the reference's own walk: its image to the bit and every one of its
+  /// counters (FrameCounters), not only its image within SameImageTolerance.
+  bool Identical = false;
 };
 
 /// The options that select the memory variants.
@@ -121,6 +124,10 @@ inline void NoPreprocessingCache(tetspan::RenderOptions& o)
 {
   o.MeltingCells.CachePreprocessing = false;
 }
+inline void Dissect(tetspan::RenderOptions& o)
+{
+  o.Dissect = true;
+}
 } // namespace set
 
 /// Every variant the harness runs against Koyamada, one line each.
@@ -129,6 +136,9 @@ inline const std::vector<Variant>& Variants()
   using tetspan::Algorithm;
   static const std::vector<Variant> variants = {
     { "Koyamada/ScanlineScreen", Algorithm::Koyamada, set::ScanlineScreen },
+    // With the time dissection's per-step timers Koyamada integrates each segment in its step;
+    // the reference's Exact walk defers them to batches (DeferredSegments, TetSpanWalk.h).
+    { "Koyamada/Dissect", Algorithm::Koyamada, set::Dissect, true },
     { "SBRC", Algorithm::SBRC, nullptr },
     { "SBRC/ScanlineScreen", Algorithm::SBRC, set::ScanlineScreen },
     { "HSBRC_EA", Algorithm::HSBRC_EA, nullptr },
@@ -345,6 +355,24 @@ inline SameImageResult Compare(const std::string& what,
         label.c_str(), run.Diff, SameImageTolerance, static_cast<long long>(run.Differing));
     }
     TETSPAN_CHECK(run.Diff <= SameImageTolerance);
+    if (v.Identical && run.Ok && ref.Ok)
+    {
+      std::string differ;
+#define TETSPAN_SAME_COUNTER(name, merge, help)                                                   \
+  if (run.Stats.name != ref.Stats.name)                                                            \
+  {                                                                                                \
+    differ += std::string(" ") + #name;                                                            \
+  }
+      TETSPAN_FRAME_COUNTERS(TETSPAN_SAME_COUNTER)
+#undef TETSPAN_SAME_COUNTER
+      if (run.Diff != 0.0 || !differ.empty())
+      {
+        std::fprintf(stderr, "%s: not Koyamada's image to the bit (max diff %.3g) or counters "
+                             "(%s)\n",
+          label.c_str(), run.Diff, differ.empty() ? "the same" : differ.c_str() + 1);
+      }
+      TETSPAN_CHECK(run.Diff == 0.0 && differ.empty());
+    }
     result.Worst = std::max(result.Worst, run.Diff);
     if (spec.OnRun)
     {
