@@ -267,18 +267,14 @@ int SegmentIntegrator::IntegrateSegmentsAs<SamplingMode::Exact>(const RaySegment
       else if (this->TF.IsOneNode(i, hi))
       {
         const OneNodeSplit& p = split[q] = this->SplitAtNode(g.S0, g.S1, length, i);
-        if (p.La > 0.0 && p.Lb > 0.0)
+        PieceDepth da, db;
+        if (ThinPair(p, da, db))
         {
-          const PieceDepth da = Depth(*p.Na, *p.Da, p.Ds0a, p.Dsa, p.La);
-          const PieceDepth db = Depth(*p.Nb, *p.Db, p.Ds0b, p.Dsb, p.Lb);
-          if (da.Slope <= ThinPieceSlope && db.Slope <= ThinPieceSlope)
-          {
-            kind[q] = OneNode;
-            pa[lanes] = da.A;
-            pb[lanes++] = da.B;
-            pa[lanes] = db.A;
-            pb[lanes++] = db.B;
-          }
+          kind[q] = OneNode;
+          pa[lanes] = da.A;
+          pb[lanes++] = da.B;
+          pa[lanes] = db.A;
+          pb[lanes++] = db.B;
         }
       }
     }

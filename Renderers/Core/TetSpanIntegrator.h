@@ -375,6 +375,14 @@ private:
     return OneNodeSplit{ nodes + first, nodes + second, slopes + first, slopes + second,
       s0 - nodes[first].S, sm - s0, sm - nodes[second].S, s1 - sm, tm, length - tm };
   }
+  /// Whether both pieces of a split have a length and are thin, so that their series run as a
+  /// pair; their depths in a and b. IntegrateOneNode's decision, which the batches share.
+  static TETSPAN_STEP_INLINE bool ThinPair(const OneNodeSplit& p, PieceDepth& a, PieceDepth& b)
+  {
+    a = Depth(*p.Na, *p.Da, p.Ds0a, p.Dsa, p.La);
+    b = Depth(*p.Nb, *p.Db, p.Ds0b, p.Dsb, p.Lb);
+    return p.La > 0.0 && p.Lb > 0.0 && a.Slope <= ThinPieceSlope && b.Slope <= ThinPieceSlope;
+  }
   /// IntegrateCrossing of a segment whose scalars cross one node, node low + 1, with both sides
   /// inside the node range (TransferFunction::IsOneNode), the usual crossing: the pieces that
   /// IntegrateCrossing's walk makes of it, with the same arithmetic, in straight-line code.
@@ -397,9 +405,8 @@ private:
       }
       return 0;
     }
-    const PieceDepth pa = Depth(*p.Na, *p.Da, p.Ds0a, p.Dsa, p.La);
-    const PieceDepth pb = Depth(*p.Nb, *p.Db, p.Ds0b, p.Dsb, p.Lb);
-    if (pa.Slope <= ThinPieceSlope && pb.Slope <= ThinPieceSlope)
+    PieceDepth pa, pb;
+    if (ThinPair(p, pa, pb))
     {
       double j[2], transmittance[2];
       ThinPiecePair(pa.A, pa.B, pb.A, pb.B, j, transmittance);
