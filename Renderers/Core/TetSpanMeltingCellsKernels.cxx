@@ -151,22 +151,13 @@ struct Avx2Lanes
     return _mm256_castsi256_pd(
       _mm256_blend_epi32(_mm256_castpd_si256(rest), _mm256_set1_epi32(next), 0x55));
   }
-  static void StoreRows(PixelState* const lane[N], int m, Rows rows)
+  static void StoreRows(PixelState* const lane[N], Rows rows)
   {
     Transpose4(rows.R, rows.G, rows.B, rows.T);
     Transpose4(rows.Z, rows.S, rows.LengthPerDepth, rows.Rest);
     const V acc[4] = { rows.R, rows.G, rows.B, rows.T };
     const V pos[4] = { rows.Z, rows.S, rows.LengthPerDepth, rows.Rest };
-    if (m == N)
-    {
-      for (int l = 0; l < N; ++l) // unrolled
-      {
-        _mm256_store_pd(&lane[l]->Acc.R, acc[l]);
-        _mm256_store_pd(&lane[l]->Z, pos[l]);
-      }
-      return;
-    }
-    for (int l = 0; l < m; ++l)
+    for (int l = N - 1; l >= 0; --l) // unrolled; the last first (StoreRows in the .txx)
     {
       _mm256_store_pd(&lane[l]->Acc.R, acc[l]);
       _mm256_store_pd(&lane[l]->Z, pos[l]);

@@ -161,20 +161,12 @@ struct Avx512Lanes
     return _mm512_castsi512_pd(
       _mm512_mask_blend_epi32(0x5555, _mm512_castpd_si512(rest), _mm512_set1_epi32(next)));
   }
-  static void StoreRows(PixelState* const lane[N], int m, Rows rows)
+  static void StoreRows(PixelState* const lane[N], Rows rows)
   {
     __m512d a[8] = { rows.R, rows.G, rows.B, rows.T, rows.Z, rows.S, rows.LengthPerDepth,
       rows.Rest };
     Transpose8(a);
-    if (m == N)
-    {
-      for (int l = 0; l < N; ++l) // unrolled
-      {
-        _mm512_store_pd(&lane[l]->Acc.R, a[l]);
-      }
-      return;
-    }
-    for (int l = 0; l < m; ++l)
+    for (int l = N - 1; l >= 0; --l) // unrolled; the last first (StoreRows in the .txx)
     {
       _mm512_store_pd(&lane[l]->Acc.R, a[l]);
     }

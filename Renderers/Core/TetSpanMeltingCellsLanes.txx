@@ -19,7 +19,10 @@
 //   LoadActive(lane, inSpan, cell, skipped, rows)   the lanes' codes: those in `cell` (and the
 //                                                   opaque ones counted); rows loaded if any
 //   WithCode(rest, next)        the Code halves of rest replaced by next
-//   StoreRows(lane, m, rows)    the first m lanes' states back
+//   StoreRows(lane, rows)       every lane's state back, the last lane first: the lanes past a
+//                               face's pixels alias its last pixel and hold its state as
+//                               loaded, so its own lane's store comes after theirs (a store
+//                               per lane, not a branch on how many are real)
 // Every helper here is a template on L, so that each width's file has its own code.
 
 template <class L>
@@ -45,13 +48,11 @@ TETSPAN_STEP_INLINE typename L::V OneMinusExpNegLanes(typename L::V x, int lanes
   const V x2 = x * x, x4 = x2 * x2;
   const V p0 = (c(a[0]) + c(a[1]) * x) + (c(a[2]) + c(a[3]) * x) * x2;
   const V p1 = (c(a[4]) + c(a[5]) * x) + (c(a[6]) + c(a[7]) * x) * x2;
-  V r = x * (p0 + p1 * x4);
-  if (lanes & seriesLanes & ~shortLanes)
-  {
-    const V x8 = x4 * x4;
-    const V p2 = (c(a[8]) + c(a[9]) * x) + (c(a[10]) + c(a[11]) * x) * x2;
-    r = L::Select(shortLanes, r, x * ((p0 + p1 * x4) + p2 * x8));
-  }
+  // Both series, without a branch: whether some lane needs the longer one is a coin toss (a
+  // quarter of the Blunt Fin's eight-lane steps).
+  const V x8 = x4 * x4;
+  const V p2 = (c(a[8]) + c(a[9]) * x) + (c(a[10]) + c(a[11]) * x) * x2;
+  V r = L::Select(shortLanes, x * (p0 + p1 * x4), x * ((p0 + p1 * x4) + p2 * x8));
   const int beyondLanes = lanes & ~seriesLanes;
   if (!beyondLanes)
   {
@@ -447,7 +448,7 @@ TETSPAN_STEP_INLINE int MeltFaceLanes(PixelState* tilePixels, const FacePixels& 
     PixelState* lane[N];
     for (int l = 0; l < N; ++l)
     {
-      lane[l] = tilePixels + offsets[k + l]; // past the end: the last pixel, never stored
+      lane[l] = tilePixels + offsets[k + l]; // past the end: the last pixel (see StoreRows)
     }
     const int inSpan = (1 << m) - 1;
     typename L::Rows state;
@@ -483,7 +484,7 @@ TETSPAN_STEP_INLINE int MeltFaceLanes(PixelState* tilePixels, const FacePixels& 
     state.Z = L::Select(goOn, z1, z);
     state.S = L::Select(goOn, s1, s);
     state.Rest = L::Select(goOn, L::WithCode(state.Rest, next), state.Rest);
-    L::StoreRows(lane, m, state);
+    L::StoreRows(lane, state);
     if (const int stopped = active & ~goOn)
     {
       alignas(64) double z1s[N];
