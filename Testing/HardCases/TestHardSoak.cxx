@@ -97,20 +97,23 @@ struct Sample
 
 /// glibc's per-thread caches (tcache) keep up to 7 freed chunks of each small size per thread,
 /// which mallinfo2 counts as in use: about 230 KiB a thread at most, varying with the sizes freed
-/// last. The model needs the allocator's real use, so the test runs with them off: it starts
-/// itself again with glibc.malloc.tcache_count=0 added to GLIBC_TUNABLES (read at start-up).
-/// Returns only when the tunable is set (or cannot be).
+/// last. And a thread that finds the arenas busy creates another, whose header (about 2.2 KiB)
+/// mallinfo2 counts as in use too: how many there are depends on the threads' timing (the soak's
+/// unexplained growth came in steps of 2256 bytes). The model needs the allocator's real use, so
+/// the test runs with one arena and without the caches: it starts itself again with
+/// glibc.malloc.tcache_count=0 and glibc.malloc.arena_max=1 added to GLIBC_TUNABLES (read at
+/// start-up). Returns only when the tunables are set (or cannot be).
 void RunWithoutThreadCaches(char** argv)
 {
 #if defined(__GLIBC__) && !defined(TETSPAN_HARDCASES_SANITIZED)
   const char* tunables = std::getenv("GLIBC_TUNABLES");
   const std::string current = tunables ? tunables : "";
-  if (current.find("glibc.malloc.tcache_count=0") != std::string::npos)
+  const std::string wanted = "glibc.malloc.tcache_count=0:glibc.malloc.arena_max=1";
+  if (current.find(wanted) != std::string::npos)
   {
     return;
   }
-  const std::string value =
-    (current.empty() ? "" : current + ":") + std::string("glibc.malloc.tcache_count=0");
+  const std::string value = (current.empty() ? "" : current + ":") + wanted;
   setenv("GLIBC_TUNABLES", value.c_str(), 1);
   execv("/proc/self/exe", argv);
   std::fprintf(stderr, "could not restart with GLIBC_TUNABLES=%s\n", value.c_str());
@@ -242,9 +245,11 @@ int main(int, char** argv)
   // slack for what those figures do not count: glibc's chunk headers and 16-byte rounding on the
   // reported buffers, and the scratch no figure reports (SBRC's per-thread edge hash, span buffer,
   // active cells and row buckets; the touched-cell bytes). Measured (Release, GCC 12, glibc 2.36,
-  // 2 cores, 16 runs, 10 of them beside other tests): the heap grew by 8-36 KiB from the warm-up
-  // to the end, at most 12.5 KiB more than the figures explain (at most 7 KiB in the second half,
-  // 5.3 KiB in most runs: unreported high-water growth, which flattens in longer runs).
+  // 2 cores, 12 runs two at a time, one arena): from the warm-up to the end the heap grew by
+  // 22.1 KiB less to 12.6 KiB more than the figures explain (the warm-up's heap varies with the
+  // threads' timing), 4.2-6.6 KiB more in the second half (unreported high-water growth; under
+  // valgrind's massif the requested bytes did not grow). With an arena per busy thread, 12 runs
+  // reached 18.7 KiB.
   // The slack is 32 KiB: a leak that grows the heap by 68 bytes a frame fails the second half's
   // check (480 frames), one of 34 bytes a frame the whole run's.
   // Under ASan the quarantine holds freed memory by design and mallinfo is not ASan's allocator:
