@@ -20,14 +20,17 @@ by up to 30%; a VTK mapper's pair runs as two processes.
   bunyk-fastest      VTK Bunyk (default) / Auto MidPoint,           target: at least 20
                      both with a turning camera (--orbit 1)
   bunyk-lin-fastest  VTK Bunyk (linear) / Auto Exact, --orbit 1     target: at least 60
-(Auto picks the fastest TetSpan path for the scene; the report names what it used.)
+  threads    Koyamada MidPoint, one thread / all cores, --orbit 1   target: at least 1.85
+  threads-mc Melting Cells MidPoint, the same                       target: at least 1.85
+(Auto picks the fastest TetSpan path for the scene; the report names what it used. A process
+has one thread count, so the thread pairs run two processes a round, as the VTK pairs do.)
 
 Usage (VTK's mappers need an X display, e.g. under xvfb-run):
   tetspan_ratios.py [--pairs bunyk,bunyk-lin,...] [--datasets bf,cc,op] [--sizes 600,900]
                     [--views V1,V2] [--rounds 5] [--repeat 3] [--results FILE.md]
---sizes and --views replace each pair's own scenes (600x600 V1 for the Bunyk pairs,
-900x900 V1-V4 for Melting Cells). The default pairs are the Bunyk ones (RESULTS-ratios.md);
-RESULTS-ratios-mc.md is `--pairs mc,mc-full --results Testing/Benchmarks/RESULTS-ratios-mc.md`.
+--sizes and --views replace each pair's own scenes (600x600 V1 for the Bunyk and thread pairs,
+900x900 V1-V4 for Melting Cells). The default pairs are the Bunyk and thread ones
+(RESULTS-ratios.md); RESULTS-ratios-mc.md is `--pairs mc,mc-full --results Testing/Benchmarks/RESULTS-ratios-mc.md`.
 """
 import argparse
 import os
@@ -48,11 +51,17 @@ PAIRS = {
     "bunyk-fastest": (("vtk-bunyk", "midpoint"), ("auto", "midpoint"), 20.0, "min", "600", "V1"),
     "bunyk-lin-fastest": (("vtk-bunyk-linear", "exact"), ("auto", "exact"), 60.0, "min", "600",
                           "V1"),
+    "threads": (("koyamada", "midpoint"), ("koyamada", "midpoint"), 1.85, "min", "600", "V1"),
+    "threads-mc": (("mc", "midpoint"), ("mc", "midpoint"), 1.85, "min", "600", "V1"),
 }
 # Further tetspan-render options of the numerator's and the denominator's runs.
 EXTRA = {"mc-full": (("--mc-no-cache",), ()),
          "bunyk-fastest": (("--orbit", "1"), ("--orbit", "1")),
-         "bunyk-lin-fastest": (("--orbit", "1"), ("--orbit", "1"))}
+         "bunyk-lin-fastest": (("--orbit", "1"), ("--orbit", "1")),
+         "threads": (("--threads", "1", "--orbit", "1"), ("--orbit", "1")),
+         "threads-mc": (("--threads", "1", "--orbit", "1"), ("--orbit", "1"))}
+# Pairs of core algorithms that still run as two processes a round (a thread count each).
+SEPARATE = {"threads", "threads-mc"}
 LABEL = {
     "bunyk": "VTK Bunyk default / Koyamada MidPoint",
     "bunyk-lin": "VTK Bunyk linear / Koyamada Exact",
@@ -60,6 +69,8 @@ LABEL = {
     "mc-full": "Melting Cells full frames / Koyamada (MidPoint)",
     "bunyk-fastest": "VTK Bunyk default / Auto MidPoint, turning camera",
     "bunyk-lin-fastest": "VTK Bunyk linear / Auto Exact, turning camera",
+    "threads": "Koyamada MidPoint, one thread / all cores, turning camera",
+    "threads-mc": "Melting Cells MidPoint, one thread / all cores, turning camera",
 }
 
 
@@ -86,7 +97,8 @@ def run_interleaved(runner, ds, size, view, a, b, sampling, repeat, tag, extra=(
 
 def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    p.add_argument("--pairs", default="bunyk,bunyk-lin,bunyk-fastest,bunyk-lin-fastest")
+    p.add_argument("--pairs",
+                   default="bunyk,bunyk-lin,bunyk-fastest,bunyk-lin-fastest,threads,threads-mc")
     p.add_argument("--datasets", default="bf,cc,op")
     p.add_argument("--sizes", default=None)
     p.add_argument("--views", default=None)
@@ -111,7 +123,8 @@ def main():
     rows = []
     for name in pairs:
         (na, sa), (nb, sb), target, kind, own_sizes, own_views = PAIRS[name]
-        interleaved = not na.startswith("vtk") and not nb.startswith("vtk") and sa == sb
+        interleaved = (not na.startswith("vtk") and not nb.startswith("vtk") and sa == sb and
+                       name not in SEPARATE)
         extra, extra_b = EXTRA.get(name, ((), ()))
         if extra_b and interleaved:
             sys.exit("pair %s: an interleaved pair's options are the numerator's" % name)
@@ -137,20 +150,20 @@ def main():
                                 name, ds, bl.size_text(size), view, r + 1, ratio, ratio_min),
                                 flush=True)
                             continue
-                        order = [(na, sa, times_a, extra), (nb, sb, times_b, extra_b)]
+                        order = [(0, na, sa, times_a, extra), (1, nb, sb, times_b, extra_b)]
                         if r % 2:
                             order.reverse()
                         got = {}
-                        for method, sampling, sink, options in order:
+                        for side, method, sampling, sink, options in order:
                             tag = "%s_%s_%s_%s_%s%s_r%d" % (
                                 ds, bl.size_text(size), view, method, sampling,
                                 "".join(x.lstrip("-") for x in options), r)
-                            got[method] = run(runner, ds, size, view, method, sampling,
-                                              o.repeat, tag, options)
-                            sink.append(got[method][0])
-                        used.add(got[nb][2])
-                        per_view.append(got[na][0] / got[nb][0])
-                        per_view_min.append(got[na][1] / got[nb][1])
+                            got[side] = run(runner, ds, size, view, method, sampling,
+                                            o.repeat, tag, options)
+                            sink.append(got[side][0])
+                        used.add(got[1][2])
+                        per_view.append(got[0][0] / got[1][0])
+                        per_view_min.append(got[0][1] / got[1][1])
                         print("%s %s %s %s round %d: %.3f (mins %.3f)" % (
                             name, ds, bl.size_text(size), view, r + 1, per_view[-1],
                             per_view_min[-1]), flush=True)
@@ -203,7 +216,9 @@ def main():
              "(--mc-no-cache) redoes it every frame, as a new view (a rotating camera) does. "
              "The turning-camera pairs (--orbit 1) turn the camera by one degree before "
              "every frame, for both renderers, so that nothing view-dependent is reused; Auto's "
-             "runs time the frames after its %d trial frames, those rendered with its choice."
+             "runs time the frames after its %d trial frames, those rendered with its choice. "
+             "The thread pairs run the same renderer with one thread and with all cores, two "
+             "processes a round as for a VTK mapper."
              % (o.repeat, o.repeat, tb.AUTO_TRIAL_FRAMES), ""]
     lines += bl.table(header, rows)
     text = "\n".join(lines) + "\n"
