@@ -30,7 +30,8 @@ Usage (VTK's mappers need an X display, e.g. under xvfb-run):
                     [--views V1,V2] [--rounds 5] [--repeat 3] [--results FILE.md]
 --sizes and --views replace each pair's own scenes (600x600 V1 for the Bunyk and thread pairs,
 900x900 V1-V4 for Melting Cells). The default pairs are the Bunyk and thread ones
-(RESULTS-ratios.md); RESULTS-ratios-mc.md is `--pairs mc,mc-full --results Testing/Benchmarks/RESULTS-ratios-mc.md`.
+(RESULTS-ratios.md); RESULTS-ratios-mc.md is
+`--pairs mc,mc-full --results Testing/Benchmarks/RESULTS-ratios-mc.md`.
 """
 import argparse
 import os
