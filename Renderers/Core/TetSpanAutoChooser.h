@@ -20,9 +20,11 @@ namespace tetspan
  * most scenes, H-SBRC BBA on large images of coarse meshes (long spans) and Melting Cells on a
  * few, by margins that depend on the scene more than any static predictor captured. So Auto
  * measures: the first frames of a scene (same mesh, image size, sampling, threads) try the
- * candidates, Koyamada once more at the end because the very first frame also pays for cold
- * buffers, and later frames use the fastest (the renderer then releases the others' caches).
- * The images are the same whichever is used.
+ * candidates twice, in turn, and later frames use the one with the fastest frame (the renderer
+ * then releases the others' caches). A candidate's first frame pays for its cold buffers
+ * (Melting Cells' about 1.3x its later frames on the Combustor), which with one trial each let
+ * a noisy machine keep a slower candidate for the whole scene. The images are the same whichever
+ * is used.
  */
 class AutoChooser
 {
@@ -30,8 +32,8 @@ public:
   static constexpr int NumCandidates = 3;
   static constexpr Algorithm Candidates[NumCandidates] = { Algorithm::Koyamada,
     Algorithm::HSBRC_BBA, Algorithm::MeltingCells };
-  static constexpr int ExploreFrames = 4;
-  static constexpr int Explore[ExploreFrames] = { 0, 1, 2, 0 };
+  static constexpr int ExploreFrames = 6;
+  static constexpr int Explore[ExploreFrames] = { 0, 1, 2, 0, 1, 2 };
 
   /// The candidate (index) to render this frame with.
   int Choose(const Mesh* mesh, const Camera& camera, const RenderOptions& options)

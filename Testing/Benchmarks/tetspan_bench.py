@@ -14,7 +14,7 @@ speed-vs-error.png and scaling.png. --quick (a few minutes: Blunt Fin and SPX at
 so the committed report is only replaced by a full run.
 
 What is measured (tetspan-render, one process per run, --repeat: 1 warm-up + 5 timed renders
-in full mode, Auto's four trial frames instead of the warm-up; times are the median with min-max
+in full mode, Auto's six trial frames instead of the warm-up; times are the median with min-max
 of the timed ones, every ratio is between runs of the same invocation of this script):
   - Datasets: Blunt Fin, Combustor, LOX Post (the thesis's), SPX (non-convex, LLNL); full mode
     adds the Blunt Fin refined 2x per axis (1.5M tets, standing in for the thesis's Delta Wing)
@@ -104,8 +104,8 @@ def dataset(key):
 
 
 # Auto's first frames of a scene try its candidates (AutoChooser::Explore: Koyamada, H-SBRC BBA,
-# Melting Cells, Koyamada); its choice renders from the fifth frame on.
-AUTO_TRIAL_FRAMES = 4
+# Melting Cells, twice in turn); its choice renders from the seventh frame on.
+AUTO_TRIAL_FRAMES = 6
 
 
 class Job:

@@ -8,9 +8,9 @@
 // - 1, 2 and 3 threads give bit-identical images;
 // - a mesh translated by 1e7 gives the image of the untranslated one;
 // - fully transparent transfer function: no work at all;
-// - Auto tries Koyamada, H-SBRC BBA, Melting Cells and Koyamada again on a scene's first frames,
-//   then renders with the fastest of them, and starts again for a new image size; same image
-//   every frame;
+// - Auto tries Koyamada, H-SBRC BBA and Melting Cells twice each, in turn, on a scene's first
+//   frames, then renders with the fastest of them, and starts again for a new image size; same
+//   image every frame;
 // - one renderer over a sequence of views, image sizes and scalar fields (its projection reused
 //   only for the same scene and camera) renders each frame as a fresh renderer does, for
 //   Koyamada and every variant of the equivalence harness (TetSpanSameImage.h).
@@ -300,18 +300,18 @@ int main()
     for (int size : { 40, 50 })
     {
       const Camera cam = Camera::Orbit(bounds, 20, 30, 0, size, size);
-      const char* expected[4] = { "Koyamada", "HSBRC_BBA", "MeltingCells", "Koyamada" };
+      const char* expected[3] = { "Koyamada", "HSBRC_BBA", "MeltingCells" };
       double times[3];
       Image first;
-      for (int frame = 0; frame < 6; ++frame)
+      for (int frame = 0; frame < 8; ++frame)
       {
         Image img;
         RenderStatistics st;
         TETSPAN_CHECK(renderer.Render(cam, tf, opt, img, st, &error));
-        if (frame < 4)
+        if (frame < 6)
         {
-          TETSPAN_CHECK(st.AlgorithmUsed == expected[frame]);
-          times[frame % 3] = frame == 3 ? std::min(times[0], st.TimeTotal) : st.TimeTotal;
+          TETSPAN_CHECK(st.AlgorithmUsed == expected[frame % 3]);
+          times[frame % 3] = frame >= 3 ? std::min(times[frame % 3], st.TimeTotal) : st.TimeTotal;
         }
         else
         {
