@@ -247,9 +247,9 @@ int main(int, char** argv)
   // active cells and row buckets; the touched-cell bytes). Measured (Release, GCC 12, glibc 2.36,
   // 2 cores, 12 runs two at a time, one arena): from the warm-up to the end the heap grew by
   // 22.1 KiB less to 12.6 KiB more than the figures explain (the warm-up's heap varies with the
-  // threads' timing), 4.2-6.6 KiB more in the second half (unreported high-water growth; under
-  // valgrind's massif the requested bytes did not grow). With an arena per busy thread, 12 runs
-  // reached 18.7 KiB.
+  // threads' timing), 4.2-6.6 KiB more in the second half (under valgrind's massif, with its own
+  // allocator, the requested bytes did not grow: glibc's bookkeeping or unreported high-water
+  // growth). With an arena per busy thread, 12 runs reached 18.7 KiB.
   // The slack is 32 KiB: a leak that grows the heap by 68 bytes a frame fails the second half's
   // check (480 frames), one of 34 bytes a frame the whole run's.
   // Under ASan the quarantine holds freed memory by design and mallinfo is not ASan's allocator:
