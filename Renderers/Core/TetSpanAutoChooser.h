@@ -21,10 +21,10 @@ namespace tetspan
  * few, by margins that depend on the scene more than any static predictor captured. So Auto
  * measures: the first frames of a scene (same mesh, image size, sampling, threads) try the
  * candidates twice, in turn, and later frames use the one with the fastest frame (the renderer
- * then releases the others' caches). A candidate's first frame pays for its cold buffers
- * (Melting Cells' about 1.3x its later frames on the Combustor), which with one trial each let
- * a noisy machine keep a slower candidate for the whole scene. The images are the same whichever
- * is used.
+ * then releases the caches of those no remembered scene chose). A candidate's first frame pays
+ * for its cold buffers (Melting Cells' about 1.3x its later frames on the Combustor), which with
+ * one trial each let a noisy machine keep a slower candidate for the whole scene. The images are
+ * the same whichever is used.
  */
 class AutoChooser
 {
@@ -34,37 +34,68 @@ public:
     Algorithm::HSBRC_BBA, Algorithm::MeltingCells };
   static constexpr int ExploreFrames = 6;
   static constexpr int Explore[ExploreFrames] = { 0, 1, 2, 0, 1, 2 };
+  /// Scenes whose trials and choice are remembered: the interactive frames' smaller images
+  /// (vtkTetSpanVolumeMapper::ChooseImageSampleDistance) and the still frames' are two scenes
+  /// that alternate, and each would start its trials again if only one were kept.
+  static constexpr int RememberedScenes = 4;
 
-  /// The candidate (index) to render this frame with.
+  /// The candidate (index) to render this frame with; the frame's scene becomes the current
+  /// one (a new scene takes the place of the one used longest ago).
   int Choose(const Mesh* mesh, const Camera& camera, const RenderOptions& options)
   {
     const Key key{ mesh, camera.Width, camera.Height, camera.Perspective, options.Sampling,
       options.SampleDistance, options.NumberOfThreads };
-    if (!(key == this->Scene))
+    int found = -1, oldest = 0;
+    for (int k = 0; k < RememberedScenes; ++k)
     {
-      *this = AutoChooser();
-      this->Scene = key;
+      if (this->Scenes[k].Used && this->Scenes[k].Scene == key)
+      {
+        found = k;
+      }
+      if (this->Scenes[k].LastUse < this->Scenes[oldest].LastUse)
+      {
+        oldest = k;
+      }
     }
-    return this->Exploring() ? Explore[this->Explored] : this->Fastest();
+    if (found < 0)
+    {
+      found = oldest;
+      this->Scenes[found] = SceneState();
+      this->Scenes[found].Used = true;
+      this->Scenes[found].Scene = key;
+    }
+    this->Current = found;
+    this->Scenes[found].LastUse = ++this->Clock;
+    return this->Exploring() ? Explore[this->Scenes[found].Explored] : this->Fastest();
   }
 
-  /// Whether the scene's first frames are still trying the candidates.
-  bool Exploring() const { return this->Explored < ExploreFrames; }
+  /// Whether the current scene's first frames are still trying the candidates.
+  bool Exploring() const { return this->Scenes[this->Current].Explored < ExploreFrames; }
 
-  /// The candidate with the fastest recorded frame.
-  int Fastest() const
+  /// The candidate with the current scene's fastest recorded frame.
+  int Fastest() const { return this->Scenes[this->Current].Fastest(); }
+
+  /// Whether a remembered scene that has finished its trials renders with candidate c.
+  bool Chosen(int c) const
   {
-    return static_cast<int>(std::min_element(this->Seconds, this->Seconds + NumCandidates) -
-      this->Seconds);
+    for (const SceneState& s : this->Scenes)
+    {
+      if (s.Used && s.Explored >= ExploreFrames && s.Fastest() == c)
+      {
+        return true;
+      }
+    }
+    return false;
   }
 
-  /// A finished (not aborted) frame's time with candidate c.
+  /// A finished (not aborted) frame's time with candidate c, in the current scene.
   void Record(int c, double seconds)
   {
-    this->Seconds[c] = std::min(this->Seconds[c], seconds);
-    if (this->Explored < ExploreFrames && Explore[this->Explored] == c)
+    SceneState& s = this->Scenes[this->Current];
+    s.Seconds[c] = std::min(s.Seconds[c], seconds);
+    if (s.Explored < ExploreFrames && Explore[s.Explored] == c)
     {
-      ++this->Explored;
+      ++s.Explored;
     }
   }
 
@@ -84,9 +115,22 @@ private:
         SampleDistance == o.SampleDistance && Threads == o.Threads;
     }
   };
-  Key Scene;
-  int Explored = 0;
-  double Seconds[NumCandidates] = { HUGE_VAL, HUGE_VAL, HUGE_VAL };
+  struct SceneState
+  {
+    Key Scene;
+    bool Used = false;
+    int64_t LastUse = 0;
+    int Explored = 0;
+    double Seconds[NumCandidates] = { HUGE_VAL, HUGE_VAL, HUGE_VAL };
+    int Fastest() const
+    {
+      return static_cast<int>(std::min_element(this->Seconds, this->Seconds + NumCandidates) -
+        this->Seconds);
+    }
+  };
+  SceneState Scenes[RememberedScenes];
+  int Current = 0;
+  int64_t Clock = 0;
 };
 
 } // namespace tetspan

@@ -499,12 +499,11 @@ bool Renderer::Render(const Camera& camera, const TransferFunction& tf,
     in.Auto.Record(autoCandidate, stats.TimeTotal);
     if (exploring && !in.Auto.Exploring())
     {
-      // The candidates that lost drop what they keep (Melting Cells' arrays are twice the
-      // 24.1M-tet grid's mesh); a new scene's trials make them again.
-      const int kept = in.Auto.Fastest();
+      // The candidates that no remembered scene chose drop what they keep (Melting Cells'
+      // arrays are twice the 24.1M-tet grid's mesh); a new scene's trials make them again.
       for (int c = 0; c < AutoChooser::NumCandidates; ++c)
       {
-        if (c != kept)
+        if (!in.Auto.Chosen(c))
         {
           in.Algorithms[static_cast<int>(AutoChooser::Candidates[c])].reset();
         }

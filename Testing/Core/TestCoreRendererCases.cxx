@@ -9,8 +9,9 @@
 // - a mesh translated by 1e7 gives the image of the untranslated one;
 // - fully transparent transfer function: no work at all;
 // - Auto tries Koyamada, H-SBRC BBA and Melting Cells twice each, in turn, on a scene's first
-//   frames, then renders with the fastest of them, and starts again for a new image size; same
-//   image every frame;
+//   frames, then renders with the fastest of them, and starts again for a new image size; a
+//   scene it comes back to keeps its choice, until four others came after it; same image every
+//   frame;
 // - one renderer over a sequence of views, image sizes and scalar fields (its projection reused
 //   only for the same scene and camera) renders each frame as a fresh renderer does, for
 //   Koyamada and every variant of the equivalence harness (TetSpanSameImage.h).
@@ -297,10 +298,18 @@ int main()
     TETSPAN_CHECK(renderer.SetScalars(s.data(), static_cast<int64_t>(s.size()), false, &error));
     RenderOptions opt;
     opt.Method = Algorithm::Auto;
+    const char* expected[3] = { "Koyamada", "HSBRC_BBA", "MeltingCells" };
+    auto renderAt = [&](int size) {
+      Image img;
+      RenderStatistics st;
+      TETSPAN_CHECK(
+        renderer.Render(Camera::Orbit(bounds, 20, 30, 0, size, size), tf, opt, img, st, &error));
+      return st.AlgorithmUsed;
+    };
+    int fastestAt40 = -1;
     for (int size : { 40, 50 })
     {
       const Camera cam = Camera::Orbit(bounds, 20, 30, 0, size, size);
-      const char* expected[3] = { "Koyamada", "HSBRC_BBA", "MeltingCells" };
       double times[3];
       Image first;
       for (int frame = 0; frame < 8; ++frame)
@@ -317,6 +326,7 @@ int main()
         {
           const int fastest = static_cast<int>(std::min_element(times, times + 3) - times);
           TETSPAN_CHECK(st.AlgorithmUsed == expected[fastest]);
+          fastestAt40 = size == 40 ? fastest : fastestAt40;
         }
         if (frame == 0)
         {
@@ -325,6 +335,18 @@ int main()
         CheckAgainstKoyamada("Auto, frame " + std::to_string(frame), first, img);
       }
     }
+    // Back to a remembered scene (as still frames after interactive ones): its choice, no
+    // trials. Its later frames only lowered the chosen candidate's time.
+    TETSPAN_CHECK(renderAt(40) == expected[fastestAt40]);
+    TETSPAN_CHECK(renderAt(40) == expected[fastestAt40]);
+    // Three more scenes push out the one used longest ago (50): it tries the candidates again
+    // (a remembered scene would render with one candidate twice).
+    for (int size : { 60, 70, 80 })
+    {
+      TETSPAN_CHECK(renderAt(size) == std::string("Koyamada"));
+    }
+    TETSPAN_CHECK(renderAt(50) == std::string("Koyamada"));
+    TETSPAN_CHECK(renderAt(50) == std::string("HSBRC_BBA"));
   }
   // A frame reuses the previous frame's projection only for the same scene and camera: each
   // frame of a sequence equals a fresh renderer's, for every algorithm and variant.
