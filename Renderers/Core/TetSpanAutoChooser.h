@@ -48,7 +48,7 @@ public:
     int found = -1, oldest = 0;
     for (int k = 0; k < RememberedScenes; ++k)
     {
-      if (this->Scenes[k].Used && this->Scenes[k].Scene == key)
+      if (this->Scenes[k].InUse() && this->Scenes[k].Scene == key)
       {
         found = k;
       }
@@ -61,7 +61,6 @@ public:
     {
       found = oldest;
       this->Scenes[found] = SceneState();
-      this->Scenes[found].Used = true;
       this->Scenes[found].Scene = key;
     }
     this->Current = found;
@@ -80,7 +79,7 @@ public:
   {
     for (const SceneState& s : this->Scenes)
     {
-      if (s.Used && s.Explored >= ExploreFrames && s.Fastest() == c)
+      if (s.InUse() && s.Explored >= ExploreFrames && s.Fastest() == c)
       {
         return true;
       }
@@ -118,10 +117,10 @@ private:
   struct SceneState
   {
     Key Scene;
-    bool Used = false;
-    int64_t LastUse = 0;
+    int64_t LastUse = 0; // the Clock of its last frame; 0: no scene yet
     int Explored = 0;
     double Seconds[NumCandidates] = { HUGE_VAL, HUGE_VAL, HUGE_VAL };
+    bool InUse() const { return this->LastUse > 0; }
     int Fastest() const
     {
       return static_cast<int>(std::min_element(this->Seconds, this->Seconds + NumCandidates) -
