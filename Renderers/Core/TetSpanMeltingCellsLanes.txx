@@ -52,7 +52,8 @@ TETSPAN_STEP_INLINE typename L::V OneMinusExpNegLanes(typename L::V x, int lanes
   // quarter of the Blunt Fin's eight-lane steps).
   const V x8 = x4 * x4;
   const V p2 = (c(a[8]) + c(a[9]) * x) + (c(a[10]) + c(a[11]) * x) * x2;
-  V r = L::Select(shortLanes, x * (p0 + p1 * x4), x * ((p0 + p1 * x4) + p2 * x8));
+  const V terms8 = p0 + p1 * x4; // the short series' sum, the long one's first eight terms
+  V r = L::Select(shortLanes, x * terms8, x * (terms8 + p2 * x8));
   const int beyondLanes = lanes & ~seriesLanes;
   if (!beyondLanes)
   {
